@@ -1,0 +1,59 @@
+// The one evaluator: turns any method's phase-plane profile into the metrics every comparison
+// uses, on a grid that does not depend on the method. Methods report what they claim; this
+// reports what was measured.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "methods/common/solution.h"
+#include "problems/path_problem.h"
+
+namespace tebench {
+
+struct EvalOptions {
+  // Uniform intervals in s on which the profile is resampled. The profile is taken with b = s'^2
+  // linear in s between the method's samples; on each evaluation interval s'' is constant, time
+  // is exact (dt = 2 ds / (sqrt(b_k) + sqrt(b_k+1))) and the torque integrals use 3-point
+  // Gauss-Legendre quadrature in time (no singularity at rest).
+  int intervals = 4000;
+};
+
+struct Metrics {
+  bool valid = false;
+  std::string error;  // why the profile could not be measured
+  double motion_time = kNaN;
+  double cost = kNaN;         // J = T + eps2 * energy
+  double energy = kNaN;       // integral of tau^T tau dt
+  double peak_torque = kNaN;  // max_i,t |tau_i|
+  double rms_torque = kNaN;   // sqrt(energy / T)
+  // max over t and i of the excess over the limit, relative to |limit| (0 when feasible)
+  double max_torque_violation = kNaN;
+  double max_velocity_violation = kNaN;  // same, for joint velocity limits (0 when none)
+  double start_speed = kNaN, end_speed = kNaN;  // s' at s = 0 and s = s_f
+  // Smoothness, from torques at the grid nodes (s'' at a node: mean of its two intervals):
+  double tau_dot_sq_integral = kNaN;     // sum |dtau|^2 / dt  ~ integral |tau_dot|^2 dt
+  double peak_tau_dot = kNaN;            // max |dtau| / dt
+  double torque_total_variation = kNaN;  // sum_k sum_i |dtau_i|
+  // Torque jumps make the first two grow without bound as the grid is refined (they are infinite
+  // for bang-bang); total variation converges.
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Node-wise samples of the resampled trajectory (for figures and tests).
+struct Trajectory {
+  std::vector<double> t, s, sdot, sddot;
+  std::vector<std::vector<double>> tau;  // tau[k][i]
+};
+
+Metrics evaluate(const PathProblem& problem, const Solution& solution, double eps2,
+                 const EvalOptions& options = {});
+// Checks a profile's shape (sizes, ends at 0 and s_f, increasing s, finite s' >= 0); returns ""
+// when it is fine, else the reason.
+std::string checkProfile(const PathProblem& problem, const Solution& solution);
+// The resampled trajectory at the evaluation grid's nodes. Requires a valid profile.
+Trajectory sampleTrajectory(const PathProblem& problem, const Solution& solution,
+                            const EvalOptions& options = {});
+
+}  // namespace tebench

@@ -1,0 +1,23 @@
+// One case's result as a JSON record: the keys every output (solve --json, results.json,
+// results.csv) shares.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "harness/evaluator.h"
+#include "methods/common/solution.h"
+
+namespace tebench {
+
+// Keys: problem, method, eps2, status, message, the evaluator's metrics (motion_time, cost,
+// energy, max_torque_violation, ...), solve_time_s, iterations, method_motion_time,
+// method_cost (the method's own claims) and details (numbers and text; series are omitted).
+// Metrics are null when the solution has no profile.
+nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2,
+                          const Solution& solution, const Metrics& metrics);
+
+// A number or null when it is not finite (JSON has no NaN).
+nlohmann::json numberOrNull(double x);
+
+}  // namespace tebench

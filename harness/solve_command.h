@@ -1,0 +1,34 @@
+// The work behind `tebench solve`, `check` and `list`, kept out of main.cpp so that only one
+// translation unit includes CLI11.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "methods/common/method.h"
+#include "methods/common/options.h"
+
+namespace tebench {
+
+struct SolveRequest {
+  std::string problem;             // catalogue name or file
+  std::string method;              // registry name
+  std::vector<std::string> eps2;   // as typed; each must parse to a finite number >= 0
+  OptionMap options;               // method options
+  int eval_intervals = 4000;
+  bool json = false;
+};
+
+// Parses eps2 values; throws InputError naming the bad value.
+std::vector<double> parseEps2List(const std::vector<std::string>& values, const std::string& field);
+
+// Runs every (method, eps2) of the request and prints JSON lines or a table. Returns the exit
+// code: 0 when every case is solved, acceptable or not applicable, 3 when some case failed.
+// Throws InputError on bad input (before any output).
+int runSolve(const SolveRequest& req, std::ostream& out);
+int runList(std::ostream& out);
+// Validates a problem file and prints a summary of it; throws InputError.
+int runCheck(const std::string& file, std::ostream& out);
+
+}  // namespace tebench

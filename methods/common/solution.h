@@ -1,0 +1,55 @@
+// The one result type every method returns.
+#pragma once
+
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tebench {
+
+// Outcome of a solve. Algorithmic outcomes are values, never exceptions.
+enum class Status {
+  kSolved,            // converged to the method's tolerance
+  kAcceptable,        // converged to a looser, "acceptable" tolerance (Ipopt's notion)
+  kNotApplicable,     // the method does not address this problem/eps2 (e.g. bang-bang at eps2 > 0)
+  kIterationLimit,
+  kTimeLimit,
+  kInfeasible,        // no feasible motion (e.g. a grid too coarse to hold one)
+  kNumericalFailure,
+  kError,             // anything else, including an exception caught at the method boundary
+};
+
+// "solved", "acceptable", "not_applicable", "iteration_limit", "time_limit", "infeasible",
+// "numerical_failure", "error".
+const char* toString(Status s);
+// True when the solution carries a profile that the evaluator should measure.
+inline bool hasProfile(Status s) { return s == Status::kSolved || s == Status::kAcceptable; }
+
+// What only one method knows (Drake's per-solver details): lambda1(0) for shooting, Ipopt's
+// status and NLP size, DP grid sizes, switching points, time series of costates...
+struct Details {
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> text;
+  std::map<std::string, std::vector<double>> series;
+};
+
+struct Solution {
+  Status status = Status::kError;
+  std::string message;  // human-readable reason, always set on failure
+
+  // Phase-plane profile s'(s): s increasing from 0 to s_f, s' >= 0. Between samples the
+  // evaluator takes b = s'^2 linear in s, i.e. constant s'' per interval (exact for bang-bang
+  // arcs of a point mass and for every piecewise-constant-s'' transcription).
+  std::vector<double> s, sdot;
+
+  // The method's own claims; the evaluator measures the profile independently.
+  double motion_time = std::numeric_limits<double>::quiet_NaN();
+  double cost = std::numeric_limits<double>::quiet_NaN();
+  int iterations = -1;  // -1: not reported
+  double solve_time_s = std::numeric_limits<double>::quiet_NaN();  // wall clock of the solve
+
+  Details details;
+};
+
+}  // namespace tebench

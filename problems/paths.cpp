@@ -1,0 +1,139 @@
+#include "problems/paths.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <sstream>
+#include <stdexcept>
+
+namespace tebench {
+
+JointLinePath::JointLinePath(VectorXd start, VectorXd end) : start_(std::move(start)) {
+  if (start_.size() != end.size() || start_.size() == 0)
+    throw std::invalid_argument("joint line: start and end must have the same, non-zero size");
+  const VectorXd d = end - start_;
+  length_ = d.norm();
+  if (!(length_ > 0.0)) throw std::invalid_argument("joint line: start and end coincide");
+  direction_ = d / length_;
+}
+
+void JointLinePath::evaluate(double s, PathDerivatives& out) const {
+  out.q = start_ + s * direction_;
+  out.dq = direction_;
+  out.ddq.setZero();
+  out.dddq.setZero();
+}
+
+JointSplinePath::JointSplinePath(const std::vector<VectorXd>& waypoints) : waypoints_(waypoints) {
+  if (waypoints_.size() < 2) throw std::invalid_argument("joint spline: needs at least 2 waypoints");
+  const Eigen::Index n = waypoints_.front().size();
+  if (n == 0) throw std::invalid_argument("joint spline: waypoints are empty");
+  knots_.push_back(0.0);
+  for (size_t k = 1; k < waypoints_.size(); ++k) {
+    if (waypoints_[k].size() != n)
+      throw std::invalid_argument("joint spline: waypoint " + std::to_string(k) + " has a different size");
+    const double h = (waypoints_[k] - waypoints_[k - 1]).norm();
+    if (!(h > 0.0))
+      throw std::invalid_argument("joint spline: waypoints " + std::to_string(k - 1) + " and " +
+                                  std::to_string(k) + " coincide");
+    knots_.push_back(knots_.back() + h);
+  }
+  // Natural spline: second derivatives z_k with z_0 = z_K = 0 and, for interior k,
+  // h_{k-1} z_{k-1} + 2 (h_{k-1} + h_k) z_k + h_k z_{k+1} = 6 (slope_k - slope_{k-1}).
+  const size_t K = waypoints_.size() - 1;
+  second_.assign(K + 1, VectorXd::Zero(n));
+  if (K >= 2) {
+    const Eigen::Index m = static_cast<Eigen::Index>(K - 1);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, m);
+    Eigen::MatrixXd rhs(m, n);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const size_t k = static_cast<size_t>(i) + 1;
+      const double h0 = knots_[k] - knots_[k - 1], h1 = knots_[k + 1] - knots_[k];
+      if (i > 0) A(i, i - 1) = h0;
+      A(i, i) = 2.0 * (h0 + h1);
+      if (i + 1 < m) A(i, i + 1) = h1;
+      rhs.row(i) = (6.0 * ((waypoints_[k + 1] - waypoints_[k]) / h1 -
+                           (waypoints_[k] - waypoints_[k - 1]) / h0)).transpose();
+    }
+    const Eigen::MatrixXd z = A.partialPivLu().solve(rhs);  // tridiagonal, small
+    for (Eigen::Index i = 0; i < m; ++i) second_[static_cast<size_t>(i) + 1] = z.row(i).transpose();
+  }
+}
+
+std::vector<double> JointSplinePath::breakpoints() const {
+  return std::vector<double>(knots_.begin() + 1, knots_.end() - 1);
+}
+
+void JointSplinePath::evaluate(double s, PathDerivatives& out) const {
+  const size_t K = knots_.size() - 1;
+  size_t k = static_cast<size_t>(std::upper_bound(knots_.begin(), knots_.end(), s) - knots_.begin());
+  k = std::clamp<size_t>(k, 1, K) - 1;  // segment [knots_[k], knots_[k+1]]
+  const double h = knots_[k + 1] - knots_[k];
+  const double a = (knots_[k + 1] - s) / h, b = (s - knots_[k]) / h;
+  const VectorXd& y0 = waypoints_[k];
+  const VectorXd& y1 = waypoints_[k + 1];
+  const VectorXd& z0 = second_[k];
+  const VectorXd& z1 = second_[k + 1];
+  out.q = a * y0 + b * y1 + ((a * a * a - a) * z0 + (b * b * b - b) * z1) * (h * h / 6.0);
+  out.dq = (y1 - y0) / h + ((1.0 - 3.0 * a * a) * z0 + (3.0 * b * b - 1.0) * z1) * (h / 6.0);
+  out.ddq = a * z0 + b * z1;
+  out.dddq = (z1 - z0) / h;
+}
+
+Planar2RLinePath::Planar2RLinePath(double l1, double l2, Eigen::Vector2d p0, Eigen::Vector2d p1,
+                                   int elbow, double min_sin_q2)
+    : l1_(l1), l2_(l2), p0_(p0), elbow_(elbow) {
+  if (!(l1 > 0.0) || !(l2 > 0.0)) throw std::invalid_argument("link lengths must be positive");
+  if (elbow != 1 && elbow != -1) throw std::invalid_argument("elbow must be +1 or -1");
+  const Eigen::Vector2d d = p1 - p0;
+  length_ = d.norm();
+  if (!(length_ > 0.0)) throw std::invalid_argument("start and end points coincide");
+  u_ = d / length_;
+  // |sin q2| along the line: cos q2 = (r^2 - l1^2 - l2^2) / (2 l1 l2) with r^2(s) quadratic in s,
+  // so the extremes of r lie at the ends or at the point closest to the base.
+  const double s_closest = std::clamp(-p0.dot(u_), 0.0, length_);
+  for (double s : {0.0, length_, s_closest}) {
+    const Eigen::Vector2d p = p0 + s * u_;
+    const double c2 = (p.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    const double sin2 = 1.0 - c2 * c2;  // sin^2 q2, negative outside the workspace
+    if (!(sin2 >= min_sin_q2 * min_sin_q2)) {
+      std::ostringstream os;
+      os << "the tip line passes " << (std::abs(c2) > 1.0 ? "outside the workspace" : "through a kinematic singularity")
+         << " at (" << p.x() << ", " << p.y() << ") m (|p| = " << p.norm() << ", reach is ["
+         << std::abs(l1 - l2) << ", " << l1 + l2 << "] m, cos q2 = " << c2 << ")";
+      throw std::invalid_argument(os.str());
+    }
+  }
+}
+
+void Planar2RLinePath::evaluate(double s, PathDerivatives& out) const {
+  const Eigen::Vector2d p = p0_ + s * u_;
+  const double c2 = std::clamp((p.squaredNorm() - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_), -1.0, 1.0);
+  const double q2 = elbow_ * std::acos(c2);
+  const double q1 = std::atan2(p.y(), p.x()) - std::atan2(l2_ * std::sin(q2), l1_ + l2_ * std::cos(q2));
+  out.q << q1, q2;
+  // Forward kinematics z = sum_k L_k e^{i th_k}, th_1 = q1, th_2 = q1 + q2. Differentiating in s
+  //   z'   = sum L_k (i th_k') e_k
+  //   z''  = sum L_k (i th_k'' - th_k'^2) e_k
+  //   z''' = sum L_k (i th_k''' - 3 th_k' th_k'' - i th_k'^3) e_k
+  // and the line gives z' = u, z'' = z''' = 0. At each order the unknown th^(j) enters through
+  // the same 2x2 real system  sum_k L_k i e_k th_k^(j) = rhs_j, solved below.
+  using C = std::complex<double>;
+  const C I(0.0, 1.0);
+  const C e1 = std::polar(l1_, q1), e2 = std::polar(l2_, q1 + q2);
+  const C a1 = I * e1, a2 = I * e2;  // columns of the Jacobian in complex form
+  const double det = a1.real() * a2.imag() - a2.real() * a1.imag();  // = l1 l2 sin q2
+  auto solve = [&](C rhs, double& t1, double& t2) {
+    t1 = (rhs.real() * a2.imag() - a2.real() * rhs.imag()) / det;
+    t2 = (a1.real() * rhs.imag() - rhs.real() * a1.imag()) / det;
+  };
+  double d1, d2, dd1, dd2, ddd1, ddd2;
+  solve(C(u_.x(), u_.y()), d1, d2);
+  solve(d1 * d1 * e1 + d2 * d2 * e2, dd1, dd2);
+  solve((3.0 * d1 * dd1 + I * d1 * d1 * d1) * e1 + (3.0 * d2 * dd2 + I * d2 * d2 * d2) * e2, ddd1, ddd2);
+  out.dq << d1, d2 - d1;
+  out.ddq << dd1, dd2 - dd1;
+  out.dddq << ddd1, ddd2 - ddd1;
+}
+
+}  // namespace tebench

@@ -1,0 +1,38 @@
+// The two-link planar arm (revolute joints), closed-form dynamics.
+#pragma once
+
+#include "problems/robot_model.h"
+
+namespace tebench {
+
+struct Planar2RParams {
+  double l1 = 1.0;    // link lengths [m]
+  double l2 = 1.0;
+  double lc1 = 0.5;   // distance from joint i to the centre of mass of link i [m]
+  double lc2 = 0.5;
+  double m1 = 1.0;    // link masses [kg]
+  double m2 = 1.0;
+  double I1 = 0.08;   // inertia of link i about its centre of mass [kg m^2]
+  double I2 = 0.08;
+  double gravity = 0.0;  // acceleration of gravity along -y [m/s^2]; 0 for a horizontal plane
+};
+
+// q1 is measured from the x axis, q2 is the elbow angle relative to link 1.
+class Planar2R final : public RobotModel {
+ public:
+  explicit Planar2R(const Planar2RParams& p) : p_(p) {}
+  int dof() const override { return 2; }
+  std::string type() const override { return "planar2r"; }
+  const Planar2RParams& params() const { return p_; }
+
+  void inertia(const VectorXd& q, MatrixXd& M) const override;
+  void velocityProduct(const VectorXd& q, const VectorXd& v, VectorXd& h) const override;
+  void gravity(const VectorXd& q, VectorXd& g) const override;
+  void derivativesAlong(const VectorXd& q, const VectorXd& v, const VectorXd& dq, MatrixXd& dM,
+                        VectorXd& dh, VectorXd& dg) const override;
+
+ private:
+  Planar2RParams p_;
+};
+
+}  // namespace tebench

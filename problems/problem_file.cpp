@@ -1,0 +1,244 @@
+#include "problems/problem_file.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "problems/paths.h"
+#include "problems/planar2r.h"
+#include "problems/point_mass.h"
+
+namespace tebench {
+namespace {
+
+using nlohmann::json;
+
+// Reads one JSON object, remembering its field path for messages and refusing unknown keys.
+class Reader {
+ public:
+  Reader(const json& j, std::string source, std::string where)
+      : j_(j), source_(std::move(source)), where_(std::move(where)) {
+    if (!j_.is_object()) fail(where_, j_, "expected an object");
+  }
+
+  [[noreturn]] void fail(const std::string& field, const json& value, const std::string& why) const {
+    std::ostringstream os;
+    os << source_ << ": field '" << field << "'";
+    if (!value.is_null()) os << " = " << value.dump();
+    os << ": " << why;
+    throw InputError(os.str());
+  }
+  std::string path(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
+
+  bool has(const std::string& key) const { return j_.contains(key); }
+
+  const json& get(const std::string& key) {
+    used_.insert(key);
+    if (!j_.contains(key)) fail(path(key), json(), "missing (required)");
+    return j_.at(key);
+  }
+
+  std::string str(const std::string& key) {
+    const json& v = get(key);
+    if (!v.is_string()) fail(path(key), v, "expected a string");
+    return v.get<std::string>();
+  }
+  std::string str(const std::string& key, const std::string& def) { return has(key) ? str(key) : (used_.insert(key), def); }
+
+  double num(const std::string& key, bool positive = false, bool nonneg = false) {
+    const json& v = get(key);
+    return checkNum(path(key), v, positive, nonneg);
+  }
+  double num(const std::string& key, double def, bool positive, bool nonneg) {
+    if (!has(key)) return def;
+    return num(key, positive, nonneg);
+  }
+
+  VectorXd vec(const std::string& key, Eigen::Index size, bool positive = false) {
+    const json& v = get(key);
+    if (!v.is_array()) fail(path(key), v, "expected an array of numbers");
+    if (size >= 0 && static_cast<Eigen::Index>(v.size()) != size)
+      fail(path(key), v, "expected " + std::to_string(size) + " entries, got " + std::to_string(v.size()));
+    if (v.empty()) fail(path(key), v, "must not be empty");
+    VectorXd out(static_cast<Eigen::Index>(v.size()));
+    for (size_t i = 0; i < v.size(); ++i)
+      out[static_cast<Eigen::Index>(i)] = checkNum(path(key) + "[" + std::to_string(i) + "]", v[i], positive, false);
+    return out;
+  }
+
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!used_.count(it.key())) fail(path(it.key()), json(), "unknown field");
+  }
+
+  double checkNum(const std::string& field, const json& v, bool positive, bool nonneg) const {
+    // JSON has no NaN/inf literal; nlohmann turns them into null, and strings like "nan" stay strings.
+    if (!v.is_number()) fail(field, v, "expected a finite number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(field, v, "expected a finite number");
+    if (positive && !(x > 0.0)) fail(field, v, "must be positive");
+    if (nonneg && !(x >= 0.0)) fail(field, v, "must be non-negative");
+    return x;
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  const json& j_;
+  std::string source_, where_;
+  std::set<std::string> used_;
+};
+
+std::unique_ptr<RobotModel> readRobot(Reader& robot, Planar2RParams* p2_out) {
+  const std::string type = robot.str("type");
+  if (type == "planar2r") {
+    Planar2RParams p;
+    const VectorXd L = robot.vec("link_lengths", 2, true);
+    const VectorXd lc = robot.vec("com_distances", 2, true);
+    const VectorXd m = robot.vec("masses", 2, true);
+    const VectorXd I = robot.vec("inertias", 2, true);
+    p.l1 = L[0]; p.l2 = L[1]; p.lc1 = lc[0]; p.lc2 = lc[1];
+    p.m1 = m[0]; p.m2 = m[1]; p.I1 = I[0]; p.I2 = I[1];
+    p.gravity = robot.num("gravity", 0.0, false, true);
+    robot.finish();
+    *p2_out = p;
+    return std::make_unique<Planar2R>(p);
+  }
+  if (type == "point_mass") {
+    const double mass = robot.num("mass", true);
+    const double f = robot.num("gravity_force", 0.0, false, false);
+    robot.finish();
+    return std::make_unique<PointMass>(mass, f);
+  }
+  robot.fail(robot.path("type"), type, "unknown robot type (known: planar2r, point_mass)");
+}
+
+std::unique_ptr<Path> readPath(Reader& path, int n, const RobotModel& robot, const Planar2RParams& p2) {
+  const std::string type = path.str("type");
+  try {
+    if (type == "joint_line") {
+      const VectorXd a = path.vec("start", n), b = path.vec("end", n);
+      path.finish();
+      if ((a - b).norm() == 0.0) path.fail(path.path("end"), json(), "coincides with start");
+      return std::make_unique<JointLinePath>(a, b);
+    }
+    if (type == "joint_spline") {
+      const json& w = path.get("waypoints");
+      if (!w.is_array() || w.size() < 2) path.fail(path.path("waypoints"), w, "expected an array of at least 2 waypoints");
+      std::vector<VectorXd> pts;
+      for (size_t k = 0; k < w.size(); ++k) {
+        const std::string f = path.path("waypoints") + "[" + std::to_string(k) + "]";
+        if (!w[k].is_array() || static_cast<int>(w[k].size()) != n)
+          path.fail(f, w[k], "expected " + std::to_string(n) + " numbers");
+        VectorXd q(n);
+        for (int i = 0; i < n; ++i) q[i] = path.checkNum(f, w[k][static_cast<size_t>(i)], false, false);
+        pts.push_back(q);
+      }
+      path.finish();
+      return std::make_unique<JointSplinePath>(pts);
+    }
+    if (type == "planar2r_line") {
+      if (robot.type() != "planar2r") path.fail(path.path("type"), type, "needs robot type planar2r");
+      const VectorXd a = path.vec("start", 2), b = path.vec("end", 2);
+      const std::string elbow = path.str("elbow", "up");
+      if (elbow != "up" && elbow != "down")
+        path.fail(path.path("elbow"), elbow, "expected \"up\" (q2 in (0, pi)) or \"down\" (q2 in (-pi, 0))");
+      path.finish();
+      return std::make_unique<Planar2RLinePath>(p2.l1, p2.l2, Eigen::Vector2d(a[0], a[1]),
+                                                Eigen::Vector2d(b[0], b[1]), elbow == "up" ? 1 : -1);
+    }
+  } catch (const std::invalid_argument& e) {
+    path.fail(path.path("type"), type, e.what());
+  }
+  path.fail(path.path("type"), type, "unknown path type (known: joint_line, joint_spline, planar2r_line)");
+}
+
+}  // namespace
+
+PathProblem parseProblem(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(source + ": not valid JSON: " + e.what());
+  }
+  Reader top(j, source, "");
+  const std::string name = top.str("name");
+  if (top.has("description")) top.str("description");
+
+  Reader robot_r(top.get("robot"), source, "robot");
+  Planar2RParams p2;
+  std::unique_ptr<RobotModel> robot = readRobot(robot_r, &p2);
+  const int n = robot->dof();
+
+  Reader path_r(top.get("path"), source, "path");
+  std::unique_ptr<Path> path = readPath(path_r, n, *robot, p2);
+
+  Reader lim(top.get("limits"), source, "limits");
+  Limits limits;
+  limits.tau_max = lim.vec("torque_max", n);
+  limits.tau_min = lim.has("torque_min") ? lim.vec("torque_min", n) : VectorXd(-limits.tau_max);
+  for (int i = 0; i < n; ++i)
+    if (!(limits.tau_min[i] < limits.tau_max[i]))
+      lim.fail("limits.torque_min[" + std::to_string(i) + "]", limits.tau_min[i],
+               "must be below torque_max[" + std::to_string(i) + "] = " + std::to_string(limits.tau_max[i]));
+  if (lim.has("velocity_max")) limits.velocity_max = lim.vec("velocity_max", n, true);
+  lim.finish();
+
+  std::vector<double> eps2;
+  if (top.has("eps2")) {
+    const json& e = top.get("eps2");
+    if (!e.is_array()) top.fail("eps2", e, "expected an array of numbers");
+    for (size_t k = 0; k < e.size(); ++k)
+      eps2.push_back(top.checkNum("eps2[" + std::to_string(k) + "]", e[k], false, true));
+  }
+  top.finish();
+
+  try {
+    PathProblem problem(name, std::move(robot), std::move(path), std::move(limits), std::move(eps2));
+    problem.checkHoldable();
+    return problem;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source + ": field 'limits': " + e.what());
+  }
+}
+
+PathProblem loadProblemFile(const std::string& filename) {
+  std::ifstream in(filename);
+  if (!in) throw InputError(filename + ": cannot open the problem file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseProblem(ss.str(), filename);
+}
+
+std::string catalogueDir() {
+  if (const char* env = std::getenv("TEBENCH_CATALOGUE")) return env;
+  return TEBENCH_CATALOGUE_DIR;
+}
+
+std::vector<std::string> catalogueNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(catalogueDir(), ec))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+PathProblem loadProblem(const std::string& name_or_file) {
+  namespace fs = std::filesystem;
+  const fs::path cat = fs::path(catalogueDir()) / (name_or_file + ".json");
+  if (name_or_file.find('/') == std::string::npos && name_or_file.find(".json") == std::string::npos) {
+    if (fs::exists(cat)) return loadProblemFile(cat.string());
+    std::string known;
+    for (const auto& n : catalogueNames()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown problem '" + name_or_file + "' (catalogue: " + known + "; or give a .json file)");
+  }
+  return loadProblemFile(name_or_file);
+}
+
+}  // namespace tebench
