@@ -9,3 +9,9 @@ foreach(src ${TEBENCH_TEST_SOURCES})
                                              TEBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Tests that run the command line need it built first.
+foreach(src ${TEBENCH_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_dependencies(${name} tebench)
+endforeach()

@@ -1,0 +1,114 @@
+// The evaluator on profiles whose metrics are known by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "harness/evaluator.h"
+#include "problems/problem_file.h"
+#include "tests/closed_forms.h"
+
+namespace tebench {
+namespace {
+
+// Point mass m = 2, D = 1.5, F = 10: bang-bang at a = F/m = 5 up to s = 0.75, then -5.
+// b = s'^2 is exactly piecewise linear in s, so three samples describe it exactly.
+Solution bangBangPointMass() {
+  Solution sol;
+  sol.status = Status::kSolved;
+  sol.s = {0.0, 0.75, 1.5};
+  sol.sdot = {0.0, std::sqrt(2.0 * 5.0 * 0.75), 0.0};
+  return sol;
+}
+
+TEST(Evaluator, BangBangPointMassByHand) {
+  const PathProblem pm = loadProblem("point-mass");
+  EvalOptions eo;
+  eo.intervals = 1000;  // s = 0.75 is node 500
+  const double eps2 = 0.01;
+  const Metrics m = evaluate(pm, bangBangPointMass(), eps2, eo);
+  ASSERT_TRUE(m.valid) << m.error;
+  const double T = 2.0 * std::sqrt(0.3);  // 2 sqrt(mD/F)
+  EXPECT_NEAR(m.motion_time, T, 1e-13);
+  EXPECT_NEAR(m.energy, 100.0 * T, 1e-10);  // |tau| = 10 throughout
+  EXPECT_NEAR(m.cost, T + eps2 * 100.0 * T, 1e-10);
+  // s'' = (b_k+1 - b_k) / (2h) loses ~eps_mach * b / |b_k+1 - b_k| ~ 1e-16 * 7.5 / 0.015 relative
+  // to cancellation near the peak speed: torques carry ~1e-13 of rounding.
+  EXPECT_NEAR(m.peak_torque, 10.0, 1e-11);
+  EXPECT_NEAR(m.rms_torque, 10.0, 1e-11);
+  EXPECT_LT(m.max_torque_violation, 1e-12);
+  EXPECT_EQ(m.max_velocity_violation, 0.0);
+  EXPECT_EQ(m.start_speed, 0.0);
+  EXPECT_EQ(m.end_speed, 0.0);
+  // Node torques: +10 before the switch node, 0 at it (mean of +5 and -5), -10 after, so the
+  // total variation is 20 and the only non-zero torque differences are the two 10 N steps
+  // around s = 0.75, over intervals of duration dt = 2h / (sqrt(b_k) + sqrt(b_k+1)).
+  // (the same rounding, summed over 1000 node differences)
+  EXPECT_NEAR(m.torque_total_variation, 20.0, 1e-9);
+  const double h = 1.5 / 1000, vpk = std::sqrt(7.5), vnb = std::sqrt(7.5 - 10.0 * h);
+  const double dt = 2.0 * h / (vpk + vnb);
+  EXPECT_NEAR(m.tau_dot_sq_integral, 2.0 * 100.0 / dt, 1e-6 * 200.0 / dt);
+  EXPECT_NEAR(m.peak_tau_dot, 10.0 / dt, 1e-9 * 10.0 / dt);
+}
+
+TEST(Evaluator, UnsaturatedTimeEnergyPointMassConverges) {
+  // The unsaturated closed form: s(t) = D (3 r^2 - 2 r^3), r = t/T, T = sqrt(6 eps m D).
+  const PathProblem pm = loadProblem("point-mass");
+  const double m = 2.0, D = 1.5, F = 10.0, eps2 = 0.1;
+  const auto cf = closed_form::pointMassTimeEnergy(m, D, F, eps2);
+  ASSERT_FALSE(cf.saturated);
+  double prev_err = 1.0;
+  for (int samples : {200, 800, 3200}) {
+    Solution sol;
+    sol.status = Status::kSolved;
+    for (int k = 0; k <= samples; ++k) {
+      // sample uniformly in time so that the ends are resolved
+      const double r = static_cast<double>(k) / samples;
+      sol.s.push_back(D * (3 * r * r - 2 * r * r * r));
+      sol.sdot.push_back(D * (6 * r - 6 * r * r) / cf.motion_time);
+    }
+    sol.s.back() = D;
+    EvalOptions eo;
+    eo.intervals = 4 * samples;
+    const Metrics mt = evaluate(pm, sol, eps2, eo);
+    ASSERT_TRUE(mt.valid) << mt.error;
+    const double err = std::abs(mt.cost - cf.cost) / cf.cost;
+    EXPECT_LT(std::abs(mt.motion_time - cf.motion_time) / cf.motion_time, 1e-3);
+    EXPECT_LT(err, 0.5 * prev_err) << samples;  // second order: 4x finer ~ 16x smaller
+    prev_err = err;
+    EXPECT_LT(mt.max_torque_violation, 1e-12);
+  }
+  EXPECT_LT(prev_err, 1e-5);
+}
+
+TEST(Evaluator, RejectsMalformedProfiles) {
+  const PathProblem pm = loadProblem("point-mass");
+  Solution base = bangBangPointMass();
+  auto bad = [&](auto mutate, const std::string& word) {
+    Solution s = base;
+    mutate(s);
+    const Metrics m = evaluate(pm, s, 0.0);
+    EXPECT_FALSE(m.valid);
+    EXPECT_NE(m.error.find(word), std::string::npos) << m.error;
+  };
+  bad([](Solution& s) { s.sdot.pop_back(); }, "s' values");
+  bad([](Solution& s) { s.s.back() = 1.4; }, "not [0, 1.5]");
+  bad([](Solution& s) { s.sdot[1] = -1.0; }, "s' >= 0");
+  bad([](Solution& s) { s.sdot[1] = std::nan(""); }, "finite");
+  bad([](Solution& s) { s.s[1] = 0.0; }, "strictly increasing");
+  bad([](Solution& s) { s.s = {0.0, 0.5, 1.0, 1.5}; s.sdot = {0.0, 0.0, 0.0, 0.0}; }, "stops");
+}
+
+TEST(Evaluator, MeasuresTorqueViolation) {
+  // Accelerating at 6 instead of 5 needs |tau| = 12 > 10: a 20 % violation.
+  const PathProblem pm = loadProblem("point-mass");
+  Solution sol;
+  sol.status = Status::kSolved;
+  sol.s = {0.0, 0.75, 1.5};
+  sol.sdot = {0.0, std::sqrt(2.0 * 6.0 * 0.75), 0.0};
+  const Metrics m = evaluate(pm, sol, 0.0);
+  ASSERT_TRUE(m.valid);
+  EXPECT_NEAR(m.max_torque_violation, 0.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace tebench

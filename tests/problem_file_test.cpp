@@ -1,0 +1,188 @@
+// Problem files: the catalogue loads exactly as specified, and every kind of bad input gets one
+// clear InputError naming the file, the field and the value. The command line turns those into
+// a message and exit code 2, never a crash.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "problems/planar2r.h"
+#include "problems/point_mass.h"
+#include "problems/problem_file.h"
+
+namespace tebench {
+namespace {
+
+const char* kGood = R"({
+  "name": "t",
+  "robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+            "masses": [1.0, 1.0], "inertias": [0.08, 0.08]},
+  "path": {"type": "planar2r_line", "start": [1.6, 0.4], "end": [0.4, 1.6], "elbow": "up"},
+  "limits": {"torque_max": [40.0, 20.0]},
+  "eps2": [0, 0.001]
+})";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+// Parses `text` as file "bad.json" and returns the error message ("" if it parsed).
+std::string errorOf(const std::string& text) {
+  try {
+    parseProblem(text, "bad.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ProblemFile, CatalogueIsExactlyAsSpecified) {
+  const PathProblem pm = loadProblem("point-mass");
+  ASSERT_EQ(pm.dof(), 1);
+  const auto& robot = dynamic_cast<const PointMass&>(pm.robot());
+  EXPECT_EQ(robot.mass(), 2.0);
+  EXPECT_EQ(robot.gravityForce(), 0.0);
+  EXPECT_EQ(pm.length(), 1.5);
+  EXPECT_EQ(pm.limits().tau_max[0], 10.0);
+  EXPECT_EQ(pm.limits().tau_min[0], -10.0);
+
+  const PathProblem tl = loadProblem("two-link-line");
+  const auto& arm = dynamic_cast<const Planar2R&>(tl.robot()).params();
+  EXPECT_EQ(arm.l1, 1.0); EXPECT_EQ(arm.l2, 1.0);
+  EXPECT_EQ(arm.lc1, 0.5); EXPECT_EQ(arm.lc2, 0.5);
+  EXPECT_EQ(arm.m1, 1.0); EXPECT_EQ(arm.m2, 1.0);
+  EXPECT_EQ(arm.I1, 0.08); EXPECT_EQ(arm.I2, 0.08);
+  EXPECT_EQ(arm.gravity, 0.0);
+  EXPECT_EQ(tl.limits().tau_max, Eigen::Vector2d(40.0, 20.0));
+  EXPECT_EQ(tl.limits().tau_min, Eigen::Vector2d(-40.0, -20.0));
+  EXPECT_NEAR(tl.length(), 1.2 * std::sqrt(2.0), 1e-15);
+  // q1 = atan2(y, x) - atan2(l2 sin q2, l1 + l2 cos q2) at the start, elbow in (0, pi)
+  const PathPoint p0 = tl.evaluate(0.0);
+  const double q2 = std::acos((1.6 * 1.6 + 0.4 * 0.4 - 2.0) / 2.0);
+  EXPECT_NEAR(p0.q[1], q2, 1e-14);
+  EXPECT_NEAR(p0.q[0], std::atan2(0.4, 1.6) - std::atan2(std::sin(q2), 1.0 + std::cos(q2)), 1e-14);
+  EXPECT_FALSE(tl.defaultEps2().empty());
+}
+
+TEST(ProblemFile, GoodFileParses) { EXPECT_EQ(errorOf(kGood), ""); }
+
+struct BadCase {
+  const char* label;
+  std::string text;
+  std::vector<std::string> must_mention;
+};
+
+TEST(ProblemFile, BadInputNamesFileFieldAndValue) {
+  const std::string g = kGood;
+  const std::vector<BadCase> cases = {
+      {"malformed", "{ \"name\": ", {"bad.json", "not valid JSON"}},
+      {"missing robot", replace(g, "\"robot\"", "\"robott\""), {"bad.json", "robot", "missing"}},
+      {"unknown field", replace(g, "\"eps2\"", "\"eps_2\""), {"bad.json", "eps_2", "unknown field"}},
+      {"unknown nested field", replace(g, "\"elbow\"", "\"elbows\""), {"path.elbows", "unknown field"}},
+      {"nan as string", replace(g, "\"masses\": [1.0, 1.0]", "\"masses\": [\"nan\", 1.0]"), {"robot.masses[0]", "\"nan\"", "finite"}},
+      {"non-positive mass", replace(g, "\"masses\": [1.0, 1.0]", "\"masses\": [0.0, 1.0]"), {"robot.masses[0]", "0.0", "positive"}},
+      {"negative inertia", replace(g, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, -1]"), {"robot.inertias[1]", "-1", "positive"}},
+      {"wrong length", replace(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [40.0]"), {"limits.torque_max", "expected 2 entries"}},
+      {"non-positive limit", replace(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [40.0, -20.0]"), {"limits.torque_min[1]", "20"}},
+      {"outside workspace", replace(g, "\"end\": [0.4, 1.6]", "\"end\": [2.4, 1.6]"), {"path", "outside the workspace", "2.4"}},
+      {"through singularity", replace(g, "\"start\": [1.6, 0.4]", "\"start\": [0.0, 0.0]"), {"path", "singularity"}},
+      {"unknown robot", replace(g, "\"type\": \"planar2r\"", "\"type\": \"puma\""), {"robot.type", "puma", "unknown robot type"}},
+      {"unknown path", replace(g, "\"type\": \"planar2r_line\"", "\"type\": \"circle\""), {"path.type", "circle", "unknown path type"}},
+      {"bad elbow", replace(g, "\"elbow\": \"up\"", "\"elbow\": \"sideways\""), {"path.elbow", "sideways"}},
+      {"negative eps2", replace(g, "[0, 0.001]", "[0, -0.001]"), {"eps2[1]", "-0.001", "non-negative"}},
+      {"string number", replace(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [\"40\", 20.0]"), {"limits.torque_max[0]", "\"40\""}},
+      {"robot not object", replace(g, "\"robot\": {", "\"robot\": 3, \"x\": {"), {"robot", "expected an object"}},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = errorOf(c.text);
+    EXPECT_FALSE(msg.empty()) << c.label << ": parsed without error";
+    for (const auto& word : c.must_mention)
+      EXPECT_NE(msg.find(word), std::string::npos) << c.label << ": message '" << msg << "' lacks '" << word << "'";
+  }
+}
+
+TEST(ProblemFile, LimitsThatCannotHoldTheArmAreRejected) {
+  std::string t = replace(kGood, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, 0.08], \"gravity\": 9.81");
+  t = replace(t, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [1.0, 1.0]");
+  const std::string msg = errorOf(t);
+  EXPECT_NE(msg.find("cannot hold the arm"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
+}
+
+TEST(ProblemFile, UnknownCatalogueNameListsTheCatalogue) {
+  try {
+    loadProblem("no-such-problem");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("two-link-line"), std::string::npos);
+  }
+  EXPECT_THROW(loadProblemFile("/nonexistent/x.json"), InputError);
+}
+
+// ---- the command line ----
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun runTebench(const std::string& args) {
+  const std::string cmd = std::string(TEBENCH_BINARY_DIR) + "/harness/tebench " + args + " 2>&1";
+  FILE* f = popen(cmd.c_str(), "r");
+  CliRun r{-1, ""};
+  if (!f) return r;
+  char buf[4096];
+  while (fgets(buf, sizeof buf, f)) r.out += buf;
+  const int st = pclose(f);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
+                               ("tebench_cli_" + std::to_string(::getpid()));
+  void SetUp() override { std::filesystem::create_directories(dir_); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+};
+
+TEST_F(Cli, CheckAcceptsGoodAndRejectsBadFiles) {
+  const CliRun ok = runTebench("check " + write("good.json", kGood));
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  const std::string bad = write("bad.json", replace(kGood, "\"masses\": [1.0, 1.0]", "\"masses\": [-1.0, 1.0]"));
+  const CliRun r = runTebench("check " + bad);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("robot.masses[0]"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, SolveRejectsUnknownMethodAndNegativeEps2) {
+  CliRun r = runTebench("solve --problem point-mass --method no-such-method --eps2 0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unknown method 'no-such-method'"), std::string::npos) << r.out;
+  r = runTebench("solve --problem point-mass --method bangbang --eps2=-1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("-1"), std::string::npos) << r.out;
+  r = runTebench("solve --problem point-mass --method bangbang --eps2 nan");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("nan"), std::string::npos) << r.out;
+  r = runTebench("solve --problem no-such-problem --method x --eps2 0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unknown problem"), std::string::npos) << r.out;
+  r = runTebench("frobnicate");
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_LT(r.code, 128) << "crashed: " << r.out;
+}
+
+}  // namespace
+}  // namespace tebench

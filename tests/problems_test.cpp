@@ -1,0 +1,303 @@
+// The problem definition: robot models against an independent construction, path derivatives
+// and the path-coordinate reduction against finite differences, the MVC and zero-inertia points.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "problems/path_problem.h"
+#include "problems/paths.h"
+#include "problems/planar2r.h"
+#include "problems/point_mass.h"
+#include "problems/problem_file.h"
+
+namespace tebench {
+namespace {
+
+Planar2RParams someArm(double gravity) {
+  Planar2RParams p;
+  p.l1 = 0.9; p.l2 = 0.7; p.lc1 = 0.4; p.lc2 = 0.3;
+  p.m1 = 1.3; p.m2 = 0.8; p.I1 = 0.07; p.I2 = 0.05;
+  p.gravity = gravity;
+  return p;
+}
+
+// Independent construction of M, h and g for the planar arm from the centre-of-mass kinematics: M = sum m Jv^T Jv + I Jw^T Jw, h from Christoffel
+// symbols of M (differentiated numerically), g from the gradient of the potential energy.
+struct IndependentArm {
+  Planar2RParams p;
+  Eigen::Vector2d com(int link, const VectorXd& q) const {
+    const Eigen::Vector2d e1(std::cos(q[0]), std::sin(q[0]));
+    const Eigen::Vector2d e12(std::cos(q[0] + q[1]), std::sin(q[0] + q[1]));
+    return link == 0 ? Eigen::Vector2d(p.lc1 * e1) : Eigen::Vector2d(p.l1 * e1 + p.lc2 * e12);
+  }
+  // Jacobian of a centre of mass, differentiated by hand from com().
+  Eigen::Matrix2d jac(int link, const VectorXd& q) const {
+    const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+    const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+    Eigen::Matrix2d J;
+    if (link == 0) {
+      J << -p.lc1 * s1, 0.0, p.lc1 * c1, 0.0;
+    } else {
+      J << -p.l1 * s1 - p.lc2 * s12, -p.lc2 * s12, p.l1 * c1 + p.lc2 * c12, p.lc2 * c12;
+    }
+    return J;
+  }
+  MatrixXd M(const VectorXd& q) const {
+    const Eigen::Matrix2d J1 = jac(0, q), J2 = jac(1, q);
+    const Eigen::RowVector2d w1(1, 0), w2(1, 1);
+    MatrixXd out = p.m1 * J1.transpose() * J1 + p.m2 * J2.transpose() * J2 +
+                   p.I1 * w1.transpose() * w1 + p.I2 * w2.transpose() * w2;
+    return out;
+  }
+  MatrixXd dMdq(const VectorXd& q, int k) const {
+    const double h = 1e-5;
+    VectorXd qp = q, qm = q;
+    qp[k] += h;
+    qm[k] -= h;
+    return (M(qp) - M(qm)) / (2 * h);
+  }
+  VectorXd hvec(const VectorXd& q, const VectorXd& v) const {
+    VectorXd out = VectorXd::Zero(2);
+    const MatrixXd d0 = dMdq(q, 0), d1 = dMdq(q, 1);
+    const MatrixXd* d[2] = {&d0, &d1};
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k)
+          out[i] += 0.5 * ((*d[k])(i, j) + (*d[j])(i, k) - (*d[i])(j, k)) * v[j] * v[k];
+    return out;
+  }
+  VectorXd gvec(const VectorXd& q) const {
+    auto V = [&](const VectorXd& x) { return p.gravity * (p.m1 * com(0, x).y() + p.m2 * com(1, x).y()); };
+    VectorXd out(2);
+    const double h = 1e-6;
+    for (int k = 0; k < 2; ++k) {
+      VectorXd qp = q, qm = q;
+      qp[k] += h;
+      qm[k] -= h;
+      out[k] = (V(qp) - V(qm)) / (2 * h);
+    }
+    return out;
+  }
+};
+
+TEST(Planar2R, MatchesIndependentLagrangianConstruction) {
+  const Planar2RParams p = someArm(9.81);
+  const Planar2R arm(p);
+  const IndependentArm ref{p};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  MatrixXd M(2, 2);
+  VectorXd h(2), g(2);
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorXd q(2), v(2);
+    q << U(rng), U(rng);
+    v << U(rng), U(rng);
+    arm.inertia(q, M);
+    arm.velocityProduct(q, v, h);
+    arm.gravity(q, g);
+    // M is exact up to rounding; h and g use central differences (h = 1e-5, 1e-6): ~1e-9.
+    EXPECT_LT((M - ref.M(q)).norm(), 1e-12) << "q = " << q.transpose();
+    EXPECT_LT((h - ref.hvec(q, v)).norm(), 1e-5) << "q = " << q.transpose() << " v = " << v.transpose();
+    EXPECT_LT((g - ref.gvec(q)).norm(), 1e-6) << "q = " << q.transpose();
+  }
+}
+
+TEST(Planar2R, DirectionalDerivativesMatchFiniteDifferences) {
+  const Planar2R arm(someArm(9.81));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  MatrixXd dM(2, 2), Mp(2, 2), Mm(2, 2);
+  VectorXd dh(2), dg(2), hp(2), hm(2), gp(2), gm(2);
+  const double eps = 1e-6;
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorXd q(2), v(2), dq(2);
+    q << U(rng), U(rng);
+    v << U(rng), U(rng);
+    dq << U(rng), U(rng);
+    arm.derivativesAlong(q, v, dq, dM, dh, dg);
+    arm.inertia(q + eps * dq, Mp);
+    arm.inertia(q - eps * dq, Mm);
+    arm.velocityProduct(q + eps * dq, v, hp);
+    arm.velocityProduct(q - eps * dq, v, hm);
+    arm.gravity(q + eps * dq, gp);
+    arm.gravity(q - eps * dq, gm);
+    // central differences: truncation ~eps^2 |f'''| ~ 1e-11, rounding ~1e-16/eps ~ 1e-10
+    EXPECT_LT((dM - (Mp - Mm) / (2 * eps)).norm(), 1e-7);
+    EXPECT_LT((dh - (hp - hm) / (2 * eps)).norm(), 1e-7);
+    EXPECT_LT((dg - (gp - gm) / (2 * eps)).norm(), 1e-7);
+  }
+}
+
+// The three kinds of path, with gravity on so that g and g' are exercised.
+std::vector<std::unique_ptr<PathProblem>> samplePaths() {
+  std::vector<std::unique_ptr<PathProblem>> out;
+  const Planar2RParams p = someArm(9.81);
+  Limits lim{VectorXd::Constant(2, -60.0), VectorXd::Constant(2, 60.0), VectorXd()};
+  out.push_back(std::make_unique<PathProblem>(
+      "line", std::make_unique<Planar2R>(p),
+      std::make_unique<Planar2RLinePath>(p.l1, p.l2, Eigen::Vector2d(1.2, 0.3), Eigen::Vector2d(0.2, 1.1), 1), lim));
+  out.push_back(std::make_unique<PathProblem>(
+      "joint-line", std::make_unique<Planar2R>(p),
+      std::make_unique<JointLinePath>(Eigen::Vector2d(0.1, 0.5), Eigen::Vector2d(1.2, -0.7)), lim));
+  std::vector<VectorXd> w = {Eigen::Vector2d(0.0, 0.3), Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.3, 0.8),
+                             Eigen::Vector2d(1.5, 1.6)};
+  out.push_back(std::make_unique<PathProblem>("spline", std::make_unique<Planar2R>(p),
+                                              std::make_unique<JointSplinePath>(w), lim));
+  return out;
+}
+
+TEST(Paths, DerivativesMatchFiniteDifferences) {
+  for (const auto& prob : samplePaths()) {
+    const Path& path = prob->path();
+    PathDerivatives d(2), dp(2), dm(2);
+    const double h = 1e-6;
+    for (int k = 1; k < 40; ++k) {
+      const double s = path.length() * (k + 0.31) / 41.0;
+      path.evaluate(s, d);
+      path.evaluate(s + h, dp);
+      path.evaluate(s - h, dm);
+      SCOPED_TRACE(path.type() + " at s = " + std::to_string(s));
+      EXPECT_LT((d.dq - (dp.q - dm.q) / (2 * h)).norm(), 1e-7);
+      EXPECT_LT((d.ddq - (dp.dq - dm.dq) / (2 * h)).norm(), 1e-6);
+      EXPECT_LT((d.dddq - (dp.ddq - dm.ddq) / (2 * h)).norm(), 1e-5);
+    }
+  }
+}
+
+TEST(Paths, TipLineFollowsTheLineAtUnitSpeed) {
+  const Planar2RParams p = someArm(0.0);
+  const Eigen::Vector2d a(1.2, 0.3), b(0.2, 1.1);
+  const Planar2RLinePath path(p.l1, p.l2, a, b, 1);
+  PathDerivatives d(2);
+  for (int k = 0; k <= 20; ++k) {
+    const double s = path.length() * k / 20.0;
+    path.evaluate(s, d);
+    const Eigen::Vector2d tip(p.l1 * std::cos(d.q[0]) + p.l2 * std::cos(d.q[0] + d.q[1]),
+                              p.l1 * std::sin(d.q[0]) + p.l2 * std::sin(d.q[0] + d.q[1]));
+    EXPECT_LT((tip - (a + s * (b - a).normalized())).norm(), 1e-12);
+    EXPECT_GT(d.q[1], 0.0);
+    EXPECT_LT(d.q[1], M_PI);
+    // tip velocity J q' has unit length: s is the tip's arc length
+    const Eigen::Vector2d v(-p.l1 * std::sin(d.q[0]) * d.dq[0] - p.l2 * std::sin(d.q[0] + d.q[1]) * (d.dq[0] + d.dq[1]),
+                            p.l1 * std::cos(d.q[0]) * d.dq[0] + p.l2 * std::cos(d.q[0] + d.q[1]) * (d.dq[0] + d.dq[1]));
+    EXPECT_NEAR(v.norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(Paths, SplineInterpolatesWaypointsWithNaturalEnds) {
+  std::vector<VectorXd> w = {Eigen::Vector2d(0.0, 0.3), Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.3, 0.8),
+                             Eigen::Vector2d(1.5, 1.6)};
+  const JointSplinePath path(w);
+  PathDerivatives d(2), l(2), r(2);
+  double s = 0.0;
+  for (size_t k = 0; k < w.size(); ++k) {
+    if (k > 0) s += (w[k] - w[k - 1]).norm();
+    path.evaluate(s, d);
+    EXPECT_LT((d.q - w[k]).norm(), 1e-12) << "waypoint " << k;
+  }
+  path.evaluate(0.0, d);
+  EXPECT_LT(d.ddq.norm(), 1e-12);
+  path.evaluate(path.length(), d);
+  EXPECT_LT(d.ddq.norm(), 1e-12);
+  for (double knot : path.breakpoints()) {  // C2 at the knots
+    path.evaluate(knot - 1e-9, l);
+    path.evaluate(knot + 1e-9, r);
+    EXPECT_LT((l.dq - r.dq).norm(), 1e-7);
+    EXPECT_LT((l.ddq - r.ddq).norm(), 1e-6);
+  }
+}
+
+TEST(PathProblem, ReductionEqualsDirectInverseDynamics) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  for (const auto& prob : samplePaths()) {
+    MatrixXd M(2, 2);
+    VectorXd h(2), g(2);
+    PathDerivatives d(2);
+    for (int k = 0; k <= 10; ++k) {
+      const double s = prob->length() * k / 10.0;
+      const PathPoint p = prob->evaluate(s);
+      prob->path().evaluate(s, d);
+      const double sd = U(rng), sdd = U(rng);
+      const VectorXd qd = d.dq * sd, qdd = d.dq * sdd + d.ddq * sd * sd;
+      prob->robot().inertia(d.q, M);
+      prob->robot().velocityProduct(d.q, qd, h);
+      prob->robot().gravity(d.q, g);
+      const VectorXd direct = M * qdd + h + g;
+      EXPECT_LT((direct - PathProblem::torque(p, sdd, sd * sd)).norm(), 1e-12 * (1 + direct.norm()))
+          << prob->name() << " s = " << s;
+    }
+  }
+}
+
+TEST(PathProblem, SDerivativesMatchFiniteDifferences) {
+  for (const auto& prob : samplePaths()) {
+    const double h = 1e-6;
+    for (int k = 1; k < 30; ++k) {
+      const double s = prob->length() * (k + 0.37) / 31.0;
+      const PathPoint p = prob->evaluate(s), pp = prob->evaluate(s + h), pm = prob->evaluate(s - h);
+      SCOPED_TRACE(prob->name() + " at s = " + std::to_string(s));
+      // central differences: error ~h^2 |f'''| + 1e-16 |f| / h, well below 1e-6 here
+      EXPECT_LT((p.dm - (pp.m - pm.m) / (2 * h)).norm(), 1e-6);
+      EXPECT_LT((p.dc - (pp.c - pm.c) / (2 * h)).norm(), 1e-6);
+      EXPECT_LT((p.dg - (pp.g - pm.g) / (2 * h)).norm(), 1e-6);
+    }
+  }
+}
+
+TEST(PathProblem, MaximumVelocityCurveIsTheEdgeOfFeasibility) {
+  const PathProblem prob = loadProblem("two-link-line");
+  auto withVel = samplePaths();
+  for (int k = 0; k <= 50; ++k) {
+    const double s = prob.length() * k / 50.0;
+    const PathPoint p = prob.evaluate(s);
+    const double b = prob.mvcSquared(p);
+    ASSERT_TRUE(std::isfinite(b));
+    ASSERT_GT(b, 0.0);
+    EXPECT_TRUE(prob.accelBounds(p, b * (1 - 1e-9)).feasible()) << "s = " << s;
+    EXPECT_FALSE(prob.accelBounds(p, b * (1 + 1e-9)).feasible()) << "s = " << s;
+    const AccelBounds ab = prob.accelBounds(p, b);
+    EXPECT_NEAR(ab.lo, ab.hi, 1e-8 * (1 + std::abs(ab.hi)));
+  }
+  // With gravity, asymmetric limits and a velocity limit.
+  const Planar2RParams par = someArm(9.81);
+  Limits lim{Eigen::Vector2d(-50.0, -15.0), Eigen::Vector2d(70.0, 25.0), Eigen::Vector2d(3.0, 2.5)};
+  const PathProblem g("gravity", std::make_unique<Planar2R>(par),
+                      std::make_unique<Planar2RLinePath>(par.l1, par.l2, Eigen::Vector2d(1.2, 0.3),
+                                                         Eigen::Vector2d(0.2, 1.1), 1),
+                      lim);
+  for (int k = 0; k <= 50; ++k) {
+    const PathPoint p = g.evaluate(g.length() * k / 50.0);
+    const double b = g.mvcSquared(p);
+    EXPECT_TRUE(g.accelBounds(p, b * (1 - 1e-9)).feasible());
+    EXPECT_FALSE(g.accelBounds(p, b * (1 + 1e-9)).feasible());
+  }
+}
+
+TEST(PathProblem, FindsZeroInertiaPoints) {
+  // On the joint-space line with direction (-1, 1)/sqrt(2), m_2 = M21 q1' + M22 q2' is
+  // -k cos(q2)/sqrt(2): it vanishes where q2 = pi/2.
+  const Planar2RParams par = someArm(0.0);
+  Limits lim{VectorXd::Constant(2, -10.0), VectorXd::Constant(2, 10.0), VectorXd()};
+  const PathProblem prob("zi", std::make_unique<Planar2R>(par),
+                         std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-1.0, 2.0)), lim);
+  const auto zi = prob.zeroInertiaPoints();
+  ASSERT_EQ(zi.size(), 1u);
+  const PathPoint p = prob.evaluate(zi[0]);
+  EXPECT_NEAR(p.q[1], M_PI / 2, 1e-9);
+  // There joint 2 bounds s'^2 directly: c_2 b <= 10.
+  EXPECT_TRUE(std::isfinite(prob.mvcSquared(p)));
+  EXPECT_TRUE(loadProblem("two-link-line").zeroInertiaPoints().empty());
+}
+
+TEST(PathProblem, RejectsLimitsThatCannotHoldTheArm) {
+  const Planar2RParams par = someArm(9.81);
+  Limits lim{VectorXd::Constant(2, -1.0), VectorXd::Constant(2, 1.0), VectorXd()};
+  const PathProblem prob("weak", std::make_unique<Planar2R>(par),
+                         std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(0.5, 0.5)), lim);
+  EXPECT_THROW(prob.checkHoldable(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tebench
