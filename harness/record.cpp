@@ -1,10 +1,59 @@
 #include "harness/record.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace tebench {
 
 nlohmann::json numberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+namespace {
+
+// Profiles are for figures: 7 significant digits keep the files small and are far below what a
+// plot can show.
+nlohmann::json numberArray(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  char buf[32];
+  for (double x : v) {
+    std::snprintf(buf, sizeof buf, "%.7g", x);
+    a.push_back(numberOrNull(std::strtod(buf, nullptr)));
+  }
+  return a;
+}
+
+std::vector<double> decimate(const std::vector<double>& v, int points) {
+  const size_t n = v.size();
+  const size_t max_n = static_cast<size_t>(points) + 1;
+  if (n <= max_n) return v;
+  std::vector<double> out;
+  const double stride = static_cast<double>(n - 1) / static_cast<double>(max_n - 1);
+  for (size_t k = 0; k < max_n; ++k) out.push_back(v[static_cast<size_t>(std::lround(static_cast<double>(k) * stride))]);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json profileRecord(const PathProblem& problem, const Solution& sol, int points) {
+  nlohmann::json p = nlohmann::json::object();
+  EvalOptions eo;
+  eo.intervals = points;
+  const Trajectory tr = sampleTrajectory(problem, sol, eo);
+  p["s"] = numberArray(tr.s);
+  p["sdot"] = numberArray(tr.sdot);
+  p["t"] = numberArray(tr.t);
+  nlohmann::json tau = nlohmann::json::array();
+  for (int i = 0; i < problem.dof(); ++i) {
+    std::vector<double> ti;
+    for (const auto& row : tr.tau) ti.push_back(row[static_cast<size_t>(i)]);
+    tau.push_back(numberArray(ti));
+  }
+  p["tau"] = tau;
+  nlohmann::json series = nlohmann::json::object();
+  for (const auto& [k, v] : sol.details.series) series[k] = numberArray(decimate(v, points));
+  p["series"] = series;
+  return p;
+}
 
 nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2,
                           const Solution& sol, const Metrics& m) {

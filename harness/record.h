@@ -17,6 +17,11 @@ namespace tebench {
 nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2,
                           const Solution& solution, const Metrics& metrics);
 
+// The profile for figures, small: the evaluator's resampled trajectory on `points` uniform
+// intervals in s (keys s, sdot, t, tau = one array per joint) and the method's detail series,
+// each decimated to at most points + 1 values by a uniform stride that keeps the last value.
+nlohmann::json profileRecord(const PathProblem& problem, const Solution& solution, int points);
+
 // A number or null when it is not finite (JSON has no NaN).
 nlohmann::json numberOrNull(double x);
 

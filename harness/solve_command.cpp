@@ -9,6 +9,7 @@
 #include "harness/evaluator.h"
 #include "harness/record.h"
 #include "harness/registry.h"
+#include "harness/test_methods.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -40,7 +41,7 @@ std::string fmt(double x, int prec = 6) {
 
 int runSolve(const SolveRequest& req, std::ostream& out) {
   const PathProblem problem = loadProblem(req.problem);
-  const MethodInfo& info = findMethod(req.method);
+  const MethodInfo& info = lookupMethod(req.method);
   const std::vector<double> eps2 =
       req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
   if (eps2.empty()) throw InputError(req.problem + ": no --eps2 given and the problem lists none");
@@ -70,7 +71,9 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
     const std::string status = rec["status"];
     if (status != "solved" && status != "acceptable" && status != "not_applicable") code = 3;
     if (req.json) {
-      out << rec.dump() << "\n";
+      nlohmann::json full = rec;
+      if (req.profile_points > 0 && m.valid) full["profile"] = profileRecord(problem, sol, req.profile_points);
+      out << full.dump() << std::endl;  // flushed: the sweep runner reads records as they come
     } else {
       out << std::left << std::setw(16) << info.name << std::setw(10) << fmt(eps2[k], 3)
           << std::setw(18) << status << std::setw(13) << fmt(m.motion_time, 8) << std::setw(13)

@@ -18,6 +18,8 @@ struct SolveRequest {
   OptionMap options;               // method options
   int eval_intervals = 4000;
   bool json = false;
+  // > 0: each JSON record also carries "profile" (see profileRecord) on this many intervals.
+  int profile_points = 0;
 };
 
 // Parses eps2 values; throws InputError naming the bad value.

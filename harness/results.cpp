@@ -1,0 +1,141 @@
+#include "harness/results.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+#include "harness/sweep.h"
+#include "problems/input_error.h"
+
+namespace tebench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::vector<std::string>& csvColumns() {
+  static const std::vector<std::string> cols = {
+      "problem", "method", "method_name", "eps2", "status", "motion_time", "cost", "gap", "best_cost",
+      "energy", "peak_torque", "rms_torque", "tau_dot_sq_integral", "peak_tau_dot",
+      "torque_total_variation", "max_torque_violation", "max_velocity_violation", "start_speed",
+      "end_speed", "iterations", "solve_time_s", "method_motion_time", "method_cost", "options",
+      "eval_intervals", "message", "key"};
+  return cols;
+}
+
+bool isSuccess(const std::string& status) { return status == "solved" || status == "acceptable"; }
+
+void computeGaps(std::vector<json>& records) {
+  std::map<std::pair<std::string, double>, double> best;
+  for (const auto& r : records) {
+    if (!isSuccess(r.value("status", "")) || !r["cost"].is_number()) continue;
+    const json& v = r["max_torque_violation"];
+    if (!v.is_number() || v.get<double>() > kBestCostMaxViolation) continue;
+    const auto key = std::make_pair(r["problem"].get<std::string>(), r["eps2"].get<double>());
+    const double c = r["cost"].get<double>();
+    auto it = best.find(key);
+    if (it == best.end() || c < it->second) best[key] = c;
+  }
+  for (auto& r : records) {
+    const auto key = std::make_pair(r["problem"].get<std::string>(), r["eps2"].get<double>());
+    auto it = best.find(key);
+    r["best_cost"] = it == best.end() ? json() : json(it->second);
+    if (it != best.end() && r["cost"].is_number() && isSuccess(r.value("status", "")))
+      r["gap"] = r["cost"].get<double>() / it->second - 1.0;
+    else
+      r["gap"] = json();
+  }
+}
+
+void writeFileAtomic(const std::string& file, const std::string& text) {
+  const std::string tmp = file + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(file + ": cannot write (temporary " + tmp + ")");
+    out << text;
+    out.flush();
+    if (!out) throw InputError(file + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(file + ": cannot replace: " + ec.message());
+  }
+}
+
+namespace {
+
+std::string csvField(const json& v) {
+  std::string s;
+  if (v.is_null()) return "";
+  if (v.is_string()) s = v.get<std::string>();
+  else if (v.is_number_float()) s = exactNumber(v.get<double>());
+  else s = v.dump();
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += "\"\"";
+    else if (c == '\n' || c == '\r') q += ' ';
+    else q += c;
+  }
+  return q + "\"";
+}
+
+}  // namespace
+
+void writeResults(const std::string& dir, const std::vector<json>& records) {
+  std::ostringstream js;
+  js << "[\n";
+  for (size_t i = 0; i < records.size(); ++i) js << records[i].dump() << (i + 1 < records.size() ? ",\n" : "\n");
+  js << "]\n";
+  std::ostringstream csv;
+  const auto& cols = csvColumns();
+  for (size_t i = 0; i < cols.size(); ++i) csv << cols[i] << (i + 1 < cols.size() ? "," : "\n");
+  for (const auto& r : records) {
+    for (size_t i = 0; i < cols.size(); ++i)
+      csv << (r.contains(cols[i]) ? csvField(r[cols[i]]) : "") << (i + 1 < cols.size() ? "," : "\n");
+  }
+  writeFileAtomic((fs::path(dir) / "results.json").string(), js.str());
+  writeFileAtomic((fs::path(dir) / "results.csv").string(), csv.str());
+}
+
+std::vector<json> readResults(const std::string& dir_or_file) {
+  fs::path f(dir_or_file);
+  if (fs::is_directory(f)) f /= "results.json";
+  std::ifstream in(f);
+  if (!in) throw InputError(f.string() + ": cannot be read");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(f.string() + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_array()) throw InputError(f.string() + ": expected an array of case records");
+  std::vector<json> out;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const json& r = j[i];
+    if (!r.is_object() || !r.contains("problem") || !r.contains("method") || !r.contains("eps2") ||
+        !r["eps2"].is_number() || !r.contains("status"))
+      throw InputError(f.string() + ": record " + std::to_string(i) + ": needs problem, method, eps2, status");
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string caseName(const json& r) {
+  return r.value("problem", "?") + " / " + r.value("method", "?") + " / eps2=" +
+         exactNumber(r.value("eps2", std::nan("")));
+}
+
+std::string caseSlug(const json& r) {
+  std::string s = r.value("problem", "") + "__" + r.value("method", "") + "__" + exactNumber(r.value("eps2", 0.0));
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return s;
+}
+
+}  // namespace tebench

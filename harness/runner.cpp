@@ -1,0 +1,458 @@
+#include "harness/runner.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "harness/provenance.h"
+#include "harness/report.h"
+#include "harness/results.h"
+#include "problems/input_error.h"
+
+namespace tebench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Kept from a worker's stderr for the message of a crashed case.
+constexpr size_t kStderrTail = 600;
+
+struct Case {
+  size_t problem, method;
+  double eps2;
+  std::string key;
+  OptionMap options;  // effective (threads=1 added when several workers run)
+};
+
+struct Job {
+  std::vector<size_t> cases;  // indices into the plan, in eps2 order
+  bool retry = false;         // a single case re-run after its job failed
+};
+
+struct Worker {
+  pid_t pid = -1;
+  int out_fd = -1, err_fd = -1;
+  Job job;
+  std::string out_buf, err_buf;
+  std::vector<bool> received;
+  double deadline = 0.0;
+  bool killed_for_time = false;
+};
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string optionsText(const OptionMap& o) {
+  std::string s;
+  for (const auto& [k, v] : o) s += (s.empty() ? "" : ";") + k + "=" + v;
+  return s;
+}
+
+std::string clock(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  std::ostringstream os;
+  os << s / 60 << ":" << std::setw(2) << std::setfill('0') << s % 60;
+  return os.str();
+}
+
+std::string signalName(int sig) {
+  const char* d = ::strsignal(sig);
+  return "signal " + std::to_string(sig) + (d ? std::string(" (") + d + ")" : "");
+}
+
+std::string tail(const std::string& s) {
+  std::string t = s.size() > kStderrTail ? "..." + s.substr(s.size() - kStderrTail) : s;
+  for (char& c : t)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!t.empty() && t.back() == ' ') t.pop_back();
+  return t;
+}
+
+class Runner {
+ public:
+  Runner(const Sweep& sw, const RunOptions& opt, std::ostream& out) : sw_(sw), opt_(opt), out_(out) {
+    jobs_ = opt.jobs > 0 ? opt.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    dir_ = (fs::path(opt.output_root) / sw.name).string();
+    tty_ = ::isatty(STDOUT_FILENO) == 1;
+    exe_ = selfExecutable();
+  }
+
+  int run() {
+    plan();
+    fs::create_directories(dir_);
+    fs::create_directories(fs::path(dir_) / "profiles");
+    loadPrevious();
+    writeProvenance(false);
+    std::deque<Job> queue = pendingJobs();
+    size_t pending = 0;
+    for (const auto& j : queue) pending += j.cases.size();
+    out_ << "tebench run: sweep '" << sw_.name << "': " << plan_.size() << " cases (" << sw_.problems.size()
+         << " problems x " << sw_.methods.size() << " methods x eps2), " << plan_.size() - pending
+         << " already done with the same inputs, " << pending << " to run on " << jobs_ << " worker(s); results in "
+         << dir_ << "\n";
+    for (const auto& s : sw_.skipped) out_ << "  skipped method " << s << "\n";
+    out_.flush();
+    total_ = pending;
+    start_ = now();
+    std::vector<Worker> running;
+    while (!queue.empty() || !running.empty()) {
+      while (static_cast<int>(running.size()) < jobs_ && !queue.empty()) {
+        running.push_back(spawn(queue.front()));
+        queue.pop_front();
+      }
+      pollWorkers(running, queue);
+      progress(false);
+    }
+    progress(true);
+    writeAll();
+    writeProvenance(true);
+    if (opt_.figures) {
+      try {
+        const std::string note = writeFiguresAndReport(dir_, out_);
+        if (!note.empty()) out_ << note << "\n";
+      } catch (const std::exception& e) {
+        out_ << "tebench run: report/figures failed: " << e.what() << "\n";
+      }
+    }
+    out_ << "tebench run: done: " << done_ << " case(s) run, " << failures_ << " not solved; " << dir_
+         << "/results.csv\n";
+    return 0;
+  }
+
+ private:
+  void plan() {
+    for (size_t p = 0; p < sw_.problems.size(); ++p) {
+      for (size_t m = 0; m < sw_.methods.size(); ++m) {
+        const SweepMethod& meth = sw_.methods[m];
+        OptionMap eff = meth.options;
+        // Methods with threads of their own share the cores with the other workers.
+        if (jobs_ > 1 && meth.has_threads_option && !eff.count("threads")) eff["threads"] = "1";
+        for (double e : sw_.problems[p].eps2) {
+          Case c{p, m, e, "", eff};
+          json in = {{"problem_hash", sw_.problems[p].content_hash}, {"problem", sw_.problems[p].spec},
+                     {"method", meth.method}, {"options", eff}, {"eps2", exactNumber(e)},
+                     {"eval_intervals", sw_.eval_intervals}, {"profile_points", sw_.profile_points},
+                     {"binary", binaryHash()}};
+          c.key = fnv1aHex(in.dump());
+          plan_.push_back(std::move(c));
+        }
+      }
+    }
+  }
+
+  void loadPrevious() {
+    if (opt_.force || !fs::exists(fs::path(dir_) / "results.json")) return;
+    try {
+      for (auto& r : readResults(dir_))
+        if (r.contains("key") && r["key"].is_string()) previous_[r["key"].get<std::string>()] = r;
+    } catch (const InputError& e) {
+      out_ << "tebench run: ignoring previous results: " << e.what() << "\n";
+    }
+    for (const auto& c : plan_) {
+      auto it = previous_.find(c.key);
+      if (it != previous_.end()) records_[c.key] = it->second;
+    }
+  }
+
+  std::deque<Job> pendingJobs() {
+    std::deque<Job> q;
+    std::map<std::pair<size_t, size_t>, Job> by_pm;
+    std::vector<std::pair<size_t, size_t>> order;
+    for (size_t i = 0; i < plan_.size(); ++i) {
+      if (records_.count(plan_[i].key)) continue;
+      const auto pm = std::make_pair(plan_[i].problem, plan_[i].method);
+      if (!by_pm.count(pm)) order.push_back(pm);
+      by_pm[pm].cases.push_back(i);
+    }
+    for (const auto& pm : order) q.push_back(by_pm[pm]);
+    return q;
+  }
+
+  Worker spawn(const Job& job) {
+    const Case& c0 = plan_[job.cases.front()];
+    const SweepProblem& prob = sw_.problems[c0.problem];
+    const SweepMethod& meth = sw_.methods[c0.method];
+    std::vector<std::string> args = {exe_, "solve", "--problem", prob.spec, "--method", meth.method, "--json",
+                                     "--eval-intervals", std::to_string(sw_.eval_intervals)};
+    if (sw_.profile_points > 0) {
+      args.push_back("--profile-points");
+      args.push_back(std::to_string(sw_.profile_points));
+    }
+    std::string eps;
+    for (size_t i : job.cases) eps += (eps.empty() ? "" : ",") + exactNumber(plan_[i].eps2);
+    args.push_back("--eps2");
+    args.push_back(eps);
+    for (const auto& [k, v] : c0.options) {
+      args.push_back("-o");
+      args.push_back(k + "=" + v);
+    }
+    int out_pipe[2], err_pipe[2];
+    if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0)
+      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      ::dup2(out_pipe[1], STDOUT_FILENO);
+      ::dup2(err_pipe[1], STDERR_FILENO);
+      const int devnull = ::open("/dev/null", O_RDONLY);
+      if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+      ::close(out_pipe[0]);
+      ::close(err_pipe[0]);
+      ::close(out_pipe[1]);
+      ::close(err_pipe[1]);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(exe_.c_str(), argv.data());
+      const char msg[] = "tebench run: exec of the worker failed\n";
+      [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+      ::_exit(127);
+    }
+    ::close(out_pipe[1]);
+    ::close(err_pipe[1]);
+    Worker w;
+    w.pid = pid;
+    w.out_fd = out_pipe[0];
+    w.err_fd = err_pipe[0];
+    w.job = job;
+    w.received.assign(job.cases.size(), false);
+    // Records of a warm-started sweep come when the whole job is done: its budget is the
+    // per-case limit times the number of cases.
+    w.deadline = now() + sw_.time_limit_s * static_cast<double>(job.cases.size());
+    return w;
+  }
+
+  void pollWorkers(std::vector<Worker>& running, std::deque<Job>& queue) {
+    std::vector<pollfd> fds;
+    for (const auto& w : running) {
+      if (w.out_fd >= 0) fds.push_back({w.out_fd, POLLIN, 0});
+      if (w.err_fd >= 0) fds.push_back({w.err_fd, POLLIN, 0});
+    }
+    double wait = 0.5;
+    for (const auto& w : running) wait = std::min(wait, std::max(0.0, w.deadline - now()));
+    if (!fds.empty()) ::poll(fds.data(), fds.size(), static_cast<int>(wait * 1000.0) + 1);
+    char buf[65536];
+    for (auto& w : running) {
+      for (int* fd : {&w.out_fd, &w.err_fd}) {
+        if (*fd < 0) continue;
+        pollfd p{*fd, POLLIN, 0};
+        if (::poll(&p, 1, 0) <= 0) continue;
+        const ssize_t n = ::read(*fd, buf, sizeof buf);
+        if (n > 0) {
+          (fd == &w.out_fd ? w.out_buf : w.err_buf).append(buf, static_cast<size_t>(n));
+        } else if (n == 0 || (errno != EINTR && errno != EAGAIN)) {
+          ::close(*fd);
+          *fd = -1;
+        }
+      }
+      if (w.err_buf.size() > 4 * kStderrTail) w.err_buf.erase(0, w.err_buf.size() - 2 * kStderrTail);
+      size_t nl;
+      while ((nl = w.out_buf.find('\n')) != std::string::npos) {
+        const std::string line = w.out_buf.substr(0, nl);
+        w.out_buf.erase(0, nl + 1);
+        handleLine(w, line);
+      }
+      if (!w.killed_for_time && w.pid > 0 && now() > w.deadline) {
+        ::kill(w.pid, SIGKILL);  // our own child, by its pid
+        w.killed_for_time = true;
+      }
+    }
+    for (auto it = running.begin(); it != running.end();) {
+      if (it->out_fd < 0 && it->err_fd < 0) {
+        finish(*it, queue);
+        it = running.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  void handleLine(Worker& w, const std::string& line) {
+    json rec;
+    try {
+      rec = json::parse(line);
+    } catch (const json::parse_error&) {
+      return;  // not a record (a method printing to stdout): ignored
+    }
+    if (!rec.is_object() || !rec.contains("eps2") || !rec["eps2"].is_number()) return;
+    const double e = rec["eps2"].get<double>();
+    for (size_t k = 0; k < w.job.cases.size(); ++k) {
+      if (w.received[k] || plan_[w.job.cases[k]].eps2 != e) continue;
+      w.received[k] = true;
+      store(plan_[w.job.cases[k]], std::move(rec));
+      return;
+    }
+  }
+
+  void finish(Worker& w, std::deque<Job>& queue) {
+    int status = 0;
+    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    std::string why;
+    if (w.killed_for_time) {
+      std::ostringstream os;
+      os << "time limit " << sw_.time_limit_s * static_cast<double>(w.job.cases.size()) << " s exceeded; worker killed";
+      why = os.str();
+    } else if (WIFSIGNALED(status)) {
+      why = "worker died of " + signalName(WTERMSIG(status));
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3) {
+      why = "worker exited with code " + std::to_string(WEXITSTATUS(status));
+    } else {
+      why = "worker ended without a record for this case";
+    }
+    const std::string err = tail(w.err_buf);
+    std::vector<size_t> missing;
+    for (size_t k = 0; k < w.job.cases.size(); ++k)
+      if (!w.received[k]) missing.push_back(w.job.cases[k]);
+    if (missing.empty()) return;
+    if (w.job.cases.size() > 1) {
+      // Re-run the unfinished cases one per process, so that one bad case cannot take the others.
+      for (auto it = missing.rbegin(); it != missing.rend(); ++it) queue.push_front(Job{{*it}, true});
+      return;
+    }
+    const Case& c = plan_[missing.front()];
+    json rec = {{"problem", sw_.problems[c.problem].name}, {"method", sw_.methods[c.method].method},
+                {"eps2", c.eps2}, {"status", w.killed_for_time ? "timeout" : "crashed"},
+                {"message", why + (err.empty() ? "" : "; stderr: " + err)}};
+    store(c, std::move(rec));
+  }
+
+  void store(const Case& c, json rec) {
+    const SweepMethod& meth = sw_.methods[c.method];
+    rec["problem"] = sw_.problems[c.problem].name;
+    rec["method_name"] = meth.method;
+    rec["method"] = meth.label;
+    rec["options"] = optionsText(c.options);
+    rec["eval_intervals"] = sw_.eval_intervals;
+    rec["key"] = c.key;
+    for (const char* k : {"motion_time", "cost", "energy", "peak_torque", "rms_torque", "max_torque_violation",
+                          "max_velocity_violation", "start_speed", "end_speed", "tau_dot_sq_integral",
+                          "peak_tau_dot", "torque_total_variation", "solve_time_s", "method_motion_time",
+                          "method_cost"})
+      if (!rec.contains(k)) rec[k] = nullptr;
+    if (!rec.contains("iterations")) rec["iterations"] = -1;
+    if (!rec.contains("details")) rec["details"] = json::object();
+    if (rec.contains("profile")) {
+      const std::string rel = "profiles/" + caseSlug(rec) + ".json";
+      json prof = rec["profile"];
+      prof["problem"] = rec["problem"];
+      prof["method"] = rec["method"];
+      prof["eps2"] = rec["eps2"];
+      writeFileAtomic((fs::path(dir_) / rel).string(), prof.dump() + "\n");
+      rec.erase("profile");
+      rec["profile_file"] = rel;
+    } else {
+      rec["profile_file"] = nullptr;
+    }
+    const std::string status = rec["status"].get<std::string>();
+    ++done_;
+    if (!isSuccess(status) && status != "not_applicable") ++failures_;
+    if (!tty_) {
+      out_ << "[" << done_ << "/" << total_ << "] " << caseName(rec) << ": " << status;
+      if (rec["cost"].is_number()) out_ << ", cost " << exactNumber(rec["cost"].get<double>());
+      if (rec["solve_time_s"].is_number())
+        out_ << ", " << std::setprecision(3) << rec["solve_time_s"].get<double>() << " s";
+      if (!isSuccess(status) && status != "not_applicable") out_ << " (" << rec.value("message", "") << ")";
+      out_ << "\n";
+      out_.flush();
+    }
+    records_[c.key] = std::move(rec);
+    writeAll();
+  }
+
+  void writeAll() {
+    std::vector<json> recs;
+    for (const auto& c : plan_) {
+      auto it = records_.find(c.key);
+      if (it != records_.end()) recs.push_back(it->second);
+    }
+    computeGaps(recs);
+    writeResults(dir_, recs);
+  }
+
+  void progress(bool final) {
+    if (!tty_) return;
+    const double el = now() - start_;
+    const double rem = done_ > 0 ? el / static_cast<double>(done_) * static_cast<double>(total_ - done_) : NAN;
+    out_ << "\r  " << done_ << "/" << total_ << " cases, " << failures_ << " not solved, elapsed " << clock(el)
+         << ", remaining ~" << (done_ > 0 ? clock(rem) : std::string("?")) << "   ";
+    if (final) out_ << "\n";
+    out_.flush();
+  }
+
+  void writeProvenance(bool complete) {
+    json p = collectProvenance();
+    p["sweep_file"] = sw_.file;
+    p["sweep_name"] = sw_.name;
+    p["sweep"] = sw_.text;
+    p["command_line"] = opt_.command_line;
+    p["workers"] = jobs_;
+    p["complete"] = complete;
+    p["cases_planned"] = plan_.size();
+    p["cases_run_this_time"] = done_;
+    p["cases_reused"] = complete ? plan_.size() - done_ : 0;
+    p["skipped_methods"] = sw_.skipped;
+    json methods = json::array();
+    for (const auto& m : sw_.methods) methods.push_back({{"label", m.label}, {"method", m.method}, {"options", m.options}});
+    p["methods"] = methods;
+    writeFileAtomic((fs::path(dir_) / "provenance.json").string(), p.dump(2) + "\n");
+  }
+
+  const Sweep& sw_;
+  const RunOptions& opt_;
+  std::ostream& out_;
+  int jobs_ = 1;
+  std::string dir_, exe_;
+  bool tty_ = false;
+  std::vector<Case> plan_;
+  std::map<std::string, json> previous_, records_;
+  size_t total_ = 0, done_ = 0, failures_ = 0;
+  double start_ = 0.0;
+};
+
+}  // namespace
+
+void checkOutputWritable(const std::string& output_root, const std::string& name) {
+  const fs::path target = fs::path(output_root) / name;
+  fs::path p = fs::absolute(target);
+  std::error_code ec;
+  while (!fs::exists(p, ec)) {
+    if (!p.has_parent_path() || p.parent_path() == p) break;
+    p = p.parent_path();
+  }
+  if (!fs::is_directory(p, ec))
+    throw InputError("--output " + output_root + ": " + p.string() + " is not a folder, cannot hold " + target.string());
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    throw InputError("--output " + output_root + ": folder " + p.string() + " is not writable");
+  const fs::path res = target / "results.json";
+  if (fs::exists(res, ec) && ::access(res.c_str(), W_OK) != 0)
+    throw InputError("--output " + output_root + ": " + res.string() + " is not writable");
+}
+
+int runSweep(const Sweep& sweep, const RunOptions& options, std::ostream& out) {
+  checkOutputWritable(options.output_root, sweep.name);
+  Runner r(sweep, options, out);
+  return r.run();
+}
+
+}  // namespace tebench

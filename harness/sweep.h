@@ -1,0 +1,51 @@
+// Sweep files: which problems, methods (with options), eps^2 values, time limit and evaluator
+// grid `tebench run` works through. The format is documented in docs/sweep-format.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "methods/common/options.h"
+
+namespace tebench {
+
+struct SweepProblem {
+  std::string spec;           // as written: catalogue name or file (resolved relative to the sweep file)
+  std::string name;           // the problem's own name
+  std::string content_hash;   // hash of the problem file's content (resume key)
+  std::vector<double> eps2;   // the sweep's list, the entry's own, or the problem's defaults
+};
+
+struct SweepMethod {
+  std::string label;          // unique in the sweep; the method's name unless given
+  std::string method;         // registry name
+  OptionMap options;          // as written
+  bool has_threads_option = false;  // the method documents a "threads" option
+};
+
+struct Sweep {
+  std::string file;           // where it came from ("" for text)
+  std::string text;           // the file's content (recorded in provenance.json)
+  std::string name;           // results go to <output>/<name>/
+  std::string description;
+  std::vector<SweepProblem> problems;
+  std::vector<SweepMethod> methods;
+  double time_limit_s = 60.0;  // per case
+  int eval_intervals = 4000;   // evaluator grid
+  int profile_points = 300;    // decimated profiles for figures (0: none)
+  std::vector<std::string> skipped;  // optional methods that are not registered, with reason
+};
+
+// Parses and validates a sweep completely (every problem loads, every method exists and accepts
+// its options, every eps^2 is finite and >= 0). Throws InputError "<file>: <field>: <reason>".
+Sweep parseSweep(const std::string& json_text, const std::string& source);
+Sweep loadSweep(const std::string& file);
+
+// FNV-1a 64-bit hash as 16 hex digits (stable across platforms and runs).
+std::string fnv1aHex(const std::string& data);
+// Reads a whole file; throws InputError naming it.
+std::string readFile(const std::string& file);
+// Exact decimal form of a double (round-trips through strtod).
+std::string exactNumber(double x);
+
+}  // namespace tebench
