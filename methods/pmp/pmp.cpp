@@ -1,0 +1,860 @@
+#include "methods/pmp/pmp.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numeric>
+#include <sstream>
+
+namespace tebench {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMachEps = std::numeric_limits<double>::epsilon();
+
+// State vector y = (s, s', lambda1, lambda2, J): J is the running cost, integrated alongside so
+// that the method's own cost carries the integration accuracy.
+constexpr int kNumStates = 5;
+enum StateIndex { kS = 0, kV = 1, kL1 = 2, kL2 = 3, kJ = 4 };
+
+// Root functions; every one is positive while the current arc is valid and the event is its
+// crossing to negative (CVODE direction -1 for all).
+constexpr int kNumRoots = 5;
+enum RootIndex {
+  kRootLeave = 0,   // interior: s''_max - u_int;  bound arc: +-nu (the multiplier's sign)
+  kRootJoint = 1,   // interior: u_int - s''_min;  bound arc: another joint becomes tighter
+  kRootMvc = 2,     // bound arc: s''_max - s''_min (the maximum-velocity curve); interior: 1
+  kRootStop = 3,    // s' (returning to rest: the end event)
+  kRootEnd = 4,     // s_f - s (reaching the end of the path while still moving)
+};
+
+// Bracketing: a cold guess moves by this fraction of itself, and each failed step grows by
+// kBracketGrowth. kMaxBracketSteps caps the expansion (2^-? to 3^40 covers any double scale).
+constexpr double kColdStepRel = 0.25;
+constexpr double kBracketGrowth = 3.0;
+constexpr int kMaxBracketSteps = 60;
+// With no extrapolation available, the first warm step is this fraction of |lambda1|.
+constexpr double kWarmStepRel = 1e-3;
+// Smallest warm step relative to |lambda1|: a few hundred ulps, so that the first step is
+// resolved by the integration even when the guess is already converged.
+constexpr double kMinStepRel = 1e-12;
+// A trajectory that reaches s_f while still moving gets the miss b / (2 a) it would need to stop
+// with deceleration a = -u; when u is not a deceleration the floor below (relative to the
+// largest bound magnitude) keeps the miss finite and positive.
+constexpr double kDecelFloorRel = 1e-3;
+// Integration horizon: this many times a rest-to-rest estimate of the motion time. A trajectory
+// that is still moving then is reported as "end event never reached".
+constexpr double kHorizonFactor = 1e3;
+// Continuation: halve the log-step at most this many times before giving up.
+constexpr int kMaxContinuationRefinements = 6;
+// Two eps2 closer than this (relative) are the same continuation step (1e-5 / 10 != 1e-6).
+constexpr double kSameEps2Rel = 1e-9;
+
+// The next continuation step from `from` towards `target` < from.
+double nextStep(double from, double target, double factor) {
+  const double next = from / factor;
+  return next <= target * (1.0 + kSameEps2Rel) ? target : next;
+}
+
+struct Mode {
+  int arc = 0;     // 0 interior, +1 on the upper bound s''_max, -1 on the lower bound s''_min
+  int joint = -1;  // joint whose torque limit is active on a bound arc
+};
+
+const char* arcName(int arc) { return arc > 0 ? "upper" : (arc < 0 ? "lower" : "interior"); }
+
+std::string num(double x) {
+  std::ostringstream os;
+  os << std::setprecision(6) << x;
+  return os.str();
+}
+
+// One sample of the recorded trajectory.
+struct Sample {
+  double t;
+  double y[kNumStates];
+  Mode mode;
+};
+
+enum class RunEnd { kStopped, kReachedEnd, kMvc, kHorizon, kTimeLimit, kFailure };
+
+struct Run {
+  RunEnd end = RunEnd::kFailure;
+  double miss = kNaN;  // s(t*) - s_f, or the extension described at kDecelFloorRel
+  double t_end = kNaN, s_end = kNaN, sdot_end = kNaN, cost = kNaN;
+  std::string reason;
+  bool usable() const { return end == RunEnd::kStopped || end == RunEnd::kReachedEnd || end == RunEnd::kMvc; }
+};
+
+// Start of the trajectory at rest: u(0) and lambda2(0) from H = 0 (independent of lambda1).
+struct Start {
+  bool feasible = false;
+  std::string reason;
+  double u0 = kNaN, lambda2 = kNaN;
+  Mode mode;
+};
+
+// The state-costate system and its CVODE integrator for one problem; one eps2 at a time.
+class Shooter {
+ public:
+  Shooter(const PathProblem& problem, const PmpOptions& opt)
+      : pb_(problem), opt_(opt), n_(problem.dof()), p_(n_), ws_(n_), tau_(n_), ub_(n_), lb_(n_),
+        tmp_(n_) {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) { ctx_ = nullptr; return; }
+    y_ = N_VNew_Serial(kNumStates, ctx_);
+    ytmp_ = N_VNew_Serial(kNumStates, ctx_);
+    N_VConst(0.0, y_);
+    const bool bdf = opt_.integrator == "bdf";
+    mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx_);
+    if (!mem_ || CVodeInit(mem_, &Shooter::rhsFn, 0.0, y_) != CV_SUCCESS) return;
+    CVodeSetErrHandlerFn(mem_, &Shooter::errFn, this);
+    CVodeSetUserData(mem_, this);
+    CVodeSStolerances(mem_, opt_.rtol, opt_.atol);
+    CVodeSetMaxNumSteps(mem_, opt_.max_steps);
+    CVodeSetMaxHnilWarns(mem_, -1);
+    CVodeRootInit(mem_, kNumRoots, &Shooter::rootFn);
+    int dirs[kNumRoots] = {-1, -1, -1, -1, -1};
+    CVodeSetRootDirection(mem_, dirs);
+    CVodeSetNoInactiveRootWarn(mem_);
+    if (bdf) {
+      A_ = SUNDenseMatrix(kNumStates, kNumStates, ctx_);
+      LS_ = SUNLinSol_Dense(y_, A_, ctx_);
+      CVodeSetLinearSolver(mem_, LS_, A_);
+    } else {
+      NLS_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
+      CVodeSetNonlinearSolver(mem_, NLS_);
+    }
+    ready_ = true;
+  }
+  ~Shooter() {
+    if (mem_) CVodeFree(&mem_);
+    if (NLS_) SUNNonlinSolFree(NLS_);
+    if (LS_) SUNLinSolFree(LS_);
+    if (A_) SUNMatDestroy(A_);
+    if (y_) N_VDestroy(y_);
+    if (ytmp_) N_VDestroy(ytmp_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+  Shooter(const Shooter&) = delete;
+  Shooter& operator=(const Shooter&) = delete;
+
+  bool ready() const { return ready_; }
+  int optSamples() const { return opt_.samples; }
+  int integrations() const { return integrations_; }
+  void setDeadline(const Stopwatch* clock, double limit_s) { clock_ = clock; limit_s_ = limit_s; }
+  bool pastDeadline() const { return clock_ && clock_->seconds() > limit_s_; }
+
+  // Fixes eps2 and the start (u(0), lambda2(0), first arc).
+  const Start& setEps2(double eps2) {
+    e2_ = eps2;
+    start_ = Start{};
+    pb_.evaluate(0.0, p_, ws_);
+    bounds(0.0);
+    const double mm = p_.m.squaredNorm(), mg = p_.m.dot(p_.g), gg = p_.g.squaredNorm();
+    double lo = -kInf, hi = kInf;
+    int jlo = -1, jhi = -1;
+    for (int i = 0; i < n_; ++i) {
+      if (ub_[i] < hi) { hi = ub_[i]; jhi = i; }
+      if (lb_[i] > lo) { lo = lb_[i]; jlo = i; }
+    }
+    if (!(lo <= hi) || !(hi > 0.0)) {
+      start_.reason = "the arm cannot accelerate forward from rest at s = 0 (s''_min = " + num(lo) +
+                      ", s''_max = " + num(hi) + ")";
+      return start_;
+    }
+    // Interior start: H = 1 + eps2 |m u + g|^2 + lambda2 u = 0 with dH/du = 0 gives
+    // u^2 = (1 + eps2 g.g) / (eps2 m.m), lambda2 = -2 eps2 (m.m u + m.g).
+    const double u_int = std::sqrt((1.0 + eps2 * gg) / (eps2 * mm));
+    Start st;
+    if (u_int > hi || u_int < lo) {
+      // Bound start (paper eq. 26, with gravity): H = 0 at u = the active bound.
+      st.u0 = u_int > hi ? hi : lo;
+      st.mode = u_int > hi ? Mode{+1, jhi} : Mode{-1, jlo};
+      tau_ = p_.m * st.u0 + p_.g;
+      st.lambda2 = -(1.0 + eps2 * tau_.squaredNorm()) / st.u0;
+    } else {
+      st.u0 = u_int;
+      st.mode = Mode{0, -1};
+      st.lambda2 = -2.0 * eps2 * (mm * u_int + mg);
+    }
+    st.feasible = true;
+    start_ = st;
+    horizon_ = kHorizonFactor * 2.0 * std::sqrt(pb_.length() / st.u0);
+    return start_;
+  }
+
+  // A cold guess for lambda1(0) = dJ/ds at the start: for the point mass it is -J/(2 s_f) with J
+  // about the motion time, estimated from u(0).
+  double coldGuess() const { return -2.0 * std::sqrt(pb_.length() / start_.u0) / (2.0 * pb_.length()); }
+
+  // Integrates from rest with lambda1(0) = lambda1 until s' = 0 (or the path end, the MVC, a
+  // failure). With rec, records every CVODE step, every arc switch (both sides) and `samples`
+  // uniform time points up to t_grid.
+  Run run(double lambda1, std::vector<Sample>* rec = nullptr, double t_grid = 0.0,
+          std::vector<double>* switches = nullptr, std::vector<int>* switch_arcs = nullptr) {
+    ++integrations_;
+    Run r;
+    double* y = N_VGetArrayPointer(y_);
+    y[kS] = 0.0; y[kV] = 0.0; y[kL1] = lambda1; y[kL2] = start_.lambda2; y[kJ] = 0.0;
+    mode_ = start_.mode;
+    stop_reason_.clear();
+    cvode_msg_.clear();
+    if (CVodeReInit(mem_, 0.0, y_) != CV_SUCCESS) {
+      r.reason = "CVodeReInit failed: " + cvode_msg_;
+      return r;
+    }
+    double t = 0.0;
+    const double dt_grid = (rec && opt_.samples > 0 && t_grid > 0.0) ? t_grid / opt_.samples : kInf;
+    int k_grid = 1;
+    if (rec) rec->push_back(sample(0.0, y));
+    if (switches) { switches->clear(); switch_arcs->clear(); }
+    int roots[kNumRoots];
+    while (true) {
+      const int flag = CVode(mem_, horizon_, y_, &t, CV_ONE_STEP);
+      if (flag < 0) {
+        if (!stop_reason_.empty() && stop_reason_ == "time") {
+          r.end = RunEnd::kTimeLimit;
+          r.reason = "time limit of " + num(limit_s_) + " s reached during an integration";
+        } else {
+          r.end = RunEnd::kFailure;
+          r.reason = "CVODE failed (flag " + std::to_string(flag) + ") at t = " + num(t) + ", s = " +
+                     num(y[kS]) + ": " + (stop_reason_.empty() ? cvode_msg_ : stop_reason_);
+        }
+        return r;
+      }
+      if (rec) {
+        while (k_grid * dt_grid < t) {
+          CVodeGetDky(mem_, k_grid * dt_grid, 0, ytmp_);
+          rec->push_back(sample(k_grid * dt_grid, N_VGetArrayPointer(ytmp_)));
+          ++k_grid;
+        }
+        rec->push_back(sample(t, y));
+      }
+      if (flag == CV_ROOT_RETURN) {
+        CVodeGetRootInfo(mem_, roots);
+        if (roots[kRootStop] != 0) {
+          r.end = RunEnd::kStopped;
+          r.miss = y[kS] - pb_.length();
+          break;
+        }
+        if (roots[kRootEnd] != 0) {
+          r.end = RunEnd::kReachedEnd;
+          compute(y, mode_);
+          const double floor = kDecelFloorRel * std::max({std::abs(hi_), std::abs(lo_), 1e-300});
+          r.miss = y[kV] * y[kV] / (2.0 * std::max(-u_, floor));
+          break;
+        }
+        if (roots[kRootMvc] != 0) {
+          r.end = RunEnd::kMvc;
+          // Too fast: count it as an overshoot by the whole path (only the sign matters).
+          r.miss = pb_.length();
+          r.reason = "reached the maximum-velocity curve at s = " + num(y[kS]) + ", s' = " + num(y[kV]);
+          break;
+        }
+        switchMode(y, roots);
+        if (switches) { switches->push_back(t); switch_arcs->push_back(mode_.arc); }
+        if (rec) rec->push_back(sample(t, y));
+        if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) {
+          r.reason = "CVodeReInit failed at an arc switch: " + cvode_msg_;
+          return r;
+        }
+        continue;
+      }
+      if (t >= horizon_) {
+        r.end = RunEnd::kHorizon;
+        r.reason = "end event never reached: still moving (s = " + num(y[kS]) + ", s' = " + num(y[kV]) +
+                   ") at t = " + num(t) + " s";
+        return r;
+      }
+    }
+    r.t_end = t;
+    r.s_end = y[kS];
+    r.sdot_end = y[kV];
+    r.cost = y[kJ];
+    return r;
+  }
+
+  // Derived quantities at a recorded sample (for the solution's series).
+  struct Derived {
+    double u, nu, H;
+  };
+  Derived derived(const Sample& smp, VectorXd& tau_out) {
+    compute(smp.y, smp.mode);
+    tau_out = tau_;
+    const double H = 1.0 + e2_ * tau_.squaredNorm() + smp.y[kL1] * smp.y[kV] + smp.y[kL2] * u_;
+    return {u_, nu_, H};
+  }
+
+ private:
+  // Per-joint bounds on s'' at b = s'^2 at the current point p_ (no zero-inertia joints here).
+  void bounds(double b) {
+    const Limits& L = pb_.limits();
+    for (int i = 0; i < n_; ++i) {
+      const double rest = p_.c[i] * b + p_.g[i];
+      const double a = (L.tau_max[i] - rest) / p_.m[i], c = (L.tau_min[i] - rest) / p_.m[i];
+      ub_[i] = p_.m[i] > 0.0 ? a : c;
+      lb_[i] = p_.m[i] > 0.0 ? c : a;
+    }
+  }
+
+  // Everything at (y, mode): u, tau, nu, the costate rates, the root functions' ingredients.
+  void compute(const double* y, Mode mode) {
+    const double s = y[kS], v = y[kV], l2 = y[kL2];
+    pb_.evaluate(s, p_, ws_);
+    const double b = v * v;
+    bounds(b);
+    hi_ = kInf; lo_ = -kInf;
+    for (int i = 0; i < n_; ++i) { hi_ = std::min(hi_, ub_[i]); lo_ = std::max(lo_, lb_[i]); }
+    const double mm = p_.m.squaredNorm();
+    u_int_ = -(l2 + 2.0 * e2_ * (p_.m.dot(p_.c) * b + p_.m.dot(p_.g))) / (2.0 * e2_ * mm);
+    u_ = mode.arc == 0 ? u_int_ : (mode.arc > 0 ? ub_[mode.joint] : lb_[mode.joint]);
+    tau_ = p_.m * u_ + p_.c * b + p_.g;
+    // nu = mu1 - mu2 = -(lambda2 + 2 eps2 m.tau): mu1 >= 0 on upper arcs, mu2 = -nu >= 0 on lower.
+    nu_ = mode.arc == 0 ? 0.0 : -(l2 + 2.0 * e2_ * p_.m.dot(tau_));
+    // Derivatives of the active bound (tau_lim_j - c_j b - g_j) / m_j at u = that bound.
+    dub_ds_ = 0.0; dub_dv_ = 0.0;
+    if (mode.arc != 0) {
+      const int j = mode.joint;
+      dub_ds_ = -(p_.dc[j] * b + p_.dg[j] + p_.dm[j] * u_) / p_.m[j];
+      dub_dv_ = -2.0 * p_.c[j] * v / p_.m[j];
+    }
+  }
+
+  static int rhsFn(sunrealtype, N_Vector yv, N_Vector ydot, void* user) {
+    auto* self = static_cast<Shooter*>(user);
+    if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
+    const double* y = N_VGetArrayPointer(yv);
+    double* f = N_VGetArrayPointer(ydot);
+    self->compute(y, self->mode_);
+    const double e2 = self->e2_, v = y[kV], u = self->u_;
+    const PathPoint& p = self->p_;
+    self->tmp_ = p.dm * u + p.dc * (v * v) + p.dg;  // d tau / ds at fixed (s', u)
+    f[kS] = v;
+    f[kV] = u;
+    f[kL1] = -2.0 * e2 * self->tau_.dot(self->tmp_) + self->nu_ * self->dub_ds_;
+    f[kL2] = -4.0 * e2 * v * self->tau_.dot(p.c) - y[kL1] + self->nu_ * self->dub_dv_;
+    f[kJ] = 1.0 + e2 * self->tau_.squaredNorm();
+    for (int i = 0; i < kNumStates; ++i)
+      if (!std::isfinite(f[i])) {
+        self->stop_reason_ = "non-finite right-hand side at s = " + num(y[kS]) + ", s' = " + num(v);
+        return -1;
+      }
+    return 0;
+  }
+
+  static int rootFn(sunrealtype, N_Vector yv, sunrealtype* g, void* user) {
+    auto* self = static_cast<Shooter*>(user);
+    const double* y = N_VGetArrayPointer(yv);
+    self->compute(y, self->mode_);
+    const Mode m = self->mode_;
+    const int n = self->n_;
+    if (m.arc == 0) {
+      g[kRootLeave] = self->hi_ - self->u_int_;
+      g[kRootJoint] = self->u_int_ - self->lo_;
+      g[kRootMvc] = 1.0;
+    } else if (m.arc > 0) {
+      double other = kInf;
+      for (int i = 0; i < n; ++i) if (i != m.joint) other = std::min(other, self->ub_[i]);
+      g[kRootLeave] = self->nu_;
+      g[kRootJoint] = std::isfinite(other) ? other - self->ub_[m.joint] : 1.0;
+      g[kRootMvc] = self->ub_[m.joint] - self->lo_;
+    } else {
+      double other = -kInf;
+      for (int i = 0; i < n; ++i) if (i != m.joint) other = std::max(other, self->lb_[i]);
+      g[kRootLeave] = -self->nu_;
+      g[kRootJoint] = std::isfinite(other) ? self->lb_[m.joint] - other : 1.0;
+      g[kRootMvc] = self->hi_ - self->lb_[m.joint];
+    }
+    g[kRootStop] = y[kV];
+    g[kRootEnd] = self->pb_.length() - y[kS];
+    return 0;
+  }
+
+  static void errFn(int, const char* module, const char* function, char* msg, void* user) {
+    auto* self = static_cast<Shooter*>(user);
+    self->cvode_msg_ = std::string(module) + "/" + function + ": " + msg;
+  }
+
+  // The new arc after a root of kRootLeave or kRootJoint at state y.
+  void switchMode(const double* y, const int* roots) {
+    compute(y, mode_);
+    Mode next = mode_;
+    if (mode_.arc == 0) {
+      if (roots[kRootLeave] != 0) next = Mode{+1, argUb()};
+      else next = Mode{-1, argLb()};
+    } else if (roots[kRootLeave] != 0) {
+      next = Mode{0, -1};
+    } else {
+      // Another joint's bound became the tighter one.
+      int best = -1;
+      for (int i = 0; i < n_; ++i) {
+        if (i == mode_.joint) continue;
+        if (best < 0 || (mode_.arc > 0 ? ub_[i] < ub_[best] : lb_[i] > lb_[best])) best = i;
+      }
+      next.joint = best;
+    }
+    mode_ = next;
+  }
+  int argUb() const { return static_cast<int>(std::min_element(ub_.data(), ub_.data() + n_) - ub_.data()); }
+  int argLb() const { return static_cast<int>(std::max_element(lb_.data(), lb_.data() + n_) - lb_.data()); }
+
+  Sample sample(double t, const double* y) const {
+    Sample s;
+    s.t = t;
+    std::copy(y, y + kNumStates, s.y);
+    s.mode = mode_;
+    return s;
+  }
+
+  const PathProblem& pb_;
+  const PmpOptions& opt_;
+  int n_;
+  PathPoint p_;
+  PathWorkspace ws_;
+  VectorXd tau_, ub_, lb_, tmp_;
+  double e2_ = kNaN;
+  Start start_;
+  Mode mode_;
+  double horizon_ = kInf;
+  // Values set by compute():
+  double hi_ = kNaN, lo_ = kNaN, u_int_ = kNaN, u_ = kNaN, nu_ = kNaN, dub_ds_ = 0.0, dub_dv_ = 0.0;
+  const Stopwatch* clock_ = nullptr;
+  double limit_s_ = kInf;
+  std::string stop_reason_, cvode_msg_;
+  int integrations_ = 0;
+
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr, ytmp_ = nullptr;
+  void* mem_ = nullptr;
+  SUNNonlinearSolver NLS_ = nullptr;
+  SUNLinearSolver LS_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  bool ready_ = false;
+};
+
+// Outcome of the 1-D search on lambda1(0) for one eps2.
+struct Shot {
+  Status status = Status::kError;
+  std::string message;
+  double lambda1 = kNaN, miss = kNaN;
+  int evals = 0;
+  Run run;  // the run at lambda1
+};
+
+bool sameSign(double a, double b) { return (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0); }
+
+// Bracket the root of miss(lambda1) starting at `guess` with first step `step`, then Brent's
+// method (inverse quadratic interpolation safeguarded by bisection). The miss increases with
+// lambda1 (a larger lambda1 keeps lambda2 low, so the arm accelerates longer).
+Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions& opt, double sf) {
+  Shot out;
+  const double ftol = opt.miss_tol * sf;
+  double best_x = kNaN, best_f = kInf;
+  Run best_run;
+  std::string last_reason;
+  auto f = [&](double x, double& fx) -> bool {
+    ++out.evals;
+    Run r = sh.run(x);
+    if (r.end == RunEnd::kTimeLimit) { last_reason = r.reason; return false; }
+    if (!r.usable()) { last_reason = r.reason + " (lambda1(0) = " + num(x) + ")"; return false; }
+    fx = r.miss;
+    if (std::abs(fx) < std::abs(best_f)) { best_f = fx; best_x = x; best_run = r; }
+    return true;
+  };
+  auto finish = [&](Status st, std::string msg) {
+    out.status = st;
+    out.message = std::move(msg);
+    out.lambda1 = best_x;
+    out.miss = best_f;
+    out.run = best_run;
+    return out;
+  };
+  auto failure = [&](const std::string& what) {
+    if (sh.pastDeadline())
+      return finish(Status::kTimeLimit, "time limit of " + num(opt.time_limit_s) + " s reached at eps2 = " +
+                                            num(eps2) + " after " + std::to_string(out.evals) +
+                                            " integrations (best miss " + num(best_f) + " m)");
+    return finish(Status::kNumericalFailure, what);
+  };
+
+  double a = guess, fa = 0.0;
+  if (!f(a, fa)) return failure("shooting failed at the starting guess: " + last_reason);
+  if (std::abs(fa) <= ftol) return finish(Status::kSolved, "");
+  // Bracket.
+  double b = a, fb = fa;
+  double dir = fa > 0.0 ? -1.0 : 1.0;
+  int tries = 0;
+  while (sameSign(fa, fb)) {
+    if (++tries > kMaxBracketSteps || out.evals >= opt.max_iter)
+      return finish(out.evals >= opt.max_iter ? Status::kIterationLimit : Status::kNumericalFailure,
+                    "no bracket for lambda1(0) at eps2 = " + num(eps2) + ": the miss keeps the sign of " +
+                        num(fa) + " m from " + num(guess) + " to " + num(b));
+    a = b; fa = fb;
+    b = a + dir * step;
+    if (!f(b, fb)) {
+      if (sh.pastDeadline()) return failure("");
+      // An unusable trajectory (integration failure): retreat and approach with smaller steps.
+      b = a; fb = fa;
+      step *= 0.25;
+      continue;
+    }
+    if (std::abs(fb) <= ftol) return finish(Status::kSolved, "");
+    step *= kBracketGrowth;
+  }
+  // Brent (zbrent).
+  double c = b, fc = fb, d = b - a, e = d;
+  while (true) {
+    if (sameSign(fb, fc)) { c = a; fc = fa; e = d = b - a; }
+    if (std::abs(fc) < std::abs(fb)) { a = b; b = c; c = a; fa = fb; fb = fc; fc = fa; }
+    const double tol1 = 2.0 * kMachEps * std::abs(b);
+    const double xm = 0.5 * (c - b);
+    if (std::abs(fb) <= ftol) return finish(Status::kSolved, "");
+    if (std::abs(xm) <= tol1) {
+      std::string msg = "lambda1(0) resolved to machine precision (" + num(b) + ") at eps2 = " + num(eps2) +
+                        " but the miss is " + num(best_f) + " m > " + num(ftol) +
+                        " m: the shooting is too sensitive (the miss jumps between neighbouring doubles)";
+      return finish(std::abs(best_f) <= opt.acceptable_miss_tol * sf ? Status::kAcceptable
+                                                                     : Status::kNumericalFailure, msg);
+    }
+    if (out.evals >= opt.max_iter) {
+      const std::string msg = "max_iter = " + std::to_string(opt.max_iter) + " integrations at eps2 = " +
+                              num(eps2) + ", best miss " + num(best_f) + " m";
+      return finish(std::abs(best_f) <= opt.acceptable_miss_tol * sf ? Status::kAcceptable
+                                                                     : Status::kIterationLimit, msg);
+    }
+    if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb)) {
+      const double s = fb / fa;
+      double p, q;
+      if (a == c) {
+        p = 2.0 * xm * s;
+        q = 1.0 - s;
+      } else {
+        const double qq = fa / fc, r = fb / fc;
+        p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+        q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (p > 0.0) q = -q; else p = -p;
+      if (2.0 * p < std::min(3.0 * xm * q - std::abs(tol1 * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > tol1 ? d : std::copysign(tol1, xm);
+    if (!f(b, fb)) return failure("shooting failed inside the bracket: " + last_reason);
+  }
+}
+
+struct History {
+  std::vector<std::pair<double, double>> solved;  // (eps2, lambda1(0)), eps2 decreasing
+  // Guess and first bracketing step at eps2 (log-linear extrapolation from the last two).
+  void guess(double eps2, double& g, double& step) const {
+    const auto& [e1, l1] = solved.back();
+    bool extrapolated = false;
+    if (solved.size() >= 2 && solved[solved.size() - 2].first > e1 * (1.0 + kSameEps2Rel)) {
+      const auto& [e0, l0] = solved[solved.size() - 2];
+      const double w = (std::log(eps2) - std::log(e1)) / (std::log(e1) - std::log(e0));
+      g = l1 + w * (l1 - l0);
+      step = std::max(0.1 * std::abs(g - l1), kMinStepRel * std::abs(g));
+      extrapolated = std::isfinite(g) && std::isfinite(step) && step > 0.0;
+    }
+    if (!extrapolated) {
+      g = l1;
+      step = std::max(kWarmStepRel * std::abs(g), kMinStepRel * std::abs(g));
+    }
+  }
+};
+
+// Builds the common Solution from the converged run (recorded again with samples).
+Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Shot& shot) {
+  Solution sol;
+  std::vector<Sample> rec;
+  std::vector<double> switches;
+  std::vector<int> switch_arcs;
+  rec.reserve(static_cast<size_t>(2 * pb.dof() + 4 * std::max(sh.optSamples(), 16)));
+  const Run r = sh.run(shot.lambda1, &rec, shot.run.t_end, &switches, &switch_arcs);
+  if (!r.usable() || r.end == RunEnd::kMvc) {
+    return failedSolution(Status::kNumericalFailure, "the recording integration did not reproduce the "
+                                                     "converged run: " + r.reason);
+  }
+  const int n = pb.dof();
+  const double sf = pb.length();
+  std::vector<double> t, lam1, lam2, mu, u, H, arc, s_t, sdot_t;
+  std::vector<std::vector<double>> tau(n);
+  VectorXd tv(n);
+  double h_drift = 0.0, mu_min = kInf;
+  for (const Sample& smp : rec) {
+    const auto d = sh.derived(smp, tv);
+    t.push_back(smp.t);
+    s_t.push_back(smp.y[kS]);
+    sdot_t.push_back(smp.y[kV]);
+    lam1.push_back(smp.y[kL1]);
+    lam2.push_back(smp.y[kL2]);
+    const double m = smp.mode.arc > 0 ? d.nu : (smp.mode.arc < 0 ? -d.nu : 0.0);
+    mu.push_back(m);
+    if (smp.mode.arc != 0) mu_min = std::min(mu_min, m);
+    u.push_back(d.u);
+    H.push_back(d.H);
+    arc.push_back(smp.mode.arc);
+    for (int i = 0; i < n; ++i) tau[i].push_back(tv[i]);
+    h_drift = std::max(h_drift, std::abs(d.H));
+  }
+  // Profile: strictly increasing s, ending exactly at (s_f, 0).
+  for (const Sample& smp : rec) {
+    const double s = smp.y[kS];
+    if (s >= sf) break;
+    if (!sol.s.empty() && !(s > sol.s.back())) continue;
+    sol.s.push_back(s);
+    sol.sdot.push_back(std::max(smp.y[kV], 0.0));
+  }
+  if (!sol.s.empty() && sol.s.back() >= sf) { sol.s.pop_back(); sol.sdot.pop_back(); }
+  sol.s.push_back(sf);
+  sol.sdot.push_back(0.0);
+
+  sol.status = shot.status;
+  sol.message = shot.message;
+  sol.motion_time = r.t_end;
+  sol.cost = r.cost;
+  sol.iterations = shot.evals;
+  Details& D = sol.details;
+  D.numbers["lambda1_0"] = shot.lambda1;
+  D.numbers["lambda2_0"] = rec.front().y[kL2];
+  D.numbers["u_0"] = u.front();
+  D.numbers["miss"] = r.miss;
+  D.numbers["terminal_sdot"] = r.sdot_end;
+  D.numbers["H_drift"] = h_drift;
+  D.numbers["mu_min"] = std::isfinite(mu_min) ? mu_min : 0.0;
+  D.numbers["arc_switches"] = static_cast<double>(switches.size());
+  D.numbers["eps2"] = eps2;
+  std::string seq = arcName(rec.front().mode.arc);
+  for (int a : switch_arcs) seq += std::string(" ") + arcName(a);
+  D.text["arc_sequence"] = seq;
+  D.text["end_event"] = r.end == RunEnd::kStopped ? "s' = 0" : "s = s_f";
+  D.series["switch_times"] = switches;
+  D.series["switch_arcs"] = std::vector<double>(switch_arcs.begin(), switch_arcs.end());
+  D.series["t"] = std::move(t);
+  D.series["s_t"] = std::move(s_t);
+  D.series["sdot_t"] = std::move(sdot_t);
+  D.series["lambda1"] = std::move(lam1);
+  D.series["lambda2"] = std::move(lam2);
+  D.series["mu"] = std::move(mu);
+  D.series["u"] = std::move(u);
+  D.series["H"] = std::move(H);
+  D.series["arc"] = std::move(arc);
+  for (int i = 0; i < n; ++i) D.series["tau_" + std::to_string(i)] = std::move(tau[i]);
+  return sol;
+}
+
+std::string checkApplicable(const PathProblem& pb) {
+  if (pb.limits().velocity_max.size() != 0)
+    return "the shooting handles torque limits only; this problem has joint velocity limits (a state "
+           "constraint)";
+  const std::vector<double> zi = pb.zeroInertiaPoints();
+  if (!zi.empty())
+    return "the path has a zero-inertia point at s = " + num(zi.front()) +
+           " (some m_i(s) = 0), where the bounds on s'' are singular; the shooting assumes none";
+  return "";
+}
+
+}  // namespace
+
+std::string PmpOptions::validate() const {
+  auto bad = [](const std::string& what, double v) { return what + " = " + num(v); };
+  if (!(rtol > 0.0 && rtol < 1.0)) return bad("rtol must lie in (0, 1): rtol", rtol);
+  if (!(atol > 0.0)) return bad("atol must be positive: atol", atol);
+  if (integrator != "adams" && integrator != "bdf") return "integrator must be adams or bdf: " + integrator;
+  if (!(miss_tol > 0.0)) return bad("miss_tol must be positive: miss_tol", miss_tol);
+  if (!(acceptable_miss_tol >= miss_tol)) return bad("acceptable_miss_tol must be >= miss_tol", acceptable_miss_tol);
+  if (max_iter < 1) return bad("max_iter must be >= 1: max_iter", max_iter);
+  if (max_steps < 10) return bad("max_steps must be >= 10: max_steps", static_cast<double>(max_steps));
+  if (!(time_limit_s > 0.0)) return bad("time_limit_s must be positive: time_limit_s", time_limit_s);
+  if (!(continuation_start_eps2 > 0.0)) return bad("continuation_start_eps2 must be positive", continuation_start_eps2);
+  if (!(continuation_factor > 1.0)) return bad("continuation_factor must be > 1", continuation_factor);
+  if (samples < 0) return bad("samples must be >= 0", samples);
+  if (!std::isnan(lambda1_guess) && !std::isfinite(lambda1_guess)) return bad("lambda1_guess must be finite", lambda1_guess);
+  return "";
+}
+
+std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<double>& eps2,
+                                    const PmpOptions& opt) {
+  const std::string why = opt.validate();
+  if (!why.empty()) throw InputError("method 'pmp': " + why);
+  for (double e : eps2)
+    if (!std::isfinite(e) || e < 0.0) throw InputError("method 'pmp': eps2 = " + num(e) + " must be finite and >= 0");
+
+  std::vector<Solution> out(eps2.size());
+  std::vector<size_t> order(eps2.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return eps2[i] > eps2[j]; });
+
+  const std::string na = checkApplicable(pb);
+  Shooter sh(pb, opt);
+  const double sf = pb.length();
+  History hist;
+  std::string stopped;  // why the continuation stopped, once it has
+  Status stopped_status = Status::kNumericalFailure;
+
+  for (size_t idx : order) {
+    const double target = eps2[idx];
+    Stopwatch clock;
+    Solution& sol = out[idx];
+    if (target == 0.0) {
+      sol = failedSolution(Status::kNotApplicable, "pmp needs eps2 > 0: at eps2 = 0 H is linear in u "
+                                                   "(bang-bang, singular); use the bangbang method");
+    } else if (!na.empty()) {
+      sol = failedSolution(Status::kNotApplicable, "pmp on " + pb.name() + ": " + na);
+    } else if (!sh.ready()) {
+      sol = failedSolution(Status::kError, "could not set up CVODE");
+    } else if (!stopped.empty()) {
+      sol = failedSolution(stopped_status, "not attempted: " + stopped);
+    } else {
+      sh.setDeadline(&clock, opt.time_limit_s);
+      const int integrations0 = sh.integrations();
+      // The chain of eps2 values to solve on the way to the target.
+      double from = kNaN;
+      if (!hist.solved.empty()) from = hist.solved.back().first;
+      else if (std::isnan(opt.lambda1_guess) && target < opt.continuation_start_eps2) from = kInf;
+      double next = std::isnan(from) ? target
+                    : std::isinf(from) ? opt.continuation_start_eps2
+                                       : nextStep(from, target, opt.continuation_factor);
+      int steps = 0, refinements = 0;
+      std::vector<double> chain;
+      Shot shot;
+      while (true) {
+        const Start& st = sh.setEps2(next);
+        if (!st.feasible) {
+          shot.status = Status::kInfeasible;
+          shot.message = "pmp on " + pb.name() + ": " + st.reason;
+          break;
+        }
+        double g, step;
+        if (!hist.solved.empty()) {
+          hist.guess(next, g, step);
+        } else if (!std::isnan(opt.lambda1_guess)) {
+          g = opt.lambda1_guess;
+          step = std::max(kWarmStepRel * 1e-3 * std::abs(g), kMinStepRel * std::abs(g));
+        } else {
+          g = sh.coldGuess();
+          step = kColdStepRel * std::abs(g);
+        }
+        shot = shoot(sh, next, g, step, opt, sf);
+        ++steps;
+        const bool ok = shot.status == Status::kSolved || shot.status == Status::kAcceptable;
+        if (ok) {
+          chain.push_back(next);
+          hist.solved.emplace_back(next, shot.lambda1);
+          if (next == target) break;
+          refinements = 0;
+          next = nextStep(next, target, opt.continuation_factor);
+          continue;
+        }
+        if (shot.status == Status::kTimeLimit || hist.solved.empty() ||
+            ++refinements > kMaxContinuationRefinements)
+          break;
+        next = std::sqrt(next * hist.solved.back().first);  // halve the step in log eps2
+      }
+      const bool ok = (shot.status == Status::kSolved || shot.status == Status::kAcceptable) &&
+                      !hist.solved.empty() && hist.solved.back().first == target;
+      if (ok) {
+        sol = buildSolution(pb, sh, target, shot);
+      } else {
+        std::string msg = shot.message;
+        if (next != target) msg = "continuation stopped at eps2 = " + num(next) + " on the way to " + num(target) + ": " + msg;
+        sol = failedSolution(shot.status, msg);
+        stopped = "the continuation stopped at eps2 = " + num(next) + " (" + toString(shot.status) + ")";
+        stopped_status = shot.status;
+        sol.details.numbers["lambda1_0_best"] = shot.lambda1;
+        sol.details.numbers["miss_best"] = shot.miss;
+      }
+      sol.details.numbers["integrations"] = sh.integrations() - integrations0;
+      sol.details.numbers["continuation_steps"] = std::max(0, static_cast<int>(chain.size()) - 1);
+      sol.details.series["continuation_eps2"] = chain;
+      if (!hist.solved.empty()) sol.details.numbers["smallest_eps2_reached"] = hist.solved.back().first;
+      if (sol.iterations < 0) sol.iterations = shot.evals;
+    }
+    sol.solve_time_s = clock.seconds();
+  }
+  return out;
+}
+
+Solution solvePmp(const PathProblem& problem, double eps2, const PmpOptions& options) {
+  return solvePmpSweep(problem, {eps2}, options).front();
+}
+
+namespace {
+
+class PmpMethod final : public Method {
+ public:
+  explicit PmpMethod(PmpOptions o) : opt_(std::move(o)) {}
+  std::string name() const override { return "pmp"; }
+  Solution solve(const PathProblem& problem, double eps2) override { return solvePmp(problem, eps2, opt_); }
+  std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2) override {
+    return solvePmpSweep(problem, eps2, opt_);
+  }
+
+ private:
+  PmpOptions opt_;
+};
+
+}  // namespace
+
+MethodInfo pmpMethodInfo() {
+  const PmpOptions d;
+  MethodInfo info;
+  info.name = "pmp";
+  info.summary = "Pontryagin indirect shooting on lambda1(0) (Shiller 1996): CVODE forward integration of "
+                 "(s, s', lambda1, lambda2) with arc-switch roots, bracketed Brent search, continuation in eps2";
+  info.options = {
+      {"rtol", num(d.rtol), "CVODE relative tolerance"},
+      {"atol", num(d.atol), "CVODE absolute tolerance"},
+      {"integrator", d.integrator, "adams (non-stiff, fixed point) or bdf (Newton, dense)"},
+      {"miss_tol", num(d.miss_tol), "converged when |s(t*) - s_f| <= miss_tol * s_f"},
+      {"acceptable_miss_tol", num(d.acceptable_miss_tol),
+       "miss accepted (status acceptable) when lambda1(0) cannot be resolved further"},
+      {"max_iter", std::to_string(d.max_iter), "shooting integrations per eps2"},
+      {"max_steps", std::to_string(d.max_steps), "CVODE steps per integration"},
+      {"time_limit_s", num(d.time_limit_s), "wall-clock limit per requested eps2 (continuation included)"},
+      {"continuation_start_eps2", num(d.continuation_start_eps2), "cold solves below this start here"},
+      {"continuation_factor", num(d.continuation_factor), "eps2 ratio between continuation steps"},
+      {"samples", std::to_string(d.samples), "uniform time samples of the output (plus CVODE steps)"},
+      {"lambda1_guess", "none", "warm start for lambda1(0) at the largest eps2"},
+  };
+  info.make = [](const OptionMap& m) -> std::unique_ptr<Method> {
+    OptionReader r(m, "pmp");
+    PmpOptions o;
+    o.rtol = r.getDouble("rtol", o.rtol, 1e-14, 1e-2);
+    o.atol = r.getDouble("atol", o.atol, 1e-300, 1.0);
+    o.integrator = r.getString("integrator", o.integrator, {"adams", "bdf"});
+    o.miss_tol = r.getDouble("miss_tol", o.miss_tol, 1e-16, 1.0);
+    o.acceptable_miss_tol = r.getDouble("acceptable_miss_tol", o.acceptable_miss_tol, 1e-16, 1.0);
+    o.max_iter = r.getInt("max_iter", o.max_iter, 1, 1000000);
+    o.max_steps = r.getInt("max_steps", static_cast<int>(o.max_steps), 10, 1000000000);
+    o.time_limit_s = r.getDouble("time_limit_s", o.time_limit_s, 1e-9, 1e9);
+    o.continuation_start_eps2 = r.getDouble("continuation_start_eps2", o.continuation_start_eps2, 1e-300, 1e300);
+    o.continuation_factor = r.getDouble("continuation_factor", o.continuation_factor, 1.0 + 1e-9, 1e300);
+    o.samples = r.getInt("samples", o.samples, 0, 100000000);
+    o.lambda1_guess = r.getDouble("lambda1_guess", o.lambda1_guess, -1e300, 1e300);
+    r.finish();
+    const std::string why = o.validate();
+    if (!why.empty()) throw InputError("method 'pmp': " + why);
+    return std::make_unique<PmpMethod>(o);
+  };
+  return info;
+}
+
+}  // namespace tebench

@@ -1,0 +1,54 @@
+// Pontryagin indirect shooting on lambda1(0) (Shiller 1996, sections 3-4): the state-costate
+// system (s, s', lambda1, lambda2) is integrated forward with CVODE, the control is the
+// minimiser of H clipped to the torque bounds, lambda2(0) follows from H = 0 at rest, and the one
+// unknown lambda1(0) is found by a bracketed 1-D root search on the terminal miss, with
+// continuation in eps2 from large to small. See docs/method-pmp.md.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "methods/common/method.h"
+
+namespace tebench {
+
+struct PmpOptions {
+  // CVODE tolerances. The shooting can only be as accurate as the integration: the miss, H drift
+  // and cost all follow rtol.
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  std::string integrator = "adams";  // "adams" (non-stiff, fixed-point) or "bdf" (Newton, dense)
+  // Converged when |s(t*) - s_f| <= miss_tol * s_f, t* being the time s' returns to 0.
+  double miss_tol = 1e-9;
+  // When lambda1(0) is resolved to machine precision but the miss is still above miss_tol (the
+  // sensitivity wall at small eps), a miss below this is reported as Status::kAcceptable.
+  double acceptable_miss_tol = 1e-6;
+  int max_iter = 200;          // shooting integrations per eps2 (bracketing + Brent)
+  long max_steps = 500000;     // CVODE internal steps per integration
+  double time_limit_s = 30.0;  // wall clock per requested eps2, continuation steps included
+  // Continuation: a cold solve below continuation_start_eps2 first solves at that value, then
+  // steps down by continuation_factor (halving the step in log eps2 on failure).
+  double continuation_start_eps2 = 0.1;
+  double continuation_factor = 10.0;
+  int samples = 2000;  // uniform time samples of the recorded trajectory (CVODE steps are added)
+  // Starting guess for lambda1(0) at the first (largest) eps2; NaN: cold start / continuation.
+  double lambda1_guess = std::numeric_limits<double>::quiet_NaN();
+
+  // "" when usable, else the reason naming the value.
+  std::string validate() const;
+};
+
+// Solves for one eps2 > 0 (eps2 = 0 is Status::kNotApplicable). Throws InputError for invalid
+// options or a negative / non-finite eps2; every algorithmic outcome is a Status.
+Solution solvePmp(const PathProblem& problem, double eps2, const PmpOptions& options = {});
+
+// Solves every eps2 (results in the order given), processing them from the largest down and
+// warm-starting each lambda1(0) from the previous ones. When a step fails, the smaller values
+// are returned with a status that names the eps2 where the continuation stopped and why.
+std::vector<Solution> solvePmpSweep(const PathProblem& problem, const std::vector<double>& eps2,
+                                    const PmpOptions& options = {});
+
+MethodInfo pmpMethodInfo();
+
+}  // namespace tebench
