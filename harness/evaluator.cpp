@@ -37,12 +37,18 @@ Grid resample(const PathProblem& problem, const Solution& sol, int N, std::strin
   Grid g;
   const ProfileB prof(sol);
   const double h = problem.length() / N;
-  g.s.resize(static_cast<size_t>(N) + 1);
-  g.b.resize(g.s.size());
-  for (int k = 0; k <= N; ++k) {
-    g.s[k] = (k == N) ? problem.length() : k * h;
-    g.b[k] = std::max(prof(g.s[k]), 0.0);
+  // Uniform nodes plus the profile's own samples: s'' may jump at a sample, and an evaluation
+  // interval straddling one would replace the profile by a chord (an O(h) error in time).
+  const double merge_tol = kEndTolerance * problem.length();
+  for (int k = 0, j = 0; k <= N; ++k) {
+    const double su = (k == N) ? problem.length() : k * h;
+    for (; j < static_cast<int>(sol.s.size()) && sol.s[j] < su - merge_tol; ++j)
+      if (sol.s[j] > (g.s.empty() ? -1.0 : g.s.back() + merge_tol)) g.s.push_back(sol.s[j]);
+    g.s.push_back(su);
   }
+  N = static_cast<int>(g.s.size()) - 1;
+  g.b.resize(g.s.size());
+  for (int k = 0; k <= N; ++k) g.b[k] = std::max(prof(g.s[k]), 0.0);
   g.a.resize(static_cast<size_t>(N));
   g.dt.resize(static_cast<size_t>(N));
   for (int k = 0; k < N; ++k) {
@@ -98,9 +104,9 @@ Metrics evaluate(const PathProblem& problem, const Solution& sol, double eps2, c
   Metrics m;
   m.error = checkProfile(problem, sol);
   if (!m.error.empty()) return m;
-  const int N = std::max(opt.intervals, 2);
-  const Grid g = resample(problem, sol, N, &m.error);
+  const Grid g = resample(problem, sol, std::max(opt.intervals, 2), &m.error);
   if (!m.error.empty()) return m;
+  const int N = static_cast<int>(g.a.size());
 
   const int n = problem.dof();
   const Limits& lim = problem.limits();
@@ -175,9 +181,9 @@ Metrics evaluate(const PathProblem& problem, const Solution& sol, double eps2, c
 Trajectory sampleTrajectory(const PathProblem& problem, const Solution& sol, const EvalOptions& opt) {
   Trajectory tr;
   std::string error;
-  const int N = std::max(opt.intervals, 2);
-  const Grid g = resample(problem, sol, N, &error);
+  const Grid g = resample(problem, sol, std::max(opt.intervals, 2), &error);
   if (!error.empty()) return tr;
+  const int N = static_cast<int>(g.a.size());
   const int n = problem.dof();
   PathPoint p(n);
   PathWorkspace ws(n);

@@ -13,7 +13,8 @@
 namespace tebench {
 
 struct EvalOptions {
-  // Uniform intervals in s on which the profile is resampled. The profile is taken with b = s'^2
+  // Uniform intervals in s on which the profile is resampled (the profile's own samples are added
+  // as extra nodes). The profile is taken with b = s'^2
   // linear in s between the method's samples; on each evaluation interval s'' is constant, time
   // is exact (dt = 2 ds / (sqrt(b_k) + sqrt(b_k+1))) and the torque integrals use 3-point
   // Gauss-Legendre quadrature in time (no singularity at rest).

@@ -1,0 +1,192 @@
+// Internal to methods/ipopt (and its tests): the two transcriptions as plain NLPs, free of Ipopt
+// headers, and the driver that hands an NLP to Ipopt.
+//
+//   minimise f(x)  subject to  x_l <= x <= x_u,  g_l <= g(x) <= g_u
+//
+// Jacobian and Hessian are sparse triplets; the Hessian is the lower triangle of
+// obj_factor * f'' + sum_r lambda_r g_r'' (Ipopt's convention; duplicate entries are summed).
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "methods/common/solution.h"
+#include "problems/path_problem.h"
+
+namespace tebench::ipopt_detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+struct Triplets {
+  std::vector<int> row, col;
+  int size() const { return static_cast<int>(row.size()); }
+};
+
+class Nlp {
+ public:
+  virtual ~Nlp() = default;
+  virtual int numVariables() const = 0;
+  virtual int numConstraints() const = 0;
+  virtual void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const = 0;
+  virtual void initialPoint(double* x) const = 0;
+  // Each returns false when x is outside the domain (Ipopt then shortens the step).
+  virtual bool objective(const double* x, double* f) = 0;
+  virtual bool gradient(const double* x, double* grad) = 0;
+  virtual bool constraints(const double* x, double* g) = 0;
+  virtual const Triplets& jacobianStructure() const = 0;
+  virtual bool jacobian(const double* x, double* values) = 0;
+  virtual const Triplets& hessianStructure() const = 0;
+  virtual bool hessian(const double* x, double obj_factor, const double* lambda, double* values) = 0;
+  // True when every constraint is linear (Ipopt then evaluates the Jacobian once).
+  virtual bool constraintsLinear() const { return false; }
+};
+
+// A conservative acceleration guess (half the smallest |s''| bound at rest along the path) used
+// by both initial points; positive.
+double safeAcceleration(const PathProblem& problem, int samples);
+
+// ---------------------------------------------------------------------------------------------
+// `ipopt`: nodes s_k = k h, h = s_f / N. Variables b_1 .. b_{N-1} (b_0 = b_N = 0 are constants);
+// a_k = (b_{k+1} - b_k) / (2h) is substituted, so b_{k+1} - b_k = 2 a_k h holds exactly.
+// Interval k: dt_k = 2h / (sqrt(b_k) + sqrt(b_{k+1})) (exact for constant a_k),
+// tau_{k,e} = m(s_{k+e}) a_k + c(s_{k+e}) b_{k+e} + g(s_{k+e}) for its ends e = 0, 1,
+// cost sum_k dt_k (1 + eps2 (|tau_{k,0}|^2 + |tau_{k,1}|^2) / 2),
+// constraints tau_min <= tau_{k,e} <= tau_max (row (2k + e) n + i), velocity limits as bounds
+// on b. Convex: dt_k is convex in b and |tau|^2 / (sqrt(b_k) + sqrt(b_{k+1})) is
+// quadratic-over-concave.
+class PathNlp final : public Nlp {
+ public:
+  PathNlp(const PathProblem& problem, int intervals);
+  void setEps2(double eps2) { eps2_ = eps2; }
+
+  int numVariables() const override { return N_ - 1; }
+  int numConstraints() const override { return 2 * N_ * n_; }
+  void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override;
+  void initialPoint(double* x) const override;
+  bool objective(const double* x, double* f) override;
+  bool gradient(const double* x, double* grad) override;
+  bool constraints(const double* x, double* g) override;
+  const Triplets& jacobianStructure() const override { return jac_; }
+  bool jacobian(const double* x, double* values) override;
+  const Triplets& hessianStructure() const override { return hess_; }
+  bool hessian(const double* x, double obj_factor, const double* lambda, double* values) override;
+  bool constraintsLinear() const override { return true; }
+
+  int intervals() const { return N_; }
+  double motionTime(const double* x) const;
+  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
+  // The paper's mu from the torque-row multipliers, and the rows' multipliers per joint
+  // (summed over the interval's two ends), all per interval.
+  void multipliers(const double* x, const double* lambda, Details& details) const;
+
+  // Lower bound on interior b, relative to the b scale of the initial point: keeps sqrt(b) and
+  // its derivatives finite (Ipopt keeps iterates strictly inside bounds, bound_relax_factor = 0).
+  static constexpr double kBFloorRel = 1e-12;
+
+ private:
+  double b(const double* x, int k) const { return (k == 0 || k == N_) ? 0.0 : x[k - 1]; }
+  int var(int k) const { return (k == 0 || k == N_) ? -1 : k - 1; }
+
+  int N_, n_;
+  double h_, sf_, eps2_ = 0.0, b_floor_ = 0.0;
+  std::vector<double> s_, b_max_, b_init_;
+  // Per interval k (column k): tau_{k,e} = A_e0 b_k + A_e1 b_{k+1} + G_e.
+  MatrixXd A00_, A01_, A10_, A11_, G0_, G1_, Mk0_, Mk1_;
+  // Gram matrix of d(tau_0, tau_1)/d(b_k, b_{k+1}) per interval (d^2 Q, Q = (|tau0|^2+|tau1|^2)/2).
+  std::vector<double> Q00_, Q01_, Q11_;
+  VectorXd tau_min_, tau_max_;
+  Triplets jac_, hess_;
+  std::vector<double> jac_values_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// `ipopt-time`: N segments of length h = T / N; collocation points j = 0 .. 2N (even: nodes, odd:
+// segment midpoints), variables (s_j, v_j, u_j) at index 3j (v = s', u = s'') and T last.
+// Hermite-Simpson (separated form) per segment with nodes 0, 1 and midpoint m:
+//   s_m = (s_0 + s_1)/2 + h (v_0 - v_1)/8,   v_m = (v_0 + v_1)/2 + h (u_0 - u_1)/8,
+//   s_1 - s_0 = h (v_0 + 4 v_m + v_1)/6,     v_1 - v_0 = h (u_0 + 4 u_m + u_1)/6,
+// torque rows tau(s_j, v_j, u_j) = m(s_j) u_j + c(s_j) v_j^2 + g(s_j) at every point, and the
+// Simpson cost T + eps2 (h/6) sum_j w_j |tau_j|^2 (w = 1, 4, 2, 4, ..., 4, 1).
+// The Hessian needs m'', c'', g'': central differences of the exact m', c', g'.
+class TimeNlp final : public Nlp {
+ public:
+  TimeNlp(const PathProblem& problem, int segments);
+  void setEps2(double eps2) { eps2_ = eps2; }
+
+  int numVariables() const override { return 3 * P_ + 1; }
+  int numConstraints() const override { return 4 * N_ + P_ * n_; }
+  void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override;
+  void initialPoint(double* x) const override;
+  bool objective(const double* x, double* f) override;
+  bool gradient(const double* x, double* grad) override;
+  bool constraints(const double* x, double* g) override;
+  const Triplets& jacobianStructure() const override { return jac_; }
+  bool jacobian(const double* x, double* values) override;
+  const Triplets& hessianStructure() const override { return hess_; }
+  bool hessian(const double* x, double obj_factor, const double* lambda, double* values) override;
+
+  int segments() const { return N_; }
+  double motionTime(const double* x) const { return x[Tidx()]; }
+  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
+  void multipliers(const double* x, const double* lambda, Details& details);
+
+  // Step of the central differences for m'', c'', g'', relative to s_f: cbrt(machine eps) balances
+  // truncation (h^2) and rounding (eps / h) errors, ~1e-11 relative.
+  static constexpr double kSecondDerivativeStepRel = 6e-6;
+
+ private:
+  int Tidx() const { return 3 * P_; }
+  double weight(int j) const { return (j == 0 || j == 2 * N_) ? 1.0 : (j % 2 ? 4.0 : 2.0); }
+  // Fills m, c, g and first derivatives at every point's s (and second derivatives if asked).
+  bool update(const double* x, bool second);
+
+  const PathProblem& problem_;
+  int N_, n_, P_;
+  double sf_, eps2_ = 0.0, a_safe_;
+  VectorXd tau_min_, tau_max_;
+  Triplets jac_, hess_;
+  // Cache of the point data for the last x.
+  std::vector<double> x_cache_;
+  bool cache_valid_ = false, cache_second_ = false;
+  MatrixXd M_, C_, G_, dM_, dC_, dG_, d2M_, d2C_, d2G_;  // n x P
+  PathPoint p_, pp_, pm_;
+  PathWorkspace ws_;
+  VectorXd tau_, ts_, tv_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The Ipopt driver.
+struct IpoptSettings {
+  double tol = 1e-8;
+  int max_iter = 3000;
+  double time_limit_s = 600.0;
+  int print_level = 0;
+  std::string derivative_test = "none";  // none | first-order | second-order
+  bool warm_start = true;                // used by solveSweep
+  // With a warm start: also start from the previous multipliers, with a small barrier parameter
+  // (Ipopt's warm_start_init_point); otherwise only the primal point is reused.
+  bool warm_start_duals = true;
+};
+
+struct PrimalDual {
+  std::vector<double> x, z_l, z_u, lambda;
+  bool empty() const { return x.empty(); }
+};
+
+struct IpoptRun {
+  Status status = Status::kError;
+  std::string status_name;  // Ipopt's ApplicationReturnStatus name
+  int status_code = 0;
+  int iterations = -1;
+  double objective = 0.0;
+  PrimalDual solution;
+  int derivative_errors = -1;  // errors the derivative checker reported (-1: not run)
+  std::string checker_output;  // the checker's report, when it ran
+};
+
+// Solves under the process-wide Ipopt lock. `warm` (if not empty) is the starting iterate.
+IpoptRun runIpopt(Nlp& nlp, const IpoptSettings& settings, const PrimalDual& warm);
+
+}  // namespace tebench::ipopt_detail

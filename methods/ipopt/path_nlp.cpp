@@ -1,0 +1,299 @@
+// The path-coordinate (convex) transcription; see nlp.h and docs/method-ipopt.md.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "methods/ipopt/nlp.h"
+
+namespace tebench::ipopt_detail {
+
+namespace {
+constexpr double kInf = 2e19;  // beyond Ipopt's nlp_upper_bound_inf (1e19): no bound
+// The initial profile stays below this fraction of the maximum-velocity curve.
+constexpr double kInitialMvcFraction = 0.25;
+}  // namespace
+
+double safeAcceleration(const PathProblem& problem, int samples) {
+  const int n = problem.dof();
+  PathPoint p(n);
+  PathWorkspace ws(n);
+  double a = std::numeric_limits<double>::infinity();
+  double width = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= samples; ++k) {
+    problem.evaluate(problem.length() * k / samples, p, ws);
+    const AccelBounds ab = problem.accelBounds(p, 0.0);
+    a = std::min(a, std::min(ab.hi, -ab.lo));
+    width = std::min(width, ab.hi - ab.lo);
+  }
+  // With gravity, rest may admit only s'' of one sign somewhere; the initial point then need not
+  // be feasible (Ipopt does not require it), any positive scale will do.
+  if (a > 0.0 && std::isfinite(a)) return 0.5 * a;
+  if (width > 0.0 && std::isfinite(width)) return 0.25 * width;
+  return 1.0;
+}
+
+PathNlp::PathNlp(const PathProblem& problem, int intervals)
+    : N_(intervals), n_(problem.dof()), h_(problem.length() / intervals), sf_(problem.length()) {
+  const int n = n_, N = N_;
+  PathPoint p(n);
+  PathWorkspace ws(n);
+  s_.resize(N + 1);
+  b_max_.assign(N + 1, kInf);
+  std::vector<double> cap(N + 1);
+  MatrixXd M(n, N + 1), C(n, N + 1), G(n, N + 1);
+  const Limits& lim = problem.limits();
+  for (int k = 0; k <= N; ++k) {
+    s_[k] = (k == N) ? sf_ : k * h_;
+    problem.evaluate(s_[k], p, ws);
+    M.col(k) = p.m;
+    C.col(k) = p.c;
+    G.col(k) = p.g;
+    if (lim.velocity_max.size() != 0) {
+      for (int i = 0; i < n; ++i) {
+        const double dq = std::abs(p.dq[i]);
+        if (dq > 0.0) b_max_[k] = std::min(b_max_[k], std::pow(lim.velocity_max[i] / dq, 2));
+      }
+    }
+    cap[k] = kInitialMvcFraction * std::min(problem.mvcSquared(p), b_max_[k]);
+  }
+  tau_min_ = lim.tau_min;
+  tau_max_ = lim.tau_max;
+
+  const double inv2h = 1.0 / (2.0 * h_);
+  A00_.resize(n, N);
+  A01_.resize(n, N);
+  A10_.resize(n, N);
+  A11_.resize(n, N);
+  G0_.resize(n, N);
+  G1_.resize(n, N);
+  Mk0_.resize(n, N);
+  Mk1_.resize(n, N);
+  Q00_.resize(N);
+  Q01_.resize(N);
+  Q11_.resize(N);
+  for (int k = 0; k < N; ++k) {
+    A00_.col(k) = -M.col(k) * inv2h + C.col(k);
+    A01_.col(k) = M.col(k) * inv2h;
+    A10_.col(k) = -M.col(k + 1) * inv2h;
+    A11_.col(k) = M.col(k + 1) * inv2h + C.col(k + 1);
+    G0_.col(k) = G.col(k);
+    G1_.col(k) = G.col(k + 1);
+    Mk0_.col(k) = M.col(k);
+    Mk1_.col(k) = M.col(k + 1);
+    Q00_[k] = A00_.col(k).squaredNorm() + A10_.col(k).squaredNorm();
+    Q01_[k] = A00_.col(k).dot(A01_.col(k)) + A10_.col(k).dot(A11_.col(k));
+    Q11_[k] = A01_.col(k).squaredNorm() + A11_.col(k).squaredNorm();
+  }
+
+  // Jacobian: constant; row (2k+e) n + i depends on b_k and b_{k+1}.
+  for (int k = 0; k < N; ++k) {
+    for (int e = 0; e < 2; ++e) {
+      const MatrixXd& L = e == 0 ? A00_ : A10_;
+      const MatrixXd& R = e == 0 ? A01_ : A11_;
+      for (int i = 0; i < n; ++i) {
+        const int row = (2 * k + e) * n + i;
+        if (var(k) >= 0) {
+          jac_.row.push_back(row);
+          jac_.col.push_back(var(k));
+          jac_values_.push_back(L(i, k));
+        }
+        if (var(k + 1) >= 0) {
+          jac_.row.push_back(row);
+          jac_.col.push_back(var(k + 1));
+          jac_values_.push_back(R(i, k));
+        }
+      }
+    }
+  }
+  // Hessian: tridiagonal in b. Entries 0..N-2: diagonal; N-1..2N-4: (v+1, v).
+  for (int v = 0; v < N - 1; ++v) {
+    hess_.row.push_back(v);
+    hess_.col.push_back(v);
+  }
+  for (int v = 0; v + 1 < N - 1; ++v) {
+    hess_.row.push_back(v + 1);
+    hess_.col.push_back(v);
+  }
+
+  // Initial profile: constant safe acceleration forward and backward, under a fraction of the MVC.
+  const double a0 = safeAcceleration(problem, std::min(N, 1000));
+  b_init_.assign(N + 1, 0.0);
+  std::vector<double> back(N + 1, 0.0);
+  for (int k = 1; k <= N; ++k) b_init_[k] = std::min(b_init_[k - 1] + 2.0 * a0 * h_, cap[k]);
+  for (int k = N - 1; k >= 0; --k) back[k] = std::min(back[k + 1] + 2.0 * a0 * h_, cap[k]);
+  double b_scale = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    b_init_[k] = std::min(b_init_[k], back[k]);
+    b_scale = std::max(b_scale, b_init_[k]);
+  }
+  if (!(b_scale > 0.0)) b_scale = 2.0 * a0 * h_;
+  b_floor_ = kBFloorRel * b_scale;
+  for (int k = 1; k < N; ++k) b_init_[k] = std::max(b_init_[k], 1e3 * b_floor_);
+}
+
+void PathNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
+  for (int k = 1; k < N_; ++k) {
+    x_l[k - 1] = b_floor_;
+    x_u[k - 1] = b_max_[k];
+  }
+  for (int k = 0; k < N_; ++k) {
+    for (int i = 0; i < n_; ++i) {
+      const int r0 = 2 * k * n_ + i, r1 = (2 * k + 1) * n_ + i;
+      g_l[r0] = tau_min_[i] - G0_(i, k);
+      g_u[r0] = tau_max_[i] - G0_(i, k);
+      g_l[r1] = tau_min_[i] - G1_(i, k);
+      g_u[r1] = tau_max_[i] - G1_(i, k);
+    }
+  }
+}
+
+void PathNlp::initialPoint(double* x) const {
+  for (int k = 1; k < N_; ++k) x[k - 1] = b_init_[k];
+}
+
+bool PathNlp::objective(const double* x, double* f) {
+  double total = 0.0;
+  for (int k = 0; k < N_; ++k) {
+    const double b0 = b(x, k), b1 = b(x, k + 1);
+    if (b0 < 0.0 || b1 < 0.0) return false;
+    const double S = std::sqrt(b0) + std::sqrt(b1);
+    if (!(S > 0.0)) return false;
+    const double dt = 2.0 * h_ / S;
+    double Q = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double t0 = A00_(i, k) * b0 + A01_(i, k) * b1 + G0_(i, k);
+      const double t1 = A10_(i, k) * b0 + A11_(i, k) * b1 + G1_(i, k);
+      Q += 0.5 * (t0 * t0 + t1 * t1);
+    }
+    total += dt * (1.0 + eps2_ * Q);
+  }
+  *f = total;
+  return std::isfinite(total);
+}
+
+bool PathNlp::gradient(const double* x, double* grad) {
+  std::fill(grad, grad + numVariables(), 0.0);
+  for (int k = 0; k < N_; ++k) {
+    const double b0 = b(x, k), b1 = b(x, k + 1);
+    if (b0 < 0.0 || b1 < 0.0) return false;
+    const double r0 = std::sqrt(b0), r1 = std::sqrt(b1), S = r0 + r1;
+    if (!(S > 0.0)) return false;
+    const double dt = 2.0 * h_ / S;
+    double Q = 0.0, dQ0 = 0.0, dQ1 = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double t0 = A00_(i, k) * b0 + A01_(i, k) * b1 + G0_(i, k);
+      const double t1 = A10_(i, k) * b0 + A11_(i, k) * b1 + G1_(i, k);
+      Q += 0.5 * (t0 * t0 + t1 * t1);
+      dQ0 += t0 * A00_(i, k) + t1 * A10_(i, k);
+      dQ1 += t0 * A01_(i, k) + t1 * A11_(i, k);
+    }
+    const double L = 1.0 + eps2_ * Q;
+    if (var(k) >= 0) {
+      if (!(r0 > 0.0)) return false;
+      grad[var(k)] += -h_ / (S * S * r0) * L + eps2_ * dt * dQ0;
+    }
+    if (var(k + 1) >= 0) {
+      if (!(r1 > 0.0)) return false;
+      grad[var(k + 1)] += -h_ / (S * S * r1) * L + eps2_ * dt * dQ1;
+    }
+  }
+  return true;
+}
+
+bool PathNlp::constraints(const double* x, double* g) {
+  for (int k = 0; k < N_; ++k) {
+    const double b0 = b(x, k), b1 = b(x, k + 1);
+    for (int i = 0; i < n_; ++i) {
+      g[2 * k * n_ + i] = A00_(i, k) * b0 + A01_(i, k) * b1;
+      g[(2 * k + 1) * n_ + i] = A10_(i, k) * b0 + A11_(i, k) * b1;
+    }
+  }
+  return true;
+}
+
+bool PathNlp::jacobian(const double*, double* values) {
+  std::copy(jac_values_.begin(), jac_values_.end(), values);
+  return true;
+}
+
+bool PathNlp::hessian(const double* x, double obj_factor, const double*, double* values) {
+  std::fill(values, values + hess_.size(), 0.0);
+  const int off = N_ - 1;  // first off-diagonal entry
+  for (int k = 0; k < N_; ++k) {
+    const double b0 = b(x, k), b1 = b(x, k + 1);
+    if (b0 < 0.0 || b1 < 0.0) return false;
+    const double r0 = std::sqrt(b0), r1 = std::sqrt(b1), S = r0 + r1;
+    if (!(S > 0.0)) return false;
+    const double dt = 2.0 * h_ / S;
+    double Q = 0.0, dQ0 = 0.0, dQ1 = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double t0 = A00_(i, k) * b0 + A01_(i, k) * b1 + G0_(i, k);
+      const double t1 = A10_(i, k) * b0 + A11_(i, k) * b1 + G1_(i, k);
+      Q += 0.5 * (t0 * t0 + t1 * t1);
+      dQ0 += t0 * A00_(i, k) + t1 * A10_(i, k);
+      dQ1 += t0 * A01_(i, k) + t1 * A11_(i, k);
+    }
+    const double L = 1.0 + eps2_ * Q;
+    const double S2 = S * S, S3 = S2 * S;
+    const int v0 = var(k), v1 = var(k + 1);
+    double d0 = 0.0, d1 = 0.0;  // d dt / d b
+    if (v0 >= 0) {
+      if (!(r0 > 0.0)) return false;
+      d0 = -h_ / (S2 * r0);
+      const double dd = h_ * (1.0 / (S3 * b0) + 0.5 / (S2 * r0 * b0));
+      values[v0] += obj_factor * (dd * L + 2.0 * eps2_ * d0 * dQ0 + eps2_ * dt * Q00_[k]);
+    }
+    if (v1 >= 0) {
+      if (!(r1 > 0.0)) return false;
+      d1 = -h_ / (S2 * r1);
+      const double dd = h_ * (1.0 / (S3 * b1) + 0.5 / (S2 * r1 * b1));
+      values[v1] += obj_factor * (dd * L + 2.0 * eps2_ * d1 * dQ1 + eps2_ * dt * Q11_[k]);
+    }
+    if (v0 >= 0 && v1 >= 0) {
+      const double dd = h_ / (S3 * r0 * r1);
+      values[off + v0] +=
+          obj_factor * (dd * L + eps2_ * (d0 * dQ1 + d1 * dQ0) + eps2_ * dt * Q01_[k]);
+    }
+  }
+  return true;
+}
+
+double PathNlp::motionTime(const double* x) const {
+  double T = 0.0;
+  for (int k = 0; k < N_; ++k) T += 2.0 * h_ / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
+  return T;
+}
+
+void PathNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const {
+  s = s_;
+  sdot.resize(N_ + 1);
+  for (int k = 0; k <= N_; ++k) sdot[k] = std::sqrt(std::max(b(x, k), 0.0));
+}
+
+void PathNlp::multipliers(const double* x, const double* lambda, Details& details) const {
+  std::vector<double> ms(N_), mu1(N_, 0.0), mu2(N_, 0.0);
+  std::vector<std::vector<double>> raw(n_, std::vector<double>(N_, 0.0));
+  for (int k = 0; k < N_; ++k) {
+    ms[k] = 0.5 * (s_[k] + s_[k + 1]);
+    const double dt = 2.0 * h_ / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
+    for (int e = 0; e < 2; ++e) {
+      const MatrixXd& Mk = e == 0 ? Mk0_ : Mk1_;
+      for (int i = 0; i < n_; ++i) {
+        const double l = lambda[(2 * k + e) * n_ + i];
+        raw[i][k] += l;
+        // lambda (tau_i - tau_max) dt-density equals mu (u - u_max) with u - u_max = (tau_i -
+        // tau_max) / m_i: mu = lambda m_i / dt; the sign of lambda m_i tells upper from lower.
+        const double lm = l * Mk(i, k) / dt;
+        if (lm > 0.0) mu1[k] += lm;
+        else mu2[k] -= lm;
+      }
+    }
+  }
+  details.series["mu_s"] = ms;
+  details.series["mu1_upper"] = mu1;
+  details.series["mu2_lower"] = mu2;
+  for (int i = 0; i < n_; ++i) details.series["torque_multiplier_j" + std::to_string(i)] = raw[i];
+}
+
+}  // namespace tebench::ipopt_detail

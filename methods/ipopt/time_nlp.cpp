@@ -1,0 +1,314 @@
+// The time-domain Hermite-Simpson transcription; see nlp.h and docs/method-ipopt.md.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "methods/ipopt/nlp.h"
+
+namespace tebench::ipopt_detail {
+
+namespace {
+constexpr double kInf = 2e19;  // beyond Ipopt's nlp_upper_bound_inf (1e19): no bound
+// Bounds on T relative to the initial guess: wide enough never to bind at an optimum.
+constexpr double kTimeRangeLo = 1e-3, kTimeRangeHi = 1e3;
+// Points' entries in the Hessian (lower triangle): ss, vs, us, vv, uv, uu, Ts, Tv, Tu.
+constexpr int kHessPerPoint = 9;
+}  // namespace
+
+TimeNlp::TimeNlp(const PathProblem& problem, int segments)
+    : problem_(problem),
+      N_(segments),
+      n_(problem.dof()),
+      P_(2 * segments + 1),
+      sf_(problem.length()),
+      a_safe_(safeAcceleration(problem, 1000)),
+      tau_min_(problem.limits().tau_min),
+      tau_max_(problem.limits().tau_max),
+      x_cache_(3 * P_ + 1, 0.0),
+      M_(n_, P_), C_(n_, P_), G_(n_, P_), dM_(n_, P_), dC_(n_, P_), dG_(n_, P_),
+      d2M_(n_, P_), d2C_(n_, P_), d2G_(n_, P_),
+      p_(n_), pp_(n_), pm_(n_), ws_(n_), tau_(n_), ts_(n_), tv_(n_) {
+  const int T = Tidx();
+  for (int k = 0; k < N_; ++k) {
+    const int j0 = 2 * k, jm = j0 + 1, j1 = j0 + 2;
+    auto add = [&](int r, int c) {
+      jac_.row.push_back(r);
+      jac_.col.push_back(c);
+    };
+    const int r = 4 * k;
+    add(r, 3 * jm), add(r, 3 * j0), add(r, 3 * j1), add(r, 3 * j0 + 1), add(r, 3 * j1 + 1), add(r, T);
+    add(r + 1, 3 * jm + 1), add(r + 1, 3 * j0 + 1), add(r + 1, 3 * j1 + 1), add(r + 1, 3 * j0 + 2),
+        add(r + 1, 3 * j1 + 2), add(r + 1, T);
+    add(r + 2, 3 * j1), add(r + 2, 3 * j0), add(r + 2, 3 * j0 + 1), add(r + 2, 3 * jm + 1),
+        add(r + 2, 3 * j1 + 1), add(r + 2, T);
+    add(r + 3, 3 * j1 + 1), add(r + 3, 3 * j0 + 1), add(r + 3, 3 * j0 + 2), add(r + 3, 3 * jm + 2),
+        add(r + 3, 3 * j1 + 2), add(r + 3, T);
+  }
+  for (int j = 0; j < P_; ++j)
+    for (int i = 0; i < n_; ++i)
+      for (int c = 0; c < 3; ++c) {
+        jac_.row.push_back(4 * N_ + j * n_ + i);
+        jac_.col.push_back(3 * j + c);
+      }
+  for (int j = 0; j < P_; ++j) {
+    const int s = 3 * j, v = s + 1, u = s + 2;
+    const int rows[kHessPerPoint] = {s, v, u, v, u, u, T, T, T};
+    const int cols[kHessPerPoint] = {s, s, s, v, v, u, s, v, u};
+    for (int e = 0; e < kHessPerPoint; ++e) {
+      hess_.row.push_back(rows[e]);
+      hess_.col.push_back(cols[e]);
+    }
+  }
+}
+
+void TimeNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
+  for (int j = 0; j < P_; ++j) {
+    x_l[3 * j] = 0.0;
+    x_u[3 * j] = sf_;
+    x_l[3 * j + 1] = 0.0;
+    x_u[3 * j + 1] = kInf;
+    x_l[3 * j + 2] = -kInf;
+    x_u[3 * j + 2] = kInf;
+  }
+  x_u[0] = 0.0;                    // s_0 = 0
+  x_u[1] = 0.0;                    // v_0 = 0
+  x_l[3 * (P_ - 1)] = sf_;         // s_N = s_f
+  x_u[3 * (P_ - 1) + 1] = 0.0;     // v_N = 0
+  const double T0 = 2.0 * std::sqrt(sf_ / a_safe_);
+  x_l[Tidx()] = kTimeRangeLo * T0;
+  x_u[Tidx()] = kTimeRangeHi * T0;
+  for (int r = 0; r < 4 * N_; ++r) g_l[r] = g_u[r] = 0.0;
+  for (int j = 0; j < P_; ++j)
+    for (int i = 0; i < n_; ++i) {
+      g_l[4 * N_ + j * n_ + i] = tau_min_[i];
+      g_u[4 * N_ + j * n_ + i] = tau_max_[i];
+    }
+}
+
+void TimeNlp::initialPoint(double* x) const {
+  // Accelerate at a_safe to the middle, decelerate to the end (times T0/2 each).
+  const double T0 = 2.0 * std::sqrt(sf_ / a_safe_);
+  for (int j = 0; j < P_; ++j) {
+    const double t = T0 * j / (P_ - 1);
+    double s, v, u;
+    if (2.0 * t <= T0) {
+      s = 0.5 * a_safe_ * t * t, v = a_safe_ * t, u = a_safe_;
+    } else {
+      const double r = T0 - t;
+      s = sf_ - 0.5 * a_safe_ * r * r, v = a_safe_ * r, u = -a_safe_;
+    }
+    x[3 * j] = std::clamp(s, 0.0, sf_);
+    x[3 * j + 1] = std::max(v, 0.0);
+    x[3 * j + 2] = u;
+  }
+  x[0] = 0.0, x[1] = 0.0, x[3 * (P_ - 1)] = sf_, x[3 * (P_ - 1) + 1] = 0.0;
+  x[Tidx()] = T0;
+}
+
+bool TimeNlp::update(const double* x, bool second) {
+  const int nv = numVariables();
+  const bool same = cache_valid_ && std::memcmp(x, x_cache_.data(), sizeof(double) * nv) == 0;
+  if (same && (!second || cache_second_)) return true;
+  if (!same) {
+    for (int j = 0; j < P_; ++j) {
+      const double s = x[3 * j];
+      if (!std::isfinite(s) || s < 0.0 || s > sf_) return false;
+      problem_.evaluate(s, p_, ws_);
+      M_.col(j) = p_.m, C_.col(j) = p_.c, G_.col(j) = p_.g;
+      dM_.col(j) = p_.dm, dC_.col(j) = p_.dc, dG_.col(j) = p_.dg;
+    }
+    std::memcpy(x_cache_.data(), x, sizeof(double) * nv);
+    cache_valid_ = true;
+    cache_second_ = false;
+  }
+  if (second) {
+    const double d = kSecondDerivativeStepRel * sf_;
+    for (int j = 0; j < P_; ++j) {
+      // Central difference, shifted inside [0, s_f] at the ends.
+      const double sc = std::clamp(x[3 * j], d, sf_ - d);
+      problem_.evaluate(sc + d, pp_, ws_);
+      problem_.evaluate(sc - d, pm_, ws_);
+      d2M_.col(j) = (pp_.dm - pm_.dm) / (2.0 * d);
+      d2C_.col(j) = (pp_.dc - pm_.dc) / (2.0 * d);
+      d2G_.col(j) = (pp_.dg - pm_.dg) / (2.0 * d);
+    }
+    cache_second_ = true;
+  }
+  return true;
+}
+
+bool TimeNlp::objective(const double* x, double* f) {
+  if (!update(x, false)) return false;
+  const double T = x[Tidx()];
+  double e = 0.0;
+  for (int j = 0; j < P_; ++j) {
+    const double v = x[3 * j + 1], u = x[3 * j + 2];
+    tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
+    e += weight(j) * tau_.squaredNorm();
+  }
+  *f = T + eps2_ * T / (6.0 * N_) * e;
+  return std::isfinite(*f);
+}
+
+bool TimeNlp::gradient(const double* x, double* grad) {
+  if (!update(x, false)) return false;
+  const double T = x[Tidx()];
+  double e = 0.0;
+  for (int j = 0; j < P_; ++j) {
+    const double v = x[3 * j + 1], u = x[3 * j + 2];
+    tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
+    ts_ = dM_.col(j) * u + dC_.col(j) * (v * v) + dG_.col(j);
+    const double w = weight(j);
+    e += w * tau_.squaredNorm();
+    const double K = 2.0 * eps2_ * w * T / (6.0 * N_);
+    grad[3 * j] = K * tau_.dot(ts_);
+    grad[3 * j + 1] = K * 2.0 * v * tau_.dot(C_.col(j));
+    grad[3 * j + 2] = K * tau_.dot(M_.col(j));
+  }
+  grad[Tidx()] = 1.0 + eps2_ * e / (6.0 * N_);
+  return true;
+}
+
+bool TimeNlp::constraints(const double* x, double* g) {
+  if (!update(x, false)) return false;
+  const double T = x[Tidx()], h8 = T / (8.0 * N_), h6 = T / (6.0 * N_);
+  for (int k = 0; k < N_; ++k) {
+    const double* a = x + 3 * (2 * k);  // node 0: s, v, u; midpoint at a + 3, node 1 at a + 6
+    const double *m = a + 3, *c = a + 6;
+    g[4 * k] = m[0] - 0.5 * (a[0] + c[0]) - h8 * (a[1] - c[1]);
+    g[4 * k + 1] = m[1] - 0.5 * (a[1] + c[1]) - h8 * (a[2] - c[2]);
+    g[4 * k + 2] = c[0] - a[0] - h6 * (a[1] + 4.0 * m[1] + c[1]);
+    g[4 * k + 3] = c[1] - a[1] - h6 * (a[2] + 4.0 * m[2] + c[2]);
+  }
+  for (int j = 0; j < P_; ++j) {
+    const double v = x[3 * j + 1], u = x[3 * j + 2];
+    tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
+    for (int i = 0; i < n_; ++i) g[4 * N_ + j * n_ + i] = tau_[i];
+  }
+  return true;
+}
+
+bool TimeNlp::jacobian(const double* x, double* values) {
+  if (!update(x, false)) return false;
+  const double T = x[Tidx()], h8 = T / (8.0 * N_), h6 = T / (6.0 * N_);
+  double* out = values;
+  for (int k = 0; k < N_; ++k) {
+    const double* a = x + 3 * (2 * k);
+    const double *m = a + 3, *c = a + 6;
+    // order as in the constructor
+    *out++ = 1.0, *out++ = -0.5, *out++ = -0.5, *out++ = -h8, *out++ = h8;
+    *out++ = -(a[1] - c[1]) / (8.0 * N_);
+    *out++ = 1.0, *out++ = -0.5, *out++ = -0.5, *out++ = -h8, *out++ = h8;
+    *out++ = -(a[2] - c[2]) / (8.0 * N_);
+    *out++ = 1.0, *out++ = -1.0, *out++ = -h6, *out++ = -4.0 * h6, *out++ = -h6;
+    *out++ = -(a[1] + 4.0 * m[1] + c[1]) / (6.0 * N_);
+    *out++ = 1.0, *out++ = -1.0, *out++ = -h6, *out++ = -4.0 * h6, *out++ = -h6;
+    *out++ = -(a[2] + 4.0 * m[2] + c[2]) / (6.0 * N_);
+  }
+  for (int j = 0; j < P_; ++j) {
+    const double v = x[3 * j + 1], u = x[3 * j + 2];
+    for (int i = 0; i < n_; ++i) {
+      *out++ = dM_(i, j) * u + dC_(i, j) * v * v + dG_(i, j);
+      *out++ = 2.0 * C_(i, j) * v;
+      *out++ = M_(i, j);
+    }
+  }
+  return true;
+}
+
+bool TimeNlp::hessian(const double* x, double obj_factor, const double* lambda, double* values) {
+  if (!update(x, true)) return false;
+  const double T = x[Tidx()];
+  std::fill(values, values + hess_.size(), 0.0);
+  for (int j = 0; j < P_; ++j) {
+    const double v = x[3 * j + 1], u = x[3 * j + 2];
+    const double alpha = eps2_ * weight(j) / (6.0 * N_);
+    const double K = 2.0 * alpha * T * obj_factor;
+    tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
+    ts_ = dM_.col(j) * u + dC_.col(j) * (v * v) + dG_.col(j);
+    tv_ = 2.0 * v * C_.col(j);
+    double* H = values + kHessPerPoint * j;
+    // Gauss-Newton part of the cost, K J^T J with J = [ts tv m]
+    H[0] += K * ts_.squaredNorm();
+    H[1] += K * tv_.dot(ts_);
+    H[2] += K * M_.col(j).dot(ts_);
+    H[3] += K * tv_.squaredNorm();
+    H[4] += K * M_.col(j).dot(tv_);
+    H[5] += K * M_.col(j).squaredNorm();
+    // second derivatives of tau_i weighted by K tau_i (cost) + lambda (torque rows)
+    for (int i = 0; i < n_; ++i) {
+      const double w = K * tau_[i] + lambda[4 * N_ + j * n_ + i];
+      H[0] += w * (d2M_(i, j) * u + d2C_(i, j) * v * v + d2G_(i, j));
+      H[1] += w * 2.0 * dC_(i, j) * v;
+      H[2] += w * dM_(i, j);
+      H[3] += w * 2.0 * C_(i, j);
+    }
+    // d^2 / dT dx of the cost
+    const double KT = 2.0 * alpha * obj_factor;
+    H[6] += KT * tau_.dot(ts_);
+    H[7] += KT * tau_.dot(tv_);
+    H[8] += KT * tau_.dot(M_.col(j));
+  }
+  // Collocation rows are bilinear in T and (v, u).
+  const double i8 = 1.0 / (8.0 * N_), i6 = 1.0 / (6.0 * N_);
+  for (int k = 0; k < N_; ++k) {
+    const int j0 = 2 * k, jm = j0 + 1, j1 = j0 + 2;
+    const double l1 = lambda[4 * k], l2 = lambda[4 * k + 1], l3 = lambda[4 * k + 2],
+                 l4 = lambda[4 * k + 3];
+    double* H0 = values + kHessPerPoint * j0;
+    double* Hm = values + kHessPerPoint * jm;
+    double* H1 = values + kHessPerPoint * j1;
+    H0[7] += -l1 * i8 - l3 * i6;
+    H1[7] += l1 * i8 - l3 * i6;
+    Hm[7] += -4.0 * l3 * i6;
+    H0[8] += -l2 * i8 - l4 * i6;
+    H1[8] += l2 * i8 - l4 * i6;
+    Hm[8] += -4.0 * l4 * i6;
+  }
+  return true;
+}
+
+void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const {
+  s.clear();
+  sdot.clear();
+  // Relative spacing under which a collocation point repeats the previous one in s (the evaluator
+  // needs s strictly increasing).
+  constexpr double kMinSpacingRel = 1e-12;
+  for (int j = 0; j < P_; ++j) {
+    double sj = x[3 * j];
+    const double vj = std::max(x[3 * j + 1], 0.0);
+    if (j == P_ - 1) {
+      sj = sf_;
+      while (!s.empty() && s.back() >= sf_ - kMinSpacingRel * sf_) s.pop_back(), sdot.pop_back();
+    } else if (!s.empty() && sj <= s.back() + kMinSpacingRel * sf_) {
+      continue;
+    }
+    s.push_back(j == 0 ? 0.0 : sj);
+    sdot.push_back(j == 0 || j == P_ - 1 ? 0.0 : vj);
+  }
+}
+
+void TimeNlp::multipliers(const double* x, const double* lambda, Details& details) {
+  if (!update(x, false)) return;
+  std::vector<double> ms(P_), mu1(P_, 0.0), mu2(P_, 0.0);
+  std::vector<std::vector<double>> raw(n_, std::vector<double>(P_, 0.0));
+  const double T = x[Tidx()];
+  for (int j = 0; j < P_; ++j) {
+    ms[j] = x[3 * j];
+    const double dt = T * weight(j) / (6.0 * N_);  // Simpson weight of point j in time
+    for (int i = 0; i < n_; ++i) {
+      const double l = lambda[4 * N_ + j * n_ + i];
+      raw[i][j] = l;
+      const double lm = l * M_(i, j) / dt;  // see PathNlp::multipliers
+      if (lm > 0.0) mu1[j] += lm;
+      else mu2[j] -= lm;
+    }
+  }
+  details.series["mu_s"] = ms;
+  details.series["mu1_upper"] = mu1;
+  details.series["mu2_lower"] = mu2;
+  for (int i = 0; i < n_; ++i) details.series["torque_multiplier_j" + std::to_string(i)] = raw[i];
+}
+
+}  // namespace tebench::ipopt_detail
