@@ -1,0 +1,510 @@
+#include "methods/dp/dp.h"
+
+#include <algorithm>
+#include <atomic>
+#include <barrier>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <sstream>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+namespace tebench {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Admissibility slack on every torque limit, relative to the limit's range tau_max - tau_min.
+// Transitions exactly on a bound (the bang arcs along the grid top, which the envelope pass puts
+// there by construction) must not be lost to rounding. 1e-9 is far above the ~1e-15 relative
+// rounding of the band computation and far below any accuracy the grid can deliver; it is also
+// the largest torque violation the method allows at the stages (see docs/method-dp.md).
+constexpr double kTorqueSlack = 1e-9;
+// Relative tolerance with which a vertex of the envelope LP must satisfy the other constraints:
+// rounding of a 2x2 solve, well under kTorqueSlack so that the grid top lies inside the band.
+constexpr double kVertexTolerance = 1e-12;
+// Two constraint lines of the envelope LP with |det| below this (relative) count as parallel.
+constexpr double kParallelTolerance = 1e-14;
+// Stand-in for an unbounded maximum-velocity curve (a point mass without velocity limits) in the
+// envelope LP. An envelope that reaches it means that the limits do not bound s'.
+constexpr double kHugeB = 1e30;
+// Largest grid accepted (nodes N_s * N_v): the policy takes 4 bytes a node, 1.6 GB here.
+constexpr long long kMaxGridNodes = 400'000'000;
+// Rows of one stage handed to a worker at a time (dynamic split inside a stage).
+constexpr int kMinBlock = 16;
+
+struct HalfPlane {
+  double ax, ay, r;  // ax x + ay y <= r
+};
+
+// Maximises cx x + cy y over {ax x + ay y <= r for every half-plane} by enumerating the vertices
+// (the polygon is bounded by box constraints). False when the polygon is empty.
+bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, double* by) {
+  bool found = false;
+  double best = -kInf;
+  for (size_t p = 0; p < hp.size(); ++p) {
+    for (size_t q = p + 1; q < hp.size(); ++q) {
+      const HalfPlane& u = hp[p];
+      const HalfPlane& v = hp[q];
+      const double det = u.ax * v.ay - u.ay * v.ax;
+      const double scale = (std::abs(u.ax) + std::abs(u.ay)) * (std::abs(v.ax) + std::abs(v.ay));
+      if (!(std::abs(det) > kParallelTolerance * scale)) continue;
+      const double x = (u.r * v.ay - u.ay * v.r) / det;
+      const double y = (u.ax * v.r - u.r * v.ax) / det;
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      bool ok = true;
+      for (const HalfPlane& w : hp) {
+        const double sc = std::abs(w.ax * x) + std::abs(w.ay * y) + std::abs(w.r);
+        if (w.ax * x + w.ay * y - w.r > kVertexTolerance * sc) {
+          ok = false;
+          break;
+        }
+      }
+      if (!ok) continue;
+      const double val = cx * x + cy * y;
+      if (!found || val > best) {
+        found = true;
+        best = val;
+        *bx = x;
+        *by = y;
+      }
+    }
+  }
+  return found;
+}
+
+// Everything the recursion reads, computed once per solve.
+struct Grid {
+  int n = 0, Ns = 0, Nv = 0;
+  double h = 0.0, inv2h = 0.0;
+  std::vector<double> s;           // stage positions, Ns + 1
+  std::vector<double> M, C, G;     // m, c, g at the stages, (Ns + 1) * n
+  std::vector<double> A2;          // per interval k: m_{k+1} / (2h) + c_{k+1}, Ns * n
+  // Per stage: ||m a + c b + g||^2 = mm a^2 + 2 a (mc b + mg) + cc b^2 + 2 cg b + gg.
+  std::vector<double> mm, mc, mg, cc, cg, gg;
+  std::vector<double> lo, hi;      // torque limits widened by kTorqueSlack, n
+  std::vector<double> mvc;         // b_mvc at the stages (kHugeB when unbounded)
+  std::vector<double> top, sqrt_top;  // grid top U_k and sqrt(U_k), Ns + 1
+  std::vector<double> frac, sqrt_frac;  // i / (Nv - 1) and its root, Nv
+  int rows(int k) const { return top[k] > 0.0 ? Nv : 1; }
+  double b(int k, int i) const { return top[k] * frac[i]; }
+  double sdot(int k, int i) const { return sqrt_top[k] * sqrt_frac[i]; }
+};
+
+// Fills the stage data; returns "" or why the problem cannot be gridded.
+std::string buildGrid(const PathProblem& problem, const DpOptions& opt, Grid& g) {
+  const int n = problem.dof(), Ns = opt.stages, Nv = opt.velocity_points;
+  const size_t un = static_cast<size_t>(n);
+  g.n = n;
+  g.Ns = Ns;
+  g.Nv = Nv;
+  g.h = problem.length() / Ns;
+  g.inv2h = 1.0 / (2.0 * g.h);
+  const size_t nodes = static_cast<size_t>(Ns) + 1;
+  g.s.resize(nodes);
+  g.M.resize(nodes * un);
+  g.C.resize(nodes * un);
+  g.G.resize(nodes * un);
+  g.A2.resize(static_cast<size_t>(Ns) * un);
+  for (auto* v : {&g.mm, &g.mc, &g.mg, &g.cc, &g.cg, &g.gg, &g.mvc, &g.top, &g.sqrt_top}) v->resize(nodes);
+  g.lo.resize(un);
+  g.hi.resize(un);
+  const Limits& lim = problem.limits();
+  for (int l = 0; l < n; ++l) {
+    const double slack = kTorqueSlack * (lim.tau_max[l] - lim.tau_min[l]);
+    g.lo[l] = lim.tau_min[l] - slack;
+    g.hi[l] = lim.tau_max[l] + slack;
+  }
+  PathPoint p(n);
+  PathWorkspace ws(n);
+  for (int k = 0; k <= Ns; ++k) {
+    g.s[k] = (k == Ns) ? problem.length() : k * g.h;
+    problem.evaluate(g.s[k], p, ws);
+    const size_t o = static_cast<size_t>(k) * un;
+    for (int l = 0; l < n; ++l) {
+      g.M[o + l] = p.m[l];
+      g.C[o + l] = p.c[l];
+      g.G[o + l] = p.g[l];
+    }
+    g.mm[k] = p.m.squaredNorm();
+    g.mc[k] = p.m.dot(p.c);
+    g.mg[k] = p.m.dot(p.g);
+    g.cc[k] = p.c.squaredNorm();
+    g.cg[k] = p.c.dot(p.g);
+    g.gg[k] = p.g.squaredNorm();
+    const double mvc = problem.mvcSquared(p);
+    g.mvc[k] = std::isfinite(mvc) ? std::min(mvc, kHugeB) : kHugeB;
+  }
+  for (int k = 0; k < Ns; ++k)
+    for (int l = 0; l < n; ++l)
+      g.A2[static_cast<size_t>(k) * un + l] =
+          g.M[(static_cast<size_t>(k) + 1) * un + l] * g.inv2h + g.C[(static_cast<size_t>(k) + 1) * un + l];
+  g.frac.resize(static_cast<size_t>(Nv));
+  g.sqrt_frac.resize(static_cast<size_t>(Nv));
+  for (int i = 0; i < Nv; ++i) {
+    g.frac[i] = (i == Nv - 1) ? 1.0 : static_cast<double>(i) / (Nv - 1);
+    g.sqrt_frac[i] = std::sqrt(g.frac[i]);
+  }
+
+  // Grid top: the upper envelope of the states that lie on some admissible path, computed with
+  // the same transition rule as the recursion (exact limits), as a 2-variable LP per interval:
+  // forward from (0, 0), then backward from (s_f, 0) inside the forward envelope.
+  std::vector<HalfPlane> hp;
+  hp.reserve(4 * un + 4);
+  auto constraints = [&](int k, double xcap, double ycap) {
+    hp.clear();
+    const size_t o0 = static_cast<size_t>(k) * un, o1 = o0 + un;
+    for (int l = 0; l < n; ++l) {
+      // node k:   tau = m_k (y - x)/(2h) + c_k x + g_k
+      const double ay0 = g.M[o0 + l] * g.inv2h, ax0 = g.C[o0 + l] - g.M[o0 + l] * g.inv2h;
+      hp.push_back({ax0, ay0, lim.tau_max[l] - g.G[o0 + l]});
+      hp.push_back({-ax0, -ay0, g.G[o0 + l] - lim.tau_min[l]});
+      // node k+1: tau = (m_{k+1}/(2h) + c_{k+1}) y - m_{k+1} x/(2h) + g_{k+1}
+      const double ay1 = g.A2[o0 + l], ax1 = -g.M[o1 + l] * g.inv2h;
+      hp.push_back({ax1, ay1, lim.tau_max[l] - g.G[o1 + l]});
+      hp.push_back({-ax1, -ay1, g.G[o1 + l] - lim.tau_min[l]});
+    }
+    hp.push_back({1.0, 0.0, xcap});
+    hp.push_back({-1.0, 0.0, 0.0});
+    hp.push_back({0.0, 1.0, ycap});
+    hp.push_back({0.0, -1.0, 0.0});
+  };
+  std::vector<double> fwd(nodes, 0.0);
+  double x = 0.0, y = 0.0;
+  for (int k = 0; k < Ns; ++k) {
+    constraints(k, fwd[k], g.mvc[k + 1]);
+    if (!lpMax(hp, 0.0, 1.0, &x, &y)) {
+      std::ostringstream os;
+      os << "no constant-s'' transition from the states reachable at s = " << g.s[k]
+         << " to s = " << g.s[k + 1] << " satisfies the torque limits (N_s = " << Ns << ")";
+      return os.str();
+    }
+    if (y >= 0.5 * kHugeB) return "the limits do not bound s' (the maximum-velocity curve is unbounded and so is the reachable set)";
+    fwd[k + 1] = std::max(y, 0.0);
+  }
+  g.top[Ns] = 0.0;
+  for (int k = Ns - 1; k >= 0; --k) {
+    constraints(k, fwd[k], g.top[k + 1]);
+    if (!lpMax(hp, 1.0, 0.0, &x, &y)) {
+      std::ostringstream os;
+      os << "no admissible path from s = " << g.s[k] << " reaches the rest state at s_f (N_s = " << Ns << ")";
+      return os.str();
+    }
+    g.top[k] = std::clamp(x, 0.0, fwd[k]);
+  }
+  for (size_t k = 0; k < nodes; ++k) g.sqrt_top[k] = std::sqrt(g.top[k]);
+  return "";
+}
+
+struct alignas(64) WorkerStats {
+  long long transitions = 0;
+};
+
+// The recursion's work for rows [i0, i1) of stage k: best successor and cost-to-go.
+struct StageKernel {
+  const Grid& g;
+  double eps2;
+  void run(int k, int i0, int i1, const double* vnext, double* vcur, int32_t* policy,
+           WorkerStats& stats) const {
+    const int n = g.n;
+    const size_t o0 = static_cast<size_t>(k) * n, o1 = o0 + n;
+    const double* m0 = &g.M[o0];
+    const double* c0 = &g.C[o0];
+    const double* g0 = &g.G[o0];
+    const double* m1 = &g.M[o1];
+    const double* g1 = &g.G[o1];
+    const double* a2 = &g.A2[o0];
+    const double twoh = 2.0 * g.h, inv2h = g.inv2h;
+    const double U1 = g.top[k + 1], sU1 = g.sqrt_top[k + 1];
+    const int rows1 = g.rows(k + 1);
+    const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
+    const double mm0 = g.mm[k], mm1 = g.mm[k + 1];
+    const double mc1 = g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], cg1 = g.cg[k + 1], gg1 = g.gg[k + 1];
+    long long count = 0;
+    for (int i = i0; i < i1; ++i) {
+      const double x = g.b(k, i), sx = g.sdot(k, i);
+      // Band of admissible s'' from the torque limits at node k ...
+      double alo = -kInf, ahi = kInf;
+      bool empty = false;
+      for (int l = 0; l < n; ++l) {
+        const double r = c0[l] * x + g0[l], m = m0[l];
+        if (m > 0.0) {
+          alo = std::max(alo, (g.lo[l] - r) / m);
+          ahi = std::min(ahi, (g.hi[l] - r) / m);
+        } else if (m < 0.0) {
+          alo = std::max(alo, (g.hi[l] - r) / m);
+          ahi = std::min(ahi, (g.lo[l] - r) / m);
+        } else if (r < g.lo[l] || r > g.hi[l]) {
+          empty = true;
+        }
+      }
+      double ylo = std::max(0.0, x + twoh * alo), yhi = std::min(U1, x + twoh * ahi);
+      // ... and at node k+1, where tau = A2 y + (g_{k+1} - m_{k+1} x / (2h)) is linear in y.
+      for (int l = 0; l < n; ++l) {
+        const double alpha = a2[l], beta = g1[l] - m1[l] * x * inv2h;
+        if (alpha > 0.0) {
+          ylo = std::max(ylo, (g.lo[l] - beta) / alpha);
+          yhi = std::min(yhi, (g.hi[l] - beta) / alpha);
+        } else if (alpha < 0.0) {
+          ylo = std::max(ylo, (g.hi[l] - beta) / alpha);
+          yhi = std::min(yhi, (g.lo[l] - beta) / alpha);
+        } else if (beta < g.lo[l] || beta > g.hi[l]) {
+          empty = true;
+        }
+      }
+      double best = kInf;
+      int32_t arg = -1;
+      if (!empty && ylo <= yhi) {
+        int jlo = (ylo <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo * inv_step1, 1e9)));
+        const int jhi = (yhi >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi * inv_step1));
+        if (x == 0.0) jlo = std::max(jlo, 1);  // b = 0 at both ends: the path would stop
+        // ||tau_k||^2 = mm0 a^2 + p1 a + p0 with this row's b = x
+        const double p1 = 2.0 * (g.mc[k] * x + g.mg[k]);
+        const double p0 = (g.cc[k] * x + 2.0 * g.cg[k]) * x + g.gg[k];
+        for (int j = jlo; j <= jhi && j < rows1; ++j) {
+          const double y = U1 * g.frac[j];
+          const double a = (y - x) * inv2h;
+          const double dt = twoh / (sx + sU1 * g.sqrt_frac[j]);
+          const double e0 = (mm0 * a + p1) * a + p0;
+          const double e1 = (mm1 * a + 2.0 * (mc1 * y + mg1)) * a + (cc1 * y + 2.0 * cg1) * y + gg1;
+          // trapezoid in time of 1 + eps2 ||tau||^2 over the transition
+          const double cost = dt * (1.0 + 0.5 * eps2 * std::max(e0 + e1, 0.0)) + vnext[j];
+          if (cost < best) {
+            best = cost;
+            arg = j;
+          }
+        }
+        if (jhi >= jlo) count += std::min(jhi, rows1 - 1) - jlo + 1;
+      }
+      vcur[i] = best;
+      policy[i] = arg;
+    }
+    stats.transitions += count;
+  }
+};
+
+std::string gridName(const DpOptions& o) {
+  return "N_s = " + std::to_string(o.stages) + " intervals x N_v = " + std::to_string(o.velocity_points) +
+         " velocity points";
+}
+
+int resolveThreads(int requested) {
+  if (requested > 0) return requested;
+  const unsigned hc = std::thread::hardware_concurrency();
+  return hc == 0 ? 1 : static_cast<int>(hc);
+}
+
+class DpMethod : public Method {
+ public:
+  explicit DpMethod(DpOptions o) : options_(o) {}
+  std::string name() const override { return "dp"; }
+  Solution solve(const PathProblem& problem, double eps2) override { return solveDp(problem, eps2, options_); }
+
+ private:
+  DpOptions options_;
+};
+
+Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt) {
+  const Stopwatch clock;
+  Grid g;
+  const std::string why = buildGrid(problem, opt, g);
+  if (!why.empty()) {
+    Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
+    sol.solve_time_s = clock.seconds();
+    return sol;
+  }
+  const double envelope_time = clock.seconds();
+  const int Ns = opt.stages, Nv = opt.velocity_points;
+  const size_t uNv = static_cast<size_t>(Nv);
+  std::vector<int32_t> policy(static_cast<size_t>(Ns) * uNv, -1);
+  std::vector<double> va(uNv, kInf), vb(uNv, kInf);
+  double* vnext = va.data();
+  double* vcur = vb.data();
+  vnext[0] = 0.0;  // cost-to-go at (s_f, b = 0)
+
+  const int T = resolveThreads(opt.threads);
+  std::vector<WorkerStats> stats(static_cast<size_t>(T));
+  const StageKernel kernel{g, eps2};
+  int stage = Ns - 1;
+  bool stop = false;
+  std::atomic<int> next_block{0};
+  auto finish_stage = [&]() noexcept {
+    std::swap(vnext, vcur);
+    --stage;
+    next_block.store(0, std::memory_order_relaxed);
+    if (stage >= 0 && clock.seconds() > opt.time_limit_s) stop = true;
+  };
+  // Workers start behind a gate so that the barrier counts exactly the threads that exist.
+  std::mutex gate_mutex;
+  std::condition_variable gate_cv;
+  bool gate_open = false;
+  std::unique_ptr<std::barrier<decltype(finish_stage)>> sync;
+  auto work = [&](int t) {
+    {
+      std::unique_lock<std::mutex> lock(gate_mutex);
+      gate_cv.wait(lock, [&] { return gate_open; });
+    }
+    if (!sync) return;
+    for (;;) {
+      const int k = stage;
+      if (k < 0 || stop) return;
+      const int rows = g.rows(k);
+      const int block = std::max(kMinBlock, rows / (4 * T));
+      for (;;) {
+        const int i0 = next_block.fetch_add(1, std::memory_order_relaxed) * block;
+        if (i0 >= rows) break;
+        kernel.run(k, i0, std::min(i0 + block, rows), vnext, vcur, &policy[static_cast<size_t>(k) * uNv],
+                   stats[static_cast<size_t>(t)]);
+      }
+      sync->arrive_and_wait();
+    }
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(static_cast<size_t>(T) - 1);
+  for (int t = 1; t < T; ++t) {
+    try {
+      workers.emplace_back(work, t);
+    } catch (const std::system_error&) {
+      break;  // run with the threads that could be started
+    }
+  }
+  const int used = static_cast<int>(workers.size()) + 1;
+  auto open_gate = [&] {
+    {
+      std::lock_guard<std::mutex> lock(gate_mutex);
+      gate_open = true;
+    }
+    gate_cv.notify_all();
+  };
+  try {
+    sync = std::make_unique<std::barrier<decltype(finish_stage)>>(used, finish_stage);
+  } catch (...) {
+    open_gate();  // sync stays empty: the workers return at once
+    for (auto& w : workers) w.join();
+    throw;
+  }
+  open_gate();
+  work(0);
+  for (auto& w : workers) w.join();
+  const double recursion_time = clock.seconds() - envelope_time;
+
+  long long transitions = 0;
+  for (const auto& st : stats) transitions += st.transitions;
+  Solution sol;
+  auto& num = sol.details.numbers;
+  num["stages"] = Ns;
+  num["velocity_points"] = Nv;
+  num["threads"] = used;
+  num["transitions"] = static_cast<double>(transitions);
+  num["policy_bytes"] = static_cast<double>(policy.size() * sizeof(int32_t));
+  num["envelope_time_s"] = envelope_time;
+  num["recursion_time_s"] = recursion_time;
+  sol.details.series["grid_top_sdot"] = g.sqrt_top;
+  if (stop) {
+    std::ostringstream os;
+    os << "dp (" << gridName(opt) << ") on " << problem.name() << ": time limit " << opt.time_limit_s
+       << " s reached with " << stage + 1 << " of " << Ns << " stages left";
+    sol.status = Status::kTimeLimit;
+    sol.message = os.str();
+    sol.solve_time_s = clock.seconds();
+    return sol;
+  }
+  // After the last stage the swap left V_0 in vnext.
+  const double v0 = vnext[0];
+  if (!std::isfinite(v0)) {
+    sol.status = Status::kInfeasible;
+    sol.message = "dp (" + gridName(opt) + ") on " + problem.name() +
+                  ": the grid is too coarse to hold any admissible path from rest to rest (refine it)";
+    sol.solve_time_s = clock.seconds();
+    return sol;
+  }
+  // Forward extraction from (0, 0).
+  sol.s = g.s;
+  sol.sdot.resize(g.s.size());
+  int i = 0;
+  double T_motion = 0.0;
+  for (int k = 0; k <= Ns; ++k) {
+    sol.sdot[k] = g.sdot(k, i);
+    if (k == Ns) break;
+    const int j = policy[static_cast<size_t>(k) * uNv + static_cast<size_t>(i)];
+    T_motion += 2.0 * g.h / (g.sdot(k, i) + g.sdot(k + 1, j));
+    i = j;
+  }
+  sol.status = Status::kSolved;
+  sol.message = "dp (" + gridName(opt) + "): optimal on the grid";
+  sol.motion_time = T_motion;
+  sol.cost = v0;
+  sol.iterations = Ns;
+  num["mean_band_width"] = static_cast<double>(transitions) / (static_cast<double>(Ns) * Nv);
+  sol.solve_time_s = clock.seconds();
+  return sol;
+}
+
+}  // namespace
+
+std::string DpOptions::validate() const {
+  std::ostringstream os;
+  if (stages < 1) os << "stages = " << stages << " must be at least 1";
+  else if (velocity_points < 2) os << "velocity_points = " << velocity_points << " must be at least 2";
+  else if (static_cast<long long>(stages) * velocity_points > kMaxGridNodes)
+    os << "stages x velocity_points = " << stages << " x " << velocity_points << " exceeds " << kMaxGridNodes
+       << " grid nodes";
+  else if (threads < 0 || threads > 256) os << "threads = " << threads << " must lie in [0, 256]";
+  else if (!(time_limit_s > 0.0)) os << "time_limit_s = " << time_limit_s << " must be positive";
+  return os.str();
+}
+
+Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& options) {
+  const std::string why = options.validate();
+  if (!why.empty()) throw InputError("method 'dp': " + why);
+  if (!(eps2 >= 0.0) || !std::isfinite(eps2)) {
+    std::ostringstream os;
+    os << "method 'dp': eps2 = " << eps2 << " must be finite and >= 0";
+    throw InputError(os.str());
+  }
+  try {
+    return solveImpl(problem, eps2, options);
+  } catch (const std::bad_alloc&) {
+    return failedSolution(Status::kError, "dp (" + gridName(options) + ") on " + problem.name() +
+                                              ": out of memory for the grid");
+  } catch (const std::system_error& e) {
+    return failedSolution(Status::kError, std::string("dp: ") + e.what());
+  }
+}
+
+MethodInfo dpMethodInfo() {
+  MethodInfo info;
+  info.name = "dp";
+  info.summary =
+      "dynamic programming on a (s, s'^2) grid with constant-s'' transitions (Shin & McKay 1986); "
+      "optimal on the grid, threads inside each stage";
+  const DpOptions d;
+  info.options = {
+      {"stages", std::to_string(d.stages), "N_s: intervals in s"},
+      {"velocity_points", std::to_string(d.velocity_points),
+       "N_v: points of the b = s'^2 grid per stage, from 0 to the reachable envelope"},
+      {"threads", "0", "worker threads inside a stage; 0: all cores (hardware_concurrency)"},
+      {"time_limit_s", "600", "wall-clock limit of one solve (status time_limit)"},
+  };
+  info.make = [](const OptionMap& options) -> std::unique_ptr<Method> {
+    OptionReader r(options, "dp");
+    DpOptions o;
+    o.stages = r.getInt("stages", o.stages, 1, 1'000'000);
+    o.velocity_points = r.getInt("velocity_points", o.velocity_points, 2, 1'000'000);
+    o.threads = r.getInt("threads", o.threads, 0, 256);
+    o.time_limit_s = r.getDouble("time_limit_s", o.time_limit_s, 1e-6, 1e9);
+    r.finish();
+    const std::string why = o.validate();
+    if (!why.empty()) throw InputError("method 'dp': " + why);
+    return std::make_unique<DpMethod>(o);
+  };
+  return info;
+}
+
+}  // namespace tebench

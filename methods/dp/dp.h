@@ -1,0 +1,27 @@
+// Dynamic programming over the phase-plane grid (Shin & McKay 1986, Singh & Leu 1987,
+// Pfeiffer & Johanni 1987): stages in s, a grid in b = s'^2 per stage, constant-s'' transitions
+// between neighbouring stages, backward recursion for the cost-to-go, forward extraction.
+// See docs/method-dp.md.
+#pragma once
+
+#include "methods/common/method.h"
+
+namespace tebench {
+
+struct DpOptions {
+  int stages = 400;           // N_s: intervals in s (N_s + 1 stages including both ends)
+  int velocity_points = 400;  // N_v: grid points in b per stage, from b = 0 to the grid top
+  int threads = 0;            // workers inside a stage; 0: std::thread::hardware_concurrency()
+  double time_limit_s = 600;  // wall clock; exceeded -> Status::kTimeLimit
+
+  // "" when the options are usable, else the reason (naming the offending value).
+  std::string validate() const;
+};
+
+// Solves the problem for one eps2 >= 0. Throws InputError for invalid options or eps2; every
+// algorithmic outcome (infeasible grid, time limit, out of memory) is a Status.
+Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& options);
+
+MethodInfo dpMethodInfo();
+
+}  // namespace tebench
