@@ -1,0 +1,836 @@
+#include "methods/bangbang/bangbang.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+namespace tebench {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A joint's torque may pass its limit by this much (relative to |limit|, absolute 1e-300 floor)
+// before the root function reports it. It keeps a constraint that has just stopped being active
+// (or the partner constraint at a switching point, where both are exactly at their limits) from
+// re-triggering on rounding noise; the resulting violation and motion-time change are ~1e-12
+// relative, far below any tolerance a test or benchmark uses.
+constexpr double kTorqueRootSlack = 1e-12;
+// Bisection on F(s) for switching points stops at this width, relative to s_f.
+constexpr double kBisectRelTol = 1e-13;
+// One-sided MVC values at a kink or path breakpoint are taken this far (relative to s_f) from it.
+constexpr double kSideRelStep = 1e-11;
+// Two candidate switching points closer than this (relative to s_f) are the same point.
+constexpr double kSameRelS = 1e-9;
+// |m_i| below this (relative to max_j |m_j|) is a zero-inertia joint (as PathProblem does).
+constexpr double kZeroInertiaRelTol = PathProblem::kZeroInertiaRelTol;
+// Integration steps of one arc before it is declared a failure.
+constexpr long kMaxStepsPerArc = 2000000;
+// Constraint switches within one arc before it is declared a failure (chattering).
+constexpr int kMaxSwitchesPerArc = 10000;
+
+enum class SwitchType { kTangent = 0, kDiscontinuous = 1, kZeroInertia = 2 };
+const char* toString(SwitchType t) {
+  switch (t) {
+    case SwitchType::kTangent: return "tangent";
+    case SwitchType::kDiscontinuous: return "discontinuous";
+    case SwitchType::kZeroInertia: return "zero-inertia";
+  }
+  return "?";
+}
+
+// The active torque constraint of an arc: s'' = (tau_lim - c_j b - g_j) / m_j.
+struct Constraint {
+  int joint = -1;
+  double tau_lim = 0.0;
+};
+
+// A sample of a phase-plane curve, s increasing along a Curve. al, ar: s'' just left and right of
+// the sample (they differ at junctions); seg: the constraint active on [this sample, next sample];
+// t: time along the curve.
+struct Node {
+  double s, b, al, ar, t;
+  Constraint seg;
+  bool junction;
+};
+using Curve = std::vector<Node>;
+
+// Index k with c[k].s <= s < c[k+1].s (clamped to the valid interval range).
+size_t findInterval(const Curve& c, double s) {
+  size_t lo = 0, hi = c.size() - 1;
+  while (hi - lo > 1) {
+    const size_t mid = (lo + hi) / 2;
+    if (c[mid].s <= s) lo = mid; else hi = mid;
+  }
+  return lo;
+}
+
+// b(s) on a curve: cubic Hermite per interval with db/ds = 2 s'' at its ends (C1 inside, exact at
+// the samples). Constant extension outside the curve's range.
+double curveB(const Curve& c, double s) {
+  if (s <= c.front().s) return c.front().b;
+  if (s >= c.back().s) return c.back().b;
+  const size_t k = findInterval(c, s);
+  const Node& n0 = c[k];
+  const Node& n1 = c[k + 1];
+  const double h = n1.s - n0.s;
+  const double x = (s - n0.s) / h;
+  const double h00 = (1 + 2 * x) * (1 - x) * (1 - x), h10 = x * (1 - x) * (1 - x);
+  const double h01 = x * x * (3 - 2 * x), h11 = x * x * (x - 1);
+  return h00 * n0.b + h10 * h * 2.0 * n0.ar + h01 * n1.b + h11 * h * 2.0 * n1.al;
+}
+
+struct Candidate {
+  double s, b;
+  SwitchType type;
+  Constraint back, fwd;  // constraints of the backward and forward arcs leaving it
+};
+
+// ---------------------------------------------------------------------------------------------
+// The maximum-velocity curve with its slope and the acceleration on it.
+struct MvcInfo {
+  double b = kInf, db = 0.0, a = 0.0;
+  int up = -1, lo = -1;  // joints of the upper and lower bounds that cross (lo = -1: zero inertia)
+  double up_lim = 0.0, lo_lim = 0.0;
+  bool finite() const { return std::isfinite(b); }
+  double F() const { return db - 2.0 * a; }
+};
+
+class Mvc {
+ public:
+  explicit Mvc(const PathProblem& pb) : pb_(pb), p_(pb.dof()), ws_(pb.dof()) {}
+
+  // MVC at s: b from PathProblem::mvcSquared; the crossing pair, d b/ds and s'' from the same pair.
+  MvcInfo at(double s) {
+    pb_.evaluate(s, p_, ws_);
+    return at(p_);
+  }
+  MvcInfo at(const PathPoint& p) const {
+    MvcInfo r;
+    const int n = pb_.dof();
+    const Limits& L = pb_.limits();
+    const double mmax = p.m.cwiseAbs().maxCoeff();
+    auto zi = [&](int i) { return std::abs(p.m[i]) <= kZeroInertiaRelTol * mmax; };
+    double best = kInf;
+    for (int i = 0; i < n; ++i) {
+      if (zi(i)) {
+        for (double lim : {L.tau_max[i], L.tau_min[i]}) {
+          if ((lim == L.tau_max[i] && p.c[i] > 0.0) || (lim == L.tau_min[i] && p.c[i] < 0.0)) {
+            const double b = (lim - p.g[i]) / p.c[i];
+            if (b < best) {
+              best = b;
+              r = MvcInfo{};
+              r.b = b;
+              r.db = (-p.dg[i] * p.c[i] - (lim - p.g[i]) * p.dc[i]) / (p.c[i] * p.c[i]);
+              r.a = std::numeric_limits<double>::quiet_NaN();
+              r.up = i;
+              r.up_lim = lim;
+            }
+          }
+        }
+        continue;
+      }
+      const double U = p.m[i] > 0.0 ? L.tau_max[i] : L.tau_min[i];
+      for (int j = 0; j < n; ++j) {
+        if (j == i || zi(j)) continue;
+        const double Lj = p.m[j] > 0.0 ? L.tau_min[j] : L.tau_max[j];
+        const double Ai = (U - p.g[i]) / p.m[i], Aj = (Lj - p.g[j]) / p.m[j];
+        const double alpha = Ai - Aj;
+        const double beta = -p.c[i] / p.m[i] + p.c[j] / p.m[j];
+        if (!(beta < 0.0)) continue;
+        const double b = -alpha / beta;
+        if (b < best) {
+          best = b;
+          const double dAi = (-p.dg[i] * p.m[i] - (U - p.g[i]) * p.dm[i]) / (p.m[i] * p.m[i]);
+          const double dAj = (-p.dg[j] * p.m[j] - (Lj - p.g[j]) * p.dm[j]) / (p.m[j] * p.m[j]);
+          const double dCi = (p.dc[i] * p.m[i] - p.c[i] * p.dm[i]) / (p.m[i] * p.m[i]);
+          const double dCj = (p.dc[j] * p.m[j] - p.c[j] * p.dm[j]) / (p.m[j] * p.m[j]);
+          const double dalpha = dAi - dAj, dbeta = -dCi + dCj;
+          r.b = b;
+          r.db = -(dalpha * beta - alpha * dbeta) / (beta * beta);
+          r.a = (U - p.g[i] - p.c[i] * b) / p.m[i];
+          r.up = i;
+          r.lo = j;
+          r.up_lim = U;
+          r.lo_lim = Lj;
+        }
+      }
+    }
+    if (r.finite()) r.b = std::max(pb_.mvcSquared(p), 0.0);  // the shared exact value
+    return r;
+  }
+
+ private:
+  const PathProblem& pb_;
+  PathPoint p_;
+  PathWorkspace ws_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// One CVODE instance integrating arcs: states y = (s, s'), independent variable sigma (time along
+// the arc's direction), ds/dsigma = dir s', ds'/dsigma = dir s''(s, s'^2) of the active constraint.
+class ArcIntegrator {
+ public:
+  enum class Stop { kTarget, kCross, kMvc, kZeroSpeed, kFailure, kTimeLimit };
+  struct Result {
+    Stop stop = Stop::kFailure;
+    double s = 0, sd = 0, sigma = 0;
+    int joint = -1;  // the constraint that ended the arc (kMvc)
+    std::string message;
+  };
+
+  ArcIntegrator(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock)
+      : pb_(pb), opt_(opt), clock_(clock), n_(pb.dof()), p_(pb.dof()), ws_(pb.dof()) {
+    nroots_ = 2 * n_ + 3;
+    roots_found_.resize(static_cast<size_t>(nroots_));
+    root_dir_.assign(static_cast<size_t>(nroots_), -1);
+    root_dir_[static_cast<size_t>(2 * n_ + 2)] = +1;  // crossing: b - b_curve rises through 0
+    if (SUNContext_Create(nullptr, &ctx_) != 0) { ok_ = false; return; }
+    y_ = N_VNew_Serial(2, ctx_);
+    mem_ = CVodeCreate(CV_ADAMS, ctx_);
+    if (!y_ || !mem_) { ok_ = false; return; }
+    N_VConst(0.0, y_);
+    ok_ = CVodeInit(mem_, &ArcIntegrator::rhs, 0.0, y_) == CV_SUCCESS &&
+          CVodeSetErrHandlerFn(mem_, &ArcIntegrator::errHandler, this) == CV_SUCCESS &&
+          CVodeSStolerances(mem_, opt.rtol, opt.atol) == CV_SUCCESS &&
+          CVodeSetUserData(mem_, this) == CV_SUCCESS &&
+          CVodeRootInit(mem_, nroots_, &ArcIntegrator::roots) == CV_SUCCESS &&
+          CVodeSetNoInactiveRootWarn(mem_) == CV_SUCCESS;
+    if (!ok_) return;
+    nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
+    ok_ = nls_ && CVodeSetNonlinearSolver(mem_, nls_) == CV_SUCCESS;
+  }
+  ~ArcIntegrator() {
+    if (mem_) CVodeFree(&mem_);
+    if (nls_) SUNNonlinSolFree(nls_);
+    if (y_) N_VDestroy(y_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+  ArcIntegrator(const ArcIntegrator&) = delete;
+  ArcIntegrator& operator=(const ArcIntegrator&) = delete;
+  bool ok() const { return ok_; }
+  const std::string& cvodeMessage() const { return cvode_msg_; }
+  long steps() const { return steps_; }
+  int segments() const { return segments_; }
+
+  // Integrates from (s0, sd0) with constraint c, in direction dir (+1: s increasing, the arc is
+  // an acceleration arc on the upper bound unless fixed; -1: s decreasing, deceleration arc on
+  // the lower bound). Stops at s = s_target, at s' = 0, on crossing `cross` (if given, inside its
+  // range), or where the constraints leave no admissible s'' (the MVC). With fixed = true the
+  // constraint never switches and joint roots are ignored (used to re-integrate one known piece).
+  // Samples are appended to `out` in integration order with sigma in Node::t.
+  Result run(double s0, double sd0, Constraint c, int dir, double s_target, const Curve* cross,
+             bool fixed, std::vector<Node>& out) {
+    Result r;
+    dir_ = dir;
+    active_ = c;
+    s_target_ = s_target;
+    cross_ = cross;
+    fixed_ = fixed;
+    double sigma = 0.0;
+    double a_in = accel(s0, sd0);
+    out.push_back(Node{s0, sd0 * sd0, a_in, a_in, 0.0, active_, false});
+    s_origin_ = s0;  // the state is the displacement s - s0: its tolerance is relative to it
+    NV_Ith_S(y_, 0) = 0.0;
+    NV_Ith_S(y_, 1) = sd0;
+    if (CVodeReInit(mem_, 0.0, y_) != CV_SUCCESS || CVodeSetRootDirection(mem_, root_dir_.data()) != CV_SUCCESS)
+      return fail(r, "CVodeReInit failed");
+    ++segments_;
+    long steps = 0;
+    int switches = 0;
+    for (;;) {
+      double t = 0.0;
+      const int flag = CVode(mem_, sigma + 1e10, y_, &t, CV_ONE_STEP);
+      const double s = s_origin_ + NV_Ith_S(y_, 0), sd = NV_Ith_S(y_, 1);
+      if (flag < 0) {
+        std::ostringstream os;
+        os << "CVODE failed (flag " << flag << ": " << cvode_msg_ << ") at s = " << s << ", s' = " << sd
+           << " on the " << limitName(active_) << " of joint " << active_.joint;
+        return fail(r, os.str());
+      }
+      ++steps;
+      ++steps_;
+      sigma = t;
+      if (flag == CV_SUCCESS) {
+        const double a = accel(s, sd);
+        out.push_back(Node{s, sd * sd, a, a, t, active_, false});
+      } else if (flag == CV_ROOT_RETURN) {
+        CVodeGetRootInfo(mem_, roots_found_.data());
+        const double a = accel(s, sd);
+        r.s = s;
+        r.sd = sd;
+        r.sigma = t;
+        auto found = [&](int k) { return roots_found_[static_cast<size_t>(k)] != 0; };
+        if (found(2 * n_ + 1)) {
+          out.push_back(Node{s_target_, sd * sd, a, a, t, active_, true});
+          r.s = s_target_;
+          r.stop = Stop::kTarget;
+          return r;
+        }
+        if (found(2 * n_ + 2) && cross_ && s >= cross_->front().s && s <= cross_->back().s) {
+          out.push_back(Node{s, sd * sd, a, a, t, active_, true});
+          r.stop = Stop::kCross;
+          return r;
+        }
+        if (found(2 * n_)) {
+          out.push_back(Node{s, sd * sd, a, a, t, active_, true});
+          r.stop = Stop::kZeroSpeed;
+          return r;
+        }
+        int hit = -1;
+        double hit_lim = 0.0;
+        for (int j = 0; j < n_ && hit < 0; ++j) {
+          if (found(2 * j)) { hit = j; hit_lim = pb_.limits().tau_max[j]; }
+          else if (found(2 * j + 1)) { hit = j; hit_lim = pb_.limits().tau_min[j]; }
+        }
+        if (hit < 0 || fixed_) {
+          // A crossing outside the other curve's range: keep going.
+          out.push_back(Node{s, sd * sd, a, a, t, active_, false});
+          continue;
+        }
+        evalAt(s);
+        const double mj = p_.m[hit];
+        const bool zero_inertia = std::abs(mj) <= kZeroInertiaRelTol * p_.m.cwiseAbs().maxCoeff();
+        const bool upper = (hit_lim == pb_.limits().tau_max[hit]) == (mj > 0.0);
+        if (zero_inertia || upper != (dir_ > 0)) {
+          out.push_back(Node{s, sd * sd, a, a, t, active_, true});
+          r.stop = Stop::kMvc;
+          r.joint = hit;
+          std::ostringstream os;
+          os << "the maximum-velocity curve is reached at s = " << s << ", s' = " << sd << " (joint " << hit
+             << " at its " << (hit_lim == pb_.limits().tau_max[hit] ? "upper" : "lower") << " torque limit "
+             << hit_lim << " while joint " << active_.joint << " is at its " << limitName(active_) << ")";
+          r.message = os.str();
+          return r;
+        }
+        if (++switches > kMaxSwitchesPerArc) {
+          std::ostringstream os;
+          os << "more than " << kMaxSwitchesPerArc << " constraint switches on one arc (chattering between joints "
+             << active_.joint << " and " << hit << " near s = " << s << ", s' = " << sd << ")";
+          return fail(r, os.str());
+        }
+        active_ = Constraint{hit, hit_lim};
+        const double a_new = accel(s, sd);
+        out.push_back(Node{s, sd * sd, a, a_new, t, active_, false});
+        if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) return fail(r, "CVodeReInit failed");
+        ++segments_;
+      } else {
+        return fail(r, "unexpected CVODE return flag " + std::to_string(flag));
+      }
+      if (steps > kMaxStepsPerArc) {
+        std::ostringstream os;
+        os << "more than " << kMaxStepsPerArc << " integration steps on one arc (at s = " << s << ", s' = " << sd << ")";
+        return fail(r, os.str());
+      }
+      if (clock_.seconds() > opt_.time_limit_s) {
+        r.stop = Stop::kTimeLimit;
+        r.s = s;
+        r.sd = sd;
+        std::ostringstream os;
+        os << "time limit " << opt_.time_limit_s << " s reached at s = " << s << ", s' = " << sd;
+        r.message = os.str();
+        return r;
+      }
+    }
+  }
+
+  // The constraint giving s''_max (dir > 0) or s''_min (dir < 0) at (s, b); joint -1 if none.
+  Constraint bound(double s, double b, int dir) {
+    evalAt(s);
+    const AccelBounds ab = pb_.accelBounds(p_, b);
+    const int j = dir > 0 ? ab.hi_joint : ab.lo_joint;
+    Constraint c;
+    if (j < 0) return c;
+    const bool want_upper = dir > 0;
+    c.joint = j;
+    c.tau_lim = (want_upper == (p_.m[j] > 0.0)) ? pb_.limits().tau_max[j] : pb_.limits().tau_min[j];
+    return c;
+  }
+
+  double accelOf(Constraint c, double s, double sd) {
+    const Constraint keep = active_;
+    active_ = c;
+    const double a = accel(s, sd);
+    active_ = keep;
+    return a;
+  }
+
+ private:
+  const char* limitName(Constraint c) const {
+    return c.tau_lim == pb_.limits().tau_max[c.joint] ? "upper torque limit" : "lower torque limit";
+  }
+  Result& fail(Result& r, const std::string& msg) {
+    r.stop = Stop::kFailure;
+    r.message = msg;
+    return r;
+  }
+  void evalAt(double s) {
+    if (s != cached_s_) {
+      pb_.evaluate(s, p_, ws_);
+      cached_s_ = s;
+    }
+  }
+  double accel(double s, double sd) {
+    evalAt(s);
+    const int j = active_.joint;
+    return (active_.tau_lim - p_.c[j] * sd * sd - p_.g[j]) / p_.m[j];
+  }
+
+  static int rhs(double, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<ArcIntegrator*>(data);
+    const double s = self->s_origin_ + NV_Ith_S(y, 0), sd = NV_Ith_S(y, 1);
+    const double a = self->accel(s, sd);
+    if (!std::isfinite(a)) return 1;  // recoverable: CVODE retries with a smaller step
+    NV_Ith_S(ydot, 0) = self->dir_ * sd;
+    NV_Ith_S(ydot, 1) = self->dir_ * a;
+    return 0;
+  }
+
+  static int roots(double, N_Vector y, double* g, void* data) {
+    auto* self = static_cast<ArcIntegrator*>(data);
+    const double s = self->s_origin_ + NV_Ith_S(y, 0), sd = NV_Ith_S(y, 1);
+    const double b = sd * sd;
+    const double a = self->accel(s, sd);
+    const PathPoint& p = self->p_;
+    const Limits& L = self->pb_.limits();
+    const int n = self->n_;
+    for (int j = 0; j < n; ++j) {
+      if (j == self->active_.joint || self->fixed_) {
+        g[2 * j] = g[2 * j + 1] = 1.0;
+        continue;
+      }
+      const double tau = p.m[j] * a + p.c[j] * b + p.g[j];
+      g[2 * j] = L.tau_max[j] - tau + kTorqueRootSlack * std::max(std::abs(L.tau_max[j]), 1e-300);
+      g[2 * j + 1] = tau - L.tau_min[j] + kTorqueRootSlack * std::max(std::abs(L.tau_min[j]), 1e-300);
+    }
+    g[2 * n] = sd;
+    g[2 * n + 1] = self->dir_ > 0 ? self->s_target_ - s : s - self->s_target_;
+    g[2 * n + 2] = self->cross_ ? b - curveB(*self->cross_, s) : -1.0;
+    return 0;
+  }
+
+  static void errHandler(int, const char*, const char* function, char* msg, void* data) {
+    auto* self = static_cast<ArcIntegrator*>(data);
+    self->cvode_msg_ = std::string(function) + ": " + msg;
+  }
+
+  const PathProblem& pb_;
+  const BangBangOptions& opt_;
+  const Stopwatch& clock_;
+  int n_;
+  PathPoint p_;
+  PathWorkspace ws_;
+  double cached_s_ = std::numeric_limits<double>::quiet_NaN();
+  int nroots_ = 0;
+  std::vector<int> roots_found_, root_dir_;
+  int dir_ = 1;
+  Constraint active_;
+  double s_target_ = 0.0;
+  double s_origin_ = 0.0;
+  const Curve* cross_ = nullptr;
+  bool fixed_ = false;
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr;
+  void* mem_ = nullptr;
+  SUNNonlinearSolver nls_ = nullptr;
+  bool ok_ = true;
+  std::string cvode_msg_;
+  long steps_ = 0;
+  int segments_ = 0;
+};
+
+
+// Turns integration-order samples (Node::t = sigma) into a Curve with s increasing and time
+// t = t0 + sigma (dir > 0) or t0 - sigma (dir < 0). Samples closer than min_ds are merged.
+Curve toCurve(const std::vector<Node>& raw, int dir, double t0, double min_ds) {
+  Curve c;
+  c.reserve(raw.size());
+  const size_t N = raw.size();
+  for (size_t k = 0; k < N; ++k) {
+    Node n;
+    if (dir > 0) {
+      n = raw[k];
+      n.t = t0 + raw[k].t;
+    } else {
+      const size_t i = N - 1 - k;
+      n = raw[i];
+      n.al = raw[i].ar;  // later in integration = left in s
+      n.ar = raw[i].al;
+      n.seg = i > 0 ? raw[i - 1].seg : raw[i].seg;
+      n.t = t0 - raw[i].t;
+    }
+    if (!c.empty() && n.s - c.back().s <= min_ds) {
+      // Keep the curve's end points exactly (the first sample is kept by default).
+      if (k + 1 == N && c.size() > 1) {
+        c.back().s = n.s;
+        c.back().b = n.b;
+        c.back().t = n.t;
+      }
+      c.back().ar = n.ar;
+      c.back().seg = n.seg;
+      c.back().junction = c.back().junction || n.junction;
+      continue;
+    }
+    c.push_back(n);
+  }
+  return c;
+}
+
+// Time along curve c from its sample k to s (c[k].s <= s <= c[k+1].s), by re-integrating that
+// piece with its constraint (the stored samples only give the time at the samples).
+bool pieceTime(ArcIntegrator& integ, const Curve& c, size_t k, double s, double min_ds, double* dt,
+               std::string* why) {
+  if (s - c[k].s <= min_ds) {
+    *dt = 0.0;
+    return true;
+  }
+  std::vector<Node> tmp;
+  const ArcIntegrator::Result r =
+      integ.run(c[k].s, std::sqrt(std::max(c[k].b, 0.0)), c[k].seg, +1, s, nullptr, true, tmp);
+  if (r.stop != ArcIntegrator::Stop::kTarget) {
+    std::ostringstream os;
+    os << "re-integrating the piece from s = " << c[k].s << " to " << s << " failed: " << r.message;
+    *why = os.str();
+    return false;
+  }
+  *dt = r.sigma;
+  return true;
+}
+
+// Switching-point candidates on the MVC: sign changes of F = d(b_mvc)/ds - 2 a_mvc from - to +
+// (tangent points and kinks), path breakpoints (discontinuities of the MVC) and zero-inertia
+// points.
+std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptions& opt, Mvc& mvc,
+                                      ArcIntegrator& integ) {
+  std::vector<Candidate> out;
+  const double sf = pb.length();
+  const double side = kSideRelStep * sf;
+  const int N = opt.scan_points;
+  std::vector<MvcInfo> scan(static_cast<size_t>(N) + 1);
+  for (int k = 0; k <= N; ++k) scan[static_cast<size_t>(k)] = mvc.at(sf * k / N);
+  auto usable = [](const MvcInfo& m) { return m.finite() && std::isfinite(m.a) && std::isfinite(m.db); };
+  auto fromSides = [&](double s, SwitchType type) {
+    const MvcInfo L = mvc.at(std::max(s - side, 0.0)), R = mvc.at(std::min(s + side, sf));
+    const MvcInfo M = mvc.at(s);
+    Candidate c;
+    c.s = s;
+    c.b = std::min({M.b, L.b, R.b});
+    c.type = type;
+    if (type == SwitchType::kTangent && (L.up != R.up || L.lo != R.lo)) c.type = SwitchType::kDiscontinuous;
+    // Arcs leaving it: s''_min of the left side's crossing pair, s''_max of the right side's.
+    if (L.lo >= 0) c.back = Constraint{L.lo, L.lo_lim};
+    else c.back = integ.bound(s, c.b * (1.0 - 1e-9), -1);
+    if (R.up >= 0 && R.lo >= 0) c.fwd = Constraint{R.up, R.up_lim};
+    else c.fwd = integ.bound(s, c.b * (1.0 - 1e-9), +1);
+    if (std::isfinite(c.b) && c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
+  };
+  for (int k = 0; k < N; ++k) {
+    const MvcInfo& m0 = scan[static_cast<size_t>(k)];
+    const MvcInfo& m1 = scan[static_cast<size_t>(k) + 1];
+    if (!usable(m0) || !usable(m1) || !(m0.F() < 0.0 && m1.F() >= 0.0)) continue;
+    double lo = sf * k / N, hi = sf * (k + 1) / N;
+    for (int it = 0; it < 200 && hi - lo > kBisectRelTol * sf; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const MvcInfo mm = mvc.at(mid);
+      if (!usable(mm)) break;
+      if (mm.F() < 0.0) lo = mid; else hi = mid;
+    }
+    fromSides(0.5 * (lo + hi), SwitchType::kTangent);
+  }
+  for (double s : pb.path().breakpoints())
+    if (s > 0.0 && s < sf) fromSides(s, SwitchType::kDiscontinuous);
+  for (double s : pb.zeroInertiaPoints()) fromSides(s, SwitchType::kZeroInertia);
+  std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.s < b.s; });
+  std::vector<Candidate> merged;
+  for (const Candidate& c : out) {
+    if (!merged.empty() && c.s - merged.back().s <= kSameRelS * sf) {
+      if (c.type != SwitchType::kTangent || c.b < merged.back().b) merged.back() = c;
+      continue;
+    }
+    merged.push_back(c);
+  }
+  return merged;
+}
+
+struct UsedSwitch {
+  double s, sd;
+  SwitchType type;
+};
+
+Solution statusFrom(const ArcIntegrator::Result& r, const std::string& where) {
+  switch (r.stop) {
+    case ArcIntegrator::Stop::kTimeLimit: return failedSolution(Status::kTimeLimit, where + ": " + r.message);
+    default: return failedSolution(Status::kNumericalFailure, where + ": " + r.message);
+  }
+}
+
+Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock) {
+  const double sf = pb.length();
+  const double min_ds = 1e-14 * sf;  // samples closer than this are one sample
+  ArcIntegrator integ(pb, opt, clock);
+  if (!integ.ok()) return failedSolution(Status::kNumericalFailure, "could not set up CVODE: " + integ.cvodeMessage());
+  Mvc mvc(pb);
+  const std::vector<Candidate> candidates = findCandidates(pb, opt, mvc, integ);
+  int arcs = 0;
+  std::vector<Node> raw;
+  std::string why;
+
+  // Maximum deceleration backward from (s_f, 0).
+  const Constraint c_end = integ.bound(sf, 0.0, -1);
+  if (c_end.joint < 0) return failedSolution(Status::kInfeasible, "no torque limit bounds s'' at s = s_f");
+  ArcIntegrator::Result r = integ.run(sf, 0.0, c_end, -1, 0.0, nullptr, false, raw);
+  ++arcs;
+  if (r.stop == ArcIntegrator::Stop::kFailure || r.stop == ArcIntegrator::Stop::kTimeLimit)
+    return statusFrom(r, "deceleration arc into s_f");
+  if (r.stop == ArcIntegrator::Stop::kZeroSpeed) {
+    std::ostringstream os;
+    os << "the deceleration arc into s_f = " << sf << " stops (s' = 0) at s = " << r.s
+       << ": the arm cannot be brought to rest at the end";
+    return failedSolution(Status::kInfeasible, os.str());
+  }
+  const Curve B = toCurve(raw, -1, 0.0, min_ds);
+
+  Curve P;
+  std::vector<UsedSwitch> used;
+  double s0 = 0.0, sd0 = 0.0, t0 = 0.0;
+  Constraint c0 = integ.bound(0.0, 0.0, +1);
+  if (c0.joint < 0) return failedSolution(Status::kInfeasible, "no torque limit bounds s'' at s = 0");
+  for (;;) {
+    if (arcs >= opt.max_arcs) {
+      std::ostringstream os;
+      os << "arc limit max_arcs = " << opt.max_arcs << " reached at s = " << s0 << ", s' = " << sd0;
+      return failedSolution(Status::kIterationLimit, os.str());
+    }
+    raw.clear();
+    r = integ.run(s0, sd0, c0, +1, sf, &B, false, raw);
+    ++arcs;
+    if (r.stop == ArcIntegrator::Stop::kFailure || r.stop == ArcIntegrator::Stop::kTimeLimit)
+      return statusFrom(r, "acceleration arc");
+    const Curve F = toCurve(raw, +1, t0, min_ds);
+    if (P.empty()) {
+      P = F;
+    } else {
+      P.back().ar = F.front().ar;
+      P.back().seg = F.front().seg;
+      P.back().junction = true;
+      P.insert(P.end(), F.begin() + 1, F.end());
+    }
+    if (r.stop == ArcIntegrator::Stop::kCross) {
+      const size_t k = findInterval(B, r.s);
+      double dt = 0.0;
+      if (!pieceTime(integ, B, k, r.s, min_ds, &dt, &why)) return failedSolution(Status::kNumericalFailure, why);
+      const double shift = P.back().t - (B[k].t + dt);
+      P.back().ar = integ.accelOf(B[k].seg, r.s, r.sd);
+      P.back().seg = B[k].seg;
+      P.back().junction = true;
+      for (size_t i = k + 1; i < B.size(); ++i) {
+        if (B[i].s - P.back().s <= min_ds) continue;
+        Node n = B[i];
+        n.t += shift;
+        P.push_back(n);
+      }
+      break;
+    }
+    if (r.stop == ArcIntegrator::Stop::kTarget) {
+      std::ostringstream os;
+      os << "the acceleration arc reached s_f with s' = " << r.sd << " without meeting the deceleration arc";
+      return failedSolution(Status::kNumericalFailure, os.str());
+    }
+    if (r.stop == ArcIntegrator::Stop::kZeroSpeed) {
+      std::ostringstream os;
+      os << "the maximum-acceleration arc stops (s' = 0) at s = " << r.s << ": no motion along the path reaches s_f";
+      return failedSolution(Status::kInfeasible, os.str());
+    }
+    // The MVC is reached: back up from the next switching point that joins the profile.
+    const double s_hit = r.s;
+    const std::string hit_message = r.message;
+    bool joined = false;
+    for (const Candidate& c : candidates) {
+      if (c.s <= s_hit + min_ds) continue;
+      if (c.s >= B.front().s && c.b >= curveB(B, c.s)) continue;  // above the final arc: not reached
+      if (arcs >= opt.max_arcs) break;
+      raw.clear();
+      const ArcIntegrator::Result rb = integ.run(c.s, std::sqrt(c.b), c.back, -1, 0.0, &P, false, raw);
+      ++arcs;
+      if (rb.stop == ArcIntegrator::Stop::kFailure || rb.stop == ArcIntegrator::Stop::kTimeLimit)
+        return statusFrom(rb, "deceleration arc from a switching point");
+      if (rb.stop != ArcIntegrator::Stop::kCross) continue;  // leaves the MVC region: not a switching point
+      const Curve Bk = toCurve(raw, -1, 0.0, min_ds);
+      const size_t k = findInterval(P, rb.s);
+      double dt = 0.0;
+      if (!pieceTime(integ, P, k, rb.s, min_ds, &dt, &why)) return failedSolution(Status::kNumericalFailure, why);
+      const double t_x = P[k].t + dt;
+      const bool at_sample = rb.s - P[k].s <= min_ds;
+      const double a_left = at_sample ? P[k].al : integ.accelOf(P[k].seg, rb.s, rb.sd);
+      P.resize(at_sample ? k : k + 1);
+      P.push_back(Node{rb.s, rb.sd * rb.sd, a_left, Bk.front().ar, t_x, Bk.front().seg, true});
+      const double shift = t_x - Bk.front().t;
+      for (size_t i = 1; i < Bk.size(); ++i) {
+        Node n = Bk[i];
+        n.t += shift;
+        P.push_back(n);
+      }
+      P.back().junction = true;
+      while (!used.empty() && used.back().s >= rb.s) used.pop_back();
+      used.push_back(UsedSwitch{c.s, std::sqrt(c.b), c.type});
+      s0 = c.s;
+      sd0 = std::sqrt(c.b);
+      t0 = P.back().t;
+      c0 = c.fwd;
+      joined = true;
+      break;
+    }
+    if (!joined) {
+      if (arcs >= opt.max_arcs) {
+        std::ostringstream os;
+        os << "arc limit max_arcs = " << opt.max_arcs << " reached while looking for a switching point after s = " << s_hit;
+        return failedSolution(Status::kIterationLimit, os.str());
+      }
+      return failedSolution(Status::kNumericalFailure, hit_message + ", and no switching point after it joins the profile");
+    }
+  }
+
+  Solution sol;
+  sol.status = Status::kSolved;
+  sol.motion_time = P.back().t - P.front().t;
+  sol.cost = sol.motion_time;
+  sol.iterations = arcs;
+  // Profile: uniform samples merged with the junctions (switching and crossing points).
+  const int M = opt.profile_points - 1;
+  sol.s.reserve(static_cast<size_t>(M) + 1 + 2 * used.size() + 4);
+  size_t j = 0;
+  auto push = [&](double s) {
+    if (!sol.s.empty() && s - sol.s.back() <= 1e-12 * sf) return;
+    sol.s.push_back(s);
+    sol.sdot.push_back(std::sqrt(std::max(curveB(P, s), 0.0)));
+  };
+  for (int i = 0; i <= M; ++i) {
+    const double s = (i == M) ? sf : sf * i / M;
+    while (j < P.size() && P[j].s < s - 1e-12 * sf) {
+      if (P[j].junction && P[j].s > 0.0) {
+        if (!sol.s.empty() && P[j].s - sol.s.back() <= 1e-12 * sf) { sol.s.pop_back(); sol.sdot.pop_back(); }
+        push(P[j].s);
+      }
+      ++j;
+    }
+    push(s);
+  }
+  sol.s.front() = 0.0;
+  sol.s.back() = sf;
+  sol.sdot.back() = 0.0;
+  sol.sdot.front() = 0.0;
+
+  Details& d = sol.details;
+  d.numbers["arcs"] = arcs;
+  d.numbers["segments"] = integ.segments();
+  d.numbers["cvode_steps"] = static_cast<double>(integ.steps());
+  d.numbers["candidate_switching_points"] = static_cast<double>(candidates.size());
+  d.numbers["switching_points"] = static_cast<double>(used.size());
+  d.numbers["rtol"] = opt.rtol;
+  d.numbers["atol"] = opt.atol;
+  std::vector<double> ss, sds, ts;
+  std::ostringstream os;
+  for (const UsedSwitch& u : used) {
+    ss.push_back(u.s);
+    sds.push_back(u.sd);
+    ts.push_back(static_cast<double>(static_cast<int>(u.type)));
+    os << (os.tellp() > 0 ? "; " : "") << toString(u.type) << " at s = " << u.s << ", s' = " << u.sd;
+  }
+  d.series["switch_s"] = ss;
+  d.series["switch_sdot"] = sds;
+  d.series["switch_type"] = ts;
+  d.text["switching_points"] = used.empty() ? "none" : os.str();
+  d.text["switch_type_codes"] = "0 tangent, 1 discontinuous, 2 zero-inertia";
+  return sol;
+}
+
+class BangBangMethod final : public Method {
+ public:
+  explicit BangBangMethod(BangBangOptions o) : opt_(o) {}
+  std::string name() const override { return "bangbang"; }
+  Solution solve(const PathProblem& problem, double eps2) override { return solveBangBang(problem, eps2, opt_); }
+
+ private:
+  BangBangOptions opt_;
+};
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::string BangBangOptions::validate() const {
+  std::ostringstream os;
+  if (!(rtol >= 1e-14 && rtol <= 1e-2)) os << "rtol = " << rtol << " is outside [1e-14, 1e-2]";
+  else if (!(atol > 0.0 && atol <= 1.0)) os << "atol = " << atol << " is outside (0, 1]";
+  else if (profile_points < 2) os << "profile_points = " << profile_points << " is below 2";
+  else if (scan_points < 2) os << "scan_points = " << scan_points << " is below 2";
+  else if (max_arcs < 2) os << "max_arcs = " << max_arcs << " is below 2";
+  else if (!(time_limit_s > 0.0)) os << "time_limit_s = " << time_limit_s << " is not positive";
+  return os.str();
+}
+
+Solution solveBangBang(const PathProblem& problem, double eps2, const BangBangOptions& options) {
+  const std::string why = options.validate();
+  if (!why.empty()) throw InputError("method 'bangbang': " + why);
+  if (!(eps2 >= 0.0)) throw InputError("method 'bangbang': eps2 = " + fmt(eps2) + " must be >= 0");
+  Stopwatch clock;
+  Solution sol;
+  if (eps2 > 0.0) {
+    sol = failedSolution(Status::kNotApplicable,
+                         "bangbang solves the time-optimal problem only (eps2 = 0); eps2 = " + fmt(eps2) + " given");
+  } else if (problem.limits().velocity_max.size() != 0) {
+    sol = failedSolution(Status::kNotApplicable,
+                         "bangbang does not handle joint-velocity limits (problem '" + problem.name() + "' has them)");
+  } else {
+    try {
+      sol = solveImpl(problem, options, clock);
+    } catch (const std::exception& e) {
+      sol = failedSolution(Status::kError, std::string("bangbang: ") + e.what());
+    }
+  }
+  sol.solve_time_s = clock.seconds();
+  return sol;
+}
+
+MethodInfo bangbangMethodInfo() {
+  const BangBangOptions d;
+  MethodInfo info;
+  info.name = "bangbang";
+  info.summary =
+      "time-optimal (eps2 = 0) phase-plane integration: maximum acceleration/deceleration arcs "
+      "joined at switching points on the maximum-velocity curve (CVODE with root finding)";
+  info.options = {
+      {"rtol", fmt(d.rtol), "CVODE relative tolerance (motion time converges as it tightens)"},
+      {"atol", fmt(d.atol), "CVODE absolute tolerance on s and s'"},
+      {"profile_points", std::to_string(d.profile_points),
+       "uniform samples of the returned profile (switching/junction points are added exactly)"},
+      {"scan_points", std::to_string(d.scan_points), "scan intervals when searching the MVC for switching points"},
+      {"max_arcs", std::to_string(d.max_arcs), "limit on integrated bang-bang arcs (iteration_limit beyond)"},
+      {"time_limit_s", fmt(d.time_limit_s), "wall-clock limit of one solve (time_limit beyond)"},
+  };
+  info.make = [](const OptionMap& m) -> std::unique_ptr<Method> {
+    OptionReader r(m, "bangbang");
+    BangBangOptions o;
+    o.rtol = r.getDouble("rtol", o.rtol, 1e-14, 1e-2);
+    o.atol = r.getDouble("atol", o.atol, 1e-300, 1.0);
+    o.profile_points = r.getInt("profile_points", o.profile_points, 2, 100000000);
+    o.scan_points = r.getInt("scan_points", o.scan_points, 2, 100000000);
+    o.max_arcs = r.getInt("max_arcs", o.max_arcs, 2, 100000000);
+    o.time_limit_s = r.getDouble("time_limit_s", o.time_limit_s, 1e-6, 1e9);
+    r.finish();
+    return std::make_unique<BangBangMethod>(o);
+  };
+  return info;
+}
+
+}  // namespace tebench

@@ -1,0 +1,210 @@
+// Tests of the time-optimal bang-bang integrator (methods/bangbang): analytic anchors, the
+// independent evaluator, saturation, convergence in the integrator tolerance, switching points.
+#include "methods/bangbang/bangbang.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "harness/evaluator.h"
+#include "harness/registry.h"
+#include "problems/paths.h"
+#include "problems/planar2r.h"
+#include "problems/point_mass.h"
+#include "problems/problem_file.h"
+#include "tests/closed_forms.h"
+
+namespace tebench {
+namespace {
+
+PathProblem pointMassProblem(double mass, double gravity_force, double distance, double tau_min,
+                             double tau_max) {
+  Limits lim;
+  lim.tau_min = VectorXd::Constant(1, tau_min);
+  lim.tau_max = VectorXd::Constant(1, tau_max);
+  return PathProblem("point-mass-test", std::make_unique<PointMass>(mass, gravity_force),
+                     std::make_unique<JointLinePath>(VectorXd::Zero(1), VectorXd::Constant(1, distance)),
+                     lim);
+}
+
+// The catalogue arm (Shiller's Table 1) on a joint-space spline whose elbow reverses: the arm has
+// to slow down in the middle, with switching points on the MVC.
+PathProblem twoLinkSpline(std::vector<Eigen::Vector2d> waypoints) {
+  std::vector<VectorXd> w;
+  for (const auto& p : waypoints) w.emplace_back(p);
+  Limits lim;
+  lim.tau_max = Eigen::Vector2d(40.0, 20.0);
+  lim.tau_min = -lim.tau_max;
+  return PathProblem("two-link-spline", std::make_unique<Planar2R>(Planar2RParams{}),
+                     std::make_unique<JointSplinePath>(w), lim);
+}
+
+// Relative distance of the nearest joint to its torque limit at (s, a, b), and the largest
+// relative excess over a limit (<= 0 when inside).
+struct LimitDistance {
+  double nearest, excess;
+};
+LimitDistance limitDistance(const PathProblem& pb, const PathPoint& p, double a, double b) {
+  const VectorXd tau = PathProblem::torque(p, a, b);
+  LimitDistance d{1e300, -1e300};
+  for (int i = 0; i < pb.dof(); ++i) {
+    const double up = (pb.limits().tau_max[i] - tau[i]) / std::abs(pb.limits().tau_max[i]);
+    const double lo = (tau[i] - pb.limits().tau_min[i]) / std::abs(pb.limits().tau_min[i]);
+    d.nearest = std::min({d.nearest, std::abs(up), std::abs(lo)});
+    d.excess = std::max({d.excess, -up, -lo});
+  }
+  return d;
+}
+
+TEST(BangBang, PointMassMatchesClosedForm) {
+  const PathProblem pb = loadProblem("point-mass");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const double T = closed_form::pointMassTimeOptimal(2.0, 1.5, 10.0);
+  // The arcs are polynomials in time, which Adams integrates exactly up to rounding and the
+  // fixed-point corrector's tolerance: far better than the 1e-6.
+  EXPECT_NEAR(sol.motion_time / T - 1.0, 0.0, 1e-9);
+  // The profile is exactly piecewise linear in b = s'^2 with its junction at D/2 on the
+  // evaluator's grid, so the evaluator's time is exact too.
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_NEAR(m.motion_time / T - 1.0, 0.0, 1e-9);
+  EXPECT_LT(m.max_torque_violation, 1e-9);
+  EXPECT_EQ(sol.details.numbers.at("switching_points"), 0.0);
+}
+
+TEST(BangBang, PointMassWithGravityMatchesClosedForm) {
+  // m s'' + f_g = tau, |tau| <= F: accelerate at a1 = (F - f_g)/m, decelerate at a2 = (F + f_g)/m.
+  // Peak speed v at the switch s1: v^2 = 2 a1 s1 = 2 a2 (D - s1), so s1 = a2 D / (a1 + a2) and
+  // T = v/a1 + v/a2.
+  const double m = 2.0, fg = 4.0, F = 10.0, D = 1.5;
+  const PathProblem pb = pointMassProblem(m, fg, D, -F, F);
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const double a1 = (F - fg) / m, a2 = (F + fg) / m;
+  const double s1 = a2 * D / (a1 + a2), v = std::sqrt(2.0 * a1 * s1);
+  const double T = v / a1 + v / a2;
+  EXPECT_NEAR(sol.motion_time / T - 1.0, 0.0, 1e-9);
+  const Metrics met = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(met.valid) << met.error;
+  // The junction s1 = 1.05 is not on the evaluator's grid: the one interval containing it has
+  // b linear across a kink, which costs O(h^2) relative time; h = D/4000.
+  EXPECT_NEAR(met.motion_time / T - 1.0, 0.0, 1e-6);
+  EXPECT_LT(met.max_torque_violation, 1e-9);
+}
+
+TEST(BangBang, EpsilonPositiveIsNotApplicable) {
+  const PathProblem pb = loadProblem("two-link-line");
+  const Solution sol = solveBangBang(pb, 1e-3);
+  EXPECT_EQ(sol.status, Status::kNotApplicable);
+  EXPECT_FALSE(sol.message.empty());
+  EXPECT_THROW(solveBangBang(pb, -1.0), InputError);
+  // Through the registry, as the harness calls it.
+  auto method = findMethod("bangbang").make({});
+  EXPECT_EQ(method->solve(pb, 0.1).status, Status::kNotApplicable);
+  EXPECT_THROW(findMethod("bangbang").make({{"no_such_option", "1"}}), InputError);
+  EXPECT_THROW(findMethod("bangbang").make({{"rtol", "-1"}}), InputError);
+}
+
+TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {
+  const PathProblem pb = loadProblem("two-link-line");
+  // The evaluator checks the torque at each interval's ends with that interval's constant s''
+  // (the chord of b). For an exact bang-bang profile the chord differs from s'' at the ends by
+  // (h/2)|da/ds|, so the measured violation is O(h): about |m| (h/2) |da/ds| / |limit| ~ 1e-3 at
+  // h = s_f/4000 here. Refining evaluator and profile by 4 must shrink it about 4 times, which
+  // shows it is the evaluator's resolution and not the method's error.
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 2e-3);
+  BangBangOptions fine;
+  fine.profile_points = 16001;
+  const Solution sol_fine = solveBangBang(pb, 0.0, fine);
+  ASSERT_EQ(sol_fine.status, Status::kSolved) << sol_fine.message;
+  EvalOptions eo;
+  eo.intervals = 16000;
+  const Metrics mf = evaluate(pb, sol_fine, 0.0, eo);
+  ASSERT_TRUE(mf.valid) << mf.error;
+  EXPECT_LT(mf.max_torque_violation, 0.35 * m.max_torque_violation);
+  // The evaluator's time (trapezoid-like in 1/s', O(h^2)) agrees with the method's.
+  EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5);
+  EXPECT_NEAR(mf.motion_time / sol.motion_time - 1.0, 0.0, 1e-6);
+}
+
+TEST(BangBang, TwoLinkLineHasAJointAtItsLimitAlmostEverywhere) {
+  const PathProblem pb = loadProblem("two-link-line");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  // Re-evaluate torques from the PathProblem at the midpoint of every profile interval, with b
+  // interpolated linearly and s'' = the chord slope (both second-order accurate at the midpoint:
+  // O(h^2) ~ 1e-7 relative for h = s_f/4000).
+  constexpr double kAtLimit = 1e-5;
+  PathPoint p(pb.dof());
+  PathWorkspace ws(pb.dof());
+  int at_limit = 0, total = 0;
+  double worst_excess = -1.0;
+  for (size_t k = 0; k + 1 < sol.s.size(); ++k) {
+    const double h = sol.s[k + 1] - sol.s[k];
+    const double b0 = sol.sdot[k] * sol.sdot[k], b1 = sol.sdot[k + 1] * sol.sdot[k + 1];
+    pb.evaluate(0.5 * (sol.s[k] + sol.s[k + 1]), p, ws);
+    const LimitDistance d = limitDistance(pb, p, (b1 - b0) / (2.0 * h), 0.5 * (b0 + b1));
+    ++total;
+    if (d.nearest < kAtLimit) ++at_limit;
+    worst_excess = std::max(worst_excess, d.excess);
+  }
+  EXPECT_GE(at_limit, 0.99 * total) << at_limit << " of " << total << " midpoints have a joint at its limit";
+  EXPECT_LT(worst_excess, kAtLimit);
+}
+
+TEST(BangBang, TwoLinkLineMotionTimeConvergesWithTolerance) {
+  const PathProblem pb = loadProblem("two-link-line");
+  const std::vector<double> rtols = {1e-6, 1e-8, 1e-10, 1e-12};
+  std::vector<double> T;
+  for (double r : rtols) {
+    BangBangOptions o;
+    o.rtol = r;
+    o.atol = 1e-2 * r;
+    const Solution sol = solveBangBang(pb, 0.0, o);
+    ASSERT_EQ(sol.status, Status::kSolved) << "rtol " << r << ": " << sol.message;
+    T.push_back(sol.motion_time);
+  }
+  for (size_t k = 0; k + 2 < T.size(); ++k)
+    EXPECT_LT(std::abs(T[k + 2] - T[k + 1]), std::abs(T[k + 1] - T[k]))
+        << "rtol " << rtols[k] << " -> " << rtols[k + 1] << " -> " << rtols[k + 2];
+  EXPECT_LT(std::abs(T[3] / T[2] - 1.0), 1e-9);
+  // The default tolerance is within ~1e-9 of the tightest.
+  const Solution def = solveBangBang(pb, 0.0);
+  EXPECT_LT(std::abs(def.motion_time / T[3] - 1.0), 1e-9);
+}
+
+TEST(BangBang, SlowingDownMidPathUsesSwitchingPointsUnderTheMvc) {
+  const PathProblem pb = twoLinkSpline({{0.0, 0.5}, {1.0, 1.5}, {0.2, 2.0}});
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  ASSERT_GE(sol.details.numbers.at("switching_points"), 1.0) << sol.details.text.at("switching_points");
+  const auto& ss = sol.details.series.at("switch_s");
+  const auto& sds = sol.details.series.at("switch_sdot");
+  ASSERT_EQ(ss.size(), sds.size());
+  PathPoint p(pb.dof());
+  PathWorkspace ws(pb.dof());
+  for (size_t i = 0; i < ss.size(); ++i) {
+    // The switching point lies on the MVC and is a sample of the profile.
+    pb.evaluate(ss[i], p, ws);
+    EXPECT_NEAR(sds[i] * sds[i] / pb.mvcSquared(p), 1.0, 1e-6) << "switching point at s = " << ss[i];
+    EXPECT_TRUE(std::find(sol.s.begin(), sol.s.end(), ss[i]) != sol.s.end()) << "s = " << ss[i];
+  }
+  for (size_t k = 0; k < sol.s.size(); ++k) {
+    pb.evaluate(sol.s[k], p, ws);
+    EXPECT_LE(sol.sdot[k] * sol.sdot[k], pb.mvcSquared(p) * (1.0 + 1e-9)) << "s = " << sol.s[k];
+  }
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 5e-3);  // O(h) evaluator resolution, as on two-link-line
+  EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace tebench
