@@ -457,37 +457,50 @@ bool sameSign(double a, double b) { return (a > 0.0 && b > 0.0) || (a < 0.0 && b
 Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions& opt, double sf) {
   Shot out;
   const double ftol = opt.miss_tol * sf;
-  double best_x = kNaN, best_f = kInf;
-  Run best_run;
+  // The search aims at miss = -ftol/2: converged runs then stop (s' = 0) just short of s_f. A run
+  // that reaches s_f still moving has a miss of O(s'^2) but would misstate the motion time by
+  // O(s'), so it never counts as converged.
+  const double offset = 0.5 * ftol;
+  double best_x = kNaN, best_f = kInf;  // best stopped run (|miss| smallest)
+  double any_x = kNaN, any_f = kInf;    // best run of any kind
+  Run best_run, any_run, solved_run;
+  double solved_x = kNaN;
   std::string last_reason;
   auto f = [&](double x, double& fx) -> bool {
     ++out.evals;
     Run r = sh.run(x);
     if (r.end == RunEnd::kTimeLimit) { last_reason = r.reason; return false; }
     if (!r.usable()) { last_reason = r.reason + " (lambda1(0) = " + num(x) + ")"; return false; }
-    fx = r.miss;
-    if (std::abs(fx) < std::abs(best_f)) { best_f = fx; best_x = x; best_run = r; }
+    fx = r.miss + offset;
+    if (r.end == RunEnd::kStopped && std::abs(r.miss) < std::abs(best_f)) { best_f = r.miss; best_x = x; best_run = r; }
+    if (std::abs(r.miss) < std::abs(any_f)) { any_f = r.miss; any_x = x; any_run = r; }
+    if (r.end == RunEnd::kStopped && std::abs(r.miss) <= ftol) { solved_x = x; solved_run = r; }
     return true;
   };
   auto finish = [&](Status st, std::string msg) {
     out.status = st;
     out.message = std::move(msg);
-    out.lambda1 = best_x;
-    out.miss = best_f;
-    out.run = best_run;
+    if (st == Status::kSolved) {
+      out.lambda1 = solved_x; out.miss = solved_run.miss; out.run = solved_run;
+    } else if (!std::isnan(best_x)) {
+      out.lambda1 = best_x; out.miss = best_f; out.run = best_run;
+    } else {
+      out.lambda1 = any_x; out.miss = any_f; out.run = any_run;
+    }
     return out;
   };
+  auto acceptable = [&]() { return !std::isnan(best_x) && std::abs(best_f) <= opt.acceptable_miss_tol * sf; };
   auto failure = [&](const std::string& what) {
     if (sh.pastDeadline())
       return finish(Status::kTimeLimit, "time limit of " + num(opt.time_limit_s) + " s reached at eps2 = " +
                                             num(eps2) + " after " + std::to_string(out.evals) +
-                                            " integrations (best miss " + num(best_f) + " m)");
+                                            " integrations (best miss " + num(any_f) + " m)");
     return finish(Status::kNumericalFailure, what);
   };
 
   double a = guess, fa = 0.0;
   if (!f(a, fa)) return failure("shooting failed at the starting guess: " + last_reason);
-  if (std::abs(fa) <= ftol) return finish(Status::kSolved, "");
+  if (!std::isnan(solved_x)) return finish(Status::kSolved, "");
   // Bracket.
   double b = a, fb = fa;
   double dir = fa > 0.0 ? -1.0 : 1.0;
@@ -506,7 +519,7 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
       step *= 0.25;
       continue;
     }
-    if (std::abs(fb) <= ftol) return finish(Status::kSolved, "");
+    if (!std::isnan(solved_x)) return finish(Status::kSolved, "");
     step *= kBracketGrowth;
   }
   // Brent (zbrent).
@@ -516,19 +529,17 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
     if (std::abs(fc) < std::abs(fb)) { a = b; b = c; c = a; fa = fb; fb = fc; fc = fa; }
     const double tol1 = 2.0 * kMachEps * std::abs(b);
     const double xm = 0.5 * (c - b);
-    if (std::abs(fb) <= ftol) return finish(Status::kSolved, "");
+    if (!std::isnan(solved_x)) return finish(Status::kSolved, "");
     if (std::abs(xm) <= tol1) {
       std::string msg = "lambda1(0) resolved to machine precision (" + num(b) + ") at eps2 = " + num(eps2) +
-                        " but the miss is " + num(best_f) + " m > " + num(ftol) +
+                        " but the best miss is " + num(std::isnan(best_x) ? any_f : best_f) + " m > " + num(ftol) +
                         " m: the shooting is too sensitive (the miss jumps between neighbouring doubles)";
-      return finish(std::abs(best_f) <= opt.acceptable_miss_tol * sf ? Status::kAcceptable
-                                                                     : Status::kNumericalFailure, msg);
+      return finish(acceptable() ? Status::kAcceptable : Status::kNumericalFailure, msg);
     }
     if (out.evals >= opt.max_iter) {
       const std::string msg = "max_iter = " + std::to_string(opt.max_iter) + " integrations at eps2 = " +
-                              num(eps2) + ", best miss " + num(best_f) + " m";
-      return finish(std::abs(best_f) <= opt.acceptable_miss_tol * sf ? Status::kAcceptable
-                                                                     : Status::kIterationLimit, msg);
+                              num(eps2) + ", best miss " + num(any_f) + " m";
+      return finish(acceptable() ? Status::kAcceptable : Status::kIterationLimit, msg);
     }
     if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb)) {
       const double s = fb / fa;
