@@ -28,6 +28,7 @@ constexpr double kDefaultTimeLimit = 600.0;
 struct Settings {
   IpoptSettings ipopt;
   int grid = 0;
+  ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kMidpoint;
 };
 
 Settings readSettings(const OptionMap& options, const std::string& method, int default_grid,
@@ -42,6 +43,10 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
   s.ipopt.warm_start = r.getBool("warm_start", default_warm);
   s.ipopt.derivative_test =
       r.getString("derivative_test", "none", {"none", "first-order", "second-order"});
+  if (method == "ipopt")
+    s.torque_points = r.getString("torque_at", "midpoint", {"midpoint", "ends"}) == "ends"
+                          ? ipopt_detail::TorquePoints::kEnds
+                          : ipopt_detail::TorquePoints::kMidpoint;
   const std::string ls = r.getString("linear_solver", "mumps");
   if (ls != "mumps")
     throw InputError("method '" + method + "': option linear_solver=" + ls +
@@ -117,7 +122,7 @@ class IpoptPathMethod final : public Method {
     std::vector<Solution> out;
     if (eps2.empty()) return out;
     Stopwatch setup;
-    PathNlp nlp(problem, s_.grid);
+    PathNlp nlp(problem, s_.grid, s_.torque_points);
     double setup_s = setup.seconds();  // charged to the first solve
     PrimalDual warm;
     for (double e : eps2) {
@@ -192,6 +197,10 @@ MethodInfo ipoptMethodInfo() {
   info.options = optionDocs(kDefaultIntervals, "number of intervals of the grid in s", true,
                             "in an eps2 sweep, start each solve from the previous optimum (primal "
                             "and dual, small initial barrier parameter)");
+  info.options.push_back({"torque_at", "midpoint",
+                          "where the torque is taken on each interval: midpoint (one row per "
+                          "joint, second order in cost) or ends (two rows, bounds hold at every "
+                          "node, first order in cost on saturated arcs)"});
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     return std::make_unique<IpoptPathMethod>(readSettings(o, "ipopt", kDefaultIntervals, true));
   };

@@ -50,19 +50,22 @@ double safeAcceleration(const PathProblem& problem, int samples);
 // ---------------------------------------------------------------------------------------------
 // `ipopt`: nodes s_k = k h, h = s_f / N. Variables b_1 .. b_{N-1} (b_0 = b_N = 0 are constants);
 // a_k = (b_{k+1} - b_k) / (2h) is substituted, so b_{k+1} - b_k = 2 a_k h holds exactly.
-// Interval k: dt_k = 2h / (sqrt(b_k) + sqrt(b_{k+1})) (exact for constant a_k),
-// tau_{k,e} = m(s_{k+e}) a_k + c(s_{k+e}) b_{k+e} + g(s_{k+e}) for its ends e = 0, 1,
-// cost sum_k dt_k (1 + eps2 (|tau_{k,0}|^2 + |tau_{k,1}|^2) / 2),
-// constraints tau_min <= tau_{k,e} <= tau_max (row (2k + e) n + i), velocity limits as bounds
-// on b. Convex: dt_k is convex in b and |tau|^2 / (sqrt(b_k) + sqrt(b_{k+1})) is
-// quadratic-over-concave.
+// Interval k: dt_k = 2h / (sqrt(b_k) + sqrt(b_{k+1})) (exact for constant a_k). The torque is
+// taken at E points per interval, tau_{k,e} = m(s_e) a_k + c(s_e) b_e + g(s_e), b_e linear in b:
+//   midpoint (E = 1): s_e = s_{k+1/2}, b_e = (b_k + b_{k+1})/2, weight 1;
+//   ends (E = 2):     s_e = s_k, s_{k+1}, b_e = b_k, b_{k+1}, weights 1/2 (trapezoid).
+// Cost sum_k dt_k (1 + eps2 sum_e w_e |tau_{k,e}|^2); rows tau_min <= tau_{k,e} <= tau_max
+// (row (E k + e) n + i); velocity limits as bounds on b. Convex: dt_k is convex in b and
+// |tau|^2 / (sqrt(b_k) + sqrt(b_{k+1})) is quadratic-over-concave.
+enum class TorquePoints { kMidpoint, kEnds };
+
 class PathNlp final : public Nlp {
  public:
-  PathNlp(const PathProblem& problem, int intervals);
+  PathNlp(const PathProblem& problem, int intervals, TorquePoints points = TorquePoints::kMidpoint);
   void setEps2(double eps2) { eps2_ = eps2; }
 
   int numVariables() const override { return N_ - 1; }
-  int numConstraints() const override { return 2 * N_ * n_; }
+  int numConstraints() const override { return E_ * N_ * n_; }
   void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override;
   void initialPoint(double* x) const override;
   bool objective(const double* x, double* f) override;
@@ -78,7 +81,7 @@ class PathNlp final : public Nlp {
   double motionTime(const double* x) const;
   void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
   // The paper's mu from the torque-row multipliers, and the rows' multipliers per joint
-  // (summed over the interval's two ends), all per interval.
+  // (summed over the interval's points), all per interval.
   void multipliers(const double* x, const double* lambda, Details& details) const;
 
   // Lower bound on interior b, relative to the b scale of the initial point: keeps sqrt(b) and
@@ -88,13 +91,16 @@ class PathNlp final : public Nlp {
  private:
   double b(const double* x, int k) const { return (k == 0 || k == N_) ? 0.0 : x[k - 1]; }
   int var(int k) const { return (k == 0 || k == N_) ? -1 : k - 1; }
+  // Q = sum_e w_e |tau_e|^2 of interval k and its derivatives with respect to b_k, b_{k+1}.
+  void torqueTerms(int k, double b0, double b1, double& Q, double& dQ0, double& dQ1) const;
 
-  int N_, n_;
+  int N_, n_, E_;
   double h_, sf_, eps2_ = 0.0, b_floor_ = 0.0;
   std::vector<double> s_, b_max_, b_init_;
-  // Per interval k (column k): tau_{k,e} = A_e0 b_k + A_e1 b_{k+1} + G_e.
-  MatrixXd A00_, A01_, A10_, A11_, G0_, G1_, Mk0_, Mk1_;
-  // Gram matrix of d(tau_0, tau_1)/d(b_k, b_{k+1}) per interval (d^2 Q, Q = (|tau0|^2+|tau1|^2)/2).
+  // Per point e, column k: tau_{k,e} = A0_[e] b_k + A1_[e] b_{k+1} + G_[e]; M_[e] = m(s_e).
+  std::vector<MatrixXd> A0_, A1_, G_, M_;
+  std::vector<double> w_;
+  // Hessian of Q with respect to (b_k, b_{k+1}), constant per interval.
   std::vector<double> Q00_, Q01_, Q11_;
   VectorXd tau_min_, tau_max_;
   Triplets jac_, hess_;

@@ -33,9 +33,13 @@ double safeAcceleration(const PathProblem& problem, int samples) {
   return 1.0;
 }
 
-PathNlp::PathNlp(const PathProblem& problem, int intervals)
-    : N_(intervals), n_(problem.dof()), h_(problem.length() / intervals), sf_(problem.length()) {
-  const int n = n_, N = N_;
+PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
+    : N_(intervals),
+      n_(problem.dof()),
+      E_(points == TorquePoints::kMidpoint ? 1 : 2),
+      h_(problem.length() / intervals),
+      sf_(problem.length()) {
+  const int n = n_, N = N_, E = E_;
   PathPoint p(n);
   PathWorkspace ws(n);
   s_.resize(N + 1);
@@ -61,47 +65,54 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals)
   tau_max_ = lim.tau_max;
 
   const double inv2h = 1.0 / (2.0 * h_);
-  A00_.resize(n, N);
-  A01_.resize(n, N);
-  A10_.resize(n, N);
-  A11_.resize(n, N);
-  G0_.resize(n, N);
-  G1_.resize(n, N);
-  Mk0_.resize(n, N);
-  Mk1_.resize(n, N);
-  Q00_.resize(N);
-  Q01_.resize(N);
-  Q11_.resize(N);
+  A0_.assign(E, MatrixXd(n, N));
+  A1_.assign(E, MatrixXd(n, N));
+  G_.assign(E, MatrixXd(n, N));
+  M_.assign(E, MatrixXd(n, N));
+  w_.assign(E, E == 1 ? 1.0 : 0.5);
   for (int k = 0; k < N; ++k) {
-    A00_.col(k) = -M.col(k) * inv2h + C.col(k);
-    A01_.col(k) = M.col(k) * inv2h;
-    A10_.col(k) = -M.col(k + 1) * inv2h;
-    A11_.col(k) = M.col(k + 1) * inv2h + C.col(k + 1);
-    G0_.col(k) = G.col(k);
-    G1_.col(k) = G.col(k + 1);
-    Mk0_.col(k) = M.col(k);
-    Mk1_.col(k) = M.col(k + 1);
-    Q00_[k] = A00_.col(k).squaredNorm() + A10_.col(k).squaredNorm();
-    Q01_[k] = A00_.col(k).dot(A01_.col(k)) + A10_.col(k).dot(A11_.col(k));
-    Q11_[k] = A01_.col(k).squaredNorm() + A11_.col(k).squaredNorm();
+    if (E == 1) {
+      problem.evaluate(0.5 * (s_[k] + s_[k + 1]), p, ws);
+      A0_[0].col(k) = -p.m * inv2h + 0.5 * p.c;
+      A1_[0].col(k) = p.m * inv2h + 0.5 * p.c;
+      G_[0].col(k) = p.g;
+      M_[0].col(k) = p.m;
+    } else {
+      A0_[0].col(k) = -M.col(k) * inv2h + C.col(k);
+      A1_[0].col(k) = M.col(k) * inv2h;
+      G_[0].col(k) = G.col(k);
+      M_[0].col(k) = M.col(k);
+      A0_[1].col(k) = -M.col(k + 1) * inv2h;
+      A1_[1].col(k) = M.col(k + 1) * inv2h + C.col(k + 1);
+      G_[1].col(k) = G.col(k + 1);
+      M_[1].col(k) = M.col(k + 1);
+    }
+  }
+  Q00_.assign(N, 0.0);
+  Q01_.assign(N, 0.0);
+  Q11_.assign(N, 0.0);
+  for (int k = 0; k < N; ++k) {
+    for (int e = 0; e < E; ++e) {
+      Q00_[k] += 2.0 * w_[e] * A0_[e].col(k).squaredNorm();
+      Q01_[k] += 2.0 * w_[e] * A0_[e].col(k).dot(A1_[e].col(k));
+      Q11_[k] += 2.0 * w_[e] * A1_[e].col(k).squaredNorm();
+    }
   }
 
-  // Jacobian: constant; row (2k+e) n + i depends on b_k and b_{k+1}.
+  // Jacobian: constant; row (E k + e) n + i depends on b_k and b_{k+1}.
   for (int k = 0; k < N; ++k) {
-    for (int e = 0; e < 2; ++e) {
-      const MatrixXd& L = e == 0 ? A00_ : A10_;
-      const MatrixXd& R = e == 0 ? A01_ : A11_;
+    for (int e = 0; e < E; ++e) {
       for (int i = 0; i < n; ++i) {
-        const int row = (2 * k + e) * n + i;
+        const int row = (E * k + e) * n + i;
         if (var(k) >= 0) {
           jac_.row.push_back(row);
           jac_.col.push_back(var(k));
-          jac_values_.push_back(L(i, k));
+          jac_values_.push_back(A0_[e](i, k));
         }
         if (var(k + 1) >= 0) {
           jac_.row.push_back(row);
           jac_.col.push_back(var(k + 1));
-          jac_values_.push_back(R(i, k));
+          jac_values_.push_back(A1_[e](i, k));
         }
       }
     }
@@ -132,20 +143,32 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals)
   for (int k = 1; k < N; ++k) b_init_[k] = std::max(b_init_[k], 1e3 * b_floor_);
 }
 
+void PathNlp::torqueTerms(int k, double b0, double b1, double& Q, double& dQ0, double& dQ1) const {
+  Q = dQ0 = dQ1 = 0.0;
+  for (int e = 0; e < E_; ++e) {
+    const double w = w_[e];
+    for (int i = 0; i < n_; ++i) {
+      const double a0 = A0_[e](i, k), a1 = A1_[e](i, k);
+      const double t = a0 * b0 + a1 * b1 + G_[e](i, k);
+      Q += w * t * t;
+      dQ0 += 2.0 * w * t * a0;
+      dQ1 += 2.0 * w * t * a1;
+    }
+  }
+}
+
 void PathNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
   for (int k = 1; k < N_; ++k) {
     x_l[k - 1] = b_floor_;
     x_u[k - 1] = b_max_[k];
   }
-  for (int k = 0; k < N_; ++k) {
-    for (int i = 0; i < n_; ++i) {
-      const int r0 = 2 * k * n_ + i, r1 = (2 * k + 1) * n_ + i;
-      g_l[r0] = tau_min_[i] - G0_(i, k);
-      g_u[r0] = tau_max_[i] - G0_(i, k);
-      g_l[r1] = tau_min_[i] - G1_(i, k);
-      g_u[r1] = tau_max_[i] - G1_(i, k);
-    }
-  }
+  for (int k = 0; k < N_; ++k)
+    for (int e = 0; e < E_; ++e)
+      for (int i = 0; i < n_; ++i) {
+        const int r = (E_ * k + e) * n_ + i;
+        g_l[r] = tau_min_[i] - G_[e](i, k);
+        g_u[r] = tau_max_[i] - G_[e](i, k);
+      }
 }
 
 void PathNlp::initialPoint(double* x) const {
@@ -159,14 +182,9 @@ bool PathNlp::objective(const double* x, double* f) {
     if (b0 < 0.0 || b1 < 0.0) return false;
     const double S = std::sqrt(b0) + std::sqrt(b1);
     if (!(S > 0.0)) return false;
-    const double dt = 2.0 * h_ / S;
-    double Q = 0.0;
-    for (int i = 0; i < n_; ++i) {
-      const double t0 = A00_(i, k) * b0 + A01_(i, k) * b1 + G0_(i, k);
-      const double t1 = A10_(i, k) * b0 + A11_(i, k) * b1 + G1_(i, k);
-      Q += 0.5 * (t0 * t0 + t1 * t1);
-    }
-    total += dt * (1.0 + eps2_ * Q);
+    double Q, dQ0, dQ1;
+    torqueTerms(k, b0, b1, Q, dQ0, dQ1);
+    total += 2.0 * h_ / S * (1.0 + eps2_ * Q);
   }
   *f = total;
   return std::isfinite(total);
@@ -180,15 +198,11 @@ bool PathNlp::gradient(const double* x, double* grad) {
     const double r0 = std::sqrt(b0), r1 = std::sqrt(b1), S = r0 + r1;
     if (!(S > 0.0)) return false;
     const double dt = 2.0 * h_ / S;
-    double Q = 0.0, dQ0 = 0.0, dQ1 = 0.0;
-    for (int i = 0; i < n_; ++i) {
-      const double t0 = A00_(i, k) * b0 + A01_(i, k) * b1 + G0_(i, k);
-      const double t1 = A10_(i, k) * b0 + A11_(i, k) * b1 + G1_(i, k);
-      Q += 0.5 * (t0 * t0 + t1 * t1);
-      dQ0 += t0 * A00_(i, k) + t1 * A10_(i, k);
-      dQ1 += t0 * A01_(i, k) + t1 * A11_(i, k);
-    }
+    double Q, dQ0, dQ1;
+    torqueTerms(k, b0, b1, Q, dQ0, dQ1);
     const double L = 1.0 + eps2_ * Q;
+    // d dt / d b_j = -h / (S^2 sqrt(b_j)); b_0 = b_N = 0 are not variables, so the singular
+    // derivative at rest never appears (interior b >= b_floor > 0).
     if (var(k) >= 0) {
       if (!(r0 > 0.0)) return false;
       grad[var(k)] += -h_ / (S * S * r0) * L + eps2_ * dt * dQ0;
@@ -204,10 +218,9 @@ bool PathNlp::gradient(const double* x, double* grad) {
 bool PathNlp::constraints(const double* x, double* g) {
   for (int k = 0; k < N_; ++k) {
     const double b0 = b(x, k), b1 = b(x, k + 1);
-    for (int i = 0; i < n_; ++i) {
-      g[2 * k * n_ + i] = A00_(i, k) * b0 + A01_(i, k) * b1;
-      g[(2 * k + 1) * n_ + i] = A10_(i, k) * b0 + A11_(i, k) * b1;
-    }
+    for (int e = 0; e < E_; ++e)
+      for (int i = 0; i < n_; ++i)
+        g[(E_ * k + e) * n_ + i] = A0_[e](i, k) * b0 + A1_[e](i, k) * b1;
   }
   return true;
 }
@@ -218,6 +231,7 @@ bool PathNlp::jacobian(const double*, double* values) {
 }
 
 bool PathNlp::hessian(const double* x, double obj_factor, const double*, double* values) {
+  // The rows are linear: only the objective contributes.
   std::fill(values, values + hess_.size(), 0.0);
   const int off = N_ - 1;  // first off-diagonal entry
   for (int k = 0; k < N_; ++k) {
@@ -226,18 +240,13 @@ bool PathNlp::hessian(const double* x, double obj_factor, const double*, double*
     const double r0 = std::sqrt(b0), r1 = std::sqrt(b1), S = r0 + r1;
     if (!(S > 0.0)) return false;
     const double dt = 2.0 * h_ / S;
-    double Q = 0.0, dQ0 = 0.0, dQ1 = 0.0;
-    for (int i = 0; i < n_; ++i) {
-      const double t0 = A00_(i, k) * b0 + A01_(i, k) * b1 + G0_(i, k);
-      const double t1 = A10_(i, k) * b0 + A11_(i, k) * b1 + G1_(i, k);
-      Q += 0.5 * (t0 * t0 + t1 * t1);
-      dQ0 += t0 * A00_(i, k) + t1 * A10_(i, k);
-      dQ1 += t0 * A01_(i, k) + t1 * A11_(i, k);
-    }
+    double Q, dQ0, dQ1;
+    torqueTerms(k, b0, b1, Q, dQ0, dQ1);
     const double L = 1.0 + eps2_ * Q;
     const double S2 = S * S, S3 = S2 * S;
     const int v0 = var(k), v1 = var(k + 1);
     double d0 = 0.0, d1 = 0.0;  // d dt / d b
+    // f = dt L:  f'' = dt'' L + dt' L'^T + L' dt'^T + dt L'',  L' = eps2 dQ, L'' = eps2 Q''.
     if (v0 >= 0) {
       if (!(r0 > 0.0)) return false;
       d0 = -h_ / (S2 * r0);
@@ -277,14 +286,13 @@ void PathNlp::multipliers(const double* x, const double* lambda, Details& detail
   for (int k = 0; k < N_; ++k) {
     ms[k] = 0.5 * (s_[k] + s_[k + 1]);
     const double dt = 2.0 * h_ / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
-    for (int e = 0; e < 2; ++e) {
-      const MatrixXd& Mk = e == 0 ? Mk0_ : Mk1_;
+    for (int e = 0; e < E_; ++e) {
       for (int i = 0; i < n_; ++i) {
-        const double l = lambda[(2 * k + e) * n_ + i];
+        const double l = lambda[(E_ * k + e) * n_ + i];
         raw[i][k] += l;
-        // lambda (tau_i - tau_max) dt-density equals mu (u - u_max) with u - u_max = (tau_i -
-        // tau_max) / m_i: mu = lambda m_i / dt; the sign of lambda m_i tells upper from lower.
-        const double lm = l * Mk(i, k) / dt;
+        // lambda (tau_i - tau_max) matches mu (u - u_max) dt with u - u_max = (tau_i - tau_max)
+        // / m_i: mu = lambda m_i / dt; the sign of lambda m_i tells the upper from the lower.
+        const double lm = l * M_[e](i, k) / dt;
         if (lm > 0.0) mu1[k] += lm;
         else mu2[k] -= lm;
       }
