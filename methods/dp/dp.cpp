@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
@@ -38,6 +37,37 @@ constexpr double kHugeB = 1e30;
 constexpr long long kMaxGridNodes = 400'000'000;
 // Rows of one stage handed to a worker at a time (dynamic split inside a stage).
 constexpr int kMinBlock = 16;
+
+// Spins this many times on a stage barrier before sleeping (std::atomic::wait). A stage of a
+// 100 x 100 grid takes ~10 us, less than a futex sleep and wake-up, so short waits spin.
+constexpr int kBarrierSpins = 4000;
+
+// Barrier for the stage loop: the last thread to arrive runs `on_complete` (swap of the
+// cost-to-go rows, stage counter, time check) before anyone is released; release/acquire on the
+// generation counter publishes it. Spins first, then sleeps.
+class StageBarrier {
+ public:
+  explicit StageBarrier(int count) : count_(count), waiting_(count) {}
+  template <class F>
+  void arriveAndWait(F&& on_complete) {
+    const unsigned gen = generation_.load(std::memory_order_acquire);
+    if (waiting_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      on_complete();
+      waiting_.store(count_, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
+      generation_.notify_all();
+      return;
+    }
+    for (int k = 0; k < kBarrierSpins; ++k)
+      if (generation_.load(std::memory_order_acquire) != gen) return;
+    while (generation_.load(std::memory_order_acquire) == gen) generation_.wait(gen, std::memory_order_acquire);
+  }
+
+ private:
+  const int count_;
+  std::atomic<int> waiting_;
+  std::atomic<unsigned> generation_{0};
+};
 
 struct HalfPlane {
   double ax, ay, r;  // ax x + ay y <= r
@@ -334,7 +364,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   int stage = Ns - 1;
   bool stop = false;
   std::atomic<int> next_block{0};
-  auto finish_stage = [&]() noexcept {
+  auto finish_stage = [&] {
     std::swap(vnext, vcur);
     --stage;
     next_block.store(0, std::memory_order_relaxed);
@@ -344,7 +374,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   std::mutex gate_mutex;
   std::condition_variable gate_cv;
   bool gate_open = false;
-  std::unique_ptr<std::barrier<decltype(finish_stage)>> sync;
+  std::unique_ptr<StageBarrier> sync;
   auto work = [&](int t) {
     {
       std::unique_lock<std::mutex> lock(gate_mutex);
@@ -362,7 +392,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
         kernel.run(k, i0, std::min(i0 + block, rows), vnext, vcur, &policy[static_cast<size_t>(k) * uNv],
                    stats[static_cast<size_t>(t)]);
       }
-      sync->arrive_and_wait();
+      sync->arriveAndWait(finish_stage);
     }
   };
   std::vector<std::thread> workers;
@@ -383,7 +413,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     gate_cv.notify_all();
   };
   try {
-    sync = std::make_unique<std::barrier<decltype(finish_stage)>>(used, finish_stage);
+    sync = std::make_unique<StageBarrier>(used);
   } catch (...) {
     open_gate();  // sync stays empty: the workers return at once
     for (auto& w : workers) w.join();

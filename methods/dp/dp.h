@@ -9,8 +9,8 @@
 namespace tebench {
 
 struct DpOptions {
-  int stages = 400;           // N_s: intervals in s (N_s + 1 stages including both ends)
-  int velocity_points = 400;  // N_v: grid points in b per stage, from b = 0 to the grid top
+  int stages = 200;           // N_s: intervals in s (N_s + 1 stages including both ends)
+  int velocity_points = 2000; // N_v: grid points in b per stage, from b = 0 to the grid top
   int threads = 0;            // workers inside a stage; 0: std::thread::hardware_concurrency()
   double time_limit_s = 600;  // wall clock; exceeded -> Status::kTimeLimit
 
