@@ -22,15 +22,26 @@ nlohmann::json numberArray(const std::vector<double>& v) {
   return a;
 }
 
-std::vector<double> decimate(const std::vector<double>& v, int points) {
-  const size_t n = v.size();
+// At most points + 1 indices of 0..n-1 at a uniform stride, first and last included.
+std::vector<size_t> keptIndices(size_t n, int points) {
   const size_t max_n = static_cast<size_t>(points) + 1;
-  if (n <= max_n) return v;
-  std::vector<double> out;
+  std::vector<size_t> idx;
+  if (n <= max_n) {
+    for (size_t k = 0; k < n; ++k) idx.push_back(k);
+    return idx;
+  }
   const double stride = static_cast<double>(n - 1) / static_cast<double>(max_n - 1);
-  for (size_t k = 0; k < max_n; ++k) out.push_back(v[static_cast<size_t>(std::lround(static_cast<double>(k) * stride))]);
+  for (size_t k = 0; k < max_n; ++k) idx.push_back(static_cast<size_t>(std::lround(static_cast<double>(k) * stride)));
+  return idx;
+}
+
+std::vector<double> pick(const std::vector<double>& v, const std::vector<size_t>& idx) {
+  std::vector<double> out;
+  for (size_t k : idx) out.push_back(v[k]);
   return out;
 }
+
+std::vector<double> decimate(const std::vector<double>& v, int points) { return pick(v, keptIndices(v.size(), points)); }
 
 }  // namespace
 
@@ -38,14 +49,16 @@ nlohmann::json profileRecord(const PathProblem& problem, const Solution& sol, in
   nlohmann::json p = nlohmann::json::object();
   EvalOptions eo;
   eo.intervals = points;
+  // The evaluator's grid also keeps the method's own nodes: decimate to the requested size.
   const Trajectory tr = sampleTrajectory(problem, sol, eo);
-  p["s"] = numberArray(tr.s);
-  p["sdot"] = numberArray(tr.sdot);
-  p["t"] = numberArray(tr.t);
+  const std::vector<size_t> idx = keptIndices(tr.s.size(), points);
+  p["s"] = numberArray(pick(tr.s, idx));
+  p["sdot"] = numberArray(pick(tr.sdot, idx));
+  p["t"] = numberArray(pick(tr.t, idx));
   nlohmann::json tau = nlohmann::json::array();
   for (int i = 0; i < problem.dof(); ++i) {
     std::vector<double> ti;
-    for (const auto& row : tr.tau) ti.push_back(row[static_cast<size_t>(i)]);
+    for (size_t k : idx) ti.push_back(tr.tau[k][static_cast<size_t>(i)]);
     tau.push_back(numberArray(ti));
   }
   p["tau"] = tau;

@@ -132,7 +132,10 @@ std::string caseName(const json& r) {
 }
 
 std::string caseSlug(const json& r) {
-  std::string s = r.value("problem", "") + "__" + r.value("method", "") + "__" + exactNumber(r.value("eps2", 0.0));
+  return fileSafe(r.value("problem", "") + "__" + r.value("method", "") + "__" + exactNumber(r.value("eps2", 0.0)));
+}
+
+std::string fileSafe(std::string s) {
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
   return s;

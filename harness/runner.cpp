@@ -24,6 +24,7 @@
 #include "harness/report.h"
 #include "harness/results.h"
 #include "problems/input_error.h"
+#include "problems/problem_file.h"
 
 namespace tebench {
 
@@ -32,6 +33,10 @@ using nlohmann::json;
 
 namespace {
 
+// Samples of the maximum-velocity curve written for the phase-plane figure.
+constexpr int kMvcPoints = 400;
+// Share of the harness's per-case limit given to a method's own time_limit_s option.
+constexpr double kOwnTimeLimitShare = 0.9;
 // Kept from a worker's stderr for the message of a crashed case.
 constexpr size_t kStderrTail = 600;
 
@@ -103,6 +108,7 @@ class Runner {
     fs::create_directories(fs::path(dir_) / "profiles");
     loadPrevious();
     writeProvenance(false);
+    writeProblemCurves();
     std::deque<Job> queue = pendingJobs();
     size_t pending = 0;
     for (const auto& j : queue) pending += j.cases.size();
@@ -147,6 +153,10 @@ class Runner {
         OptionMap eff = meth.options;
         // Methods with threads of their own share the cores with the other workers.
         if (jobs_ > 1 && meth.has_threads_option && !eff.count("threads")) eff["threads"] = "1";
+        // Methods with a time limit of their own stop a little before the harness would kill them,
+        // and report status time_limit with their message.
+        if (meth.has_time_limit_option && !eff.count("time_limit_s"))
+          eff["time_limit_s"] = exactNumber(kOwnTimeLimitShare * sw_.time_limit_s);
         for (double e : sw_.problems[p].eps2) {
           Case c{p, m, e, "", eff};
           json in = {{"problem_hash", sw_.problems[p].content_hash}, {"problem", sw_.problems[p].spec},
@@ -398,6 +408,32 @@ class Runner {
          << ", remaining ~" << (done_ > 0 ? clock(rem) : std::string("?")) << "   ";
     if (final) out_ << "\n";
     out_.flush();
+  }
+
+  // For the figures: each problem's maximum-velocity curve and torque limits.
+  void writeProblemCurves() {
+    for (const auto& sp : sw_.problems) {
+      const PathProblem prob = loadProblem(sp.spec);
+      json j;
+      j["problem"] = prob.name();
+      j["length"] = prob.length();
+      j["tau_min"] = std::vector<double>(prob.limits().tau_min.data(), prob.limits().tau_min.data() + prob.dof());
+      j["tau_max"] = std::vector<double>(prob.limits().tau_max.data(), prob.limits().tau_max.data() + prob.dof());
+      json s = json::array(), v = json::array();
+      PathPoint p(prob.dof());
+      PathWorkspace ws(prob.dof());
+      for (int k = 0; k <= kMvcPoints; ++k) {
+        const double sk = prob.length() * k / kMvcPoints;
+        prob.evaluate(sk, p, ws);
+        const double b = prob.mvcSquared(p);
+        s.push_back(sk);
+        v.push_back(std::isfinite(b) ? json(std::sqrt(b)) : json());
+      }
+      j["s"] = s;
+      j["sdot_max"] = v;
+      writeFileAtomic((fs::path(dir_) / "profiles" / ("mvc__" + fileSafe(prob.name()) + ".json")).string(),
+                      j.dump() + "\n");
+    }
   }
 
   void writeProvenance(bool complete) {

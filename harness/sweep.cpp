@@ -109,6 +109,7 @@ SweepMethod makeMethod(const std::string& name, const std::string& label, Option
     const MethodInfo& info = lookupMethod(name);
     for (const auto& o : info.options)
       if (o.name == "threads") m.has_threads_option = true;
+      else if (o.name == "time_limit_s") m.has_time_limit_option = true;
     info.make(m.options);  // validates the options (unknown names, malformed or out-of-range values)
   } catch (const InputError& e) {
     fail(source, field, e.what());

@@ -73,14 +73,26 @@ class TestPointMass final : public Method {
     sol.details.series["tau"].resize(samples_ + 1);
     double s = 0.0, v = 0.0;
     const double dt = T / samples_;
+    // Exact on a piece where the acceleration is linear.
+    auto advance = [&](double ta, double tb) {
+      const double h = tb - ta;
+      if (h <= 0.0) return;
+      const double a0 = accel(ta + 1e-12 * h), a1 = accel(tb - 1e-12 * h);
+      s += v * h + h * h / 6.0 * (2.0 * a0 + a1);
+      v += 0.5 * h * (a0 + a1);
+    };
     for (int k = 0; k <= samples_; ++k) {
       const double t = k * dt;
       if (k > 0) {
-        // Simpson on the piecewise-linear acceleration: exact within each linear piece.
-        const double a0 = accel(t - dt), am = accel(t - dt / 2), a1 = accel(t);
-        const double dv = dt / 6.0 * (a0 + 4 * am + a1);
-        s += v * dt + dt * dt / 6.0 * (a0 + 2 * am);
-        v += dv;
+        // Split the step at the kinks of tau(t).
+        double ta = t - dt;
+        for (double kink : {t1, t1 + 2.0 * w}) {
+          if (kink > ta && kink < t) {
+            advance(ta, kink);
+            ta = kink;
+          }
+        }
+        advance(ta, t);
       }
       sol.s[k] = s;
       sol.sdot[k] = std::max(v, 0.0);

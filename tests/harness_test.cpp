@@ -1,0 +1,338 @@
+// The comparison harness: sweep-file validation, `tebench run` (worker processes, crash and
+// timeout handling, atomic resumable results), the CSV/JSON keys, `tebench compare`, and a
+// reduced sweep compared with committed expectations (tests/data/).
+//
+// The end-to-end tests run the tebench binary (${TEBENCH_BINARY_DIR}/harness/tebench: build the
+// `tebench` target first) with the hidden test method enabled (TEBENCH_TEST_METHODS=1, see
+// harness/test_methods.h), so they do not depend on which real methods this build has.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "harness/registry.h"
+#include "harness/results.h"
+#include "harness/runner.h"
+#include "harness/sweep.h"
+#include "problems/input_error.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kTebench = std::string(TEBENCH_BINARY_DIR) + "/harness/tebench";
+const std::string kData = TEBENCH_TEST_DATA_DIR;
+
+struct Output {
+  int code;
+  std::string text;
+};
+
+Output runTebench(const std::string& args) {
+  const std::string cmd = "TEBENCH_TEST_METHODS=1 '" + kTebench + "' " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  Output o{-1, ""};
+  if (p == nullptr) return o;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
+  const int st = ::pclose(p);
+  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return o;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class HarnessTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ::setenv("TEBENCH_TEST_METHODS", "1", 1);
+    ASSERT_TRUE(fs::exists(kTebench)) << kTebench << " missing: build the tebench target first";
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("tebench_harness_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string writeSweep(const std::string& name, const json& sweep) {
+    const fs::path f = dir_ / (name + ".json");
+    std::ofstream(f) << sweep.dump(2);
+    return f.string();
+  }
+  // A small valid sweep of the hidden method on point-mass.
+  static json smallSweep() {
+    return json{{"name", "small"},
+                {"problems", {"point-mass"}},
+                {"methods", {{{"method", "test-pointmass"}, {"options", {{"samples", 400}}}}}},
+                {"eps2", {0, 1e-3, 0.1}},
+                {"time_limit_s", 20},
+                {"evaluator", {{"intervals", 800}}},
+                {"profile_points", 50}};
+  }
+  // Expects parseSweep to throw an InputError whose message names the file and the field.
+  void expectSweepError(const json& sweep, const std::string& field, const std::string& also = "") {
+    const std::string f = writeSweep("bad", sweep);
+    try {
+      tebench::loadSweep(f);
+      FAIL() << "no error for " << sweep.dump();
+    } catch (const tebench::InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(f), std::string::npos) << msg;
+      EXPECT_NE(msg.find(field), std::string::npos) << "field " << field << " not named in: " << msg;
+      if (!also.empty()) {
+        EXPECT_NE(msg.find(also), std::string::npos) << msg;
+      }
+    }
+  }
+  fs::path dir_;
+};
+
+TEST_F(HarnessTest, SweepErrorsNameFileAndField) {
+  json s = smallSweep();
+  s["problems"] = {"point-mass", "no-such-problem"};
+  expectSweepError(s, "problems[1]", "no-such-problem");
+
+  s = smallSweep();
+  s["methods"] = {"test-pointmass", "no-such-method"};
+  expectSweepError(s, "methods[1]", "no-such-method");
+
+  s = smallSweep();
+  s["methods"][0]["options"]["no_such_option"] = 3;
+  expectSweepError(s, "methods[0]", "no_such_option");
+
+  s = smallSweep();
+  s["methods"][0]["options"]["samples"] = "many";
+  expectSweepError(s, "methods[0]", "many");
+
+  s = smallSweep();
+  s["eps2"] = {0, -1e-3};
+  expectSweepError(s, "eps2[1]", "-0.001");
+
+  s = smallSweep();
+  s["problems"] = {{{"problem", "point-mass"}, {"eps2", {"abc"}}}};
+  expectSweepError(s, "problems[0].eps2[0]", "abc");
+
+  s = smallSweep();
+  s["time_limit_s"] = -1;
+  expectSweepError(s, "time_limit_s");
+
+  s = smallSweep();
+  s["evaluator"] = {{"intervalls", 10}};
+  expectSweepError(s, "evaluator.intervalls");
+
+  s = smallSweep();
+  s["name"] = "../escape";
+  expectSweepError(s, "name");
+}
+
+TEST_F(HarnessTest, BadInputExitsNonZeroAndWritesNothing) {
+  json s = smallSweep();
+  s["methods"][0]["options"]["samples"] = "-x";
+  const std::string f = writeSweep("bad", s);
+  const fs::path out = dir_ / "out";
+  Output o = runTebench("run '" + f + "' --output '" + out.string() + "'");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("methods[0]"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(out)) << "a rejected sweep wrote " << out;
+
+  // Unwritable results folder: a file where the folder should be.
+  std::ofstream(dir_ / "blocker") << "not a folder";
+  const std::string good = writeSweep("good", smallSweep());
+  o = runTebench("run '" + good + "' --output '" + (dir_ / "blocker").string() + "'");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("--output"), std::string::npos) << o.text;
+  EXPECT_EQ(slurp(dir_ / "blocker"), "not a folder");
+  EXPECT_THROW(tebench::checkOutputWritable((dir_ / "blocker").string(), "small"), tebench::InputError);
+}
+
+TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
+  const std::string f = writeSweep("small", smallSweep());
+  const fs::path out = dir_ / "out";
+  Output o = runTebench("run '" + f + "' --output '" + out.string() + "' --jobs 2");
+  ASSERT_EQ(o.code, 0) << o.text;
+  const fs::path run = out / "small";
+  const auto recs = tebench::readResults(run.string());
+  ASSERT_EQ(recs.size(), 3u);
+  for (const auto& r : recs) {
+    EXPECT_EQ(r["status"], "solved") << r.dump();
+    for (const char* k : {"problem", "method", "eps2", "status", "message", "motion_time", "cost", "energy",
+                          "peak_torque", "rms_torque", "tau_dot_sq_integral", "peak_tau_dot", "torque_total_variation",
+                          "max_torque_violation", "max_velocity_violation", "iterations", "solve_time_s", "gap",
+                          "best_cost", "options", "eval_intervals", "key", "profile_file"})
+      EXPECT_TRUE(r.contains(k)) << k << " missing in " << r.dump();
+    EXPECT_EQ(r["eval_intervals"], 800);
+    EXPECT_NE(r["options"].get<std::string>().find("samples=400"), std::string::npos);
+    // The only method is the best one: gap 0 exactly.
+    EXPECT_EQ(r["gap"].get<double>(), 0.0);
+    const json prof = json::parse(slurp(run / r["profile_file"].get<std::string>()));
+    EXPECT_EQ(prof["s"].size(), 51u);
+    EXPECT_LE(prof["series"]["t"].size(), 51u);
+  }
+  // CSV: a header with every column, one row per case.
+  std::ifstream csv(run / "results.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  for (const auto& c : tebench::csvColumns()) EXPECT_NE(header.find(c), std::string::npos) << c;
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 3);
+  const json prov = json::parse(slurp(run / "provenance.json"));
+  for (const char* k : {"git_commit", "git_dirty", "compiler", "cxx_flags", "versions", "cpu", "cores", "sweep", "date",
+                        "command_line"})
+    EXPECT_TRUE(prov.contains(k)) << k;
+  EXPECT_TRUE(prov["versions"].contains("eigen"));
+  EXPECT_TRUE(prov["versions"].contains("ipopt"));
+
+  // Second run: nothing to do, results unchanged.
+  const std::string before = slurp(run / "results.json");
+  o = runTebench("run '" + f + "' --output '" + out.string() + "' --no-figures");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("3 already done with the same inputs, 0 to run"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("done: 0 case(s) run"), std::string::npos) << o.text;
+  EXPECT_EQ(slurp(run / "results.json"), before);
+
+  // A changed input (the evaluator grid) re-runs every case.
+  json s = smallSweep();
+  s["evaluator"]["intervals"] = 900;
+  o = runTebench("run '" + writeSweep("small", s) + "' --output '" + out.string() + "' --no-figures");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("0 already done with the same inputs, 3 to run"), std::string::npos) << o.text;
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(run))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(HarnessTest, CrashingAndHangingWorkersAreRecordedAndTheSweepGoesOn) {
+  json s = smallSweep();
+  s["name"] = "faults";
+  s["eps2"] = {0, 1e-3, 0.1};
+  s["time_limit_s"] = 1;
+  s["methods"] = {{{"method", "test-pointmass"}, {"label", "crashes"}, {"options", {{"crash_at", 1e-3}}}},
+                  {{"method", "test-pointmass"}, {"label", "hangs"}, {"options", {{"hang_at", 0.1}}}}};
+  const fs::path out = dir_ / "out";
+  Output o = runTebench("run '" + writeSweep("faults", s) + "' --output '" + out.string() + "' --no-figures");
+  ASSERT_EQ(o.code, 0) << o.text;
+  const auto recs = tebench::readResults((out / "faults").string());
+  ASSERT_EQ(recs.size(), 6u) << o.text;
+  int solved = 0;
+  for (const auto& r : recs) {
+    const double e = r["eps2"].get<double>();
+    if (r["method"] == "crashes" && e == 1e-3) {
+      EXPECT_EQ(r["status"], "crashed") << r.dump();
+      EXPECT_NE(r["message"].get<std::string>().find("signal"), std::string::npos) << r.dump();
+    } else if (r["method"] == "hangs" && e == 0.1) {
+      EXPECT_EQ(r["status"], "timeout") << r.dump();
+      EXPECT_NE(r["message"].get<std::string>().find("time limit"), std::string::npos) << r.dump();
+    } else {
+      EXPECT_EQ(r["status"], "solved") << r.dump();
+      ++solved;
+    }
+  }
+  EXPECT_EQ(solved, 4);
+}
+
+TEST_F(HarnessTest, CompareFailsOnRegressionAndMissingCase) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runTebench("run '" + writeSweep("small", smallSweep()) + "' --output '" + out.string() + "' --no-figures").code, 0);
+  const fs::path a = out / "small";
+  Output o = runTebench("compare '" + a.string() + "' '" + a.string() + "'");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("0 regression(s)"), std::string::npos) << o.text;
+
+  auto recs = tebench::readResults(a.string());
+  // A 1% higher cost in one case: a regression.
+  fs::create_directories(dir_ / "worse");
+  auto worse = recs;
+  worse[1]["cost"] = worse[1]["cost"].get<double>() * 1.01;
+  tebench::writeResults((dir_ / "worse").string(), worse);
+  o = runTebench("compare '" + a.string() + "' '" + (dir_ / "worse").string() + "'");
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("REGRESSION"), std::string::npos) << o.text;
+  // A case lost.
+  fs::create_directories(dir_ / "fewer");
+  auto fewer = recs;
+  fewer.pop_back();
+  tebench::writeResults((dir_ / "fewer").string(), fewer);
+  o = runTebench("compare '" + a.string() + "' '" + (dir_ / "fewer").string() + "'");
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("missing"), std::string::npos) << o.text;
+  // A slower solve is reported as a ratio, never a failure.
+  fs::create_directories(dir_ / "slower");
+  auto slower = recs;
+  for (auto& r : slower) r["solve_time_s"] = r["solve_time_s"].get<double>() * 10.0;
+  tebench::writeResults((dir_ / "slower").string(), slower);
+  o = runTebench("compare '" + a.string() + "' '" + (dir_ / "slower").string() + "'");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("solve time ratio"), std::string::npos) << o.text;
+  // A failed case that used to be solved.
+  fs::create_directories(dir_ / "failed");
+  auto failed = recs;
+  failed[0]["status"] = "numerical_failure";
+  tebench::writeResults((dir_ / "failed").string(), failed);
+  EXPECT_EQ(runTebench("compare '" + a.string() + "' '" + (dir_ / "failed").string() + "'").code, 1);
+}
+
+// The reduced sweep (tests/data/harness_reduced_sweep.json: the hidden closed-form method and the
+// fast real methods when this build has them, small grids) against the committed expectations.
+// Regenerate them with scripts/update-test-expectations.sh after an intended change.
+TEST_F(HarnessTest, ReducedSweepMatchesCommittedExpectations) {
+  const fs::path out = dir_ / "out";
+  Output o = runTebench("run '" + kData + "/harness_reduced_sweep.json' --output '" + out.string() + "' --no-figures");
+  ASSERT_EQ(o.code, 0) << o.text;
+  o = runTebench("compare --allow-missing-methods '" + kData + "/harness_reduced_expected.json' '" +
+                 (out / "reduced").string() + "'");
+  EXPECT_EQ(o.code, 0) << o.text;
+}
+
+TEST(HarnessGaps, GapIsRelativeToTheBestFeasibleCost) {
+  std::vector<json> recs = {
+      {{"problem", "p"}, {"method", "a"}, {"eps2", 0.0}, {"status", "solved"}, {"cost", 2.0}, {"max_torque_violation", 0.0}},
+      {{"problem", "p"}, {"method", "b"}, {"eps2", 0.0}, {"status", "solved"}, {"cost", 2.2}, {"max_torque_violation", 0.0}},
+      // Cheaper but infeasible: not the best.
+      {{"problem", "p"}, {"method", "c"}, {"eps2", 0.0}, {"status", "solved"}, {"cost", 1.0}, {"max_torque_violation", 0.5}},
+      {{"problem", "p"}, {"method", "d"}, {"eps2", 0.0}, {"status", "infeasible"}, {"cost", nullptr}, {"max_torque_violation", nullptr}},
+      {{"problem", "p"}, {"method", "a"}, {"eps2", 1.0}, {"status", "solved"}, {"cost", 5.0}, {"max_torque_violation", 0.0}}};
+  tebench::computeGaps(recs);
+  EXPECT_DOUBLE_EQ(recs[0]["gap"].get<double>(), 0.0);
+  EXPECT_NEAR(recs[1]["gap"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(recs[2]["gap"].get<double>(), -0.5, 1e-12);
+  EXPECT_TRUE(recs[3]["gap"].is_null());
+  EXPECT_DOUBLE_EQ(recs[4]["gap"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(recs[4]["best_cost"].get<double>(), 5.0);
+}
+
+TEST(HarnessSweep, DefaultSweepCoversEveryRegisteredMethodAndThePaperEps2) {
+  if (tebench::methodRegistry().empty()) GTEST_SKIP() << "no method registered in this build";
+  const tebench::Sweep s = tebench::loadSweep(kData + "/../../harness/sweeps/default.json");
+  EXPECT_EQ(s.name, "default");
+  std::set<std::string> methods;
+  for (const auto& m : s.methods) methods.insert(m.method);
+  for (const auto& m : tebench::methodRegistry()) EXPECT_TRUE(methods.count(m.name)) << m.name;
+  std::set<std::string> problems;
+  for (const auto& p : s.problems) {
+    problems.insert(p.name);
+    for (double e : {0.0, 1e-6, 1e-5, 5.8e-5, 1e-4, 1e-3, 5e-3, 1e-2, 1e-1, 1.0})
+      EXPECT_NE(std::find(p.eps2.begin(), p.eps2.end(), e), p.eps2.end()) << p.name << " lacks eps2 " << e;
+  }
+  EXPECT_TRUE(problems.count("two-link-line"));
+  EXPECT_TRUE(problems.count("point-mass"));
+}
+
+}  // namespace
