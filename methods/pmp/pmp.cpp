@@ -53,6 +53,13 @@ constexpr double kDecelFloorRel = 1e-3;
 // Integration horizon: this many times a rest-to-rest estimate of the motion time. A trajectory
 // that is still moving then is reported as "end event never reached".
 constexpr double kHorizonFactor = 1e3;
+// Largest torque excess over a limit, relative to the limit range, tolerated at the recorded
+// samples: on bound arcs tau is the limit to rounding; interior arcs are strictly inside.
+constexpr double kSampleTorqueTol = 1e-8;
+// At the end event an interior control may lie this far (relative to s''_max - s''_min) outside
+// the bounds: the root location's own error. Beyond it the arm was stopped by an interior arc
+// too short to resolve (a jump of u past its bound), which is not a trajectory.
+constexpr double kArcSlackRel = 1e-6;
 // Continuation: halve the log-step at most this many times before giving up.
 constexpr int kMaxContinuationRefinements = 6;
 // Two eps2 closer than this (relative) are the same continuation step (1e-5 / 10 != 1e-6).
@@ -82,6 +89,7 @@ struct Sample {
   double t;
   double y[kNumStates];
   Mode mode;
+  bool at_root = false;  // a located root (arc switch or end event)
 };
 
 enum class RunEnd { kStopped, kReachedEnd, kMvc, kHorizon, kTimeLimit, kFailure };
@@ -237,9 +245,28 @@ class Shooter {
           ++k_grid;
         }
         rec->push_back(sample(t, y));
+        rec->back().at_root = flag == CV_ROOT_RETURN;
       }
       if (flag == CV_ROOT_RETURN) {
         CVodeGetRootInfo(mem_, roots);
+        if ((roots[kRootStop] != 0 || roots[kRootEnd] != 0) &&
+            (roots[kRootLeave] != 0 || roots[kRootJoint] != 0 || roots[kRootMvc] != 0)) {
+          // The interior arc has become shorter than the root location resolves: the control
+          // jumped past its bound and stopped the arm within one located root. Not a trajectory.
+          r.end = RunEnd::kFailure;
+          r.reason = "an arc switch and the end event coincide at t = " + num(t) + ", s = " + num(y[kS]) +
+                     " (the " + arcName(mode_.arc) + " arc is shorter than the root location resolves)";
+          return r;
+        }
+        if (roots[kRootStop] != 0 || roots[kRootEnd] != 0) {
+          compute(y, mode_);
+          if (mode_.arc == 0 && (u_int_ > hi_ + kArcSlackRel * (hi_ - lo_) || u_int_ < lo_ - kArcSlackRel * (hi_ - lo_))) {
+            r.end = RunEnd::kFailure;
+            r.reason = "the end event came inside an unresolved interior arc (u_int = " + num(u_int_) +
+                       " outside [" + num(lo_) + ", " + num(hi_) + "] at s = " + num(y[kS]) + ")";
+            return r;
+          }
+        }
         if (roots[kRootStop] != 0) {
           r.end = RunEnd::kStopped;
           r.miss = y[kS] - pb_.length();
@@ -261,7 +288,10 @@ class Shooter {
         }
         switchMode(y, roots);
         if (switches) { switches->push_back(t); switch_arcs->push_back(mode_.arc); }
-        if (rec) rec->push_back(sample(t, y));
+        if (rec) {
+          rec->push_back(sample(t, y));
+          rec->back().at_root = true;
+        }
         if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) {
           r.reason = "CVodeReInit failed at an arc switch: " + cvode_msg_;
           return r;
@@ -495,7 +525,7 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
       return finish(Status::kTimeLimit, "time limit of " + num(opt.time_limit_s) + " s reached at eps2 = " +
                                             num(eps2) + " after " + std::to_string(out.evals) +
                                             " integrations (best miss " + num(any_f) + " m)");
-    return finish(Status::kNumericalFailure, what);
+    return finish(Status::kNumericalFailure, "at eps2 = " + num(eps2) + ": " + what);
   };
 
   double a = guess, fa = 0.0;
@@ -625,6 +655,27 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
     for (int i = 0; i < n; ++i) tau[i].push_back(tv[i]);
     h_drift = std::max(h_drift, std::abs(d.H));
   }
+  // Safety net: every sample's torque within the limits (exact on bound arcs, inside on interior
+  // arcs). A violation means an arc switch was stepped over.
+  const Limits& lim = pb.limits();
+  double worst = 0.0;
+  size_t worst_k = 0;
+  for (size_t k = 0; k < rec.size(); ++k) {
+    // At a located switch the interior control is off its bound by (slope of u_int) x (root
+    // location error): harmless for arcs of any duration but large for the ~1e-16 s interior arcs
+    // of eps2 < 1e-15, which last no time. Those samples are left out.
+    if (rec[k].at_root) continue;
+    for (int i = 0; i < n; ++i) {
+      const double range = lim.tau_max[i] - lim.tau_min[i];
+      const double v = std::max(tau[i][k] - lim.tau_max[i], lim.tau_min[i] - tau[i][k]) / range;
+      if (v > worst) { worst = v; worst_k = k; }
+    }
+  }
+  if (worst > kSampleTorqueTol)
+    return failedSolution(Status::kNumericalFailure,
+                          "the shooting trajectory at eps2 = " + num(eps2) + " exceeds a torque limit by " +
+                              num(worst) + " of its range at t = " + num(rec[worst_k].t) +
+                              " (an arc switch was not resolved)");
   // Profile: strictly increasing s, ending exactly at (s_f, 0).
   for (const Sample& smp : rec) {
     const double s = smp.y[kS];
