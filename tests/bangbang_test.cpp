@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "harness/evaluator.h"
 #include "harness/registry.h"
@@ -180,11 +182,24 @@ TEST(BangBang, TwoLinkLineMotionTimeConvergesWithTolerance) {
   EXPECT_LT(std::abs(def.motion_time / T[3] - 1.0), 1e-9);
 }
 
-TEST(BangBang, SlowingDownMidPathUsesSwitchingPointsUnderTheMvc) {
-  const PathProblem pb = twoLinkSpline({{0.0, 0.5}, {1.0, 1.5}, {0.2, 2.0}});
+// Paths on which the arm must slow down mid-path, and the kind of switching point each exercises.
+struct SwitchCase {
+  const char* name;
+  std::vector<Eigen::Vector2d> waypoints;
+  double type;  // Details series "switch_type": 0 tangent, 1 discontinuous, 2 zero-inertia
+};
+
+class BangBangSwitching : public ::testing::TestWithParam<SwitchCase> {};
+
+TEST_P(BangBangSwitching, SlowsDownThroughSwitchingPointsUnderTheMvc) {
+  const SwitchCase& sc = GetParam();
+  const PathProblem pb = twoLinkSpline(sc.waypoints);
   const Solution sol = solveBangBang(pb, 0.0);
   ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
   ASSERT_GE(sol.details.numbers.at("switching_points"), 1.0) << sol.details.text.at("switching_points");
+  const auto& types = sol.details.series.at("switch_type");
+  EXPECT_TRUE(std::find(types.begin(), types.end(), sc.type) != types.end())
+      << sol.details.text.at("switching_points");
   const auto& ss = sol.details.series.at("switch_s");
   const auto& sds = sol.details.series.at("switch_sdot");
   ASSERT_EQ(ss.size(), sds.size());
@@ -200,11 +215,34 @@ TEST(BangBang, SlowingDownMidPathUsesSwitchingPointsUnderTheMvc) {
     pb.evaluate(sol.s[k], p, ws);
     EXPECT_LE(sol.sdot[k] * sol.sdot[k], pb.mvcSquared(p) * (1.0 + 1e-9)) << "s = " << sol.s[k];
   }
+  // The evaluator's violation is its O(h) resolution (see TwoLinkLineRespectsTorqueLimits):
+  // ~1e-2 at 4000 intervals where s'' varies fast near the switching points; refining 4 times
+  // must shrink it about 4 times.
   const Metrics m = evaluate(pb, sol, 0.0);
   ASSERT_TRUE(m.valid) << m.error;
-  EXPECT_LT(m.max_torque_violation, 5e-3);  // O(h) evaluator resolution, as on two-link-line
+  EXPECT_LT(m.max_torque_violation, 2e-2);
   EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5);
+  BangBangOptions fine;
+  fine.profile_points = 16001;
+  EvalOptions eo;
+  eo.intervals = 16000;
+  const Metrics mf = evaluate(pb, solveBangBang(pb, 0.0, fine), 0.0, eo);
+  ASSERT_TRUE(mf.valid) << mf.error;
+  EXPECT_LT(mf.max_torque_violation, 0.35 * m.max_torque_violation);
+  // Converges in the tolerance through the switching points too.
+  BangBangOptions tight;
+  tight.rtol = 1e-13;
+  tight.atol = 1e-15;
+  const Solution ref = solveBangBang(pb, 0.0, tight);
+  ASSERT_EQ(ref.status, Status::kSolved) << ref.message;
+  EXPECT_LT(std::abs(sol.motion_time / ref.motion_time - 1.0), 1e-9);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    TwoLinkSplines, BangBangSwitching,
+    ::testing::Values(SwitchCase{"elbow_reversal_zero_inertia", {{0.0, 0.5}, {1.0, 1.5}, {0.2, 2.0}}, 2.0},
+                      SwitchCase{"staircase_tangent", {{0.0, 0.3}, {1.0, 0.3}, {1.0, 1.3}, {2.0, 1.3}}, 0.0}),
+    [](const ::testing::TestParamInfo<SwitchCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
 }  // namespace tebench

@@ -26,6 +26,10 @@ constexpr double kTorqueRootSlack = 1e-12;
 constexpr double kBisectRelTol = 1e-13;
 // One-sided MVC values at a kink or path breakpoint are taken this far (relative to s_f) from it.
 constexpr double kSideRelStep = 1e-11;
+// At a zero-inertia point s* the arcs start this far (relative to s_f) either side of it, on
+// the line b = b* + 2 a* (s - s*) through the singular point (Pham 2014). The line differs from
+// the optimal profile by O(step^2 b''), which changes the motion time by ~1e-12 relative.
+constexpr double kZipRelStep = 1e-6;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
 constexpr double kSameRelS = 1e-9;
 // |m_i| below this (relative to max_j |m_j|) is a zero-inertia joint (as PathProblem does).
@@ -86,10 +90,15 @@ double curveB(const Curve& c, double s) {
   return h00 * n0.b + h10 * h * 2.0 * n0.ar + h01 * n1.b + h11 * h * 2.0 * n1.al;
 }
 
+// A switching point (s, b) on the MVC. The backward arc starts at (back_s, back_b) with
+// constraint `back`, the forward arc at (fwd_s, fwd_b) with `fwd`. They coincide with (s, b)
+// except at a zero-inertia point, where the two starts lie kZipRelStep s_f either side and the
+// profile bridges them with b linear in s (constant s'').
 struct Candidate {
   double s, b;
   SwitchType type;
-  Constraint back, fwd;  // constraints of the backward and forward arcs leaving it
+  double back_s, back_b, fwd_s, fwd_b;
+  Constraint back, fwd;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -354,6 +363,7 @@ class ArcIntegrator {
   }
 
   double accelOf(Constraint c, double s, double sd) {
+    if (c.joint < 0) return std::numeric_limits<double>::quiet_NaN();
     const Constraint keep = active_;
     active_ = c;
     const double a = accel(s, sd);
@@ -490,6 +500,11 @@ bool pieceTime(ArcIntegrator& integ, const Curve& c, size_t k, double s, double 
     *dt = 0.0;
     return true;
   }
+  if (c[k].seg.joint < 0) {  // a zero-inertia bridge: b linear in s
+    const double b = curveB(c, s);
+    *dt = 2.0 * (s - c[k].s) / (std::sqrt(std::max(c[k].b, 0.0)) + std::sqrt(std::max(b, 0.0)));
+    return true;
+  }
   std::vector<Node> tmp;
   const ArcIntegrator::Result r =
       integ.run(c[k].s, std::sqrt(std::max(c[k].b, 0.0)), c[k].seg, +1, s, nullptr, true, tmp);
@@ -505,22 +520,30 @@ bool pieceTime(ArcIntegrator& integ, const Curve& c, size_t k, double s, double 
 
 // Switching-point candidates on the MVC: sign changes of F = d(b_mvc)/ds - 2 a_mvc from - to +
 // (tangent points and kinks), path breakpoints (discontinuities of the MVC) and zero-inertia
-// points.
+// points (sign changes of some m_i, found on the same scan).
 std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptions& opt, Mvc& mvc,
                                       ArcIntegrator& integ) {
   std::vector<Candidate> out;
+  const int n = pb.dof();
   const double sf = pb.length();
   const double side = kSideRelStep * sf;
   const int N = opt.scan_points;
+  PathPoint p(n);
+  PathWorkspace ws(n);
   std::vector<MvcInfo> scan(static_cast<size_t>(N) + 1);
-  for (int k = 0; k <= N; ++k) scan[static_cast<size_t>(k)] = mvc.at(sf * k / N);
+  Eigen::MatrixXd m_scan(n, N + 1);
+  for (int k = 0; k <= N; ++k) {
+    pb.evaluate(sf * k / N, p, ws);
+    scan[static_cast<size_t>(k)] = mvc.at(p);
+    m_scan.col(k) = p.m;
+  }
   auto usable = [](const MvcInfo& m) { return m.finite() && std::isfinite(m.a) && std::isfinite(m.db); };
-  auto fromSides = [&](double s, SwitchType type) {
+  auto regular = [&](double s, SwitchType type) {
     const MvcInfo L = mvc.at(std::max(s - side, 0.0)), R = mvc.at(std::min(s + side, sf));
     const MvcInfo M = mvc.at(s);
     Candidate c;
-    c.s = s;
-    c.b = std::min({M.b, L.b, R.b});
+    c.s = c.back_s = c.fwd_s = s;
+    c.b = c.back_b = c.fwd_b = std::min({M.b, L.b, R.b});
     c.type = type;
     if (type == SwitchType::kTangent && (L.up != R.up || L.lo != R.lo)) c.type = SwitchType::kDiscontinuous;
     // Arcs leaving it: s''_min of the left side's crossing pair, s''_max of the right side's.
@@ -530,7 +553,47 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
     else c.fwd = integ.bound(s, c.b * (1.0 - 1e-9), +1);
     if (std::isfinite(c.b) && c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
   };
+  // Zero-inertia point of joint i at s*: on the MVC when joint i's own cap on b,
+  // b* = (tau_lim - g_i)/c_i, is the lowest. Along joint i's limit m_i a + c_i b + g_i = tau_lim
+  // with b' = 2a, the first order in (s - s*) gives the slope a* = -(c_i' b* + g_i')/(m_i' + 2 c_i).
+  auto zeroInertia = [&](double s, int i) {
+    pb.evaluate(s, p, ws);
+    if (p.c[i] == 0.0) return;
+    const double lim = p.c[i] > 0.0 ? pb.limits().tau_max[i] : pb.limits().tau_min[i];
+    const double b = (lim - p.g[i]) / p.c[i];
+    const double den = p.dm[i] + 2.0 * p.c[i];
+    if (!(b > 0.0) || den == 0.0) return;
+    const double a = -(p.dc[i] * b + p.dg[i]) / den;
+    const double d = kZipRelStep * sf;
+    Candidate c;
+    c.s = s;
+    c.b = b;
+    c.type = SwitchType::kZeroInertia;
+    c.back_s = std::max(s - d, 0.0);
+    c.fwd_s = std::min(s + d, sf);
+    c.back_b = b + 2.0 * a * (c.back_s - s);
+    c.fwd_b = b + 2.0 * a * (c.fwd_s - s);
+    for (double sx : {c.back_s, c.fwd_s}) {
+      pb.evaluate(sx, p, ws);
+      const double bx = sx < s ? c.back_b : c.fwd_b;
+      if (!(bx > 0.0) || !pb.accelBounds(p, bx).feasible()) return;  // b* is above the MVC nearby
+    }
+    c.back = integ.bound(c.back_s, c.back_b, -1);
+    c.fwd = integ.bound(c.fwd_s, c.fwd_b, +1);
+    if (c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
+  };
   for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < n; ++i) {
+      double lo = sf * k / N, hi = sf * (k + 1) / N;
+      const double m_lo = m_scan(i, k), m_hi = m_scan(i, k + 1);
+      if (!((m_lo < 0.0 && m_hi > 0.0) || (m_lo > 0.0 && m_hi < 0.0))) continue;
+      for (int it = 0; it < 200 && hi - lo > kBisectRelTol * sf; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        pb.evaluate(mid, p, ws);
+        if ((p.m[i] < 0.0) == (m_lo < 0.0)) lo = mid; else hi = mid;
+      }
+      zeroInertia(0.5 * (lo + hi), i);
+    }
     const MvcInfo& m0 = scan[static_cast<size_t>(k)];
     const MvcInfo& m1 = scan[static_cast<size_t>(k) + 1];
     if (!usable(m0) || !usable(m1) || !(m0.F() < 0.0 && m1.F() >= 0.0)) continue;
@@ -541,16 +604,19 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
       if (!usable(mm)) break;
       if (mm.F() < 0.0) lo = mid; else hi = mid;
     }
-    fromSides(0.5 * (lo + hi), SwitchType::kTangent);
+    regular(0.5 * (lo + hi), SwitchType::kTangent);
   }
   for (double s : pb.path().breakpoints())
-    if (s > 0.0 && s < sf) fromSides(s, SwitchType::kDiscontinuous);
-  for (double s : pb.zeroInertiaPoints()) fromSides(s, SwitchType::kZeroInertia);
+    if (s > 0.0 && s < sf) regular(s, SwitchType::kDiscontinuous);
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.s < b.s; });
+  // A sign change of F next to a zero-inertia point or a breakpoint is that point.
   std::vector<Candidate> merged;
   for (const Candidate& c : out) {
-    if (!merged.empty() && c.s - merged.back().s <= kSameRelS * sf) {
-      if (c.type != SwitchType::kTangent || c.b < merged.back().b) merged.back() = c;
+    if (!merged.empty() && c.s - merged.back().s <= std::max(kSameRelS, 2.0 * kZipRelStep) * sf) {
+      // Zero-inertia over discontinuous over tangent (a kink found by bisection at a singular or
+      // breakpoint is that point); among equals the lower one.
+      const int rank_c = static_cast<int>(c.type), rank_m = static_cast<int>(merged.back().type);
+      if (rank_c > rank_m || (rank_c == rank_m && c.b < merged.back().b)) merged.back() = c;
       continue;
     }
     merged.push_back(c);
@@ -576,7 +642,8 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   ArcIntegrator integ(pb, opt, clock);
   if (!integ.ok()) return failedSolution(Status::kNumericalFailure, "could not set up CVODE: " + integ.cvodeMessage());
   Mvc mvc(pb);
-  const std::vector<Candidate> candidates = findCandidates(pb, opt, mvc, integ);
+  std::vector<Candidate> candidates;  // found when the MVC is first reached
+  bool have_candidates = false;
   int arcs = 0;
   std::vector<Node> raw;
   std::string why;
@@ -650,24 +717,36 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
     // The MVC is reached: back up from the next switching point that joins the profile.
     const double s_hit = r.s;
     const std::string hit_message = r.message;
+    if (!have_candidates) {
+      candidates = findCandidates(pb, opt, mvc, integ);
+      have_candidates = true;
+    }
     bool joined = false;
+    std::string rejected;  // why candidates after s_hit were rejected
     for (const Candidate& c : candidates) {
       if (c.s <= s_hit + min_ds) continue;
       if (c.s >= B.front().s && c.b >= curveB(B, c.s)) continue;  // above the final arc: not reached
       if (arcs >= opt.max_arcs) break;
       raw.clear();
-      const ArcIntegrator::Result rb = integ.run(c.s, std::sqrt(c.b), c.back, -1, 0.0, &P, false, raw);
+      const ArcIntegrator::Result rb = integ.run(c.back_s, std::sqrt(c.back_b), c.back, -1, 0.0, &P, false, raw);
       ++arcs;
-      if (rb.stop == ArcIntegrator::Stop::kFailure || rb.stop == ArcIntegrator::Stop::kTimeLimit)
-        return statusFrom(rb, "deceleration arc from a switching point");
-      if (rb.stop != ArcIntegrator::Stop::kCross) continue;  // leaves the MVC region: not a switching point
+      if (rb.stop == ArcIntegrator::Stop::kTimeLimit) return statusFrom(rb, "deceleration arc from a switching point");
+      if (rb.stop != ArcIntegrator::Stop::kCross) {
+        // Leaves the MVC region (or cannot be integrated): not a switching point of this profile.
+        std::ostringstream os;
+        os << "; " << toString(c.type) << " point at s = " << c.s << " rejected: " << rb.message;
+        if (rejected.size() < 2000) rejected += os.str();
+        continue;
+      }
       const Curve Bk = toCurve(raw, -1, 0.0, min_ds);
       const size_t k = findInterval(P, rb.s);
       double dt = 0.0;
       if (!pieceTime(integ, P, k, rb.s, min_ds, &dt, &why)) return failedSolution(Status::kNumericalFailure, why);
       const double t_x = P[k].t + dt;
       const bool at_sample = rb.s - P[k].s <= min_ds;
-      const double a_left = at_sample ? P[k].al : integ.accelOf(P[k].seg, rb.s, rb.sd);
+      const double a_left = at_sample ? P[k].al
+                              : P[k].seg.joint < 0 ? P[k].ar
+                                                   : integ.accelOf(P[k].seg, rb.s, rb.sd);
       P.resize(at_sample ? k : k + 1);
       P.push_back(Node{rb.s, rb.sd * rb.sd, a_left, Bk.front().ar, t_x, Bk.front().seg, true});
       const double shift = t_x - Bk.front().t;
@@ -677,10 +756,21 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         P.push_back(n);
       }
       P.back().junction = true;
+      if (c.fwd_s > c.back_s) {
+        // Zero-inertia bridge: b linear from (back_s, back_b) to (fwd_s, fwd_b).
+        const double h = c.fwd_s - c.back_s, a = (c.fwd_b - c.back_b) / (2.0 * h);
+        P.back().ar = a;
+        P.back().seg = Constraint{};
+        auto dtTo = [&](double s1, double b1) {
+          return 2.0 * (s1 - P.back().s) / (std::sqrt(P.back().b) + std::sqrt(b1));
+        };
+        P.push_back(Node{c.s, c.b, a, a, P.back().t + dtTo(c.s, c.b), Constraint{}, true});
+        P.push_back(Node{c.fwd_s, c.fwd_b, a, a, P.back().t + dtTo(c.fwd_s, c.fwd_b), Constraint{}, true});
+      }
       while (!used.empty() && used.back().s >= rb.s) used.pop_back();
       used.push_back(UsedSwitch{c.s, std::sqrt(c.b), c.type});
-      s0 = c.s;
-      sd0 = std::sqrt(c.b);
+      s0 = c.fwd_s;
+      sd0 = std::sqrt(c.fwd_b);
       t0 = P.back().t;
       c0 = c.fwd;
       joined = true;
@@ -692,7 +782,8 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         os << "arc limit max_arcs = " << opt.max_arcs << " reached while looking for a switching point after s = " << s_hit;
         return failedSolution(Status::kIterationLimit, os.str());
       }
-      return failedSolution(Status::kNumericalFailure, hit_message + ", and no switching point after it joins the profile");
+      return failedSolution(Status::kNumericalFailure,
+                            hit_message + ", and no switching point after it joins the profile" + rejected);
     }
   }
 
