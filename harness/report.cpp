@@ -94,6 +94,7 @@ Run loadRun(const std::string& dir) {
   Run run;
   run.dir = dir;
   run.recs = readResults(dir);
+  computeGaps(run.recs);  // as `tebench run` does (the same records give the same gaps)
   run.prov = readJson(run.dir / "provenance.json");
   for (const auto& r : run.recs) {
     const std::string p = r["problem"], m = r["method"];
@@ -174,10 +175,9 @@ std::string quote(const std::string& s) {
   std::string q;
   for (char c : s) {
     if (c == '\'') q += "''";
-    else if (c == '_') q += "\\\\_";  // enhanced text: literal underscore
     else q += c;
   }
-  return "'" + q + "'";
+  return "'" + q + "' noenhanced";  // names such as mu1_upper: no subscripts
 }
 
 std::string eps2Tics(const std::vector<double>& e) {
@@ -190,6 +190,12 @@ std::string eps2Tics(const std::vector<double>& e) {
 // the multipliers of a transcription live on).
 bool isMuSeries(const std::string& name) { return name.rfind("mu", 0) == 0 && name != "mu_s"; }
 
+// Line colours for families of curves (black is kept for the time-optimal profile).
+const std::vector<std::string> kColours = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                           "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+// The phase-plane figure's height reaches at most this multiple of the highest profile.
+constexpr double kMvcViewFactor = 2.5;
+
 struct Figure {
   std::string file, caption;
 };
@@ -201,6 +207,7 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
   std::ostringstream plot;
   double vmax = 0.0;
   std::vector<std::string> parts;
+  int colour = 0;
   for (double e : run.eps2.at(p)) {
     if (!run.solved(p, m, e)) continue;
     const json prof = run.profile(*run.find(p, m, e));
@@ -215,20 +222,25 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
     if (e == 0.0)
       parts.push_back("'" + f + "' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)'");
     else
-      parts.push_back("'" + f + "' w l lw 1.5 t 'ε²=" + eps2Label(e) + "'");
+      parts.push_back("'" + f + "' w l lw 1.5 lc rgb '" + kColours[colour++ % kColours.size()] + "' t 'ε²=" + eps2Label(e) + "'");
   }
   if (parts.empty()) return;
   const json mvc = run.mvc(p);
   const auto ms = numbers(mvc["s"]), mv = numbers(mvc["sdot_max"]);
   bool has_mvc = false;
+  double mvc_min = INFINITY;
   std::ostringstream d;
   for (size_t k = 0; k < ms.size() && k < mv.size(); ++k) {
     d << ms[k] << " " << (std::isfinite(mv[k]) ? mv[k] : NAN) << "\n";
     has_mvc = has_mvc || std::isfinite(mv[k]);
+    if (std::isfinite(mv[k])) mvc_min = std::min(mvc_min, mv[k]);
   }
+  // Show the MVC where it comes near the profiles (up to kMvcViewFactor times their top).
+  double ytop = 1.3 * vmax;
+  if (has_mvc) ytop = std::max(ytop, std::min(1.15 * mvc_min, kMvcViewFactor * vmax));
   if (has_mvc) parts.insert(parts.begin(), "'" + gp.data(base + "_mvc.dat", d.str()) + "' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC'");
   plot << "set title " << quote(p + ": phase plane, method " + m) << "\nset xlabel 's'\nset ylabel 'ds/dt'\n"
-       << "set yrange [0:" << 1.3 * vmax << "]\nset key top right\nplot ";
+       << "set yrange [0:" << ytop << "]\nset key top right\nplot ";
   for (size_t k = 0; k < parts.size(); ++k) plot << (k ? ", \\\n  " : "") << parts[k];
   const std::string err = gp.render(base, plot.str());
   if (!err.empty()) notes.push_back(err);
@@ -375,7 +387,7 @@ void figTradeoff(const Run& run, const std::string& p, Gnuplot& gp, std::vector<
     << eps2Tics(run.eps2.at(p)) << "set ylabel 'motion time [s]'\nset key top left\nset title 'motion time vs ε²'\nplot "
     << lines << "\n"
     << "set xtics auto norotate\nset xrange [*:*]\nset xlabel 'motion time [s]'\nset ylabel 'energy ∫τ^Tτ dt'\n"
-    << "set title 'energy vs motion time (one point per ε²)'\nset key top right\nplot " << scatter << "\nunset multiplot\n";
+    << "set logscale xy\nset title 'energy vs motion time (one point per ε², log-log)'\nset key top right\nplot " << scatter << "\nunset multiplot\n";
   const std::string err = gp.render(base, g.str(), 1200, 500);
   if (!err.empty()) notes.push_back(err);
   figs.push_back({base + ".png", "Motion time rises with ε² with diminishing returns; energy against motion time (" + p +

@@ -7,11 +7,13 @@
 
 namespace tebench {
 
-// Cases whose max_torque_violation exceeds this do not count as the best cost of their
-// (problem, eps2): the evaluator's resampling of a feasible discretised profile shows relative
-// violations far below it (linear-in-b interpolation between a method's nodes), while a profile
-// that really violates a limit would otherwise look cheaper than every feasible one.
-inline constexpr double kBestCostMaxViolation = 1e-3;
+// Cases whose max_torque_violation (relative to the limit) exceeds this do not count as the best
+// cost of their (problem, eps2). Transcriptions enforce the torque bounds at their nodes only, and
+// the evaluator, resampling between the nodes, measures relative violations of a few 1e-3 on the
+// reference run's default grids (ipopt 3e-3, pmp 1.6e-3 on two-link-line): those are the
+// discretisation's and must not hand the "best" to a coarser feasible grid. A profile that
+// violates a limit by more than 1% would otherwise look cheaper than every honest one.
+inline constexpr double kBestCostMaxViolation = 1e-2;
 
 // The CSV columns, in order (every record key the CSV carries).
 const std::vector<std::string>& csvColumns();
