@@ -32,6 +32,9 @@ double number(const Solution& s, const std::string& key) {
   return it == s.details.numbers.end() ? std::nan("") : it->second;
 }
 
+// Note: DoNotOptimize(some_double) of Google Benchmark 1.7.1 ("+r,m" constraint) corrupted the
+// double under GCC 12 here; the loops below pass the status (an enum) instead.
+
 // The converged sweep (setup, outside every timed loop).
 const std::vector<Solution>& reference() {
   static const std::vector<Solution> sols = solvePmpSweep(twoLink(), kEps2);
@@ -61,7 +64,7 @@ void BM_PmpWarmSolve(benchmark::State& state, size_t k) {
   Solution s;
   for (auto _ : state) {
     s = solvePmp(twoLink(), kEps2[k], o);
-    benchmark::DoNotOptimize(s.cost);
+    benchmark::DoNotOptimize(s.status);
   }
   if (!ok(s)) {
     state.SkipWithError(s.message.c_str());
@@ -76,7 +79,7 @@ void BM_PmpColdSolve(benchmark::State& state, size_t k) {
   Solution s;
   for (auto _ : state) {
     s = solvePmp(twoLink(), kEps2[k]);
-    benchmark::DoNotOptimize(s.cost);
+    benchmark::DoNotOptimize(s.status);
   }
   if (!ok(s)) {
     state.SkipWithError(s.message.c_str());
@@ -135,7 +138,7 @@ void BM_DpReference(benchmark::State& state, const MethodInfo* dp, size_t k) {
   Solution s;
   for (auto _ : state) {
     s = m->solve(twoLink(), kEps2[k]);
-    benchmark::DoNotOptimize(s.cost);
+    benchmark::DoNotOptimize(s.status);
   }
   if (!ok(s)) {
     state.SkipWithError(s.message.c_str());
