@@ -14,6 +14,8 @@ constexpr double kInf = 2e19;  // beyond Ipopt's nlp_upper_bound_inf (1e19): no 
 constexpr double kTimeRangeLo = 1e-3, kTimeRangeHi = 1e3;
 // Points' entries in the Hessian (lower triangle): ss, vs, us, vv, uv, uu, Ts, Tv, Tu.
 constexpr int kHessPerPoint = 9;
+// How far outside [0, s_f] (relative to s_f) s may be evaluated (finite-difference checks only).
+constexpr double kOutsideMarginRel = 1e-4;
 }  // namespace
 
 TimeNlp::TimeNlp(const PathProblem& problem, int segments)
@@ -112,8 +114,10 @@ bool TimeNlp::update(const double* x, bool second) {
   if (same && (!second || cache_second_)) return true;
   if (!same) {
     for (int j = 0; j < P_; ++j) {
+      // Ipopt keeps s inside [0, s_f] (bound_relax_factor = 0), but its derivative checker also
+      // perturbs the fixed end values: the paths' formulas continue smoothly a little beyond.
       const double s = x[3 * j];
-      if (!std::isfinite(s) || s < 0.0 || s > sf_) return false;
+      if (!(s >= -kOutsideMarginRel * sf_ && s <= (1.0 + kOutsideMarginRel) * sf_)) return false;
       problem_.evaluate(s, p_, ws_);
       M_.col(j) = p_.m, C_.col(j) = p_.c, G_.col(j) = p_.g;
       dM_.col(j) = p_.dm, dC_.col(j) = p_.dc, dG_.col(j) = p_.dg;
@@ -125,8 +129,9 @@ bool TimeNlp::update(const double* x, bool second) {
   if (second) {
     const double d = kSecondDerivativeStepRel * sf_;
     for (int j = 0; j < P_; ++j) {
-      // Central difference, shifted inside [0, s_f] at the ends.
-      const double sc = std::clamp(x[3 * j], d, sf_ - d);
+      // Central difference (the paths continue smoothly just outside [0, s_f]).
+      const double sc =
+          std::clamp(x[3 * j], d - kOutsideMarginRel * sf_, (1.0 + kOutsideMarginRel) * sf_ - d);
       problem_.evaluate(sc + d, pp_, ws_);
       problem_.evaluate(sc - d, pm_, ws_);
       d2M_.col(j) = (pp_.dm - pm_.dm) / (2.0 * d);

@@ -1,0 +1,484 @@
+// Tests of the Ipopt transcriptions (methods/ipopt): derivatives, Ipopt's derivative checker,
+// closed forms, agreement with bangbang, convergence orders, the eps2 trade-off, statuses,
+// options and the process-wide lock. Numbers quoted in comments are measurements on this suite
+// (docs/method-ipopt.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+#include "harness/evaluator.h"
+#include "harness/registry.h"
+#include "methods/ipopt/ipopt.h"
+#include "methods/ipopt/nlp.h"
+#include "problems/problem_file.h"
+#include "tests/closed_forms.h"
+
+namespace tebench {
+namespace {
+
+using ipopt_detail::Nlp;
+using ipopt_detail::PathNlp;
+using ipopt_detail::TimeNlp;
+using ipopt_detail::TorquePoints;
+
+std::unique_ptr<Method> make(const std::string& name, const OptionMap& o = {}) {
+  return findMethod(name).make(o);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Derivatives against central finite differences.
+
+// Relative step of the central differences; their error is ~step^2 (truncation) + eps/step
+// (rounding), ~1e-10 relative for these smooth functions.
+constexpr double kFdStep = 1e-6;
+// Agreement required, relative to the largest entry of the compared quantity.
+constexpr double kFdTol = 1e-6;
+
+struct Dense {
+  int rows, cols;
+  std::vector<double> v;
+  Dense(int r, int c) : rows(r), cols(c), v(static_cast<size_t>(r) * c, 0.0) {}
+  double& operator()(int i, int j) { return v[static_cast<size_t>(i) * cols + j]; }
+  double maxAbs() const {
+    double m = 0.0;
+    for (double x : v) m = std::max(m, std::abs(x));
+    return m;
+  }
+};
+
+double step(double x) { return kFdStep * (std::abs(x) + 1e-2); }
+
+// Checks gradient, constraint Jacobian and Lagrangian Hessian of nlp at x (variables with equal
+// bounds are fixed in Ipopt and skipped).
+void checkDerivatives(Nlp& nlp, std::vector<double> x, const std::string& what) {
+  const int nv = nlp.numVariables(), m = nlp.numConstraints();
+  std::vector<double> xl(nv), xu(nv), gl(m), gu(m);
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> lambda(m);
+  for (double& l : lambda) l = U(rng);
+  const double sigma = 0.7;
+
+  std::vector<double> grad(nv), gp(nv), gm(nv), cp(m), cm(m);
+  ASSERT_TRUE(nlp.gradient(x.data(), grad.data())) << what;
+  Dense J(m, nv), H(nv, nv);
+  {
+    const auto& t = nlp.jacobianStructure();
+    std::vector<double> val(t.size());
+    ASSERT_TRUE(nlp.jacobian(x.data(), val.data())) << what;
+    for (int e = 0; e < t.size(); ++e) J(t.row[e], t.col[e]) += val[e];
+  }
+  {
+    const auto& t = nlp.hessianStructure();
+    std::vector<double> val(t.size());
+    ASSERT_TRUE(nlp.hessian(x.data(), sigma, lambda.data(), val.data())) << what;
+    for (int e = 0; e < t.size(); ++e) {
+      ASSERT_GE(t.row[e], t.col[e]) << what << ": Hessian entry above the diagonal";
+      H(t.row[e], t.col[e]) += val[e];
+      if (t.row[e] != t.col[e]) H(t.col[e], t.row[e]) += val[e];
+    }
+  }
+  // grad of the Lagrangian, sigma f' + J^T lambda
+  auto lagGrad = [&](const std::vector<double>& xx, std::vector<double>& out) {
+    std::vector<double> g(nv);
+    EXPECT_TRUE(nlp.gradient(xx.data(), g.data()));
+    const auto& t = nlp.jacobianStructure();
+    std::vector<double> val(t.size());
+    EXPECT_TRUE(nlp.jacobian(xx.data(), val.data()));
+    for (int i = 0; i < nv; ++i) out[i] = sigma * g[i];
+    for (int e = 0; e < t.size(); ++e) out[t.col[e]] += val[e] * lambda[t.row[e]];
+  };
+
+  Dense Gfd(1, nv), Jfd(m, nv), Hfd(nv, nv);
+  std::vector<double> lp(nv), lm(nv);
+  for (int j = 0; j < nv; ++j) {
+    if (xl[j] == xu[j]) continue;
+    const double hj = step(x[j]), x0 = x[j];
+    double fp, fm;
+    x[j] = x0 + hj;
+    ASSERT_TRUE(nlp.objective(x.data(), &fp)) << what;
+    ASSERT_TRUE(nlp.constraints(x.data(), cp.data())) << what;
+    lagGrad(x, lp);
+    x[j] = x0 - hj;
+    ASSERT_TRUE(nlp.objective(x.data(), &fm)) << what;
+    ASSERT_TRUE(nlp.constraints(x.data(), cm.data())) << what;
+    lagGrad(x, lm);
+    x[j] = x0;
+    Gfd(0, j) = (fp - fm) / (2 * hj);
+    for (int r = 0; r < m; ++r) Jfd(r, j) = (cp[r] - cm[r]) / (2 * hj);
+    for (int i = 0; i < nv; ++i) Hfd(i, j) = (lp[i] - lm[i]) / (2 * hj);
+  }
+  auto compare = [&](Dense& A, Dense& B, const char* name, bool skip_fixed_rows) {
+    const double scale = std::max(B.maxAbs(), 1e-12);
+    double worst = 0.0;
+    int wi = -1, wj = -1;
+    for (int i = 0; i < A.rows; ++i)
+      for (int j = 0; j < A.cols; ++j) {
+        if (xl[j] == xu[j]) continue;
+        if (skip_fixed_rows && xl[i] == xu[i]) continue;
+        const double d = std::abs(A(i, j) - B(i, j));
+        if (d > worst) worst = d, wi = i, wj = j;
+      }
+    EXPECT_LE(worst, kFdTol * scale) << what << ": " << name << " differs at (" << wi << ", " << wj
+                                     << "): analytic " << A(std::max(wi, 0), std::max(wj, 0))
+                                     << ", finite differences " << B(std::max(wi, 0), std::max(wj, 0));
+  };
+  Dense G(1, nv);
+  for (int j = 0; j < nv; ++j) G(0, j) = grad[j];
+  compare(G, Gfd, "gradient", false);
+  compare(J, Jfd, "constraint Jacobian", false);
+  compare(H, Hfd, "Hessian of the Lagrangian", true);
+}
+
+// A deterministic perturbation of the initial point, inside the bounds.
+std::vector<double> perturbedStart(Nlp& nlp, double rel) {
+  const int nv = nlp.numVariables(), m = nlp.numConstraints();
+  std::vector<double> x(nv), xl(nv), xu(nv), gl(m), gu(m);
+  nlp.initialPoint(x.data());
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> U(-rel, rel);
+  for (int j = 0; j < nv; ++j) {
+    if (xl[j] == xu[j]) continue;
+    x[j] = std::clamp(x[j] * (1.0 + U(rng)) + 0.01 * U(rng), xl[j] + 1e-9 * (std::abs(xl[j]) + 1),
+                      xu[j] - 1e-9 * (std::abs(xu[j]) + 1));
+  }
+  return x;
+}
+
+TEST(IpoptDerivatives, PathTranscriptionMatchesFiniteDifferences) {
+  const PathProblem problem = loadProblem("two-link-line");
+  for (TorquePoints tp : {TorquePoints::kMidpoint, TorquePoints::kEnds}) {
+    for (double eps2 : {0.0, 0.01, 1.0}) {
+      PathNlp nlp(problem, 12, tp);
+      nlp.setEps2(eps2);
+      checkDerivatives(nlp, perturbedStart(nlp, 0.3),
+                       std::string("ipopt, ") + (tp == TorquePoints::kEnds ? "ends" : "midpoint") +
+                           ", eps2 = " + std::to_string(eps2));
+    }
+  }
+}
+
+TEST(IpoptDerivatives, TimeTranscriptionMatchesFiniteDifferences) {
+  const PathProblem problem = loadProblem("two-link-line");
+  for (double eps2 : {0.0, 0.01, 1.0}) {
+    TimeNlp nlp(problem, 6);
+    nlp.setEps2(eps2);
+    checkDerivatives(nlp, perturbedStart(nlp, 0.1), "ipopt-time, eps2 = " + std::to_string(eps2));
+  }
+}
+
+TEST(IpoptDerivatives, IpoptsCheckerReportsNoErrors) {
+  const PathProblem problem = loadProblem("two-link-line");
+  for (const std::string name : {"ipopt", "ipopt-time"}) {
+    for (const std::string torque : {"midpoint", "ends"}) {
+      if (name == "ipopt-time" && torque == "ends") continue;
+      OptionMap o = {{"N", "20"}, {"derivative_test", "second-order"}, {"max_iter", "0"}};
+      if (name == "ipopt") o["torque_at"] = torque;
+      const Solution s = make(name, o)->solve(problem, 0.01);
+      ASSERT_TRUE(s.details.numbers.count("derivative_checker_errors")) << name;
+      EXPECT_EQ(s.details.numbers.at("derivative_checker_errors"), 0.0)
+          << name << " " << torque << ":\n" << s.details.text.at("derivative_checker");
+    }
+  }
+}
+
+// The checker's count is read from Ipopt's output: a wrong gradient must be counted.
+class WrongGradient final : public Nlp {
+ public:
+  explicit WrongGradient(Nlp& inner) : in_(inner) {}
+  int numVariables() const override { return in_.numVariables(); }
+  int numConstraints() const override { return in_.numConstraints(); }
+  void bounds(double* a, double* b, double* c, double* d) const override { in_.bounds(a, b, c, d); }
+  void initialPoint(double* x) const override { in_.initialPoint(x); }
+  bool objective(const double* x, double* f) override { return in_.objective(x, f); }
+  bool gradient(const double* x, double* g) override {
+    const bool ok = in_.gradient(x, g);
+    g[3] *= 1.5;
+    return ok;
+  }
+  bool constraints(const double* x, double* g) override { return in_.constraints(x, g); }
+  const ipopt_detail::Triplets& jacobianStructure() const override { return in_.jacobianStructure(); }
+  bool jacobian(const double* x, double* v) override { return in_.jacobian(x, v); }
+  const ipopt_detail::Triplets& hessianStructure() const override { return in_.hessianStructure(); }
+  bool hessian(const double* x, double s, const double* l, double* v) override {
+    return in_.hessian(x, s, l, v);
+  }
+
+ private:
+  Nlp& in_;
+};
+
+TEST(IpoptDerivatives, CheckerCountsAWrongGradient) {
+  const PathProblem problem = loadProblem("two-link-line");
+  PathNlp nlp(problem, 20);
+  nlp.setEps2(0.01);
+  WrongGradient wrong(nlp);
+  ipopt_detail::IpoptSettings st;
+  st.derivative_test = "first-order";
+  st.max_iter = 0;
+  const auto run = ipopt_detail::runIpopt(wrong, st, {});
+  EXPECT_GE(run.derivative_errors, 1) << run.checker_output;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Point mass against the closed forms (tests/closed_forms.h), both regimes (the switch between
+// saturated and unsaturated is at eps2 = 1/F^2 = 0.01).
+
+// Default grids; measured relative errors of the evaluated cost and time: ipopt (N = 1000)
+// <= 5.3e-6 in T and 4.0e-6 in J, ipopt-time (N = 200) <= 2.1e-6. The bounds below are those of
+// the claimed orders (1.5 and 2) with a factor 3 of margin.
+constexpr double kPointMassTol = 2e-5;
+
+class PointMass : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PointMass, MatchesClosedForms) {
+  const PathProblem problem = loadProblem("point-mass");
+  const std::vector<double> eps2 = {0.0, 1e-4, 1e-3, 1e-2, 0.1, 1.0};
+  const auto sols = make(GetParam())->solveSweep(problem, eps2);
+  ASSERT_EQ(sols.size(), eps2.size());
+  for (size_t i = 0; i < eps2.size(); ++i) {
+    const auto cf = closed_form::pointMassTimeEnergy(2.0, 1.5, 10.0, eps2[i]);
+    const Solution& s = sols[i];
+    ASSERT_EQ(s.status, Status::kSolved) << GetParam() << " eps2 = " << eps2[i] << ": " << s.message;
+    const Metrics m = evaluate(problem, s, eps2[i]);
+    ASSERT_TRUE(m.valid) << m.error;
+    EXPECT_NEAR(m.motion_time / cf.motion_time, 1.0, kPointMassTol) << GetParam() << " eps2 = " << eps2[i];
+    EXPECT_NEAR(m.cost / cf.cost, 1.0, kPointMassTol) << GetParam() << " eps2 = " << eps2[i];
+    EXPECT_NEAR(s.cost / cf.cost, 1.0, kPointMassTol) << GetParam() << " claimed, eps2 = " << eps2[i];
+    EXPECT_NEAR(s.motion_time / cf.motion_time, 1.0, kPointMassTol) << GetParam() << " claimed";
+    // ipopt: tau = m s'' is constant per interval (m constant, c = 0), so the midpoint row is
+    // exact. ipopt-time bounds tau only at collocation points; the measured excess of the
+    // (b-linear) profile is <= 8.8e-4 for eps2 > 0 and 8.3e-2 at eps2 = 0, where s'' jumps
+    // between two collocation points at the switch.
+    const double vtol = GetParam() == "ipopt" ? 1e-6 : eps2[i] > 0.0 ? 2e-3 : 0.15;
+    EXPECT_LE(m.max_torque_violation, vtol) << GetParam() << " eps2 = " << eps2[i];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Ipopt, PointMass, ::testing::Values("ipopt", "ipopt-time"),
+                         [](const auto& p) { return p.param == "ipopt" ? "path" : "time"; });
+
+// ---------------------------------------------------------------------------------------------
+// two-link-line, eps2 = 0: motion time against bangbang (CVODE, ~1e-10 accurate).
+// Measured: ipopt N = 1000 is 6.5e-6 below, ipopt-time N = 200 3e-6 above (relative).
+constexpr double kTimeOptimalTol = 2e-5;
+
+TEST(IpoptTwoLink, TimeOptimalMotionTimeAgreesWithBangBang) {
+  const PathProblem problem = loadProblem("two-link-line");
+  double reference = 0.0;
+  std::string source;
+  try {
+    const Solution bb = make("bangbang")->solve(problem, 0.0);
+    ASSERT_EQ(bb.status, Status::kSolved) << bb.message;
+    reference = evaluate(problem, bb, 0.0).motion_time;
+    source = "bangbang";
+  } catch (const InputError&) {
+    // bangbang not built: a fine Hermite-Simpson solve (4th order in smooth parts) instead.
+    reference = make("ipopt-time", {{"N", "400"}})->solve(problem, 0.0).motion_time;
+    source = "ipopt-time N=400";
+  }
+  for (const std::string name : {"ipopt", "ipopt-time"}) {
+    const Solution s = make(name)->solve(problem, 0.0);
+    ASSERT_EQ(s.status, Status::kSolved) << s.message;
+    const Metrics m = evaluate(problem, s, 0.0);
+    EXPECT_NEAR(m.motion_time / reference, 1.0, kTimeOptimalTol) << name << " vs " << source;
+    EXPECT_NEAR(s.motion_time / reference, 1.0, kTimeOptimalTol) << name << " (claimed) vs " << source;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Convergence: both variants approach the same optimum; the error shrinks at the claimed order.
+//   ipopt:      order 1.5 (b has an s^{3/2} term at rest); measured 1.36-1.6 on the evaluated
+//               cost over N = 125 -> 1000.
+//   ipopt-time: order 4 (Hermite-Simpson) where the optimum is smooth (eps2 >= 1e-3 here: no
+//               torque bound active), measured 4.0-4.4; with active bounds the kinks of s'' limit
+//               it, measured >= 1.3 over N = 12 -> 100 (irregular, errors change sign).
+// The reference is ipopt-time with N = 400 (its own change from N = 400 to 800 is <= 3e-7).
+constexpr double kPathOrderMin = 1.2;
+constexpr double kTimeSmoothOrderMin = 3.5;
+constexpr double kTimeKinkedOrderMin = 1.0;
+// Finest pair (ipopt N = 1000, ipopt-time N = 100): measured <= 8.3e-6 apart.
+constexpr double kAgreementTol = 3e-5;
+
+TEST(IpoptTwoLink, VariantsConvergeToEachOtherAtTheClaimedOrders) {
+  const PathProblem problem = loadProblem("two-link-line");
+  const std::vector<double> eps2 = {1e-5, 5.8e-5, 1e-4, 1e-3, 1e-2, 1e-1};
+  const auto ref = make("ipopt-time", {{"N", "400"}, {"tol", "1e-10"}})->solveSweep(problem, eps2);
+  const std::vector<int> path_n = {125, 250, 500, 1000}, time_n = {12, 25, 50, 100};
+  std::vector<std::vector<Solution>> path, time;
+  for (int n : path_n) path.push_back(make("ipopt", {{"N", std::to_string(n)}})->solveSweep(problem, eps2));
+  for (int n : time_n) time.push_back(make("ipopt-time", {{"N", std::to_string(n)}})->solveSweep(problem, eps2));
+  const double doublings = std::log2(static_cast<double>(path_n.back()) / path_n.front());
+  for (size_t i = 0; i < eps2.size(); ++i) {
+    ASSERT_EQ(ref[i].status, Status::kSolved) << ref[i].message;
+    const double J = ref[i].cost;
+    std::vector<double> pe, te, gap;
+    for (size_t k = 0; k < path_n.size(); ++k) {
+      ASSERT_EQ(path[k][i].status, Status::kSolved) << path[k][i].message;
+      ASSERT_EQ(time[k][i].status, Status::kSolved) << time[k][i].message;
+      pe.push_back(std::abs(evaluate(problem, path[k][i], eps2[i]).cost / J - 1.0));
+      te.push_back(std::abs(time[k][i].cost / J - 1.0));
+      gap.push_back(std::abs(path[k][i].cost / time[k][i].cost - 1.0));
+    }
+    const double p_path = std::log2(pe.front() / pe.back()) / doublings;
+    const double p_time = std::log2(te.front() / te.back()) / doublings;
+    std::printf("eps2 = %-8g ipopt errors %.2e %.2e %.2e %.2e (order %.2f)  ipopt-time errors %.2e %.2e "
+                "%.2e %.2e (order %.2f)  gap %.2e -> %.2e\n",
+                eps2[i], pe[0], pe[1], pe[2], pe[3], p_path, te[0], te[1], te[2], te[3], p_time,
+                gap.front(), gap.back());
+    EXPECT_GE(p_path, kPathOrderMin) << "eps2 = " << eps2[i];
+    for (size_t k = 1; k < pe.size(); ++k) EXPECT_LT(pe[k], pe[k - 1]) << "eps2 = " << eps2[i] << ", step " << k;
+    EXPECT_GE(p_time, eps2[i] >= 1e-3 ? kTimeSmoothOrderMin : kTimeKinkedOrderMin) << "eps2 = " << eps2[i];
+    EXPECT_LT(gap.back(), gap.front()) << "eps2 = " << eps2[i];
+    EXPECT_LE(gap.back(), kAgreementTol) << "eps2 = " << eps2[i];
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The trade-off along the default sweep: T non-decreasing, energy non-increasing in eps2 (exact
+// for exact optima of one discrete problem: J_e(x_e) <= J_e(x_f) and J_f(x_f) <= J_f(x_e)).
+// Tolerances: the discrete numbers up to Ipopt's tol (1e-8, relative to J ~ 1); the
+// evaluator's energy differs from the transcription's quadrature by <~1e-4 relative.
+constexpr double kSweepTimeTol = 1e-7;
+constexpr double kSweepEnergyTol = 1e-6;
+
+class Sweep : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Sweep, TimeRisesAndEnergyFallsWithEps2) {
+  const PathProblem problem = loadProblem("two-link-line");
+  const std::vector<double>& eps2 = problem.defaultEps2();
+  ASSERT_GE(eps2.size(), 5u);
+  const auto sols = make(GetParam())->solveSweep(problem, eps2);
+  double prevT = 0.0, prevE = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < eps2.size(); ++i) {
+    const Solution& s = sols[i];
+    ASSERT_TRUE(hasProfile(s.status)) << s.message;
+    EXPECT_TRUE(std::isfinite(s.solve_time_s));
+    const Metrics m = evaluate(problem, s, eps2[i]);
+    ASSERT_TRUE(m.valid) << m.error;
+    EXPECT_GE(s.motion_time, prevT * (1.0 - kSweepTimeTol)) << GetParam() << " eps2 = " << eps2[i];
+    EXPECT_NEAR(m.motion_time / s.motion_time, 1.0, GetParam() == "ipopt" ? 1e-12 : 1e-4);
+    prevT = s.motion_time;
+    if (eps2[i] > 0.0) {
+      const double E = (s.cost - s.motion_time) / eps2[i];  // the transcription's own energy
+      EXPECT_LE(E, prevE * (1.0 + kSweepEnergyTol) + 1e-8 / eps2[i]) << GetParam() << " eps2 = " << eps2[i];
+      prevE = E;
+    } else {
+      prevE = m.energy * (1.0 + 1e-3);  // at eps2 = 0 the transcription does not price energy
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Ipopt, Sweep, ::testing::Values("ipopt", "ipopt-time"),
+                         [](const auto& p) { return p.param == "ipopt" ? "path" : "time"; });
+
+TEST(IpoptSweep, WarmStartSavesIterationsAndChangesNothing) {
+  const PathProblem problem = loadProblem("two-link-line");
+  const std::vector<double>& eps2 = problem.defaultEps2();
+  const auto warm = make("ipopt", {{"N", "500"}})->solveSweep(problem, eps2);
+  const auto cold = make("ipopt", {{"N", "500"}, {"warm_start", "false"}})->solveSweep(problem, eps2);
+  int iw = 0, ic = 0;
+  for (size_t i = 0; i < eps2.size(); ++i) {
+    ASSERT_EQ(warm[i].status, Status::kSolved);
+    ASSERT_EQ(cold[i].status, Status::kSolved);
+    iw += warm[i].iterations;
+    ic += cold[i].iterations;
+    // One convex problem, one optimum, up to Ipopt's termination: tol = 1e-8 bounds the scaled
+    // KKT error, and the objective gap is about (number of torque rows) x (final barrier
+    // parameter); measured 9.6e-7 at eps2 = 1e-6.
+    EXPECT_NEAR(warm[i].cost / cold[i].cost, 1.0, 3e-6) << "eps2 = " << eps2[i];
+    EXPECT_EQ(warm[i].details.numbers.at("warm_started"), i == 0 ? 0.0 : 1.0);
+  }
+  std::printf("sweep iterations: warm %d, cold %d\n", iw, ic);
+  EXPECT_LT(iw, ic);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Details, statuses, options, lock.
+
+TEST(IpoptDetails, SizesIterationsAndMultipliers) {
+  const PathProblem problem = loadProblem("two-link-line");
+  const Solution s = make("ipopt", {{"N", "200"}})->solve(problem, 0.0);
+  ASSERT_EQ(s.status, Status::kSolved) << s.message;
+  const auto& d = s.details;
+  EXPECT_EQ(d.text.at("ipopt_status"), "Solve_Succeeded");
+  EXPECT_EQ(d.numbers.at("nlp_variables"), 199);
+  EXPECT_EQ(d.numbers.at("nlp_constraints"), 200 * 2);
+  EXPECT_GT(d.numbers.at("nlp_jacobian_nonzeros"), 0);
+  EXPECT_EQ(d.numbers.at("ipopt_iterations"), s.iterations);
+  EXPECT_GT(s.iterations, 0);
+  ASSERT_EQ(d.series.at("mu1_upper").size(), 200u);
+  ASSERT_EQ(d.series.at("mu_s").size(), 200u);
+  // Time-optimal: a bound is active everywhere, and mu >= 0 by construction.
+  double mu_max = 0.0;
+  for (size_t k = 0; k < 200; ++k) {
+    EXPECT_GE(d.series.at("mu1_upper")[k], 0.0);
+    EXPECT_GE(d.series.at("mu2_lower")[k], 0.0);
+    mu_max = std::max(mu_max, d.series.at("mu1_upper")[k] + d.series.at("mu2_lower")[k]);
+  }
+  EXPECT_GT(mu_max, 0.0);
+  const Solution t = make("ipopt-time", {{"N", "20"}})->solve(problem, 0.01);
+  ASSERT_EQ(t.status, Status::kSolved) << t.message;
+  EXPECT_EQ(t.details.numbers.at("nlp_variables"), 3 * 41 + 1);
+  EXPECT_EQ(t.details.numbers.at("nlp_constraints"), 4 * 20 + 41 * 2);
+  EXPECT_EQ(t.details.series.at("mu1_upper").size(), 41u);
+}
+
+TEST(IpoptStatus, LimitsMapToStatuses) {
+  const PathProblem problem = loadProblem("two-link-line");
+  for (const std::string name : {"ipopt", "ipopt-time"}) {
+    const Solution s = make(name, {{"max_iter", "2"}})->solve(problem, 1e-3);
+    EXPECT_EQ(s.status, Status::kIterationLimit) << name << ": " << s.message;
+    EXPECT_EQ(s.details.text.at("ipopt_status"), "Maximum_Iterations_Exceeded");
+    EXPECT_NE(s.message.find("Maximum_Iterations_Exceeded"), std::string::npos);
+    EXPECT_TRUE(s.s.empty());
+  }
+  const Solution t = make("ipopt", {{"N", "20000"}, {"time_limit_s", "0.001"}})->solve(problem, 1e-3);
+  EXPECT_EQ(t.status, Status::kTimeLimit) << t.message;
+  EXPECT_EQ(t.details.text.at("ipopt_status"), "Maximum_CpuTime_Exceeded");
+}
+
+TEST(IpoptOptions, RejectsBadOptionsAndEps2) {
+  for (const std::string name : {"ipopt", "ipopt-time"}) {
+    for (const std::string ls : {"ma97", "ma27", "pardiso"}) {
+      try {
+        make(name, {{"linear_solver", ls}});
+        ADD_FAILURE() << name << " accepted linear_solver=" << ls;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("mumps"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(ls), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_NO_THROW(make(name, {{"linear_solver", "mumps"}}));
+    EXPECT_THROW(make(name, {{"N", "1"}}), InputError);
+    EXPECT_THROW(make(name, {{"tol", "-1"}}), InputError);
+    EXPECT_THROW(make(name, {{"max_iter", "x"}}), InputError);
+    EXPECT_THROW(make(name, {{"print_level", "13"}}), InputError);
+    EXPECT_THROW(make(name, {{"derivative_test", "third-order"}}), InputError);
+    EXPECT_THROW(make(name, {{"no_such_option", "1"}}), InputError);
+    const PathProblem problem = loadProblem("point-mass");
+    EXPECT_THROW(make(name)->solve(problem, -1e-3), InputError);
+    EXPECT_THROW(make(name)->solve(problem, std::nan("")), InputError);
+  }
+  EXPECT_THROW(make("ipopt", {{"torque_at", "nodes"}}), InputError);
+  EXPECT_THROW(make("ipopt-time", {{"torque_at", "ends"}}), InputError);  // not an ipopt-time option
+}
+
+TEST(IpoptLock, ConcurrentSolvesAreSerialisedAndSucceed) {
+  const PathProblem problem = loadProblem("two-link-line");
+  Solution a, b;
+  std::thread ta([&] { a = make("ipopt", {{"N", "300"}})->solve(problem, 1e-3); });
+  std::thread tb([&] { b = make("ipopt-time", {{"N", "40"}})->solve(problem, 1e-3); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a.status, Status::kSolved) << a.message;
+  EXPECT_EQ(b.status, Status::kSolved) << b.message;
+}
+
+}  // namespace
+}  // namespace tebench
