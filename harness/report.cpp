@@ -32,6 +32,14 @@ constexpr double kUclaTimeOptimal = 0.547, kUclaTimeEnergy = 0.628;
 // A torque counts as saturated within this fraction of its limit (the profiles are resampled on a
 // few hundred intervals, so exact equality is not expected).
 constexpr double kSaturationRelTol = 5e-3;
+// Verdicts of report.md. "Continuous": the time-optimal torque jumps, so its peak |dtau/dt| on the
+// evaluator's grid is limited only by the grid, while a continuous torque's is the grid-independent
+// slope of its ramps: continuous when the peak is this factor below the time-optimal one.
+// "Still saturating": a torque at its limit for this share of the motion. "Far cheaper": median
+// solve times an order of magnitude apart.
+constexpr double kSmoothPeakRatio = 10.0;
+constexpr double kMinSaturatedShare = 0.01;
+constexpr double kFarCheaperRatio = 10.0;
 // Dolan-More profiles: a case counts as solved by a method when its status is solved/acceptable
 // and its cost is within this relative gap of the best cost for that (problem, eps2); a method
 // that "converges" to a clearly worse answer is not credited with a fast solve.
@@ -528,7 +536,7 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
      << " intervals; *gap* = cost / (best feasible cost any method found for that problem and ε²) − 1.\n\n";
 
   // Paper claims next to this run.
-  md << "## The paper's claims and this run\n\n| Shiller (1996) claims | this run shows |\n|---|---|\n";
+  md << "## The paper's claims and this run\n\n| Shiller (1996) claims | this run shows | verdict |\n|---|---|---|\n";
   for (const auto& p : run.problems) {
     if (ranked[p].empty()) continue;
     const std::string m = ranked[p].front();
@@ -547,7 +555,12 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
          << " at ε² = 0 (bang-bang switch) vs " << fmt(step1, 2) << " at ε² = " << eps2Label(e1)
          << "; share of the motion with a torque within " << fmt(100 * kSaturationRelTol) << "% of its limit: "
          << fmt(100 * sat0, 3) << "% vs " << fmt(100 * sat1, 3) << "%; peak τ̇ " << fmt(num(*run.find(p, m, 0.0), "peak_tau_dot"), 3)
-         << " vs " << fmt(num(*run.find(p, m, e1), "peak_tau_dot"), 3) << " |\n";
+         << " vs " << fmt(num(*run.find(p, m, e1), "peak_tau_dot"), 3) << " | "
+         << (num(*run.find(p, m, e1), "peak_tau_dot") * kSmoothPeakRatio < num(*run.find(p, m, 0.0), "peak_tau_dot") &&
+                     sat1 > kMinSaturatedShare
+                 ? "agrees"
+                 : "**differs**")
+         << " |\n";
     }
     // Claim 2: motion time rises with eps2 with diminishing returns.
     std::vector<std::pair<double, double>> te;
@@ -559,12 +572,20 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
       md << "| " << p << ": motion time rises with ε², with diminishing returns in energy | " << m << ": T = ";
       for (size_t k = 0; k < te.size(); ++k) md << (k ? ", " : "") << fmt(te[k].second, 4) << " (" << eps2Label(te[k].first) << ")";
       md << " s: " << (mono ? "non-decreasing in ε²" : "**not monotone**");
+      bool energy_falls = true;
+      double prev_energy = INFINITY;
+      for (double e : eps) {
+        if (!run.solved(p, m, e)) continue;
+        const double en = num(*run.find(p, m, e), "energy");
+        energy_falls = energy_falls && en <= prev_energy * (1 + 1e-6);
+        prev_energy = en;
+      }
       if (run.solved(p, m, 0.0) && std::isfinite(e1) && run.solved(p, m, e1)) {
         const json &r0 = *run.find(p, m, 0.0), &r1 = *run.find(p, m, e1);
         md << "; at ε² = " << eps2Label(e1) << " the motion takes " << fmt(100 * (num(r1, "motion_time") / num(r0, "motion_time") - 1), 3)
            << "% longer and uses " << fmt(100 * (1 - num(r1, "energy") / num(r0, "energy")), 3) << "% less energy than time-optimal";
       }
-      md << " |\n";
+      md << " | " << (mono && energy_falls ? "agrees" : "**differs**") << " |\n";
     }
     // Claim 4: UCLA DDArm (a two-link arm: compared with the two-link problems).
     if (p.find("two-link") != std::string::npos && run.solved(p, m, 0.0) && run.solved(p, m, kUclaEps2)) {
@@ -572,7 +593,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
       md << "| UCLA Direct Drive Arm: T = " << kUclaTimeOptimal << " s → " << kUclaTimeEnergy << " s at ε² = 0.005 (×"
          << fmt(kUclaTimeEnergy / kUclaTimeOptimal, 4) << "; arm and path not published) | " << p << " (" << m << "): T = "
          << fmt(num(*run.find(p, m, 0.0), "motion_time"), 4) << " s → " << fmt(num(*run.find(p, m, kUclaEps2), "motion_time"), 4)
-         << " s at ε² = 0.005 (×" << fmt(r, 4) << ") |\n";
+         << " s at ε² = 0.005 (×" << fmt(r, 4) << ") | "
+         << (r > 1.0 ? "direction agrees; the size is not comparable (another arm and path)" : "**differs**") << " |\n";
     }
   }
   {
@@ -585,10 +607,11 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     md << "| PMP shooting is far cheaper than dynamic programming | ";
     if (!pmp.empty() && !dp.empty())
       md << "median solve time pmp " << fmt(median(pmp), 3) << " s (" << pmp.size() << " solved cases) vs dp " << fmt(median(dp), 3)
-         << " s (" << dp.size() << "): ratio dp/pmp = " << fmt(median(dp) / median(pmp), 3) << " |\n";
+         << " s (" << dp.size() << "), dp at its grid of this sweep: ratio dp/pmp = " << fmt(median(dp) / median(pmp), 3) << " | "
+         << (median(dp) > kFarCheaperRatio * median(pmp) ? "agrees" : "**differs**") << " |\n";
     else
       md << "not measured: this run lacks solved " << (pmp.empty() ? "pmp" : "") << (pmp.empty() && dp.empty() ? " and " : "")
-         << (dp.empty() ? "dp" : "") << " cases |\n";
+         << (dp.empty() ? "dp" : "") << " cases | – |\n";
   }
   md << "\n";
 

@@ -1,0 +1,21 @@
+set terminal pngcairo size 1200,500 enhanced font 'DejaVu Sans,10'
+set output 'solver_two-link-line.png'
+set datafile missing 'NaN'
+set grid lc rgb '#dddddd'
+set key box opaque
+set multiplot layout 1,2 title 'two-link-line: solvers' noenhanced
+set xtics ('0' 0, '1e-06' 1, '1e-05' 2, '5.8e-05' 3, '0.0001' 4, '0.001' 5, '0.005' 6, '0.01' 7, '0.1' 8, '1' 9) rotate by -45
+set xlabel 'ε²'
+set xrange [-0.5:10-0.5]
+set logscale y
+set format y '10^{%L}'
+set key top left
+set ylabel 'solve time [s]'
+set title 'solve time vs ε² (solved cases)'
+plot 'data/solver_two-link-line_solve_time_s_bangbang.dat' w lp lw 2 pt 1 lc 1 t 'bangbang' noenhanced, 'data/solver_two-link-line_solve_time_s_ipopt.dat' w lp lw 2 pt 2 lc 2 t 'ipopt' noenhanced, 'data/solver_two-link-line_solve_time_s_ipopt-time.dat' w lp lw 2 pt 3 lc 3 t 'ipopt-time' noenhanced, 'data/solver_two-link-line_solve_time_s_pmp.dat' w lp lw 2 pt 4 lc 4 t 'pmp' noenhanced, 'data/solver_two-link-line_solve_time_s_dp.dat' w lp lw 2 pt 5 lc 5 t 'dp' noenhanced
+set ylabel 'cost / best cost - 1'
+set title 'cost gap vs ε² (gaps below 1e-09 drawn at it)'
+plot 'data/solver_two-link-line_gap_bangbang.dat' w lp lw 2 pt 1 lc 1 t 'bangbang' noenhanced, 'data/solver_two-link-line_gap_ipopt.dat' w lp lw 2 pt 2 lc 2 t 'ipopt' noenhanced, 'data/solver_two-link-line_gap_ipopt-time.dat' w lp lw 2 pt 3 lc 3 t 'ipopt-time' noenhanced, 'data/solver_two-link-line_gap_pmp.dat' w lp lw 2 pt 4 lc 4 t 'pmp' noenhanced, 'data/solver_two-link-line_gap_dp.dat' w lp lw 2 pt 5 lc 5 t 'dp' noenhanced
+unset multiplot
+
+unset output
