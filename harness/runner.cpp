@@ -376,7 +376,10 @@ class Runner {
     }
     const std::string status = rec["status"].get<std::string>();
     ++done_;
-    if (!isSuccess(status) && status != "not_applicable") ++failures_;
+    if (!isSuccess(status) && status != "not_applicable") {
+      ++failures_;
+      if (tty_) out_ << "\r\033[K  " << caseName(rec) << ": " << status << " (" << rec.value("message", "") << ")\n";
+    }
     if (!tty_) {
       out_ << "[" << done_ << "/" << total_ << "] " << caseName(rec) << ": " << status;
       if (rec["cost"].is_number()) out_ << ", cost " << exactNumber(rec["cost"].get<double>());
