@@ -37,6 +37,9 @@ constexpr double kHugeB = 1e30;
 constexpr long long kMaxGridNodes = 400'000'000;
 // Rows of one stage handed to a worker at a time (dynamic split inside a stage).
 constexpr int kMinBlock = 16;
+// Fewer rows per stage than this per thread and the stage barrier costs more than the split
+// saves: the solve uses fewer threads (N_v = 2 runs on one).
+constexpr int kMinRowsPerThread = 32;
 
 // Spins this many times on a stage barrier before sleeping (std::atomic::wait). A stage of a
 // 100 x 100 grid takes ~10 us, less than a futex sleep and wake-up, so short waits spin.
@@ -358,7 +361,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   double* vcur = vb.data();
   vnext[0] = 0.0;  // cost-to-go at (s_f, b = 0)
 
-  const int T = resolveThreads(opt.threads);
+  const int T = std::clamp(Nv / kMinRowsPerThread, 1, resolveThreads(opt.threads));
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
   const StageKernel kernel{g, eps2};
   int stage = Ns - 1;
