@@ -21,7 +21,10 @@ using ipopt_detail::TimeNlp;
 // [0, 1]) is within ~1e-4 relative of the fine-grid limit in cost (docs/method-ipopt.md).
 constexpr int kDefaultIntervals = 1000;
 constexpr int kDefaultSegments = 200;
-constexpr double kDefaultTol = 1e-8;
+// Ipopt stops when the scaled KKT error is below tol, with a final barrier parameter ~tol/10; the
+// objective is then ~(number of inequality rows) x tol/10 above the optimum: 1e-8 left 5.7e-6
+// relative on two-link-line (N = 1000, eps2 = 0), 1e-10 leaves < 1e-7 for one more iteration.
+constexpr double kDefaultTol = 1e-10;
 constexpr int kDefaultMaxIter = 3000;
 constexpr double kDefaultTimeLimit = 600.0;
 
@@ -60,7 +63,7 @@ std::vector<OptionDoc> optionDocs(int default_grid, const char* grid_help, bool 
                                   const char* warm_help) {
   return {
       {"N", std::to_string(default_grid), grid_help},
-      {"tol", "1e-8", "Ipopt's convergence tolerance (tol)"},
+      {"tol", "1e-10", "Ipopt's convergence tolerance (tol)"},
       {"max_iter", std::to_string(kDefaultMaxIter), "Ipopt's iteration limit (max_iter)"},
       {"time_limit_s", "600", "CPU-time limit per solve in seconds (Ipopt's max_cpu_time)"},
       {"print_level", "0", "Ipopt's print level, 0 (quiet) to 12"},
@@ -202,7 +205,9 @@ MethodInfo ipoptMethodInfo() {
                           "joint, second order in cost) or ends (two rows, bounds hold at every "
                           "node, first order in cost on saturated arcs)"});
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
-    return std::make_unique<IpoptPathMethod>(readSettings(o, "ipopt", kDefaultIntervals, true));
+    Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
+    s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy
+    return std::make_unique<IpoptPathMethod>(std::move(s));
   };
   return info;
 }

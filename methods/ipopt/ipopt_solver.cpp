@@ -183,7 +183,10 @@ IpoptRun runIpopt(Nlp& nlp, const IpoptSettings& st, const PrimalDual& warm) {
     o->SetStringValue("linear_solver", "mumps");
     // Bounds are not relaxed: interior b (ipopt) and s in [0, s_f] (ipopt-time) must stay inside.
     o->SetNumericValue("bound_relax_factor", 0.0);
-    o->SetStringValue("mu_strategy", "adaptive");
+    o->SetStringValue("mu_strategy", st.mu_strategy);
+    // No iterative refinement unless the residual asks for it: one back-solve less per
+    // iteration (MUMPS dominates the run time; measured -10% on two-link-line, N = 1000).
+    o->SetIntegerValue("min_refinement_steps", 0);
     if (nlp.constraintsLinear()) {
       o->SetStringValue("jac_c_constant", "yes");
       o->SetStringValue("jac_d_constant", "yes");

@@ -165,7 +165,7 @@ class TimeNlp final : public Nlp {
 // ---------------------------------------------------------------------------------------------
 // The Ipopt driver.
 struct IpoptSettings {
-  double tol = 1e-8;
+  double tol = 1e-10;
   int max_iter = 3000;
   double time_limit_s = 600.0;
   int print_level = 0;
@@ -174,6 +174,10 @@ struct IpoptSettings {
   // With a warm start: also start from the previous multipliers, with a small barrier parameter
   // (Ipopt's warm_start_init_point); otherwise only the primal point is reused.
   bool warm_start_duals = true;
+  // Ipopt's barrier-parameter update. On the convex `ipopt` NLP "monotone" needs ~15% more
+  // iterations than "adaptive" but each is cheaper (-20% time at N = 1000); on the non-convex
+  // `ipopt-time` NLP "adaptive" needs half the iterations.
+  std::string mu_strategy = "adaptive";
 };
 
 struct PrimalDual {
