@@ -30,6 +30,12 @@ constexpr double kSideRelStep = 1e-11;
 // the line b = b* + 2 a* (s - s*) through the singular point (Pham 2014). The line differs from
 // the optimal profile by O(step^2 b''), which changes the motion time by ~1e-12 relative.
 constexpr double kZipRelStep = 1e-6;
+// An arc that reaches the MVC, or on which CVODE fails, within kZipCatchRelS s_f of a
+// zero-inertia point s* and within kZipCatchRelB b* of its b*, is passing through the singular
+// point: it is bridged over it along straight lines in b to the far start of that point's arcs and
+// continued there (the integration cannot pass s*: s'' = 0/0 there and the arc is stiff nearby).
+constexpr double kZipCatchRelS = 1e-3;
+constexpr double kZipCatchRelB = 1e-2;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
 constexpr double kSameRelS = 1e-9;
 // |m_i| below this (relative to max_j |m_j|) is a zero-inertia joint (as PathProblem does).
@@ -77,10 +83,7 @@ size_t findInterval(const Curve& c, double s) {
 
 // b(s) on a curve: cubic Hermite per interval with db/ds = 2 s'' at its ends (C1 inside, exact at
 // the samples). Constant extension outside the curve's range.
-double curveB(const Curve& c, double s) {
-  if (s <= c.front().s) return c.front().b;
-  if (s >= c.back().s) return c.back().b;
-  const size_t k = findInterval(c, s);
+double hermiteB(const Curve& c, size_t k, double s) {
   const Node& n0 = c[k];
   const Node& n1 = c[k + 1];
   const double h = n1.s - n0.s;
@@ -88,6 +91,18 @@ double curveB(const Curve& c, double s) {
   const double h00 = (1 + 2 * x) * (1 - x) * (1 - x), h10 = x * (1 - x) * (1 - x);
   const double h01 = x * x * (3 - 2 * x), h11 = x * x * (x - 1);
   return h00 * n0.b + h10 * h * 2.0 * n0.ar + h01 * n1.b + h11 * h * 2.0 * n1.al;
+}
+double curveB(const Curve& c, double s) {
+  if (s <= c.front().s) return c.front().b;
+  if (s >= c.back().s) return c.back().b;
+  return hermiteB(c, findInterval(c, s), s);
+}
+// The same for increasing s: *hint is the interval of the previous call.
+double curveBSweep(const Curve& c, double s, size_t* hint) {
+  if (s <= c.front().s) return c.front().b;
+  if (s >= c.back().s) return c.back().b;
+  while (*hint + 2 < c.size() && c[*hint + 1].s <= s) ++*hint;
+  return hermiteB(c, *hint, s);
 }
 
 // A switching point (s, b) on the MVC. The backward arc starts at (back_s, back_b) with
@@ -258,6 +273,8 @@ class ArcIntegrator {
       const int flag = CVode(mem_, sigma + 1e10, y_, &t, CV_ONE_STEP);
       const double s = s_origin_ + NV_Ith_S(y_, 0), sd = NV_Ith_S(y_, 1);
       if (flag < 0) {
+        r.s = out.back().s;  // the last accepted step
+        r.sd = std::sqrt(out.back().b);
         std::ostringstream os;
         os << "CVODE failed (flag " << flag << ": " << cvode_msg_ << ") at s = " << s << ", s' = " << sd
            << " on the " << limitName(active_) << " of joint " << active_.joint;
@@ -299,8 +316,11 @@ class ArcIntegrator {
           else if (found(2 * j + 1)) { hit = j; hit_lim = pb_.limits().tau_min[j]; }
         }
         if (hit < 0 || fixed_) {
-          // A crossing outside the other curve's range: keep going.
+          // A crossing outside the other curve's range: keep going (restarting, so that CVODE
+          // does not refuse a root function that stays at zero next to the root).
           out.push_back(Node{s, sd * sd, a, a, t, active_, false});
+          if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) return fail(r, "CVodeReInit failed");
+          ++segments_;
           continue;
         }
         evalAt(s);
@@ -636,6 +656,21 @@ Solution statusFrom(const ArcIntegrator::Result& r, const std::string& where) {
   }
 }
 
+// Appends to c straight lines in b (constant s'') from c.back() through the points (s_i, b_i),
+// with their exact times 2 ds / (sqrt(b0) + sqrt(b1)); points not beyond c.back() are skipped.
+void appendBridge(Curve& c, std::initializer_list<std::pair<double, double>> points, double min_ds) {
+  for (const auto& [s1, b1] : points) {
+    Node& n0 = c.back();
+    if (s1 - n0.s <= min_ds) continue;
+    const double h = s1 - n0.s, a = (b1 - n0.b) / (2.0 * h);
+    n0.ar = a;
+    n0.seg = Constraint{};
+    n0.junction = true;
+    const double t1 = n0.t + 2.0 * h / (std::sqrt(std::max(n0.b, 0.0)) + std::sqrt(std::max(b1, 0.0)));
+    c.push_back(Node{s1, b1, a, a, t1, Constraint{}, true});
+  }
+}
+
 Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock) {
   const double sf = pb.length();
   const double min_ds = 1e-14 * sf;  // samples closer than this are one sample
@@ -648,20 +683,71 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   std::vector<Node> raw;
   std::string why;
 
-  // Maximum deceleration backward from (s_f, 0).
-  const Constraint c_end = integ.bound(sf, 0.0, -1);
-  if (c_end.joint < 0) return failedSolution(Status::kInfeasible, "no torque limit bounds s'' at s = s_f");
-  ArcIntegrator::Result r = integ.run(sf, 0.0, c_end, -1, 0.0, nullptr, false, raw);
-  ++arcs;
-  if (r.stop == ArcIntegrator::Stop::kFailure || r.stop == ArcIntegrator::Stop::kTimeLimit)
-    return statusFrom(r, "deceleration arc into s_f");
-  if (r.stop == ArcIntegrator::Stop::kZeroSpeed) {
-    std::ostringstream os;
-    os << "the deceleration arc into s_f = " << sf << " stops (s' = 0) at s = " << r.s
-       << ": the arm cannot be brought to rest at the end";
-    return failedSolution(Status::kInfeasible, os.str());
+  // A zero-inertia point the arc (direction dir) that ended at (s_end, b_end) is passing through.
+  auto zipAhead = [&](double s_end, double b_end, int dir) -> const Candidate* {
+    if (!have_candidates) {
+      candidates = findCandidates(pb, opt, mvc, integ);
+      have_candidates = true;
+    }
+    for (const Candidate& c : candidates) {
+      if (c.type != SwitchType::kZeroInertia || std::abs(c.s - s_end) > kZipCatchRelS * sf ||
+          std::abs(b_end - c.b) > kZipCatchRelB * c.b)
+        continue;
+      if (dir > 0 ? s_end < c.fwd_s : s_end > c.back_s) return &c;
+    }
+    return nullptr;
+  };
+
+  // Maximum deceleration backward from (s_f, 0), bridged over the zero-inertia points it meets.
+  std::vector<Curve> pieces;             // right to left
+  std::vector<const Candidate*> bridges;  // bridges[i] joins pieces[i + 1] to pieces[i]
+  std::vector<UsedSwitch> used_end;       // zero-inertia points on the final arc
+  {
+    double s_start = sf, sd_start = 0.0;
+    Constraint cb = integ.bound(sf, 0.0, -1);
+    if (cb.joint < 0) return failedSolution(Status::kInfeasible, "no torque limit bounds s'' at s = s_f");
+    for (;;) {
+      raw.clear();
+      const ArcIntegrator::Result rb = integ.run(s_start, sd_start, cb, -1, 0.0, nullptr, false, raw);
+      ++arcs;
+      if (rb.stop == ArcIntegrator::Stop::kTimeLimit) return statusFrom(rb, "deceleration arc into s_f");
+      if (rb.stop == ArcIntegrator::Stop::kZeroSpeed) {
+        std::ostringstream os;
+        os << "the deceleration arc into s_f = " << sf << " stops (s' = 0) at s = " << rb.s
+           << ": the arm cannot be brought to rest at the end";
+        return failedSolution(Status::kInfeasible, os.str());
+      }
+      const Candidate* z = nullptr;
+      if (rb.stop == ArcIntegrator::Stop::kFailure || rb.stop == ArcIntegrator::Stop::kMvc)
+        z = zipAhead(raw.back().s, raw.back().b, -1);
+      if (!z && rb.stop == ArcIntegrator::Stop::kFailure) return statusFrom(rb, "deceleration arc into s_f");
+      pieces.push_back(toCurve(raw, -1, 0.0, min_ds));
+      if (!z) break;
+      if (arcs >= opt.max_arcs) {
+        std::ostringstream os;
+        os << "arc limit max_arcs = " << opt.max_arcs << " reached on the deceleration arc into s_f at s = " << z->s;
+        return failedSolution(Status::kIterationLimit, os.str());
+      }
+      bridges.push_back(z);
+      used_end.push_back(UsedSwitch{z->s, std::sqrt(z->b), z->type});
+      s_start = z->back_s;
+      sd_start = std::sqrt(z->back_b);
+      cb = z->back;
+    }
   }
-  const Curve B = toCurve(raw, -1, 0.0, min_ds);
+  Curve B = pieces.back();
+  for (size_t i = pieces.size() - 1; i-- > 0;) {
+    const Curve& right = pieces[i];
+    appendBridge(B, {{bridges[i]->s, bridges[i]->b}, {right.front().s, right.front().b}}, min_ds);
+    const double shift = B.back().t - right.front().t;
+    B.back().ar = right.front().ar;
+    B.back().seg = right.front().seg;
+    for (size_t k = 1; k < right.size(); ++k) {
+      Node n = right[k];
+      n.t += shift;
+      B.push_back(n);
+    }
+  }
 
   Curve P;
   std::vector<UsedSwitch> used;
@@ -675,10 +761,13 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
       return failedSolution(Status::kIterationLimit, os.str());
     }
     raw.clear();
-    r = integ.run(s0, sd0, c0, +1, sf, &B, false, raw);
+    ArcIntegrator::Result r = integ.run(s0, sd0, c0, +1, sf, &B, false, raw);
     ++arcs;
-    if (r.stop == ArcIntegrator::Stop::kFailure || r.stop == ArcIntegrator::Stop::kTimeLimit)
-      return statusFrom(r, "acceleration arc");
+    if (r.stop == ArcIntegrator::Stop::kTimeLimit) return statusFrom(r, "acceleration arc");
+    const Candidate* z = nullptr;
+    if (r.stop == ArcIntegrator::Stop::kFailure || r.stop == ArcIntegrator::Stop::kMvc)
+      z = zipAhead(raw.back().s, raw.back().b, +1);
+    if (!z && r.stop == ArcIntegrator::Stop::kFailure) return statusFrom(r, "acceleration arc");
     const Curve F = toCurve(raw, +1, t0, min_ds);
     if (P.empty()) {
       P = F;
@@ -687,6 +776,16 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
       P.back().seg = F.front().seg;
       P.back().junction = true;
       P.insert(P.end(), F.begin() + 1, F.end());
+    }
+    if (z) {
+      // Through a zero-inertia point: bridge over it and accelerate on from its far side.
+      appendBridge(P, {{z->s, z->b}, {z->fwd_s, z->fwd_b}}, min_ds);
+      used.push_back(UsedSwitch{z->s, std::sqrt(z->b), z->type});
+      s0 = z->fwd_s;
+      sd0 = std::sqrt(z->fwd_b);
+      t0 = P.back().t;
+      c0 = z->fwd;
+      continue;
     }
     if (r.stop == ArcIntegrator::Stop::kCross) {
       const size_t k = findInterval(B, r.s);
@@ -702,6 +801,8 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         n.t += shift;
         P.push_back(n);
       }
+      for (size_t i = used_end.size(); i-- > 0;)
+        if (used_end[i].s > r.s) used.push_back(used_end[i]);
       break;
     }
     if (r.stop == ArcIntegrator::Stop::kTarget) {
@@ -795,11 +896,12 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   // Profile: uniform samples merged with the junctions (switching and crossing points).
   const int M = opt.profile_points - 1;
   sol.s.reserve(static_cast<size_t>(M) + 1 + 2 * used.size() + 4);
-  size_t j = 0;
+  sol.sdot.reserve(sol.s.capacity());
+  size_t j = 0, hint = 0;
   auto push = [&](double s) {
     if (!sol.s.empty() && s - sol.s.back() <= 1e-12 * sf) return;
     sol.s.push_back(s);
-    sol.sdot.push_back(std::sqrt(std::max(curveB(P, s), 0.0)));
+    sol.sdot.push_back(std::sqrt(std::max(curveBSweep(P, s, &hint), 0.0)));
   };
   for (int i = 0; i <= M; ++i) {
     const double s = (i == M) ? sf : sf * i / M;
