@@ -98,7 +98,7 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
       }
     }
     const double ta = num(ra, "solve_time_s"), tb = num(rb, "solve_time_s");
-    if (ta > 0 && tb > 0) {
+    if (ta > 0 && tb > 0 && isSuccess(sa) && isSuccess(sb)) {
       log_ratios.push_back(std::log(tb / ta));
       method_log_ratios[ra["method"].get<std::string>()].push_back(std::log(tb / ta));
     }

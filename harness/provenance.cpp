@@ -81,7 +81,9 @@ nlohmann::json collectProvenance() {
   p["tebench_version"] = TEBENCH_VERSION;
   p["binary_hash"] = binaryHash();
   p["compiler"] = TEBENCH_COMPILER;
-  p["cxx_flags"] = TEBENCH_CXX_FLAGS;
+  std::string flags = TEBENCH_CXX_FLAGS;
+  flags.erase(0, flags.find_first_not_of(' '));
+  p["cxx_flags"] = flags;
   p["build_type"] = TEBENCH_BUILD_TYPE;
   p["versions"] = {
       {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +

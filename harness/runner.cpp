@@ -298,11 +298,15 @@ class Runner {
   }
 
   void handleLine(Worker& w, const std::string& line) {
+    // A method may print to stdout itself (a solver banner): the record is the JSON object that
+    // starts at the first '{' of its line; anything else is ignored.
+    const size_t brace = line.find('{');
+    if (brace == std::string::npos) return;
     json rec;
     try {
-      rec = json::parse(line);
+      rec = json::parse(line.substr(brace));
     } catch (const json::parse_error&) {
-      return;  // not a record (a method printing to stdout): ignored
+      return;
     }
     if (!rec.is_object() || !rec.contains("eps2") || !rec["eps2"].is_number()) return;
     const double e = rec["eps2"].get<double>();
@@ -315,8 +319,17 @@ class Runner {
   }
 
   void finish(Worker& w, std::deque<Job>& queue) {
+    // Both pipes are closed; the worker has normally exited. One that closed them and lives on is
+    // still subject to its deadline.
     int status = 0;
-    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    for (;;) {
+      const pid_t r = ::waitpid(w.pid, &status, WNOHANG);
+      if (r == w.pid || (r < 0 && errno != EINTR)) break;
+      if (!w.killed_for_time && now() > w.deadline) {
+        ::kill(w.pid, SIGKILL);
+        w.killed_for_time = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     std::string why;
     if (w.killed_for_time) {
