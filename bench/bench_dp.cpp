@@ -1,5 +1,6 @@
 // Runtime of the phase-plane DP (methods/dp) on two-link-line at eps2 = 1e-3, for N_s = N_v = N
-// in {100, 200, 400, 800, 1000}, with 1 and 2 threads. After the runs it prints, from the medians
+// in {100, 200, 400, 800, 1000}, with 1 and 2 threads, in the default configuration (with the
+// capped second pass) and as the classical single pass (cap_pass=false). After the runs it prints, from the medians
 // over the repetitions: the growth exponent of the time in N (least squares over 100..800), the
 // 1 -> 2 thread speed-up per N (goal >= 1.7), and whether 1000 x 1000 with 2 threads takes
 // < 0.5 s (goal). Setup (problem loading) is outside the timed loop; the evaluator runs once
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -30,8 +32,9 @@ const PathProblem& problem() {
   return p;
 }
 
-void runDp(benchmark::State& state, int N, int threads) {
+void runDp(benchmark::State& state, int N, int threads, bool cap_pass) {
   DpOptions o;
+  o.cap_pass = cap_pass;
   o.stages = N;
   o.velocity_points = N;
   o.threads = threads;
@@ -64,8 +67,8 @@ void runDp(benchmark::State& state, int N, int threads) {
 // Console output as usual, plus the medians collected for the summary.
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, std::pair<int, int>> keys;  // benchmark name -> (N, threads)
-  std::map<std::pair<int, int>, double> median_s;
+  std::map<std::string, std::tuple<bool, int, int>> keys;  // benchmark name -> (cap_pass, N, threads)
+  std::map<std::tuple<bool, int, int>, double> median_s;
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
@@ -82,15 +85,18 @@ class SummaryReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   SummaryReporter reporter;
-  for (int N : kSizes) {
-    for (int t : kThreads) {
-      const std::string name = "dp_two_link_line_eps2_1e-3/N=" + std::to_string(N) + "/threads=" + std::to_string(t);
-      reporter.keys[name] = {N, t};
-      benchmark::RegisterBenchmark(name.c_str(), [N, t](benchmark::State& st) { runDp(st, N, t); })
-          ->Unit(benchmark::kMillisecond)
-          ->UseRealTime()
-          ->Repetitions(5)
-          ->ReportAggregatesOnly(true);
+  for (bool cap : {true, false}) {
+    for (int N : kSizes) {
+      for (int t : kThreads) {
+        const std::string name = std::string("dp_two_link_line_eps2_1e-3/") + (cap ? "default" : "single_pass") +
+                                 "/N=" + std::to_string(N) + "/threads=" + std::to_string(t);
+        reporter.keys[name] = {cap, N, t};
+        benchmark::RegisterBenchmark(name.c_str(), [N, t, cap](benchmark::State& st) { runDp(st, N, t, cap); })
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->Repetitions(5)
+            ->ReportAggregatesOnly(true);
+      }
     }
   }
   benchmark::Initialize(&argc, argv);
@@ -99,28 +105,31 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
 
   std::printf("\nSummary (medians of 5 repetitions, real time):\n");
-  for (int t : kThreads) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (int N : kSizes) {
-      auto it = reporter.median_s.find({N, t});
-      if (N > 800 || it == reporter.median_s.end()) continue;
-      const double x = std::log(N), y = std::log(it->second);
-      sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+  for (bool cap : {true, false}) {
+    const char* mode = cap ? "default (capped second pass)" : "single pass (cap_pass=false)";
+    for (int t : kThreads) {
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      int n = 0;
+      for (int N : kSizes) {
+        auto it = reporter.median_s.find({cap, N, t});
+        if (N > 800 || it == reporter.median_s.end()) continue;
+        const double x = std::log(N), y = std::log(it->second);
+        sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+      }
+      if (n >= 2)
+        std::printf("  %s, threads = %d: growth exponent over N = 100..800: time ~ N^%.2f\n", mode, t,
+                    (n * sxy - sx * sy) / (n * sxx - sx * sx));
     }
-    if (n >= 2)
-      std::printf("  threads = %d: growth exponent over N = 100..800: time ~ N^%.2f\n", t,
-                  (n * sxy - sx * sy) / (n * sxx - sx * sx));
+    for (int N : kSizes) {
+      auto a = reporter.median_s.find({cap, N, 1}), b = reporter.median_s.find({cap, N, 2});
+      if (a == reporter.median_s.end() || b == reporter.median_s.end()) continue;
+      std::printf("  %s, N = %4d: 1 thread %8.2f ms, 2 threads %8.2f ms, speed-up %.2fx (goal >= 1.7)\n", mode, N,
+                  1e3 * a->second, 1e3 * b->second, a->second / b->second);
+    }
+    auto big = reporter.median_s.find({cap, 1000, 2});
+    if (big != reporter.median_s.end())
+      std::printf("  %s, 1000 x 1000 with 2 threads: %.3f s, goal < 0.5 s: %s\n", mode, big->second,
+                  big->second < 0.5 ? "met" : "NOT met");
   }
-  for (int N : kSizes) {
-    auto a = reporter.median_s.find({N, 1}), b = reporter.median_s.find({N, 2});
-    if (a == reporter.median_s.end() || b == reporter.median_s.end()) continue;
-    std::printf("  N = %4d: 1 thread %8.2f ms, 2 threads %8.2f ms, speed-up %.2fx (goal >= 1.7)\n", N, 1e3 * a->second,
-                1e3 * b->second, a->second / b->second);
-  }
-  auto big = reporter.median_s.find({1000, 2});
-  if (big != reporter.median_s.end())
-    std::printf("  1000 x 1000 with 2 threads: %.3f s, goal < 0.5 s: %s\n", big->second,
-                big->second < 0.5 ? "met" : "NOT met");
   return 0;
 }

@@ -191,6 +191,29 @@ TEST(DpTwoLink, TorqueViolationIsWithinTheStageCheck) {
   EXPECT_LT(viol.back(), viol.front() / 16);  // 8x finer: h^2 gives 64x, ask for 16x
 }
 
+// The capped second pass spends the N_v points on the range the optimum uses. It keeps the
+// cheaper profile, so it can never lose by its own cost; at large eps2 (the optimum far below the
+// envelope) it must also win by the evaluator's cost.
+TEST(DpCapPass, ImprovesLargeEps2AndNeverLoses) {
+  const PathProblem problem = loadProblem("two-link-line");
+  for (double eps2 : {1e-3, 0.1, 1.0}) {
+    DpOptions plain = grid(100, 300, 2), capped = grid(100, 300, 2);
+    plain.cap_pass = false;
+    const Solution a = solveDp(problem, eps2, plain), b = solveDp(problem, eps2, capped);
+    ASSERT_EQ(a.status, Status::kSolved) << a.message;
+    ASSERT_EQ(b.status, Status::kSolved) << b.message;
+    EXPECT_LE(b.cost, a.cost) << "eps2 = " << eps2;
+    const Metrics ma = evaluate(problem, a, eps2), mb = evaluate(problem, b, eps2);
+    std::printf("two-link eps2 = %g, 100 x 300: measured cost %.6f without, %.6f with the capped pass (%s)\n", eps2,
+                ma.cost, mb.cost, b.details.text.count("cap_pass") ? b.details.text.at("cap_pass").c_str() : "not run");
+    if (eps2 >= 0.1) {
+      EXPECT_EQ(b.details.text.at("cap_pass"), "used");
+      EXPECT_LT(mb.cost, ma.cost) << "eps2 = " << eps2;
+      EXPECT_LE(mb.max_torque_violation, 2e-9);
+    }
+  }
+}
+
 TEST(DpThreads, TwoThreadsGiveTheSameProfileAsOne) {
   const PathProblem problem = loadProblem("two-link-line");
   for (double eps2 : {0.0, 1e-3}) {
@@ -234,12 +257,14 @@ TEST(DpStatus, TimeLimitIsAStatus) {
 TEST(DpOptions, BadOptionsAreRejected) {
   const MethodInfo info = dpMethodInfo();
   EXPECT_EQ(info.name, "dp");
-  EXPECT_NO_THROW(info.make({{"stages", "20"}, {"velocity_points", "30"}, {"threads", "2"}, {"time_limit_s", "5"}}));
+  EXPECT_NO_THROW(info.make(
+      {{"stages", "20"}, {"velocity_points", "30"}, {"threads", "2"}, {"time_limit_s", "5"}, {"cap_pass", "false"}}));
   for (const OptionMap& bad : std::vector<OptionMap>{{{"stages", "0"}},
                                                      {{"stages", "ten"}},
                                                      {{"velocity_points", "1"}},
                                                      {{"threads", "-1"}},
                                                      {{"time_limit_s", "0"}},
+                                                     {{"cap_pass", "maybe"}},
                                                      {{"stages", "100000"}, {"velocity_points", "100000"}},
                                                      {{"grid", "mvc"}}}) {
     EXPECT_THROW(info.make(bad), InputError) << bad.begin()->first << "=" << bad.begin()->second;

@@ -35,6 +35,14 @@ constexpr double kParallelTolerance = 1e-14;
 constexpr double kHugeB = 1e30;
 // Largest grid accepted (nodes N_s * N_v): the policy takes 4 bytes a node, 1.6 GB here.
 constexpr long long kMaxGridNodes = 400'000'000;
+// Second pass: the grid top is capped at kCapMargin times the peak b of the first pass's profile.
+// The first pass's error in b is a few per cent (docs/method-dp.md), so a margin of 2 keeps the
+// optimum well inside; the pass runs only when the cap is below kCapMinGain times the highest
+// grid top (otherwise the spacing would hardly change), and a profile reaching kCapTouch times
+// the cap is reported as touching it.
+constexpr double kCapMargin = 2.0;
+constexpr double kCapMinGain = 0.8;
+constexpr double kCapTouch = 0.98;
 // Rows of one stage handed to a worker at a time (dynamic split inside a stage).
 constexpr int kMinBlock = 16;
 // Fewer rows per stage than this per thread and the stage barrier costs more than the split
@@ -343,25 +351,25 @@ class DpMethod : public Method {
   DpOptions options_;
 };
 
-Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt) {
-  const Stopwatch clock;
-  Grid g;
-  const std::string why = buildGrid(problem, opt, g);
-  if (!why.empty()) {
-    Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
-    sol.solve_time_s = clock.seconds();
-    return sol;
-  }
-  const double envelope_time = clock.seconds();
-  const int Ns = opt.stages, Nv = opt.velocity_points;
-  const size_t uNv = static_cast<size_t>(Nv);
-  std::vector<int32_t> policy(static_cast<size_t>(Ns) * uNv, -1);
-  std::vector<double> va(uNv, kInf), vb(uNv, kInf);
+// One backward recursion over the grid, threads inside each stage.
+struct RecursionResult {
+  bool stopped = false;  // by the time limit
+  int stages_left = 0;
+  double v0 = kInf;      // cost-to-go from (0, 0)
+  long long transitions = 0;
+  int threads = 1;
+};
+
+RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stopwatch& clock, double time_limit_s,
+                             std::vector<int32_t>& policy, std::vector<double>& va, std::vector<double>& vb) {
+  const int Ns = g.Ns;
+  const size_t uNv = static_cast<size_t>(g.Nv);
+  std::fill(va.begin(), va.end(), kInf);
+  std::fill(vb.begin(), vb.end(), kInf);
   double* vnext = va.data();
   double* vcur = vb.data();
   vnext[0] = 0.0;  // cost-to-go at (s_f, b = 0)
-
-  const int T = std::clamp(Nv / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+  const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
   const StageKernel kernel{g, eps2};
   int stage = Ns - 1;
@@ -371,7 +379,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     std::swap(vnext, vcur);
     --stage;
     next_block.store(0, std::memory_order_relaxed);
-    if (stage >= 0 && clock.seconds() > opt.time_limit_s) stop = true;
+    if (stage >= 0 && clock.seconds() > time_limit_s) stop = true;
   };
   // Workers start behind a gate so that the barrier counts exactly the threads that exist.
   std::mutex gate_mutex;
@@ -425,56 +433,113 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   open_gate();
   work(0);
   for (auto& w : workers) w.join();
-  const double recursion_time = clock.seconds() - envelope_time;
+  RecursionResult r;
+  r.stopped = stop;
+  r.stages_left = stage + 1;
+  r.v0 = vnext[0];  // after the last stage the swap left V_0 in vnext
+  for (const auto& st : stats) r.transitions += st.transitions;
+  r.threads = used;
+  return r;
+}
 
-  long long transitions = 0;
-  for (const auto& st : stats) transitions += st.transitions;
+// Forward extraction from (0, 0) along the policy; returns the motion time and the peak b.
+double extract(const Grid& g, const std::vector<int32_t>& policy, std::vector<double>& sdot, double* peak_b) {
+  const size_t uNv = static_cast<size_t>(g.Nv);
+  sdot.resize(g.s.size());
+  int i = 0;
+  double T = 0.0;
+  *peak_b = 0.0;
+  for (int k = 0; k <= g.Ns; ++k) {
+    sdot[k] = g.sdot(k, i);
+    *peak_b = std::max(*peak_b, g.b(k, i));
+    if (k == g.Ns) break;
+    const int j = policy[static_cast<size_t>(k) * uNv + static_cast<size_t>(i)];
+    T += 2.0 * g.h / (g.sdot(k, i) + g.sdot(k + 1, j));
+    i = j;
+  }
+  return T;
+}
+
+Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt) {
+  const Stopwatch clock;
+  Grid g;
+  const std::string why = buildGrid(problem, opt, g);
+  if (!why.empty()) {
+    Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
+    sol.solve_time_s = clock.seconds();
+    return sol;
+  }
+  const double envelope_time = clock.seconds();
+  const int Ns = opt.stages, Nv = opt.velocity_points;
+  const size_t uNv = static_cast<size_t>(Nv);
+  std::vector<int32_t> policy(static_cast<size_t>(Ns) * uNv, -1);
+  std::vector<double> va(uNv), vb(uNv);
+  const int threads = std::clamp(Nv / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+
+  const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy, va, vb);
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
   num["velocity_points"] = Nv;
-  num["threads"] = used;
-  num["transitions"] = static_cast<double>(transitions);
+  num["threads"] = r1.threads;
+  num["transitions"] = static_cast<double>(r1.transitions);
   num["policy_bytes"] = static_cast<double>(policy.size() * sizeof(int32_t));
   num["envelope_time_s"] = envelope_time;
-  num["recursion_time_s"] = recursion_time;
   sol.details.series["grid_top_sdot"] = g.sqrt_top;
-  if (stop) {
+  if (r1.stopped) {
     std::ostringstream os;
     os << "dp (" << gridName(opt) << ") on " << problem.name() << ": time limit " << opt.time_limit_s
-       << " s reached with " << stage + 1 << " of " << Ns << " stages left";
+       << " s reached with " << r1.stages_left << " of " << Ns << " stages left";
     sol.status = Status::kTimeLimit;
     sol.message = os.str();
     sol.solve_time_s = clock.seconds();
     return sol;
   }
-  // After the last stage the swap left V_0 in vnext.
-  const double v0 = vnext[0];
-  if (!std::isfinite(v0)) {
+  if (!std::isfinite(r1.v0)) {
     sol.status = Status::kInfeasible;
     sol.message = "dp (" + gridName(opt) + ") on " + problem.name() +
                   ": the grid is too coarse to hold any admissible path from rest to rest (refine it)";
     sol.solve_time_s = clock.seconds();
     return sol;
   }
-  // Forward extraction from (0, 0).
   sol.s = g.s;
-  sol.sdot.resize(g.s.size());
-  int i = 0;
-  double T_motion = 0.0;
-  for (int k = 0; k <= Ns; ++k) {
-    sol.sdot[k] = g.sdot(k, i);
-    if (k == Ns) break;
-    const int j = policy[static_cast<size_t>(k) * uNv + static_cast<size_t>(i)];
-    T_motion += 2.0 * g.h / (g.sdot(k, i) + g.sdot(k + 1, j));
-    i = j;
-  }
+  double peak_b = 0.0;
+  sol.motion_time = extract(g, policy, sol.sdot, &peak_b);
+  sol.cost = r1.v0;
   sol.status = Status::kSolved;
   sol.message = "dp (" + gridName(opt) + "): optimal on the grid";
-  sol.motion_time = T_motion;
-  sol.cost = v0;
-  sol.iterations = Ns;
-  num["mean_band_width"] = static_cast<double>(transitions) / (static_cast<double>(Ns) * Nv);
+  sol.iterations = 1;
+  num["pass1_cost"] = r1.v0;
+  num["mean_band_width"] = static_cast<double>(r1.transitions) / (static_cast<double>(Ns) * Nv);
+
+  // Second pass on the grid capped at kCapMargin times the first pass's peak b, where that cap is
+  // below the envelope somewhere: the same N_v points over the range the optimum uses.
+  const double cap = kCapMargin * peak_b;
+  const double top_max = *std::max_element(g.top.begin(), g.top.end());
+  if (opt.cap_pass && cap < kCapMinGain * top_max) {
+    for (size_t k = 0; k < g.top.size(); ++k) {
+      g.top[k] = std::min(g.top[k], cap);
+      g.sqrt_top[k] = std::sqrt(g.top[k]);
+    }
+    const RecursionResult r2 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy, va, vb);
+    num["transitions"] += static_cast<double>(r2.transitions);
+    num["cap_b"] = cap;
+    if (r2.stopped) {
+      sol.details.text["cap_pass"] = "stopped by the time limit; the first pass's profile is returned";
+    } else if (r2.v0 < r1.v0) {
+      // The capped grid is a different grid: keep whichever profile is cheaper.
+      double peak2 = 0.0;
+      sol.motion_time = extract(g, policy, sol.sdot, &peak2);
+      sol.cost = r2.v0;
+      sol.iterations = 2;
+      sol.details.series["grid_top_sdot"] = g.sqrt_top;
+      sol.details.text["cap_pass"] = peak2 >= kCapTouch * cap ? "used; the profile touches the cap" : "used";
+      sol.message = "dp (" + gridName(opt) + "): optimal on the grid capped at b = " + std::to_string(cap);
+    } else {
+      sol.details.text["cap_pass"] = "not better than the first pass";
+    }
+  }
+  num["recursion_time_s"] = clock.seconds() - envelope_time;
   sol.solve_time_s = clock.seconds();
   return sol;
 }
@@ -524,6 +589,7 @@ MethodInfo dpMethodInfo() {
        "N_v: points of the b = s'^2 grid per stage, from 0 to the reachable envelope"},
       {"threads", "0", "worker threads inside a stage; 0: all cores (hardware_concurrency)"},
       {"time_limit_s", "600", "wall-clock limit of one solve (status time_limit)"},
+      {"cap_pass", "true", "second pass with the grid capped at twice the first pass's peak s'^2 (keeps the cheaper)"},
   };
   info.make = [](const OptionMap& options) -> std::unique_ptr<Method> {
     OptionReader r(options, "dp");
@@ -532,6 +598,7 @@ MethodInfo dpMethodInfo() {
     o.velocity_points = r.getInt("velocity_points", o.velocity_points, 2, 1'000'000);
     o.threads = r.getInt("threads", o.threads, 0, 256);
     o.time_limit_s = r.getDouble("time_limit_s", o.time_limit_s, 1e-6, 1e9);
+    o.cap_pass = r.getBool("cap_pass", o.cap_pass);
     r.finish();
     const std::string why = o.validate();
     if (!why.empty()) throw InputError("method 'dp': " + why);

@@ -10,9 +10,12 @@ namespace tebench {
 
 struct DpOptions {
   int stages = 200;           // N_s: intervals in s (N_s + 1 stages including both ends)
-  int velocity_points = 2000; // N_v: grid points in b per stage, from b = 0 to the grid top
+  int velocity_points = 1000; // N_v: grid points in b per stage, from b = 0 to the grid top
   int threads = 0;            // workers inside a stage; 0: std::thread::hardware_concurrency()
   double time_limit_s = 600;  // wall clock; exceeded -> Status::kTimeLimit
+  // Second pass with the grid top capped at twice the first pass's peak b: the same N_v points
+  // over the range the optimum uses (much finer where eps2 is large); the cheaper profile wins.
+  bool cap_pass = true;
 
   // "" when the options are usable, else the reason (naming the offending value).
   std::string validate() const;
