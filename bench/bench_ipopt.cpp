@@ -63,7 +63,7 @@ void runIpopt(benchmark::State& state, const std::string& variant, int N) {
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
   std::map<std::string, std::pair<std::string, int>> keys;  // benchmark name -> (variant, N)
-  std::map<std::pair<std::string, int>, double> median_s, iterations;
+  std::map<std::pair<std::string, int>, double> median_s, median_cpu_s, iterations;
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
@@ -72,6 +72,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
       if (it == keys.end()) continue;
       if (r.run_type != Run::RT_Aggregate || r.aggregate_name != "median") continue;
       median_s[it->second] = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      median_cpu_s[it->second] = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
       auto c = r.counters.find("iterations");
       if (c != r.counters.end()) iterations[it->second] = c->second;
     }
@@ -105,8 +106,8 @@ int main(int argc, char** argv) {
     for (int N : kSizes) {
       auto it = reporter.median_s.find({v, N});
       if (it == reporter.median_s.end()) continue;
-      std::printf("  %-10s N = %5d: %9.2f ms, %3.0f iterations\n", v.c_str(), N, 1e3 * it->second,
-                  reporter.iterations[{v, N}]);
+      std::printf("  %-10s N = %5d: %9.2f ms (CPU %9.2f ms), %3.0f iterations\n", v.c_str(), N,
+                  1e3 * it->second, 1e3 * reporter.median_cpu_s[{v, N}], reporter.iterations[{v, N}]);
       const double x = std::log(static_cast<double>(N)), y = std::log(it->second);
       sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
     }
@@ -116,7 +117,8 @@ int main(int argc, char** argv) {
   }
   auto it = reporter.median_s.find({"ipopt", 1000});
   if (it != reporter.median_s.end())
-    std::printf("  ipopt N = 1000: %.1f ms, goal < %.0f ms: %s\n", 1e3 * it->second, 1e3 * kGoalSeconds,
+    std::printf("  ipopt N = 1000: %.1f ms (CPU %.1f ms), goal < %.0f ms: %s\n", 1e3 * it->second,
+                1e3 * reporter.median_cpu_s[{"ipopt", 1000}], 1e3 * kGoalSeconds,
                 it->second < kGoalSeconds ? "met" : "NOT met");
   return 0;
 }

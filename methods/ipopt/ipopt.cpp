@@ -207,6 +207,7 @@ MethodInfo ipoptMethodInfo() {
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy
+    s.ipopt.mumps_pivot_order = 6;      // QAMD, see IpoptSettings::mumps_pivot_order
     return std::make_unique<IpoptPathMethod>(std::move(s));
   };
   return info;

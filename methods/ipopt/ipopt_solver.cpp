@@ -181,6 +181,7 @@ IpoptRun runIpopt(Nlp& nlp, const IpoptSettings& st, const PrimalDual& warm) {
     o->SetIntegerValue("max_iter", st.max_iter);
     o->SetNumericValue("max_cpu_time", st.time_limit_s);
     o->SetStringValue("linear_solver", "mumps");
+    o->SetIntegerValue("mumps_pivot_order", st.mumps_pivot_order);
     // Bounds are not relaxed: interior b (ipopt) and s in [0, s_f] (ipopt-time) must stay inside.
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetStringValue("mu_strategy", st.mu_strategy);

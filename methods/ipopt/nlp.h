@@ -178,6 +178,9 @@ struct IpoptSettings {
   // iterations than "adaptive" but each is cheaper (-20% time at N = 1000); on the non-convex
   // `ipopt-time` NLP "adaptive" needs half the iterations.
   std::string mu_strategy = "adaptive";
+  // MUMPS fill-reducing ordering (ICNTL(7)): 7 = MUMPS's automatic choice; 6 = QAMD was 20%
+  // faster on the banded `ipopt` KKT (N = 1000 and 4000) and 30% slower on `ipopt-time`.
+  int mumps_pivot_order = 7;
 };
 
 struct PrimalDual {
