@@ -251,7 +251,8 @@ struct alignas(64) WorkerStats {
 struct StageKernel {
   const Grid& g;
   double eps2;
-  void run(int k, int i0, int i1, const double* vnext, double* vcur, int32_t* policy,
+  // scratch: N_v doubles owned by the calling worker.
+  void run(int k, int i0, int i1, const double* vnext, double* vcur, int32_t* policy, double* scratch,
            WorkerStats& stats) const {
     const int n = g.n;
     const size_t o0 = static_cast<size_t>(k) * n, o1 = o0 + n;
@@ -308,16 +309,24 @@ struct StageKernel {
         // ||tau_k||^2 = mm0 a^2 + p1 a + p0 with this row's b = x
         const double p1 = 2.0 * (g.mc[k] * x + g.mg[k]);
         const double p0 = (g.cc[k] * x + 2.0 * g.cg[k]) * x + g.gg[k];
-        for (int j = jlo; j <= jhi && j < rows1; ++j) {
-          const double y = U1 * g.frac[j];
+        const int jend = std::min(jhi, rows1 - 1) + 1;
+        // Costs of the band into the worker's scratch row (a loop without branches, which the
+        // compiler vectorises), then the first minimum.
+        const double* fr = g.frac.data();
+        const double* sf = g.sqrt_frac.data();
+        const double half_eps2 = 0.5 * eps2;
+        for (int j = jlo; j < jend; ++j) {
+          const double y = U1 * fr[j];
           const double a = (y - x) * inv2h;
-          const double dt = twoh / (sx + sU1 * g.sqrt_frac[j]);
+          const double dt = twoh / (sx + sU1 * sf[j]);
           const double e0 = (mm0 * a + p1) * a + p0;
           const double e1 = (mm1 * a + 2.0 * (mc1 * y + mg1)) * a + (cc1 * y + 2.0 * cg1) * y + gg1;
           // trapezoid in time of 1 + eps2 ||tau||^2 over the transition
-          const double cost = dt * (1.0 + 0.5 * eps2 * std::max(e0 + e1, 0.0)) + vnext[j];
-          if (cost < best) {
-            best = cost;
+          scratch[j] = dt * (1.0 + half_eps2 * std::max(e0 + e1, 0.0)) + vnext[j];
+        }
+        for (int j = jlo; j < jend; ++j) {
+          if (scratch[j] < best) {
+            best = scratch[j];
             arg = j;
           }
         }
@@ -371,6 +380,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   vnext[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
+  std::vector<double> scratch(static_cast<size_t>(T) * uNv);
   const StageKernel kernel{g, eps2};
   int stage = Ns - 1;
   bool stop = false;
@@ -401,7 +411,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
         const int i0 = next_block.fetch_add(1, std::memory_order_relaxed) * block;
         if (i0 >= rows) break;
         kernel.run(k, i0, std::min(i0 + block, rows), vnext, vcur, &policy[static_cast<size_t>(k) * uNv],
-                   stats[static_cast<size_t>(t)]);
+                   &scratch[static_cast<size_t>(t) * uNv], stats[static_cast<size_t>(t)]);
       }
       sync->arriveAndWait(finish_stage);
     }
