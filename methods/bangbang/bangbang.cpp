@@ -36,6 +36,11 @@ constexpr double kZipRelStep = 1e-6;
 // continued there (the integration cannot pass s*: s'' = 0/0 there and the arc is stiff nearby).
 constexpr double kZipCatchRelS = 1e-3;
 constexpr double kZipCatchRelB = 1e-2;
+// ... provided the bridge's torques stay within the limits up to this (relative to |limit|),
+// checked at kBridgeChecks points per straight piece. (The line has the singular slope only at
+// s*; at a distance d from it the torque error is O(d), so arcs that end too far are not bridged.)
+constexpr double kBridgeTorqueTol = 1e-3;
+constexpr int kBridgeChecks = 8;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
 constexpr double kSameRelS = 1e-9;
 // |m_i| below this (relative to max_j |m_j|) is a zero-inertia joint (as PathProblem does).
@@ -656,6 +661,34 @@ Solution statusFrom(const ArcIntegrator::Result& r, const std::string& where) {
   }
 }
 
+// Whether the straight lines in b through the points (s_i, b_i) keep every torque within its
+// limits up to kBridgeTorqueTol.
+bool bridgeFeasible(const PathProblem& pb, std::initializer_list<std::pair<double, double>> points) {
+  const int n = pb.dof();
+  const Limits& L = pb.limits();
+  PathPoint p(n);
+  PathWorkspace ws(n);
+  const std::pair<double, double>* prev = nullptr;
+  for (const auto& pt : points) {
+    if (prev && pt.first > prev->first) {
+      const double h = pt.first - prev->first, a = (pt.second - prev->second) / (2.0 * h);
+      for (int k = 0; k <= kBridgeChecks; ++k) {
+        const double x = static_cast<double>(k) / kBridgeChecks;
+        pb.evaluate(prev->first + x * h, p, ws);
+        const double b = prev->second + x * (pt.second - prev->second);
+        for (int i = 0; i < n; ++i) {
+          const double tau = p.m[i] * a + p.c[i] * b + p.g[i];
+          if (tau > L.tau_max[i] + kBridgeTorqueTol * std::abs(L.tau_max[i]) ||
+              tau < L.tau_min[i] - kBridgeTorqueTol * std::abs(L.tau_min[i]))
+            return false;
+        }
+      }
+    }
+    prev = &pt;
+  }
+  return true;
+}
+
 // Appends to c straight lines in b (constant s'') from c.back() through the points (s_i, b_i),
 // with their exact times 2 ds / (sqrt(b0) + sqrt(b1)); points not beyond c.back() are skipped.
 void appendBridge(Curve& c, std::initializer_list<std::pair<double, double>> points, double min_ds) {
@@ -693,7 +726,9 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
       if (c.type != SwitchType::kZeroInertia || std::abs(c.s - s_end) > kZipCatchRelS * sf ||
           std::abs(b_end - c.b) > kZipCatchRelB * c.b)
         continue;
-      if (dir > 0 ? s_end < c.fwd_s : s_end > c.back_s) return &c;
+      if (dir > 0 ? (s_end < c.fwd_s && bridgeFeasible(pb, {{s_end, b_end}, {c.s, c.b}, {c.fwd_s, c.fwd_b}}))
+                  : (s_end > c.back_s && bridgeFeasible(pb, {{c.back_s, c.back_b}, {c.s, c.b}, {s_end, b_end}})))
+        return &c;
     }
     return nullptr;
   };
@@ -893,9 +928,10 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   sol.motion_time = P.back().t - P.front().t;
   sol.cost = sol.motion_time;
   sol.iterations = arcs;
-  // Profile: uniform samples merged with the junctions (switching and crossing points).
+  // Profile: uniform samples merged with every sample of the arcs (their integration steps,
+  // small where s'' changes fast) and the junctions (switching and crossing points).
   const int M = opt.profile_points - 1;
-  sol.s.reserve(static_cast<size_t>(M) + 1 + 2 * used.size() + 4);
+  sol.s.reserve(static_cast<size_t>(M) + 1 + P.size());
   sol.sdot.reserve(sol.s.capacity());
   size_t j = 0, hint = 0;
   auto push = [&](double s) {
@@ -903,11 +939,17 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
     sol.s.push_back(s);
     sol.sdot.push_back(std::sqrt(std::max(curveBSweep(P, s, &hint), 0.0)));
   };
+  // Integration steps closer than this to another sample are left out: next to the rest points
+  // the first steps are tiny, and b there carries CVODE's absolute error in s (atol) relative to
+  // a tiny s, which the evaluator's 2 ds / (sqrt(b0) + sqrt(b1)) would turn into ~atol/s'.
+  const double step_gap = 1e-3 * sf / M;
   for (int i = 0; i <= M; ++i) {
     const double s = (i == M) ? sf : sf * i / M;
     while (j < P.size() && P[j].s < s - 1e-12 * sf) {
-      if (P[j].junction && P[j].s > 0.0) {
-        if (!sol.s.empty() && P[j].s - sol.s.back() <= 1e-12 * sf) { sol.s.pop_back(); sol.sdot.pop_back(); }
+      const bool keep = P[j].junction ||
+                        (P[j].s - sol.s.back() >= step_gap && s - P[j].s >= step_gap);
+      if (P[j].s > 0.0 && keep) {
+        if (P[j].s - sol.s.back() <= 1e-12 * sf) { sol.s.pop_back(); sol.sdot.pop_back(); }
         push(P[j].s);
       }
       ++j;

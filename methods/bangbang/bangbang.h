@@ -15,7 +15,8 @@ struct BangBangOptions {
   double rtol = 1e-10;
   // CVODE absolute tolerance on s [m or rad] and s' [per second].
   double atol = 1e-12;
-  // Uniform samples of the returned profile (switching and junction points are added exactly).
+  // Uniform samples of the returned profile; every integration step and junction (switching and
+  // crossing points) is added exactly.
   // The evaluator's default grid has 4000 intervals: 4001 samples put a sample on each of its nodes.
   int profile_points = 4001;
   // Intervals of the scan for switching points on the maximum-velocity curve.
