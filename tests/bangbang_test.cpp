@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -108,6 +111,77 @@ TEST(BangBang, EpsilonPositiveIsNotApplicable) {
   EXPECT_EQ(method->solve(pb, 0.1).status, Status::kNotApplicable);
   EXPECT_THROW(findMethod("bangbang").make({{"no_such_option", "1"}}), InputError);
   EXPECT_THROW(findMethod("bangbang").make({{"rtol", "-1"}}), InputError);
+}
+
+TEST(BangBang, LimitsAndUnsupportedProblemsGiveStatuses) {
+  // Velocity limits: not handled, says so.
+  Limits lim;
+  lim.tau_max = VectorXd::Constant(1, 10.0);
+  lim.tau_min = -lim.tau_max;
+  lim.velocity_max = VectorXd::Constant(1, 1.0);
+  const PathProblem vel("velocity-limited", std::make_unique<PointMass>(2.0, 0.0),
+                        std::make_unique<JointLinePath>(VectorXd::Zero(1), VectorXd::Constant(1, 1.5)), lim);
+  const Solution sv = solveBangBang(vel, 0.0);
+  EXPECT_EQ(sv.status, Status::kNotApplicable);
+  EXPECT_NE(sv.message.find("velocity"), std::string::npos) << sv.message;
+  // A problem that needs 4 arcs (two switching points) with room for 2: iteration_limit naming s.
+  const PathProblem pb = twoLinkSpline({{0.0, 0.3}, {1.0, 0.3}, {1.0, 1.3}, {2.0, 1.3}});
+  BangBangOptions few;
+  few.max_arcs = 2;
+  const Solution si = solveBangBang(pb, 0.0, few);
+  EXPECT_EQ(si.status, Status::kIterationLimit);
+  EXPECT_NE(si.message.find("s = "), std::string::npos) << si.message;
+  BangBangOptions quick;
+  quick.time_limit_s = 1e-9;
+  EXPECT_EQ(solveBangBang(pb, 0.0, quick).status, Status::kTimeLimit);
+  BangBangOptions bad;
+  bad.profile_points = 1;
+  EXPECT_THROW(solveBangBang(pb, 0.0, bad), InputError);
+}
+
+// Seeded randomised regression (the input is printed on failure): the two-link arm on random
+// joint splines with and without gravity, most of which reach the MVC. Every solve must succeed,
+// converge (default vs tight tolerance) and pass the evaluator.
+TEST(BangBang, RandomSplinesSolveAndConverge) {
+  std::mt19937 rng(20261212);
+  std::uniform_real_distribution<double> coord(-2.5, 2.5);
+  int with_switches = 0, cases = 0;
+  for (int it = 0; cases < 40; ++it) {
+    std::vector<Eigen::Vector2d> w;
+    for (int k = 0; k < 2 + it % 4; ++k) w.emplace_back(coord(rng), coord(rng));
+    std::vector<VectorXd> wx(w.begin(), w.end());
+    Planar2RParams prm;
+    prm.gravity = (it % 3 == 0) ? 9.81 : 0.0;
+    Limits lim;
+    lim.tau_max = Eigen::Vector2d(40.0, 20.0);
+    lim.tau_min = -lim.tau_max;
+    const PathProblem pb("random-spline", std::make_unique<Planar2R>(prm), std::make_unique<JointSplinePath>(wx), lim);
+    try {
+      pb.checkHoldable();
+    } catch (const std::invalid_argument&) {
+      continue;  // gravity cannot be held somewhere: not a time-optimal problem
+    }
+    ++cases;
+    std::ostringstream input;
+    input << "case " << it << ", gravity " << prm.gravity << ", waypoints";
+    for (const auto& p : w) input << " (" << p.x() << ", " << p.y() << ")";
+    const Solution sol = solveBangBang(pb, 0.0);
+    ASSERT_EQ(sol.status, Status::kSolved) << input.str() << ": " << sol.message;
+    BangBangOptions tight;
+    tight.rtol = 1e-12;
+    tight.atol = 1e-14;
+    const Solution ref = solveBangBang(pb, 0.0, tight);
+    ASSERT_EQ(ref.status, Status::kSolved) << input.str() << ": " << ref.message;
+    EXPECT_LT(std::abs(sol.motion_time / ref.motion_time - 1.0), 1e-8) << input.str();
+    const Metrics m = evaluate(pb, sol, 0.0);
+    ASSERT_TRUE(m.valid) << input.str() << ": " << m.error;
+    // O(h) evaluator resolution where s'' changes fast (next to zero-inertia points), see
+    // TwoLinkLineRespectsTorqueLimits; and the evaluator's O(h^1.5) time.
+    EXPECT_LT(m.max_torque_violation, 5e-2) << input.str();
+    EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5) << input.str();
+    with_switches += sol.details.numbers.at("switching_points") > 0;
+  }
+  EXPECT_GE(with_switches, 10);  // the set does exercise switching points
 }
 
 TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {
