@@ -223,7 +223,9 @@ TEST_F(HarnessTest, CrashingAndHangingWorkersAreRecordedAndTheSweepGoesOn) {
   json s = smallSweep();
   s["name"] = "faults";
   s["eps2"] = {0, 1e-3, 0.1};
-  s["time_limit_s"] = 1;
+  // Long enough for a worker to start and solve under sanitizers on a loaded machine; the hanging
+  // case costs 3 x this (its job) + this (alone).
+  s["time_limit_s"] = 2;
   s["methods"] = {{{"method", "test-pointmass"}, {"label", "crashes"}, {"options", {{"crash_at", 1e-3}}}},
                   {{"method", "test-pointmass"}, {"label", "hangs"}, {"options", {{"hang_at", 0.1}}}}};
   const fs::path out = dir_ / "out";
