@@ -408,6 +408,14 @@ TEST(Pmp, TinyEpsEndsWithAReasonOrAValidTrajectory) {
   }
 }
 
+TEST(Pmp, ArmThatCannotStartIsInfeasible) {
+  // A constant force of 12 N against limits of +-10 N: s''_max(0, 0) = -1 < 0.
+  const PathProblem pm = pointMass(2.0, 1.5, 12.0, -10.0, 10.0);
+  const Solution s = solvePmp(pm, 1e-2);
+  EXPECT_EQ(s.status, Status::kInfeasible) << s.message;
+  EXPECT_NE(s.message.find("cannot accelerate forward"), std::string::npos) << s.message;
+}
+
 TEST(Pmp, NotApplicableAndInputErrors) {
   const PathProblem pb = loadProblem("two-link-line");
   EXPECT_EQ(solvePmp(pb, 0.0).status, Status::kNotApplicable);

@@ -528,6 +528,7 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
     return finish(Status::kNumericalFailure, "at eps2 = " + num(eps2) + ": " + what);
   };
 
+  if (!(step > 0.0) || !std::isfinite(step)) step = kColdStepRel * std::abs(sh.coldGuess());
   double a = guess, fa = 0.0;
   if (!f(a, fa)) return failure("shooting failed at the starting guess: " + last_reason);
   if (!std::isnan(solved_x)) return finish(Status::kSolved, "");
@@ -629,10 +630,12 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   std::vector<int> switch_arcs;
   rec.reserve(static_cast<size_t>(2 * pb.dof() + 4 * std::max(sh.optSamples(), 16)));
   const Run r = sh.run(shot.lambda1, &rec, shot.run.t_end, &switches, &switch_arcs);
-  if (!r.usable() || r.end == RunEnd::kMvc) {
-    return failedSolution(Status::kNumericalFailure, "the recording integration did not reproduce the "
-                                                     "converged run: " + r.reason);
-  }
+  if (r.end == RunEnd::kTimeLimit)
+    return failedSolution(Status::kTimeLimit, "at eps2 = " + num(eps2) + ", recording the converged run: " + r.reason);
+  if (r.end != RunEnd::kStopped)
+    return failedSolution(Status::kNumericalFailure, "at eps2 = " + num(eps2) +
+                                                         ": the recording integration did not reproduce the "
+                                                         "converged run: " + r.reason);
   const int n = pb.dof();
   const double sf = pb.length();
   std::vector<double> t, lam1, lam2, mu, u, H, arc, s_t, sdot_t;
