@@ -21,7 +21,7 @@ const std::vector<std::string>& csvColumns() {
       "problem", "method", "method_name", "eps2", "status", "motion_time", "cost", "gap", "best_cost",
       "energy", "peak_torque", "rms_torque", "tau_dot_sq_integral", "peak_tau_dot",
       "torque_total_variation", "max_torque_violation", "max_velocity_violation", "start_speed",
-      "end_speed", "iterations", "solve_time_s", "method_motion_time", "method_cost", "options",
+      "end_speed", "iterations", "solve_time_s", "method_motion_time", "method_cost", "options", "settings",
       "eval_intervals", "message", "key"};
   return cols;
 }

@@ -366,6 +366,9 @@ class Runner {
     rec["method_name"] = meth.method;
     rec["method"] = meth.label;
     rec["options"] = optionsText(c.options);
+    OptionMap settings = meth.defaults;  // what the method ran with: its defaults, overridden
+    for (const auto& [k, v] : c.options) settings[k] = v;
+    rec["settings"] = optionsText(settings);
     rec["eval_intervals"] = sw_.eval_intervals;
     rec["key"] = c.key;
     for (const char* k : {"motion_time", "cost", "energy", "peak_torque", "rms_torque", "max_torque_violation",

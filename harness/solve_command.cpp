@@ -101,7 +101,7 @@ int runList(std::ostream& out) {
   for (const auto& m : methodRegistry()) {
     out << "  " << std::left << std::setw(18) << m.name << m.summary << "\n";
     for (const auto& o : m.options)
-      out << "      " << std::left << std::setw(20) << (o.name + "=" + o.default_value) << o.help << "\n";
+      out << "      " << std::left << std::setw(20) << (o.name + "=" + o.default_value + " ") << o.help << "\n";
   }
   return 0;
 }

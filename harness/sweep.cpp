@@ -107,6 +107,7 @@ SweepMethod makeMethod(const std::string& name, const std::string& label, Option
   m.options = std::move(options);
   try {
     const MethodInfo& info = lookupMethod(name);
+    for (const auto& o : info.options) m.defaults[o.name] = o.default_value;
     for (const auto& o : info.options)
       if (o.name == "threads") m.has_threads_option = true;
       else if (o.name == "time_limit_s") m.has_time_limit_option = true;

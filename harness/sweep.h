@@ -20,6 +20,7 @@ struct SweepMethod {
   std::string label;          // unique in the sweep; the method's name unless given
   std::string method;         // registry name
   OptionMap options;          // as written
+  OptionMap defaults;         // the method's documented defaults (tebench list)
   bool has_threads_option = false;     // the method documents a "threads" option
   bool has_time_limit_option = false;  // ... and a "time_limit_s" option
 };

@@ -175,7 +175,7 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
     for (const char* k : {"problem", "method", "eps2", "status", "message", "motion_time", "cost", "energy",
                           "peak_torque", "rms_torque", "tau_dot_sq_integral", "peak_tau_dot", "torque_total_variation",
                           "max_torque_violation", "max_velocity_violation", "iterations", "solve_time_s", "gap",
-                          "best_cost", "options", "eval_intervals", "key", "profile_file"})
+                          "best_cost", "options", "settings", "eval_intervals", "key", "profile_file"})
       EXPECT_TRUE(r.contains(k)) << k << " missing in " << r.dump();
     EXPECT_EQ(r["eval_intervals"], 800);
     EXPECT_NE(r["options"].get<std::string>().find("samples=400"), std::string::npos);
