@@ -1048,7 +1048,7 @@ MethodInfo bangbangMethodInfo() {
       {"rtol", fmt(d.rtol), "CVODE relative tolerance (motion time converges as it tightens)"},
       {"atol", fmt(d.atol), "CVODE absolute tolerance on s and s'"},
       {"profile_points", std::to_string(d.profile_points),
-       "uniform samples of the returned profile (switching/junction points are added exactly)"},
+       "uniform samples of the returned profile (integration steps and switching/junction points are added exactly)"},
       {"scan_points", std::to_string(d.scan_points), "scan intervals when searching the MVC for switching points"},
       {"max_arcs", std::to_string(d.max_arcs), "limit on integrated bang-bang arcs (iteration_limit beyond)"},
       {"time_limit_s", fmt(d.time_limit_s), "wall-clock limit of one solve (time_limit beyond)"},

@@ -11,7 +11,7 @@ namespace tebench {
 
 struct BangBangOptions {
   // CVODE relative tolerance on (s, s'). The default makes the two-link-line motion time
-  // accurate to ~1e-10 relative (docs/method-bangbang.md, convergence table).
+  // accurate to ~2e-10 relative (docs/method-bangbang.md, convergence table).
   double rtol = 1e-10;
   // CVODE absolute tolerance on s [m or rad] and s' [per second].
   double atol = 1e-12;
