@@ -640,6 +640,16 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     md << "| " << m << " | " << n << " | " << ok << " | " << na << " | " << bad << " | " << fmt(median(st), 3) << " | "
        << fmt(maxgap, 3) << " |\n";
   }
+  md << "\nSettings (each method's documented options with the values it ran with):\n\n";
+  for (const auto& m : run.methods) {
+    for (const auto& r : run.recs) {
+      if (r["method"] != m) continue;
+      std::string st = r.value("settings", "");
+      for (size_t k = 0; (k = st.find(';', k)) != std::string::npos; k += 2) st.replace(k, 1, "; ");
+      md << "- " << m << ": " << (st.empty() ? "defaults" : "`" + st + "`") << "\n";
+      break;
+    }
+  }
   md << "\n";
 
   // Per problem: table and figures.

@@ -200,6 +200,18 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
   EXPECT_TRUE(prov["versions"].contains("eigen"));
   EXPECT_TRUE(prov["versions"].contains("ipopt"));
 
+  // The report and, when gnuplot is installed, the figures.
+  const std::string report = slurp(run / "report.md");
+  for (const char* section : {"## The paper's claims and this run", "## point-mass", "## Failures", "## Provenance"})
+    EXPECT_NE(report.find(section), std::string::npos) << section;
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    for (const char* fig : {"phase_point-mass.png", "torques_point-mass.png", "tradeoff_point-mass.png",
+                            "solver_point-mass.png", "perf_profile.png"}) {
+      EXPECT_TRUE(fs::exists(run / "figures" / fig)) << fig;
+      EXPECT_NE(report.find(std::string("figures/") + fig), std::string::npos) << fig;
+    }
+  }
+
   // Second run: nothing to do, results unchanged.
   const std::string before = slurp(run / "results.json");
   o = runTebench("run '" + f + "' --output '" + out.string() + "' --no-figures");
