@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
@@ -45,40 +43,14 @@ constexpr double kCapMinGain = 0.8;
 constexpr double kCapTouch = 0.98;
 // Rows of one stage handed to a worker at a time (dynamic split inside a stage).
 constexpr int kMinBlock = 16;
-// Fewer rows per stage than this per thread and the stage barrier costs more than the split
-// saves: the solve uses fewer threads (N_v = 2 runs on one).
+// Fewer rows per stage than this per thread and the synchronisation between stages costs more
+// than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 32;
 
-// Spins this many times on a stage barrier before sleeping (std::atomic::wait). A stage of a
-// 100 x 100 grid takes ~10 us, less than a futex sleep and wake-up, so short waits spin.
-constexpr int kBarrierSpins = 4000;
-
-// Barrier for the stage loop: the last thread to arrive runs `on_complete` (swap of the
-// cost-to-go rows, stage counter, time check) before anyone is released; release/acquire on the
-// generation counter publishes it. Spins first, then sleeps.
-class StageBarrier {
- public:
-  explicit StageBarrier(int count) : count_(count), waiting_(count) {}
-  template <class F>
-  void arriveAndWait(F&& on_complete) {
-    const unsigned gen = generation_.load(std::memory_order_acquire);
-    if (waiting_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      on_complete();
-      waiting_.store(count_, std::memory_order_relaxed);
-      generation_.fetch_add(1, std::memory_order_release);
-      generation_.notify_all();
-      return;
-    }
-    for (int k = 0; k < kBarrierSpins; ++k)
-      if (generation_.load(std::memory_order_acquire) != gen) return;
-    while (generation_.load(std::memory_order_acquire) == gen) generation_.wait(gen, std::memory_order_acquire);
-  }
-
- private:
-  const int count_;
-  std::atomic<int> waiting_;
-  std::atomic<unsigned> generation_{0};
-};
+// A thread waiting for the previous stage spins this many times before sleeping
+// (std::atomic::wait). A stage of a 100 x 100 grid takes ~10 us, less than a futex sleep and
+// wake-up, so short waits spin.
+constexpr int kWaitSpins = 4000;
 
 struct HalfPlane {
   double ax, ay, r;  // ax x + ay y <= r
@@ -371,49 +343,51 @@ struct RecursionResult {
 
 RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stopwatch& clock, double time_limit_s,
                              std::vector<int32_t>& policy, std::vector<double>& va, std::vector<double>& vb) {
-  const int Ns = g.Ns;
-  const size_t uNv = static_cast<size_t>(g.Nv);
+  const int Ns = g.Ns, Nv = g.Nv;
+  const size_t uNv = static_cast<size_t>(Nv);
+  // Stage k writes V_k into row k % 2 and reads V_{k+1} from the other.
   std::fill(va.begin(), va.end(), kInf);
   std::fill(vb.begin(), vb.end(), kInf);
-  double* vnext = va.data();
-  double* vcur = vb.data();
-  vnext[0] = 0.0;  // cost-to-go at (s_f, b = 0)
+  double* rows_v[2] = {va.data(), vb.data()};
+  rows_v[Ns % 2][0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
   std::vector<double> scratch(static_cast<size_t>(T) * uNv);
   const StageKernel kernel{g, eps2};
-  int stage = Ns - 1;
-  bool stop = false;
-  std::atomic<int> next_block{0};
-  auto finish_stage = [&] {
-    std::swap(vnext, vcur);
-    --stage;
-    next_block.store(0, std::memory_order_relaxed);
-    if (stage >= 0 && clock.seconds() > time_limit_s) stop = true;
-  };
-  // Workers start behind a gate so that the barrier counts exactly the threads that exist.
-  std::mutex gate_mutex;
-  std::condition_variable gate_cv;
-  bool gate_open = false;
-  std::unique_ptr<StageBarrier> sync;
+  // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
+  // rows. A thread takes the next ticket, waits until the previous stage is complete, and does the
+  // block; whoever completes a stage's last block closes the stage (time check) and publishes it.
+  // There is no barrier: a descheduled thread holds up the others only while it holds a block.
+  const int block = std::max(kMinBlock, (Nv + 4 * T - 1) / (4 * T));
+  const int B = (Nv + block - 1) / block;
+  const long long tickets = static_cast<long long>(Ns) * B;
+  std::atomic<long long> next_ticket{0}, blocks_done{0};
+  std::atomic<int> stages_done{0};
+  std::atomic<bool> stop{false};
   auto work = [&](int t) {
-    {
-      std::unique_lock<std::mutex> lock(gate_mutex);
-      gate_cv.wait(lock, [&] { return gate_open; });
-    }
-    if (!sync) return;
+    WorkerStats& st = stats[static_cast<size_t>(t)];
+    double* buf = &scratch[static_cast<size_t>(t) * uNv];
     for (;;) {
-      const int k = stage;
-      if (k < 0 || stop) return;
-      const int rows = g.rows(k);
-      const int block = std::max(kMinBlock, rows / (4 * T));
-      for (;;) {
-        const int i0 = next_block.fetch_add(1, std::memory_order_relaxed) * block;
-        if (i0 >= rows) break;
-        kernel.run(k, i0, std::min(i0 + block, rows), vnext, vcur, &policy[static_cast<size_t>(k) * uNv],
-                   &scratch[static_cast<size_t>(t) * uNv], stats[static_cast<size_t>(t)]);
+      if (stop.load(std::memory_order_acquire)) return;
+      const long long ticket = next_ticket.fetch_add(1, std::memory_order_relaxed);
+      if (ticket >= tickets) return;
+      const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
+      // Wait for stage ordinal m - 1 (spin, then sleep).
+      for (int spin = 0;; ++spin) {
+        const int done = stages_done.load(std::memory_order_acquire);
+        if (done >= m) break;
+        if (stop.load(std::memory_order_acquire)) return;
+        if (spin >= kWaitSpins) stages_done.wait(done, std::memory_order_acquire);
       }
-      sync->arriveAndWait(finish_stage);
+      const int k = Ns - 1 - m;
+      const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
+      if (i0 < i1)
+        kernel.run(k, i0, i1, rows_v[(k + 1) % 2], rows_v[k % 2], &policy[static_cast<size_t>(k) * uNv], buf, st);
+      if (blocks_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<long long>(m + 1) * B) {
+        if (m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true, std::memory_order_release);
+        stages_done.store(m + 1, std::memory_order_release);
+        stages_done.notify_all();
+      }
     }
   };
   std::vector<std::thread> workers;
@@ -425,30 +399,14 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
       break;  // run with the threads that could be started
     }
   }
-  const int used = static_cast<int>(workers.size()) + 1;
-  auto open_gate = [&] {
-    {
-      std::lock_guard<std::mutex> lock(gate_mutex);
-      gate_open = true;
-    }
-    gate_cv.notify_all();
-  };
-  try {
-    sync = std::make_unique<StageBarrier>(used);
-  } catch (...) {
-    open_gate();  // sync stays empty: the workers return at once
-    for (auto& w : workers) w.join();
-    throw;
-  }
-  open_gate();
   work(0);
   for (auto& w : workers) w.join();
   RecursionResult r;
-  r.stopped = stop;
-  r.stages_left = stage + 1;
-  r.v0 = vnext[0];  // after the last stage the swap left V_0 in vnext
+  r.stopped = stop.load();
+  r.stages_left = Ns - stages_done.load();
+  r.v0 = rows_v[0][0];
   for (const auto& st : stats) r.transitions += st.transitions;
-  r.threads = used;
+  r.threads = static_cast<int>(workers.size()) + 1;
   return r;
 }
 
