@@ -265,21 +265,29 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   for (double e : eps)
     if (e > 0 && (std::isnan(e1) || std::abs(std::log(e / kTorqueFigureEps2)) < std::abs(std::log(e1 / kTorqueFigureEps2)))) e1 = e;
   if (std::isnan(e1)) return;
-  // Prefer a method that solved both and reports a multiplier series.
-  std::string m;
+  // Time-optimal panel: the best-ranked method that solved eps2 = 0. Time-energy panel: a method
+  // that reports a multiplier series, preferably against time (the paper's Fig. 3 is PMP's), else
+  // the best-ranked one.
+  std::string m0, m;
+  int m_score = -1;
   bool m_has_mu = false;
   for (const auto& c : ranked) {
-    if (!run.solved(p, c, 0.0) || !run.solved(p, c, e1)) continue;
+    if (m0.empty() && run.solved(p, c, 0.0)) m0 = c;
+    if (!run.solved(p, c, e1)) continue;
     const json prof = run.profile(*run.find(p, c, e1));
-    bool mu = false;
-    if (prof.contains("series"))
-      for (const auto& [k, v] : prof["series"].items()) mu = mu || isMuSeries(k);
-    if (m.empty() || (mu && !m_has_mu)) {
+    int score = 0;
+    if (prof.contains("series")) {
+      const size_t nt = prof["series"].contains("t") ? prof["series"]["t"].size() : 0;
+      for (const auto& [k, v] : prof["series"].items())
+        if (isMuSeries(k)) score = std::max(score, nt == v.size() ? 2 : 1);
+    }
+    if (score > m_score) {
       m = c;
-      m_has_mu = mu;
+      m_score = score;
+      m_has_mu = score > 0;
     }
   }
-  if (m.empty()) return;
+  if (m.empty() || m0.empty()) return;
   const json mvc = run.mvc(p);
   const auto tmin = numbers(mvc["tau_min"]), tmax = numbers(mvc["tau_max"]);
   const std::string base = "torques_" + fileSafe(p);
@@ -290,11 +298,12 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
     lo = std::min(lo, tmin[i]);
     hi = std::max(hi, tmax[i]);
   }
-  g << "set multiplot layout " << rows << ",1 title " << quote(p + ": torques, method " + m) << "\n"
+  g << "set multiplot layout " << rows << ",1 title " << quote(p + ": torques") << "\n"
     << "set xlabel 't [s]'\nset ylabel 'τ'\nset key outside right\n";
   if (hi > lo) g << "set yrange [" << lo - 0.1 * (hi - lo) << ":" << hi + 0.1 * (hi - lo) << "]\n";
   for (double e : {0.0, e1}) {
-    const json prof = run.profile(*run.find(p, m, e));
+    const std::string& me = e == 0.0 ? m0 : m;
+    const json prof = run.profile(*run.find(p, me, e));
     const auto t = numbers(prof["t"]);
     std::ostringstream d;
     const size_t n = prof["tau"].size();
@@ -304,7 +313,7 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
       d << "\n";
     }
     const std::string f = gp.data(base + "_" + fileSafe(eps2Label(e)) + ".dat", d.str());
-    g << "set title 'ε² = " << eps2Label(e) << (e == 0 ? " (time-optimal)" : "") << "'\nplot ";
+    g << "set title 'ε² = " << eps2Label(e) << (e == 0 ? " (time-optimal)" : "") << ", " << me << "' noenhanced\nplot ";
     for (size_t i = 0; i < n; ++i) g << (i ? ", " : "") << "'" << f << "' u 1:" << i + 2 << " w l lw 2 lc " << i + 1 << " t 'τ_" << i + 1 << "'";
     for (size_t i = 0; i < tmax.size(); ++i)
       g << ", " << tmax[i] << " w l dt 2 lc " << i + 1 << " notitle, " << tmin[i] << " w l dt 2 lc " << i + 1 << " notitle";
@@ -324,7 +333,7 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
       const double w = (s - ps[k - 1]) / (ps[k] - ps[k - 1]);
       return pt[k - 1] + w * (pt[k] - pt[k - 1]);
     };
-    g << "set title 'bound multiplier μ, ε² = " << eps2Label(e1) << "'\nset ylabel 'μ'\nset yrange [*:*]\nplot ";
+    g << "set title 'bound multiplier μ, ε² = " << eps2Label(e1) << ", " << m << "' noenhanced\nset ylabel 'μ'\nset yrange [*:*]\nplot ";
     int k = 0;
     for (const auto& [name, v] : prof["series"].items()) {
       if (!isMuSeries(name)) continue;
@@ -341,8 +350,8 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   g << "unset multiplot\n";
   const std::string err = gp.render(base, g.str(), 900, 300 * rows);
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({base + ".png", "Joint torques of " + p + " over time (" + m + "): time-optimal (bang-bang) and ε² = " +
-                                     eps2Label(e1) + "; dashed: limits" +
+  figs.push_back({base + ".png", "Joint torques of " + p + " over time: time-optimal (bang-bang, " + m0 + ") and ε² = " +
+                                     eps2Label(e1) + " (" + m + "); dashed: limits" +
                                      (m_has_mu ? "; bottom: the bound multiplier μ" : "") + ". Paper Fig. 3."});
 }
 
