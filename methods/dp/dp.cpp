@@ -358,7 +358,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   // rows. A thread takes the next ticket, waits until the previous stage is complete, and does the
   // block; whoever completes a stage's last block closes the stage (time check) and publishes it.
   // There is no barrier: a descheduled thread holds up the others only while it holds a block.
-  const int block = std::max(kMinBlock, (Nv + 4 * T - 1) / (4 * T));
+  const int block = std::max(kMinBlock, (Nv + 8 * T - 1) / (8 * T));
   const int B = (Nv + block - 1) / block;
   const long long tickets = static_cast<long long>(Ns) * B;
   std::atomic<long long> next_ticket{0}, blocks_done{0};
