@@ -179,6 +179,9 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
       EXPECT_TRUE(r.contains(k)) << k << " missing in " << r.dump();
     EXPECT_EQ(r["eval_intervals"], 800);
     EXPECT_NE(r["options"].get<std::string>().find("samples=400"), std::string::npos);
+    // Two workers: a method with a threads option runs single-threaded.
+    EXPECT_NE(r["options"].get<std::string>().find("threads=1"), std::string::npos) << r["options"];
+    EXPECT_NE(r["settings"].get<std::string>().find("crash_at=-1"), std::string::npos) << r["settings"];
     // The only method is the best one: gap 0 exactly.
     EXPECT_EQ(r["gap"].get<double>(), 0.0);
     const json prof = json::parse(slurp(run / r["profile_file"].get<std::string>()));
