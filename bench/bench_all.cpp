@@ -62,7 +62,8 @@ void solveCase(benchmark::State& state, const Case& c) {
 
 int main(int argc, char** argv) {
   const nlohmann::json prov = tebench::collectProvenance();
-  benchmark::AddCustomContext("tebench_commit", prov["git_commit"].is_string() ? prov["git_commit"].get<std::string>() : "unknown");
+  benchmark::AddCustomContext("tebench_commit",
+                              prov["git_commit"].is_string() ? prov["git_commit"].get<std::string>() : "unknown");
   benchmark::AddCustomContext("tebench_dirty", prov["git_dirty"].dump());
   benchmark::AddCustomContext("compiler", prov["compiler"].get<std::string>());
   benchmark::AddCustomContext("cxx_flags", prov["cxx_flags"].get<std::string>());

@@ -22,7 +22,9 @@ namespace {
 
 using CaseKey = std::tuple<std::string, std::string, double>;
 
-CaseKey keyOf(const json& r) { return {r["problem"].get<std::string>(), r["method"].get<std::string>(), r["eps2"].get<double>()}; }
+CaseKey keyOf(const json& r) {
+  return {r["problem"].get<std::string>(), r["method"].get<std::string>(), r["eps2"].get<double>()};
+}
 
 double num(const json& r, const char* k) {
   return r.contains(k) && r[k].is_number() ? r[k].get<double>() : std::nan("");
@@ -76,8 +78,8 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
         double rtol;
         bool lower_is_better;
       };
-      for (const M& m : {M{"cost", o.cost_rtol, true}, M{"motion_time", o.time_rtol, false},
-                         M{"energy", o.energy_rtol, false}}) {
+      for (const M& m :
+           {M{"cost", o.cost_rtol, true}, M{"motion_time", o.time_rtol, false}, M{"energy", o.energy_rtol, false}}) {
         const double va = num(ra, m.key), vb = num(rb, m.key);
         if (std::isnan(va) || std::isnan(vb)) continue;
         const double rel = (vb - va) / std::max(std::abs(va), 1e-300);
@@ -119,8 +121,8 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
     return std::exp(s / static_cast<double>(v.size()));
   };
   if (!log_ratios.empty()) {
-    out << "solve time ratio B/A (geometric mean; reported, never failing): " << std::setprecision(3)
-        << geo(log_ratios) << " over " << log_ratios.size() << " case(s)\n";
+    out << "solve time ratio B/A (geometric mean; reported, never failing): " << std::setprecision(3) << geo(log_ratios)
+        << " over " << log_ratios.size() << " case(s)\n";
     for (const auto& [m, v] : method_log_ratios)
       out << "  " << std::left << std::setw(16) << m << std::setprecision(3) << geo(v) << " (" << v.size() << ")\n";
   }

@@ -24,7 +24,6 @@ struct CompareOptions {
 
 // Returns 0 when RUN_B has every case of RUN_A with no regression, 1 otherwise. RUN_A/RUN_B are
 // run folders or results.json files. Throws InputError when a run cannot be read.
-int runCompare(const std::string& run_a, const std::string& run_b, const CompareOptions& options,
-               std::ostream& out);
+int runCompare(const std::string& run_a, const std::string& run_b, const CompareOptions& options, std::ostream& out);
 
 }  // namespace tebench

@@ -26,13 +26,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> opts;
   solve->add_option("--problem", req.problem, "catalogue name or problem file")->required();
   solve->add_option("--method", req.method, "method name (see `tebench list`)")->required();
-  solve->add_option("--eps2", req.eps2, "eps^2 values, comma-separated (default: the problem's list)")
-      ->delimiter(',');
+  solve->add_option("--eps2", req.eps2, "eps^2 values, comma-separated (default: the problem's list)")->delimiter(',');
   solve->add_option("--option,-o", opts, "method option NAME=VALUE (repeatable)");
   solve->add_option("--eval-intervals", req.eval_intervals, "evaluator grid size")->check(CLI::Range(2, 10000000));
   solve->add_flag("--json", req.json, "one JSON object per line per (method, eps^2)");
-  solve->add_option("--profile-points", req.profile_points,
-                    "with --json: add the profile (s, s', t, tau) and detail series, decimated to N intervals")
+  solve
+      ->add_option("--profile-points", req.profile_points,
+                   "with --json: add the profile (s, s', t, tau) and detail series, decimated to N intervals")
       ->check(CLI::Range(0, 100000));
 
   auto* run = app.add_subcommand("run", "run a sweep file in worker processes; results under OUTPUT/<name>/");

@@ -85,15 +85,15 @@ nlohmann::json collectProvenance() {
   flags.erase(0, flags.find_first_not_of(' '));
   p["cxx_flags"] = flags;
   p["build_type"] = TEBENCH_BUILD_TYPE;
-  p["versions"] = {
-      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                    std::to_string(EIGEN_MINOR_VERSION)},
-      {"ipopt", TEBENCH_IPOPT_VERSION},
-      {"nlopt", TEBENCH_NLOPT_VERSION},
-      {"sundials", TEBENCH_SUNDIALS_VERSION},
-      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
-                            "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
-      {"gnuplot", commandOutput("gnuplot --version")}};
+  p["versions"] = {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                                 std::to_string(EIGEN_MINOR_VERSION)},
+                   {"ipopt", TEBENCH_IPOPT_VERSION},
+                   {"nlopt", TEBENCH_NLOPT_VERSION},
+                   {"sundials", TEBENCH_SUNDIALS_VERSION},
+                   {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                                         std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                                         std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+                   {"gnuplot", commandOutput("gnuplot --version")}};
   std::string cpu;
   std::ifstream info("/proc/cpuinfo");
   for (std::string line; std::getline(info, line);) {

@@ -41,7 +41,9 @@ std::vector<double> pick(const std::vector<double>& v, const std::vector<size_t>
   return out;
 }
 
-std::vector<double> decimate(const std::vector<double>& v, int points) { return pick(v, keptIndices(v.size(), points)); }
+std::vector<double> decimate(const std::vector<double>& v, int points) {
+  return pick(v, keptIndices(v.size(), points));
+}
 
 }  // namespace
 
@@ -68,8 +70,8 @@ nlohmann::json profileRecord(const PathProblem& problem, const Solution& sol, in
   return p;
 }
 
-nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2,
-                          const Solution& sol, const Metrics& m) {
+nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2, const Solution& sol,
+                          const Metrics& m) {
   nlohmann::json j;
   j["problem"] = problem;
   j["method"] = method;

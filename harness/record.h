@@ -14,8 +14,8 @@ namespace tebench {
 // energy, max_torque_violation, ...), solve_time_s, iterations, method_motion_time,
 // method_cost (the method's own claims) and details (numbers and text; series are omitted).
 // Metrics are null when the solution has no profile.
-nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2,
-                          const Solution& solution, const Metrics& metrics);
+nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2, const Solution& solution,
+                          const Metrics& metrics);
 
 // The profile for figures, small: the evaluator's resampled trajectory on `points` uniform
 // intervals in s (keys s, sdot, t, tau = one array per joint) and the method's detail series,

@@ -182,15 +182,18 @@ class Gnuplot {
 std::string quote(const std::string& s) {
   std::string q;
   for (char c : s) {
-    if (c == '\'') q += "''";
-    else q += c;
+    if (c == '\'')
+      q += "''";
+    else
+      q += c;
   }
   return "'" + q + "' noenhanced";  // names such as mu1_upper: no subscripts
 }
 
 std::string eps2Tics(const std::vector<double>& e) {
   std::string t = "set xtics (";
-  for (size_t k = 0; k < e.size(); ++k) t += (k ? ", " : "") + std::string("'") + eps2Label(e[k]) + "' " + std::to_string(k);
+  for (size_t k = 0; k < e.size(); ++k)
+    t += (k ? ", " : "") + std::string("'") + eps2Label(e[k]) + "' " + std::to_string(k);
   return t + ") rotate by -45\nset xlabel 'ε²'\nset xrange [-0.5:" + std::to_string(e.size()) + "-0.5]\n";
 }
 
@@ -230,7 +233,8 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
     if (e == 0.0)
       parts.push_back("'" + f + "' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)'");
     else
-      parts.push_back("'" + f + "' w l lw 1.5 lc rgb '" + kColours[colour++ % kColours.size()] + "' t 'ε²=" + eps2Label(e) + "'");
+      parts.push_back("'" + f + "' w l lw 1.5 lc rgb '" + kColours[colour++ % kColours.size()] +
+                      "' t 'ε²=" + eps2Label(e) + "'");
   }
   if (parts.empty()) return;
   const json mvc = run.mvc(p);
@@ -246,15 +250,17 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
   // Show the MVC where it comes near the profiles (up to kMvcViewFactor times their top).
   double ytop = 1.3 * vmax;
   if (has_mvc) ytop = std::max(ytop, std::min(1.15 * mvc_min, kMvcViewFactor * vmax));
-  if (has_mvc) parts.insert(parts.begin(), "'" + gp.data(base + "_mvc.dat", d.str()) + "' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC'");
+  if (has_mvc)
+    parts.insert(parts.begin(), "'" + gp.data(base + "_mvc.dat", d.str()) + "' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC'");
   plot << "set title " << quote(p + ": phase plane, method " + m) << "\nset xlabel 's'\nset ylabel 'ds/dt'\n"
        << "set yrange [0:" << ytop << "]\nset key top right\nplot ";
   for (size_t k = 0; k < parts.size(); ++k) plot << (k ? ", \\\n  " : "") << parts[k];
   const std::string err = gp.render(base, plot.str());
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({base + ".png", "Phase plane ṡ(s) of " + p + " for each ε² (" + m + ")" +
-                                     (has_mvc ? ", with the maximum-velocity curve (dashed)" : " (no MVC: no velocity bound)") +
-                                     " and the time-optimal profile (thick). Paper Fig. 2."});
+  figs.push_back(
+      {base + ".png", "Phase plane ṡ(s) of " + p + " for each ε² (" + m + ")" +
+                          (has_mvc ? ", with the maximum-velocity curve (dashed)" : " (no MVC: no velocity bound)") +
+                          " and the time-optimal profile (thick). Paper Fig. 2."});
 }
 
 // (2) Torques over time, time-optimal and one time-energy solution, with mu when provided.
@@ -263,7 +269,9 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   const auto& eps = run.eps2.at(p);
   double e1 = NAN;
   for (double e : eps)
-    if (e > 0 && (std::isnan(e1) || std::abs(std::log(e / kTorqueFigureEps2)) < std::abs(std::log(e1 / kTorqueFigureEps2)))) e1 = e;
+    if (e > 0 &&
+        (std::isnan(e1) || std::abs(std::log(e / kTorqueFigureEps2)) < std::abs(std::log(e1 / kTorqueFigureEps2))))
+      e1 = e;
   if (std::isnan(e1)) return;
   // Time-optimal panel: the best-ranked method that solved eps2 = 0. Time-energy panel: a method
   // that reports a multiplier series, preferably against time (the paper's Fig. 3 is PMP's), else
@@ -314,9 +322,11 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
     }
     const std::string f = gp.data(base + "_" + fileSafe(eps2Label(e)) + ".dat", d.str());
     g << "set title 'ε² = " << eps2Label(e) << (e == 0 ? " (time-optimal)" : "") << ", " << me << "' noenhanced\nplot ";
-    for (size_t i = 0; i < n; ++i) g << (i ? ", " : "") << "'" << f << "' u 1:" << i + 2 << " w l lw 2 lc " << i + 1 << " t 'τ_" << i + 1 << "'";
+    for (size_t i = 0; i < n; ++i)
+      g << (i ? ", " : "") << "'" << f << "' u 1:" << i + 2 << " w l lw 2 lc " << i + 1 << " t 'τ_" << i + 1 << "'";
     for (size_t i = 0; i < tmax.size(); ++i)
-      g << ", " << tmax[i] << " w l dt 2 lc " << i + 1 << " notitle, " << tmin[i] << " w l dt 2 lc " << i + 1 << " notitle";
+      g << ", " << tmax[i] << " w l dt 2 lc " << i + 1 << " notitle, " << tmin[i] << " w l dt 2 lc " << i + 1
+        << " notitle";
     g << "\n";
   }
   if (m_has_mu) {
@@ -333,7 +343,8 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
       const double w = (s - ps[k - 1]) / (ps[k] - ps[k - 1]);
       return pt[k - 1] + w * (pt[k] - pt[k - 1]);
     };
-    g << "set title 'bound multiplier μ, ε² = " << eps2Label(e1) << ", " << m << "' noenhanced\nset ylabel 'μ'\nset yrange [*:*]\nplot ";
+    g << "set title 'bound multiplier μ, ε² = " << eps2Label(e1) << ", " << m
+      << "' noenhanced\nset ylabel 'μ'\nset yrange [*:*]\nplot ";
     int k = 0;
     for (const auto& [name, v] : prof["series"].items()) {
       if (!isMuSeries(name)) continue;
@@ -343,15 +354,16 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
         const double x = t.size() == mu.size() ? t[j] : mu_s.size() == mu.size() ? timeAt(mu_s[j]) : NAN;
         d << x << " " << mu[j] << "\n";
       }
-      g << (k++ ? ", " : "") << "'" << gp.data(base + "_" + fileSafe(name) + ".dat", d.str()) << "' w l lw 2 t " << quote(name);
+      g << (k++ ? ", " : "") << "'" << gp.data(base + "_" + fileSafe(name) + ".dat", d.str()) << "' w l lw 2 t "
+        << quote(name);
     }
     g << "\n";
   }
   g << "unset multiplot\n";
   const std::string err = gp.render(base, g.str(), 900, 300 * rows);
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({base + ".png", "Joint torques of " + p + " over time: time-optimal (bang-bang, " + m0 + ") and ε² = " +
-                                     eps2Label(e1) + " (" + m + "); dashed: limits" +
+  figs.push_back({base + ".png", "Joint torques of " + p + " over time: time-optimal (bang-bang, " + m0 +
+                                     ") and ε² = " + eps2Label(e1) + " (" + m + "); dashed: limits" +
                                      (m_has_mu ? "; bottom: the bound multiplier μ" : "") + ". Paper Fig. 3."});
 }
 
@@ -380,7 +392,8 @@ std::string methodLines(const Run& run, const std::string& p, const std::string&
 }
 
 // (3) Motion time vs eps2, energy vs motion time.
-void figTradeoff(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Figure>& figs, std::vector<std::string>& notes) {
+void figTradeoff(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Figure>& figs,
+                 std::vector<std::string>& notes) {
   const std::string base = "tradeoff_" + fileSafe(p);
   const std::string lines = methodLines(run, p, base, "motion_time", gp);
   if (lines.empty()) return;
@@ -396,36 +409,42 @@ void figTradeoff(const Run& run, const std::string& p, Gnuplot& gp, std::vector<
       ++n;
     }
     if (n == 0) continue;
-    scatter += (scatter.empty() ? "" : ", ") + std::string("'") + gp.data(base + "_energy_" + fileSafe(m) + ".dat", d.str()) +
-               "' w lp lw 2 pt " + std::to_string(lc) + " lc " + std::to_string(lc) + " t " + quote(m);
+    scatter += (scatter.empty() ? "" : ", ") + std::string("'") +
+               gp.data(base + "_energy_" + fileSafe(m) + ".dat", d.str()) + "' w lp lw 2 pt " + std::to_string(lc) +
+               " lc " + std::to_string(lc) + " t " + quote(m);
   }
   std::ostringstream g;
   g << "set multiplot layout 1,2 title " << quote(p + ": the time-energy trade-off") << "\n"
-    << eps2Tics(run.eps2.at(p)) << "set ylabel 'motion time [s]'\nset key top left\nset title 'motion time vs ε²'\nplot "
-    << lines << "\n"
+    << eps2Tics(run.eps2.at(p))
+    << "set ylabel 'motion time [s]'\nset key top left\nset title 'motion time vs ε²'\nplot " << lines << "\n"
     << "set xtics auto norotate\nset xrange [*:*]\nset xlabel 'motion time [s]'\nset ylabel 'energy ∫τ^Tτ dt'\n"
-    << "set logscale xy\nset title 'energy vs motion time (one point per ε², log-log)'\nset key top right\nplot " << scatter << "\nunset multiplot\n";
+    << "set logscale xy\nset title 'energy vs motion time (one point per ε², log-log)'\nset key top right\nplot "
+    << scatter << "\nunset multiplot\n";
   const std::string err = gp.render(base, g.str(), 1200, 500);
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({base + ".png", "Motion time rises with ε² with diminishing returns; energy against motion time (" + p +
-                                     "). Paper Fig. 4."});
+  figs.push_back({base + ".png", "Motion time rises with ε² with diminishing returns; energy against motion time (" +
+                                     p + "). Paper Fig. 4."});
 }
 
 // (4) Solve time and cost gap vs eps2.
-void figSolver(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Figure>& figs, std::vector<std::string>& notes) {
+void figSolver(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Figure>& figs,
+               std::vector<std::string>& notes) {
   const std::string base = "solver_" + fileSafe(p);
   const std::string times = methodLines(run, p, base, "solve_time_s", gp, 1e-6);
   const std::string gaps = methodLines(run, p, base, "gap", gp, kGapFloor);
   if (times.empty()) return;
   std::ostringstream g;
-  g << "set multiplot layout 1,2 title " << quote(p + ": solvers") << "\n" << eps2Tics(run.eps2.at(p))
-    << "set logscale y\nset format y '10^{%L}'\nset key top left\n"
+  g << "set multiplot layout 1,2 title " << quote(p + ": solvers") << "\n"
+    << eps2Tics(run.eps2.at(p)) << "set logscale y\nset format y '10^{%L}'\nset key top left\n"
     << "set ylabel 'solve time [s]'\nset title 'solve time vs ε² (solved cases)'\nplot " << times << "\n"
-    << "set ylabel 'cost / best cost - 1'\nset title 'cost gap vs ε² (gaps below " << fmt(kGapFloor) << " drawn at it)'\n"
+    << "set ylabel 'cost / best cost - 1'\nset title 'cost gap vs ε² (gaps below " << fmt(kGapFloor)
+    << " drawn at it)'\n"
     << "plot " << gaps << "\nunset multiplot\n";
   const std::string err = gp.render(base, g.str(), 1200, 500);
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({base + ".png", "Solve time per case and the gap of each method's cost to the best cost any method found, " + p + "."});
+  figs.push_back(
+      {base + ".png",
+       "Solve time per case and the gap of each method's cost to the best cost any method found, " + p + "."});
 }
 
 // (5) Dolan-More performance profile of solve time.
@@ -464,8 +483,9 @@ void figPerfProfile(const Run& run, Gnuplot& gp, std::vector<Figure>& figs, std:
     d << 1.0 << " " << 0.0 << "\n";
     for (size_t k = 0; k < v.size(); ++k)
       if (std::isfinite(v[k])) d << v[k] << " " << static_cast<double>(k + 1) / static_cast<double>(v.size()) << "\n";
-    const double last = static_cast<double>(std::count_if(v.begin(), v.end(), [](double r) { return std::isfinite(r); })) /
-                        static_cast<double>(v.size());
+    const double last =
+        static_cast<double>(std::count_if(v.begin(), v.end(), [](double r) { return std::isfinite(r); })) /
+        static_cast<double>(v.size());
     d << rmax * 2 << " " << last << "\n";
     parts += (parts.empty() ? "" : ", ") + std::string("'") + gp.data("perf_profile_" + fileSafe(m) + ".dat", d.str()) +
              "' w steps lw 2 lc " + std::to_string(lc) + " t " + quote(m);
@@ -477,14 +497,18 @@ void figPerfProfile(const Run& run, Gnuplot& gp, std::vector<Figure>& figs, std:
     << "set key bottom right\nplot " << parts << "\n";
   const std::string err = gp.render("perf_profile", g.str());
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({"perf_profile.png", "Dolan–Moré performance profile of solve time over all " + std::to_string(cases) +
-                                          " (problem, ε²) cases: a method is credited with a case when it solved it within " +
-                                          fmt(100 * kProfileGapTol) + "% of the best cost; failures and not-applicable cases never count, so a curve's height at the right is the share of cases the method solved."});
+  figs.push_back(
+      {"perf_profile.png", "Dolan–Moré performance profile of solve time over all " + std::to_string(cases) +
+                               " (problem, ε²) cases: a method is credited with a case when it solved it within " +
+                               fmt(100 * kProfileGapTol) +
+                               "% of the best cost; failures and not-applicable cases never count, so a curve's height "
+                               "at the right is the share of cases the method solved."});
 }
 
 // Fraction of the motion with some torque within kSaturationRelTol of its limit, and the largest
 // torque step between neighbouring samples relative to the joint's torque range.
-std::pair<double, double> saturationAndStep(const json& prof, const std::vector<double>& tmin, const std::vector<double>& tmax) {
+std::pair<double, double> saturationAndStep(const json& prof, const std::vector<double>& tmin,
+                                            const std::vector<double>& tmax) {
   const auto t = numbers(prof["t"]);
   if (t.size() < 2 || !prof["tau"].is_array()) return {NAN, NAN};
   double sat = 0.0, step = 0.0;
@@ -494,7 +518,8 @@ std::pair<double, double> saturationAndStep(const json& prof, const std::vector<
   auto saturated = [&](size_t k) {
     for (size_t i = 0; i < n; ++i) {
       const double range = tmax[i] - tmin[i];
-      if (tau[i][k] >= tmax[i] - kSaturationRelTol * range || tau[i][k] <= tmin[i] + kSaturationRelTol * range) return true;
+      if (tau[i][k] >= tmax[i] - kSaturationRelTol * range || tau[i][k] <= tmin[i] + kSaturationRelTol * range)
+        return true;
     }
     return false;
   };
@@ -534,7 +559,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     figSolver(run, p, gp, figs, notes);
   }
   figPerfProfile(run, gp, global_figs, notes);
-  if (!gp.available()) notes = {"gnuplot not found: figures skipped (scripts and data written to " + figdir.string() + ")"};
+  if (!gp.available())
+    notes = {"gnuplot not found: figures skipped (scripts and data written to " + figdir.string() + ")"};
 
   std::ostringstream md;
   const json& pv = run.prov;
@@ -555,16 +581,19 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     // Claim 1: smooth continuous torques, saturated at small eps.
     double e1 = NAN;
     for (double e : eps)
-      if (e > 0 && (std::isnan(e1) || std::abs(std::log(e / kTorqueFigureEps2)) < std::abs(std::log(e1 / kTorqueFigureEps2)))) e1 = e;
+      if (e > 0 &&
+          (std::isnan(e1) || std::abs(std::log(e / kTorqueFigureEps2)) < std::abs(std::log(e1 / kTorqueFigureEps2))))
+        e1 = e;
     if (run.solved(p, m, 0.0) && std::isfinite(e1) && run.solved(p, m, e1)) {
       const auto [sat0, step0] = saturationAndStep(run.profile(*run.find(p, m, 0.0)), tmin, tmax);
       const auto [sat1, step1] = saturationAndStep(run.profile(*run.find(p, m, e1)), tmin, tmax);
       md << "| " << p << ": time-energy torques are smooth and continuous, and still saturate at small ε | " << m
-         << ": largest torque step between neighbouring profile samples, relative to the torque range: " << fmt(step0, 2)
-         << " at ε² = 0 (bang-bang switch) vs " << fmt(step1, 2) << " at ε² = " << eps2Label(e1)
-         << "; share of the motion with a torque within " << fmt(100 * kSaturationRelTol) << "% of its limit: "
-         << fmt(100 * sat0, 3) << "% vs " << fmt(100 * sat1, 3) << "%; peak τ̇ " << fmt(num(*run.find(p, m, 0.0), "peak_tau_dot"), 3)
-         << " vs " << fmt(num(*run.find(p, m, e1), "peak_tau_dot"), 3) << " | "
+         << ": largest torque step between neighbouring profile samples, relative to the torque range: "
+         << fmt(step0, 2) << " at ε² = 0 (bang-bang switch) vs " << fmt(step1, 2) << " at ε² = " << eps2Label(e1)
+         << "; share of the motion with a torque within " << fmt(100 * kSaturationRelTol)
+         << "% of its limit: " << fmt(100 * sat0, 3) << "% vs " << fmt(100 * sat1, 3) << "%; peak τ̇ "
+         << fmt(num(*run.find(p, m, 0.0), "peak_tau_dot"), 3) << " vs "
+         << fmt(num(*run.find(p, m, e1), "peak_tau_dot"), 3) << " | "
          << (num(*run.find(p, m, e1), "peak_tau_dot") * kSmoothPeakRatio < num(*run.find(p, m, 0.0), "peak_tau_dot") &&
                      sat1 > kMinSaturatedShare
                  ? "agrees"
@@ -579,7 +608,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
       bool mono = true;
       for (size_t k = 1; k < te.size(); ++k) mono = mono && te[k].second >= te[k - 1].second * (1 - 1e-6);
       md << "| " << p << ": motion time rises with ε², with diminishing returns in energy | " << m << ": T = ";
-      for (size_t k = 0; k < te.size(); ++k) md << (k ? ", " : "") << fmt(te[k].second, 4) << " (" << eps2Label(te[k].first) << ")";
+      for (size_t k = 0; k < te.size(); ++k)
+        md << (k ? ", " : "") << fmt(te[k].second, 4) << " (" << eps2Label(te[k].first) << ")";
       md << " s: " << (mono ? "non-decreasing in ε²" : "**not monotone**");
       bool energy_falls = true;
       double prev_energy = INFINITY;
@@ -591,8 +621,9 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
       }
       if (run.solved(p, m, 0.0) && std::isfinite(e1) && run.solved(p, m, e1)) {
         const json &r0 = *run.find(p, m, 0.0), &r1 = *run.find(p, m, e1);
-        md << "; at ε² = " << eps2Label(e1) << " the motion takes " << fmt(100 * (num(r1, "motion_time") / num(r0, "motion_time") - 1), 3)
-           << "% longer and uses " << fmt(100 * (1 - num(r1, "energy") / num(r0, "energy")), 3) << "% less energy than time-optimal";
+        md << "; at ε² = " << eps2Label(e1) << " the motion takes "
+           << fmt(100 * (num(r1, "motion_time") / num(r0, "motion_time") - 1), 3) << "% longer and uses "
+           << fmt(100 * (1 - num(r1, "energy") / num(r0, "energy")), 3) << "% less energy than time-optimal";
       }
       md << " | " << (mono && energy_falls ? "agrees" : "**differs**") << " |\n";
     }
@@ -600,9 +631,9 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     if (p.find("two-link") != std::string::npos && run.solved(p, m, 0.0) && run.solved(p, m, kUclaEps2)) {
       const double r = num(*run.find(p, m, kUclaEps2), "motion_time") / num(*run.find(p, m, 0.0), "motion_time");
       md << "| UCLA Direct Drive Arm: T = " << kUclaTimeOptimal << " s → " << kUclaTimeEnergy << " s at ε² = 0.005 (×"
-         << fmt(kUclaTimeEnergy / kUclaTimeOptimal, 4) << "; arm and path not published) | " << p << " (" << m << "): T = "
-         << fmt(num(*run.find(p, m, 0.0), "motion_time"), 4) << " s → " << fmt(num(*run.find(p, m, kUclaEps2), "motion_time"), 4)
-         << " s at ε² = 0.005 (×" << fmt(r, 4) << ") | "
+         << fmt(kUclaTimeEnergy / kUclaTimeOptimal, 4) << "; arm and path not published) | " << p << " (" << m
+         << "): T = " << fmt(num(*run.find(p, m, 0.0), "motion_time"), 4) << " s → "
+         << fmt(num(*run.find(p, m, kUclaEps2), "motion_time"), 4) << " s at ε² = 0.005 (×" << fmt(r, 4) << ") | "
          << (r > 1.0 ? "direction agrees; the size is not comparable (another arm and path)" : "**differs**") << " |\n";
     }
   }
@@ -615,17 +646,19 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     }
     md << "| PMP shooting is far cheaper than dynamic programming | ";
     if (!pmp.empty() && !dp.empty())
-      md << "median solve time pmp " << fmt(median(pmp), 3) << " s (" << pmp.size() << " solved cases) vs dp " << fmt(median(dp), 3)
-         << " s (" << dp.size() << "), dp at its grid of this sweep: ratio dp/pmp = " << fmt(median(dp) / median(pmp), 3) << " | "
+      md << "median solve time pmp " << fmt(median(pmp), 3) << " s (" << pmp.size() << " solved cases) vs dp "
+         << fmt(median(dp), 3) << " s (" << dp.size()
+         << "), dp at its grid of this sweep: ratio dp/pmp = " << fmt(median(dp) / median(pmp), 3) << " | "
          << (median(dp) > kFarCheaperRatio * median(pmp) ? "agrees" : "**differs**") << " |\n";
     else
-      md << "not measured: this run lacks solved " << (pmp.empty() ? "pmp" : "") << (pmp.empty() && dp.empty() ? " and " : "")
-         << (dp.empty() ? "dp" : "") << " cases | – |\n";
+      md << "not measured: this run lacks solved " << (pmp.empty() ? "pmp" : "")
+         << (pmp.empty() && dp.empty() ? " and " : "") << (dp.empty() ? "dp" : "") << " cases | – |\n";
   }
   md << "\n";
 
   // Per-method summary.
-  md << "## Methods at a glance\n\n| method | cases | solved | not applicable | failed | median solve [s] | max gap (solved) |\n"
+  md << "## Methods at a glance\n\n| method | cases | solved | not applicable | failed | median solve [s] | max gap "
+        "(solved) |\n"
         "|---|---|---|---|---|---|---|\n";
   for (const auto& m : run.methods) {
     int n = 0, ok = 0, na = 0, bad = 0;
@@ -663,7 +696,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
 
   // Per problem: table and figures.
   for (const auto& p : run.problems) {
-    md << "## " << p << "\n\nEach cell: motion time T [s], gap to the best cost, solve time; or the status.\n\n| ε² | best cost |";
+    md << "## " << p
+       << "\n\nEach cell: motion time T [s], gap to the best cost, solve time; or the status.\n\n| ε² | best cost |";
     for (const auto& m : run.methods) md << " " << m << " |";
     md << "\n|---|---|";
     for (size_t k = 0; k < run.methods.size(); ++k) md << "---|";
@@ -678,8 +712,9 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
         if (!r) {
           md << " |";
         } else if (isSuccess(r->value("status", ""))) {
-          md << " " << fmt(num(*r, "motion_time"), 5) << ", " << fmt(num(*r, "gap"), 2) << ", " << fmt(num(*r, "solve_time_s"), 2)
-             << " s" << (r->value("status", "") == "acceptable" ? " (acceptable)" : "") << " |";
+          md << " " << fmt(num(*r, "motion_time"), 5) << ", " << fmt(num(*r, "gap"), 2) << ", "
+             << fmt(num(*r, "solve_time_s"), 2) << " s"
+             << (r->value("status", "") == "acceptable" ? " (acceptable)" : "") << " |";
         } else {
           md << " " << r->value("status", "") << " |";
         }
@@ -688,11 +723,13 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     }
     md << "\n";
     for (const auto& f : figs_by_problem[p])
-      if (fs::exists(figdir / f.file)) md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
+      if (fs::exists(figdir / f.file))
+        md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
   }
   if (!global_figs.empty() && fs::exists(figdir / global_figs.front().file)) {
     md << "## All cases\n\n";
-    for (const auto& f : global_figs) md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
+    for (const auto& f : global_figs)
+      md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
   }
 
   // Failures.
@@ -710,7 +747,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     md << "| " << caseName(r) << " | " << s << " | " << msg << " |\n";
   }
   if (nfail == 0) md << "None.";
-  md << "\n" << nna << " case(s) were not applicable (a method that does not address that ε², e.g. bang-bang at ε² > 0).\n\n";
+  md << "\n"
+     << nna << " case(s) were not applicable (a method that does not address that ε², e.g. bang-bang at ε² > 0).\n\n";
   if (!notes.empty()) {
     md << "Figure notes: ";
     for (const auto& n : notes) md << n << " ";
@@ -722,8 +760,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
   if (pv.is_object()) {
     md << "- commit `" << (pv["git_commit"].is_string() ? pv["git_commit"].get<std::string>() : "unknown") << "`"
        << (pv["git_dirty"].is_boolean() && pv["git_dirty"].get<bool>() ? " (tree dirty)" : "") << ", tebench "
-       << pv.value("tebench_version", "?") << ", " << pv.value("build_type", "?") << " build, " << pv.value("compiler", "?")
-       << ", flags `" << pv.value("cxx_flags", "?") << "`\n";
+       << pv.value("tebench_version", "?") << ", " << pv.value("build_type", "?") << " build, "
+       << pv.value("compiler", "?") << ", flags `" << pv.value("cxx_flags", "?") << "`\n";
     if (pv.contains("versions")) {
       md << "- ";
       bool first = true;
@@ -733,10 +771,11 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
       }
       md << "\n";
     }
-    md << "- " << (pv["cpu"].is_string() ? pv["cpu"].get<std::string>() : "unknown CPU") << ", " << pv.value("cores", json(0)).dump()
-       << " cores, " << pv.value("os", "") << "; " << pv.value("workers", json(0)).dump() << " worker process(es)\n";
-    md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `" << pv.value("sweep_file", "")
-       << "` (its content is in provenance.json)\n";
+    md << "- " << (pv["cpu"].is_string() ? pv["cpu"].get<std::string>() : "unknown CPU") << ", "
+       << pv.value("cores", json(0)).dump() << " cores, " << pv.value("os", "") << "; "
+       << pv.value("workers", json(0)).dump() << " worker process(es)\n";
+    md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `"
+       << pv.value("sweep_file", "") << "` (its content is in provenance.json)\n";
     if (pv.contains("skipped_methods") && !pv["skipped_methods"].empty()) {
       md << "- methods of the sweep not in this build:";
       for (const auto& s : pv["skipped_methods"]) md << " " << s.get<std::string>() << ";";

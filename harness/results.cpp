@@ -1,12 +1,13 @@
 #include "harness/results.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <unistd.h>
 
 #include "harness/sweep.h"
 #include "problems/input_error.h"
@@ -17,12 +18,34 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string>& csvColumns() {
-  static const std::vector<std::string> cols = {
-      "problem", "method", "method_name", "eps2", "status", "motion_time", "cost", "gap", "best_cost",
-      "energy", "peak_torque", "rms_torque", "tau_dot_sq_integral", "peak_tau_dot",
-      "torque_total_variation", "max_torque_violation", "max_velocity_violation", "start_speed",
-      "end_speed", "iterations", "solve_time_s", "method_motion_time", "method_cost", "options", "settings",
-      "eval_intervals", "message", "key"};
+  static const std::vector<std::string> cols = {"problem",
+                                                "method",
+                                                "method_name",
+                                                "eps2",
+                                                "status",
+                                                "motion_time",
+                                                "cost",
+                                                "gap",
+                                                "best_cost",
+                                                "energy",
+                                                "peak_torque",
+                                                "rms_torque",
+                                                "tau_dot_sq_integral",
+                                                "peak_tau_dot",
+                                                "torque_total_variation",
+                                                "max_torque_violation",
+                                                "max_velocity_violation",
+                                                "start_speed",
+                                                "end_speed",
+                                                "iterations",
+                                                "solve_time_s",
+                                                "method_motion_time",
+                                                "method_cost",
+                                                "options",
+                                                "settings",
+                                                "eval_intervals",
+                                                "message",
+                                                "key"};
   return cols;
 }
 
@@ -72,15 +95,21 @@ namespace {
 std::string csvField(const json& v) {
   std::string s;
   if (v.is_null()) return "";
-  if (v.is_string()) s = v.get<std::string>();
-  else if (v.is_number_float()) s = exactNumber(v.get<double>());
-  else s = v.dump();
+  if (v.is_string())
+    s = v.get<std::string>();
+  else if (v.is_number_float())
+    s = exactNumber(v.get<double>());
+  else
+    s = v.dump();
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) {
-    if (c == '"') q += "\"\"";
-    else if (c == '\n' || c == '\r') q += ' ';
-    else q += c;
+    if (c == '"')
+      q += "\"\"";
+    else if (c == '\n' || c == '\r')
+      q += ' ';
+    else
+      q += c;
   }
   return q + "\"";
 }
@@ -127,8 +156,8 @@ std::vector<json> readResults(const std::string& dir_or_file) {
 }
 
 std::string caseName(const json& r) {
-  return r.value("problem", "?") + " / " + r.value("method", "?") + " / eps2=" +
-         exactNumber(r.value("eps2", std::nan("")));
+  return r.value("problem", "?") + " / " + r.value("method", "?") +
+         " / eps2=" + exactNumber(r.value("eps2", std::nan("")));
 }
 
 std::string caseSlug(const json& r) {

@@ -34,7 +34,7 @@ std::vector<nlohmann::json> readResults(const std::string& dir_or_file);
 // "problem / method / eps2" for messages, and a file-name-safe form of it.
 std::string caseName(const nlohmann::json& record);
 std::string caseSlug(const nlohmann::json& record);
-std::string fileSafe(std::string text);  // characters other than [A-Za-z0-9._-] become '_'
+std::string fileSafe(std::string text);     // characters other than [A-Za-z0-9._-] become '_'
 bool isSuccess(const std::string& status);  // solved or acceptable
 
 }  // namespace tebench

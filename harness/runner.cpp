@@ -62,9 +62,7 @@ struct Worker {
   bool killed_for_time = false;
 };
 
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::string optionsText(const OptionMap& o) {
   std::string s;
@@ -159,9 +157,13 @@ class Runner {
           eff["time_limit_s"] = exactNumber(kOwnTimeLimitShare * sw_.time_limit_s);
         for (double e : sw_.problems[p].eps2) {
           Case c{p, m, e, "", eff};
-          json in = {{"problem_hash", sw_.problems[p].content_hash}, {"problem", sw_.problems[p].spec},
-                     {"method", meth.method}, {"options", eff}, {"eps2", exactNumber(e)},
-                     {"eval_intervals", sw_.eval_intervals}, {"profile_points", sw_.profile_points},
+          json in = {{"problem_hash", sw_.problems[p].content_hash},
+                     {"problem", sw_.problems[p].spec},
+                     {"method", meth.method},
+                     {"options", eff},
+                     {"eps2", exactNumber(e)},
+                     {"eval_intervals", sw_.eval_intervals},
+                     {"profile_points", sw_.profile_points},
                      {"binary", binaryHash()}};
           c.key = fnv1aHex(in.dump());
           plan_.push_back(std::move(c));
@@ -202,8 +204,15 @@ class Runner {
     const Case& c0 = plan_[job.cases.front()];
     const SweepProblem& prob = sw_.problems[c0.problem];
     const SweepMethod& meth = sw_.methods[c0.method];
-    std::vector<std::string> args = {exe_, "solve", "--problem", prob.spec, "--method", meth.method, "--json",
-                                     "--eval-intervals", std::to_string(sw_.eval_intervals)};
+    std::vector<std::string> args = {exe_,
+                                     "solve",
+                                     "--problem",
+                                     prob.spec,
+                                     "--method",
+                                     meth.method,
+                                     "--json",
+                                     "--eval-intervals",
+                                     std::to_string(sw_.eval_intervals)};
     if (sw_.profile_points > 0) {
       args.push_back("--profile-points");
       args.push_back(std::to_string(sw_.profile_points));
@@ -354,8 +363,10 @@ class Runner {
       return;
     }
     const Case& c = plan_[missing.front()];
-    json rec = {{"problem", sw_.problems[c.problem].name}, {"method", sw_.methods[c.method].method},
-                {"eps2", c.eps2}, {"status", w.killed_for_time ? "timeout" : "crashed"},
+    json rec = {{"problem", sw_.problems[c.problem].name},
+                {"method", sw_.methods[c.method].method},
+                {"eps2", c.eps2},
+                {"status", w.killed_for_time ? "timeout" : "crashed"},
                 {"message", why + (err.empty() ? "" : "; stderr: " + err)}};
     store(c, std::move(rec));
   }
@@ -372,9 +383,8 @@ class Runner {
     rec["eval_intervals"] = sw_.eval_intervals;
     rec["key"] = c.key;
     for (const char* k : {"motion_time", "cost", "energy", "peak_torque", "rms_torque", "max_torque_violation",
-                          "max_velocity_violation", "start_speed", "end_speed", "tau_dot_sq_integral",
-                          "peak_tau_dot", "torque_total_variation", "solve_time_s", "method_motion_time",
-                          "method_cost"})
+                          "max_velocity_violation", "start_speed", "end_speed", "tau_dot_sq_integral", "peak_tau_dot",
+                          "torque_total_variation", "solve_time_s", "method_motion_time", "method_cost"})
       if (!rec.contains(k)) rec[k] = nullptr;
     if (!rec.contains("iterations")) rec["iterations"] = -1;
     if (!rec.contains("details")) rec["details"] = json::object();
@@ -468,7 +478,8 @@ class Runner {
     p["cases_reused"] = complete ? plan_.size() - done_ : 0;
     p["skipped_methods"] = sw_.skipped;
     json methods = json::array();
-    for (const auto& m : sw_.methods) methods.push_back({{"label", m.label}, {"method", m.method}, {"options", m.options}});
+    for (const auto& m : sw_.methods)
+      methods.push_back({{"label", m.label}, {"method", m.method}, {"options", m.options}});
     p["methods"] = methods;
     writeFileAtomic((fs::path(dir_) / "provenance.json").string(), p.dump(2) + "\n");
   }
@@ -496,7 +507,8 @@ void checkOutputWritable(const std::string& output_root, const std::string& name
     p = p.parent_path();
   }
   if (!fs::is_directory(p, ec))
-    throw InputError("--output " + output_root + ": " + p.string() + " is not a folder, cannot hold " + target.string());
+    throw InputError("--output " + output_root + ": " + p.string() + " is not a folder, cannot hold " +
+                     target.string());
   if (::access(p.c_str(), W_OK | X_OK) != 0)
     throw InputError("--output " + output_root + ": folder " + p.string() + " is not writable");
   const fs::path res = target / "results.json";

@@ -42,8 +42,7 @@ std::string fmt(double x, int prec = 6) {
 int runSolve(const SolveRequest& req, std::ostream& out) {
   const PathProblem problem = loadProblem(req.problem);
   const MethodInfo& info = lookupMethod(req.method);
-  const std::vector<double> eps2 =
-      req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
+  const std::vector<double> eps2 = req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
   if (eps2.empty()) throw InputError(req.problem + ": no --eps2 given and the problem lists none");
   std::unique_ptr<Method> method = info.make(req.options);
   EvalOptions eo;
@@ -61,8 +60,9 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
   int code = 0;
   if (!req.json) {
     out << std::left << std::setw(16) << "method" << std::setw(10) << "eps2" << std::setw(18) << "status"
-        << std::setw(13) << "time [s]" << std::setw(13) << "cost" << std::setw(13) << "energy"
-        << std::setw(12) << "viol" << std::setw(11) << "solve [s]" << "\n";
+        << std::setw(13) << "time [s]" << std::setw(13) << "cost" << std::setw(13) << "energy" << std::setw(12)
+        << "viol" << std::setw(11) << "solve [s]"
+        << "\n";
   }
   for (size_t k = 0; k < eps2.size(); ++k) {
     const Solution& sol = sols[k];
@@ -75,10 +75,10 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
       if (req.profile_points > 0 && m.valid) full["profile"] = profileRecord(problem, sol, req.profile_points);
       out << full.dump() << std::endl;  // flushed: the sweep runner reads records as they come
     } else {
-      out << std::left << std::setw(16) << info.name << std::setw(10) << fmt(eps2[k], 3)
-          << std::setw(18) << status << std::setw(13) << fmt(m.motion_time, 8) << std::setw(13)
-          << fmt(m.cost, 8) << std::setw(13) << fmt(m.energy, 7) << std::setw(12)
-          << fmt(m.max_torque_violation, 2) << std::setw(11) << fmt(sol.solve_time_s, 3) << "\n";
+      out << std::left << std::setw(16) << info.name << std::setw(10) << fmt(eps2[k], 3) << std::setw(18) << status
+          << std::setw(13) << fmt(m.motion_time, 8) << std::setw(13) << fmt(m.cost, 8) << std::setw(13)
+          << fmt(m.energy, 7) << std::setw(12) << fmt(m.max_torque_violation, 2) << std::setw(11)
+          << fmt(sol.solve_time_s, 3) << "\n";
       if (status != "solved" && status != "acceptable" && !rec["message"].get<std::string>().empty())
         out << "    " << rec["message"].get<std::string>() << "\n";
     }
@@ -91,8 +91,8 @@ int runList(std::ostream& out) {
   for (const auto& n : catalogueNames()) {
     try {
       const PathProblem p = loadProblem(n);
-      out << "  " << std::left << std::setw(18) << n << p.robot().type() << ", " << p.dof()
-          << " joint(s), path " << p.path().type() << ", s_f = " << p.length() << "\n";
+      out << "  " << std::left << std::setw(18) << n << p.robot().type() << ", " << p.dof() << " joint(s), path "
+          << p.path().type() << ", s_f = " << p.length() << "\n";
     } catch (const InputError& e) {
       out << "  " << std::left << std::setw(18) << n << "INVALID: " << e.what() << "\n";
     }
@@ -108,8 +108,8 @@ int runList(std::ostream& out) {
 
 int runCheck(const std::string& file, std::ostream& out) {
   const PathProblem p = loadProblemFile(file);
-  out << file << ": ok: problem '" << p.name() << "', robot " << p.robot().type() << " ("
-      << p.dof() << " joints), path " << p.path().type() << " with s_f = " << p.length();
+  out << file << ": ok: problem '" << p.name() << "', robot " << p.robot().type() << " (" << p.dof()
+      << " joints), path " << p.path().type() << " with s_f = " << p.length();
   const auto zi = p.zeroInertiaPoints();
   out << ", " << zi.size() << " zero-inertia point(s)";
   out << ", s'_max(0) = " << p.mvc(0.0) << "\n";

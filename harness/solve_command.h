@@ -12,10 +12,10 @@
 namespace tebench {
 
 struct SolveRequest {
-  std::string problem;             // catalogue name or file
-  std::string method;              // registry name
-  std::vector<std::string> eps2;   // as typed; each must parse to a finite number >= 0
-  OptionMap options;               // method options
+  std::string problem;            // catalogue name or file
+  std::string method;             // registry name
+  std::vector<std::string> eps2;  // as typed; each must parse to a finite number >= 0
+  OptionMap options;              // method options
   int eval_intervals = 4000;
   bool json = false;
   // > 0: each JSON record also carries "profile" (see profileRecord) on this many intervals.

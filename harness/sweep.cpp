@@ -99,8 +99,8 @@ std::string optionValue(const json& v, const std::string& source, const std::str
   fail(source, field, v.dump() + ": expected a string, number or boolean");
 }
 
-SweepMethod makeMethod(const std::string& name, const std::string& label, OptionMap options,
-                       const std::string& source, const std::string& field) {
+SweepMethod makeMethod(const std::string& name, const std::string& label, OptionMap options, const std::string& source,
+                       const std::string& field) {
   SweepMethod m;
   m.method = name;
   m.label = label.empty() ? name : label;
@@ -109,8 +109,10 @@ SweepMethod makeMethod(const std::string& name, const std::string& label, Option
     const MethodInfo& info = lookupMethod(name);
     for (const auto& o : info.options) m.defaults[o.name] = o.default_value;
     for (const auto& o : info.options)
-      if (o.name == "threads") m.has_threads_option = true;
-      else if (o.name == "time_limit_s") m.has_time_limit_option = true;
+      if (o.name == "threads")
+        m.has_threads_option = true;
+      else if (o.name == "time_limit_s")
+        m.has_time_limit_option = true;
     info.make(m.options);  // validates the options (unknown names, malformed or out-of-range values)
   } catch (const InputError& e) {
     fail(source, field, e.what());
@@ -136,8 +138,10 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
 
   if (!j.contains("name") || !j["name"].is_string()) fail(source, "name", "required string");
   sw.name = j["name"].get<std::string>();
-  if (sw.name.empty() || sw.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") !=
-                             std::string::npos || sw.name[0] == '.')
+  if (sw.name.empty() ||
+      sw.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") !=
+          std::string::npos ||
+      sw.name[0] == '.')
     fail(source, "name", "'" + sw.name + "': use letters, digits, '-', '_' and '.' (it names a folder)");
   if (j.contains("description")) {
     if (!j["description"].is_string()) fail(source, "description", "expected a string");

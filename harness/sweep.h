@@ -10,31 +10,31 @@
 namespace tebench {
 
 struct SweepProblem {
-  std::string spec;           // as written: catalogue name or file (resolved relative to the sweep file)
-  std::string name;           // the problem's own name
-  std::string content_hash;   // hash of the problem file's content (resume key)
-  std::vector<double> eps2;   // the sweep's list, the entry's own, or the problem's defaults
+  std::string spec;          // as written: catalogue name or file (resolved relative to the sweep file)
+  std::string name;          // the problem's own name
+  std::string content_hash;  // hash of the problem file's content (resume key)
+  std::vector<double> eps2;  // the sweep's list, the entry's own, or the problem's defaults
 };
 
 struct SweepMethod {
-  std::string label;          // unique in the sweep; the method's name unless given
-  std::string method;         // registry name
-  OptionMap options;          // as written
-  OptionMap defaults;         // the method's documented defaults (tebench list)
+  std::string label;                   // unique in the sweep; the method's name unless given
+  std::string method;                  // registry name
+  OptionMap options;                   // as written
+  OptionMap defaults;                  // the method's documented defaults (tebench list)
   bool has_threads_option = false;     // the method documents a "threads" option
   bool has_time_limit_option = false;  // ... and a "time_limit_s" option
 };
 
 struct Sweep {
-  std::string file;           // where it came from ("" for text)
-  std::string text;           // the file's content (recorded in provenance.json)
-  std::string name;           // results go to <output>/<name>/
+  std::string file;  // where it came from ("" for text)
+  std::string text;  // the file's content (recorded in provenance.json)
+  std::string name;  // results go to <output>/<name>/
   std::string description;
   std::vector<SweepProblem> problems;
   std::vector<SweepMethod> methods;
-  double time_limit_s = 60.0;  // per case
-  int eval_intervals = 4000;   // evaluator grid
-  int profile_points = 300;    // decimated profiles for figures (0: none)
+  double time_limit_s = 60.0;        // per case
+  int eval_intervals = 4000;         // evaluator grid
+  int profile_points = 300;          // decimated profiles for figures (0: none)
   std::vector<std::string> skipped;  // optional methods that are not registered, with reason
 };
 

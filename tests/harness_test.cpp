@@ -7,7 +7,6 @@
 // harness/test_methods.h), so they do not depend on which real methods this build has.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -65,7 +64,8 @@ class HarnessTest : public ::testing::Test {
     ::setenv("TEBENCH_TEST_METHODS", "1", 1);
     ASSERT_TRUE(fs::exists(kTebench)) << kTebench << " missing: build the tebench target first";
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tebench_harness_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("tebench_harness_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -172,10 +172,30 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
   ASSERT_EQ(recs.size(), 3u);
   for (const auto& r : recs) {
     EXPECT_EQ(r["status"], "solved") << r.dump();
-    for (const char* k : {"problem", "method", "eps2", "status", "message", "motion_time", "cost", "energy",
-                          "peak_torque", "rms_torque", "tau_dot_sq_integral", "peak_tau_dot", "torque_total_variation",
-                          "max_torque_violation", "max_velocity_violation", "iterations", "solve_time_s", "gap",
-                          "best_cost", "options", "settings", "eval_intervals", "key", "profile_file"})
+    for (const char* k : {"problem",
+                          "method",
+                          "eps2",
+                          "status",
+                          "message",
+                          "motion_time",
+                          "cost",
+                          "energy",
+                          "peak_torque",
+                          "rms_torque",
+                          "tau_dot_sq_integral",
+                          "peak_tau_dot",
+                          "torque_total_variation",
+                          "max_torque_violation",
+                          "max_velocity_violation",
+                          "iterations",
+                          "solve_time_s",
+                          "gap",
+                          "best_cost",
+                          "options",
+                          "settings",
+                          "eval_intervals",
+                          "key",
+                          "profile_file"})
       EXPECT_TRUE(r.contains(k)) << k << " missing in " << r.dump();
     EXPECT_EQ(r["eval_intervals"], 800);
     EXPECT_NE(r["options"].get<std::string>().find("samples=400"), std::string::npos);
@@ -267,7 +287,9 @@ TEST_F(HarnessTest, CrashingAndHangingWorkersAreRecordedAndTheSweepGoesOn) {
 
 TEST_F(HarnessTest, CompareFailsOnRegressionAndMissingCase) {
   const fs::path out = dir_ / "out";
-  ASSERT_EQ(runTebench("run '" + writeSweep("small", smallSweep()) + "' --output '" + out.string() + "' --no-figures").code, 0);
+  ASSERT_EQ(
+      runTebench("run '" + writeSweep("small", smallSweep()) + "' --output '" + out.string() + "' --no-figures").code,
+      0);
   const fs::path a = out / "small";
   Output o = runTebench("compare '" + a.string() + "' '" + a.string() + "'");
   EXPECT_EQ(o.code, 0) << o.text;
@@ -319,13 +341,37 @@ TEST_F(HarnessTest, ReducedSweepMatchesCommittedExpectations) {
 }
 
 TEST(HarnessGaps, GapIsRelativeToTheBestFeasibleCost) {
-  std::vector<json> recs = {
-      {{"problem", "p"}, {"method", "a"}, {"eps2", 0.0}, {"status", "solved"}, {"cost", 2.0}, {"max_torque_violation", 0.0}},
-      {{"problem", "p"}, {"method", "b"}, {"eps2", 0.0}, {"status", "solved"}, {"cost", 2.2}, {"max_torque_violation", 0.0}},
-      // Cheaper but infeasible: not the best.
-      {{"problem", "p"}, {"method", "c"}, {"eps2", 0.0}, {"status", "solved"}, {"cost", 1.0}, {"max_torque_violation", 0.5}},
-      {{"problem", "p"}, {"method", "d"}, {"eps2", 0.0}, {"status", "infeasible"}, {"cost", nullptr}, {"max_torque_violation", nullptr}},
-      {{"problem", "p"}, {"method", "a"}, {"eps2", 1.0}, {"status", "solved"}, {"cost", 5.0}, {"max_torque_violation", 0.0}}};
+  std::vector<json> recs = {{{"problem", "p"},
+                             {"method", "a"},
+                             {"eps2", 0.0},
+                             {"status", "solved"},
+                             {"cost", 2.0},
+                             {"max_torque_violation", 0.0}},
+                            {{"problem", "p"},
+                             {"method", "b"},
+                             {"eps2", 0.0},
+                             {"status", "solved"},
+                             {"cost", 2.2},
+                             {"max_torque_violation", 0.0}},
+                            // Cheaper but infeasible: not the best.
+                            {{"problem", "p"},
+                             {"method", "c"},
+                             {"eps2", 0.0},
+                             {"status", "solved"},
+                             {"cost", 1.0},
+                             {"max_torque_violation", 0.5}},
+                            {{"problem", "p"},
+                             {"method", "d"},
+                             {"eps2", 0.0},
+                             {"status", "infeasible"},
+                             {"cost", nullptr},
+                             {"max_torque_violation", nullptr}},
+                            {{"problem", "p"},
+                             {"method", "a"},
+                             {"eps2", 1.0},
+                             {"status", "solved"},
+                             {"cost", 5.0},
+                             {"max_torque_violation", 0.0}}};
   tebench::computeGaps(recs);
   EXPECT_DOUBLE_EQ(recs[0]["gap"].get<double>(), 0.0);
   EXPECT_NEAR(recs[1]["gap"].get<double>(), 0.1, 1e-12);
