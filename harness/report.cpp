@@ -773,7 +773,9 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
     }
     md << "- " << (pv["cpu"].is_string() ? pv["cpu"].get<std::string>() : "unknown CPU") << ", "
        << pv.value("cores", json(0)).dump() << " cores, " << pv.value("os", "") << "; "
-       << pv.value("workers", json(0)).dump() << " worker process(es)\n";
+       << pv.value("workers", json(0)).dump() << " worker process(es); " << pv.value("cases_run_this_time", json(0)).dump()
+       << " case(s) run in " << fmt(pv.value("elapsed_s", NAN), 3) << " s, " << pv.value("cases_reused", json(0)).dump()
+       << " reused from an earlier run\n";
     md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `"
        << pv.value("sweep_file", "") << "` (its content is in provenance.json)\n";
     if (pv.contains("skipped_methods") && !pv["skipped_methods"].empty()) {

@@ -473,6 +473,7 @@ class Runner {
     p["command_line"] = opt_.command_line;
     p["workers"] = jobs_;
     p["complete"] = complete;
+    p["elapsed_s"] = complete ? now() - start_ : 0.0;  // wall clock of this invocation's cases
     p["cases_planned"] = plan_.size();
     p["cases_run_this_time"] = done_;
     p["cases_reused"] = complete ? plan_.size() - done_ : 0;
