@@ -196,7 +196,7 @@ MethodInfo ipoptMethodInfo() {
   info.name = "ipopt";
   info.summary =
       "Convex path-coordinate transcription (b = s'^2 on a uniform grid in s, exact dt per "
-      "interval, torque bounds at interval ends) solved by Ipopt/MUMPS; sweeps warm-start";
+      "interval, torque at interval midpoints or ends) solved by Ipopt/MUMPS; sweeps warm-start";
   info.options = optionDocs(kDefaultIntervals, "number of intervals of the grid in s", true,
                             "in an eps2 sweep, start each solve from the previous optimum (primal "
                             "and dual, small initial barrier parameter)");
