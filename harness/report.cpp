@@ -542,6 +542,7 @@ double median(std::vector<double> v) {
 std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
   const Run run = loadRun(dir);
   const fs::path figdir = run.dir / "figures";
+  fs::remove_all(figdir);  // everything in it is made here: no stale figure survives
   fs::create_directories(figdir);
   Gnuplot gp(figdir);
   std::vector<std::string> notes;

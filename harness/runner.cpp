@@ -17,6 +17,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -130,6 +131,7 @@ class Runner {
     progress(true);
     writeAll();
     writeProvenance(true);
+    removeStaleProfiles();
     if (opt_.figures) {
       try {
         const std::string note = writeFiguresAndReport(dir_, out_);
@@ -437,6 +439,21 @@ class Runner {
          << ", remaining ~" << (done_ > 0 ? clock(rem) : std::string("?")) << "   ";
     if (final) out_ << "\n";
     out_.flush();
+  }
+
+  // Profiles of cases that are no longer in the sweep (or no longer have a profile) would feed the
+  // figures with stale data: remove them.
+  void removeStaleProfiles() {
+    std::set<std::string> keep;
+    for (const auto& c : plan_) {
+      auto it = records_.find(c.key);
+      if (it != records_.end() && it->second.contains("profile_file") && it->second["profile_file"].is_string())
+        keep.insert((fs::path(dir_) / it->second["profile_file"].get<std::string>()).filename().string());
+    }
+    for (const auto& sp : sw_.problems) keep.insert("mvc__" + fileSafe(sp.name) + ".json");
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::path(dir_) / "profiles", ec))
+      if (e.path().extension() == ".json" && !keep.count(e.path().filename().string())) fs::remove(e.path(), ec);
   }
 
   // For the figures: each problem's maximum-velocity curve and torque limits.
