@@ -4,7 +4,9 @@
 // over the repetitions: the growth exponent of the time in N (least squares over 100..800), the
 // 1 -> 2 thread speed-up per N (goal >= 1.7), and whether 1000 x 1000 with 2 threads takes
 // < 0.5 s (goal). Setup (problem loading) is outside the timed loop; the evaluator runs once
-// after it. The machine is shared: run it when the machine is quiet (check `uptime`).
+// after it. The machine is shared: run it when the machine is quiet (check `uptime`; a perfectly
+// parallel loop should scale ~2x), and with --benchmark_enable_random_interleaving=true so that a
+// burst of load does not fall on one configuration only.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

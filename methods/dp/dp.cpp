@@ -45,7 +45,7 @@ constexpr double kCapTouch = 0.98;
 constexpr int kMinBlock = 16;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
-constexpr int kMinRowsPerThread = 32;
+constexpr int kMinRowsPerThread = 64;
 
 // A thread waiting for the previous stage spins this many times before sleeping
 // (std::atomic::wait). A stage of a 100 x 100 grid takes ~10 us, less than a futex sleep and
