@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
@@ -47,8 +49,8 @@ constexpr int kMinBlock = 16;
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
 
-// A thread waiting for the previous stage spins this many times before sleeping
-// (std::atomic::wait). A stage of a 100 x 100 grid takes ~10 us, less than a futex sleep and
+// A thread waiting for the previous stage spins this many times before sleeping (condition
+// variable). A stage of a 100 x 100 grid takes ~10 us, less than a futex sleep and
 // wake-up, so short waits spin.
 constexpr int kWaitSpins = 4000;
 
@@ -361,9 +363,14 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   const int block = std::max(kMinBlock, (Nv + 8 * T - 1) / (8 * T));
   const int B = (Nv + block - 1) / block;
   const long long tickets = static_cast<long long>(Ns) * B;
-  std::atomic<long long> next_ticket{0}, blocks_done{0};
-  std::atomic<int> stages_done{0};
-  std::atomic<bool> stop{false};
+  // Each counter on its own cache line: the waiters' spinning on stages_done must not share a
+  // line with the tickets the other threads keep taking.
+  alignas(64) std::atomic<long long> next_ticket{0};
+  alignas(64) std::atomic<long long> blocks_done{0};
+  alignas(64) std::atomic<int> stages_done{0};
+  alignas(64) std::atomic<bool> stop{false};
+  std::mutex wake_mutex;
+  std::condition_variable wake;
   auto work = [&](int t) {
     WorkerStats& st = stats[static_cast<size_t>(t)];
     double* buf = &scratch[static_cast<size_t>(t) * uNv];
@@ -372,12 +379,16 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
       const long long ticket = next_ticket.fetch_add(1, std::memory_order_relaxed);
       if (ticket >= tickets) return;
       const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
-      // Wait for stage ordinal m - 1 (spin, then sleep).
-      for (int spin = 0;; ++spin) {
-        const int done = stages_done.load(std::memory_order_acquire);
-        if (done >= m) break;
+      // Wait for stage ordinal m - 1: spin, then sleep on the condition variable. (Not
+      // std::atomic::wait: libstdc++ 12's can lose a wake-up, GCC PR 104928; it hung here.)
+      for (int spin = 0; stages_done.load(std::memory_order_acquire) < m; ++spin) {
         if (stop.load(std::memory_order_acquire)) return;
-        if (spin >= kWaitSpins) stages_done.wait(done, std::memory_order_acquire);
+        if (spin >= kWaitSpins) {
+          std::unique_lock<std::mutex> lock(wake_mutex);
+          wake.wait(lock, [&] {
+            return stages_done.load(std::memory_order_acquire) >= m || stop.load(std::memory_order_acquire);
+          });
+        }
       }
       const int k = Ns - 1 - m;
       const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
@@ -386,7 +397,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
       if (blocks_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<long long>(m + 1) * B) {
         if (m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true, std::memory_order_release);
         stages_done.store(m + 1, std::memory_order_release);
-        stages_done.notify_all();
+        // Taking the mutex orders the store before any sleeper's predicate check: no lost wake-up.
+        { const std::lock_guard<std::mutex> lock(wake_mutex); }
+        wake.notify_all();
       }
     }
   };
