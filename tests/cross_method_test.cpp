@@ -105,7 +105,9 @@ TEST_P(CatalogueAgreement, MatchesReferenceWithinItsTolerance) {
     EXPECT_EQ(m.start_speed, 0.0);
     EXPECT_EQ(m.end_speed, 0.0);
     // The method's own claim agrees with what the evaluator measured.
-    if (std::isfinite(sols[k].cost)) EXPECT_NEAR(sols[k].cost, m.cost, ex.cost_rtol * m.cost);
+    if (std::isfinite(sols[k].cost)) {
+      EXPECT_NEAR(sols[k].cost, m.cost, ex.cost_rtol * m.cost);
+    }
     EXPECT_GE(sols[k].solve_time_s, 0.0);
   }
 }
@@ -113,8 +115,8 @@ TEST_P(CatalogueAgreement, MatchesReferenceWithinItsTolerance) {
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, CatalogueAgreement,
     ::testing::Combine(::testing::ValuesIn(kExpect), ::testing::Values("point-mass", "two-link-line")),
-    [](const auto& info) {
-      std::string n = std::get<0>(info.param).method + "_" + std::get<1>(info.param);
+    [](const auto& param_info) {
+      std::string n = std::get<0>(param_info.param).method + "_" + std::get<1>(param_info.param);
       std::replace(n.begin(), n.end(), '-', '_');
       return n;
     });
