@@ -7,7 +7,8 @@ foreach(src ${TEBENCH_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE tebench_harness GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TEBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              TEBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  # A hung test fails after 10 minutes instead of stalling CI (the slowest takes ~20 s).
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
 # Tests that run the command line need it built first.
