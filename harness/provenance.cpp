@@ -72,8 +72,10 @@ nlohmann::json collectProvenance() {
   const std::string commit = commandOutput("git -C '" + src + "' rev-parse HEAD");
   p["git_commit"] = commit.empty() ? nlohmann::json() : nlohmann::json(commit);
   if (!commit.empty()) {
-    // Dirty: tracked files changed (untracked files, e.g. new results, do not count).
-    const std::string st = commandOutput("git -C '" + src + "' status --porcelain --untracked-files=no");
+    // Dirty: tracked files changed outside results/ (untracked files do not count, and neither do
+    // the committed reference results that this very run may be rewriting).
+    const std::string st =
+        commandOutput("git -C '" + src + "' status --porcelain --untracked-files=no -- . ':(exclude)results'");
     p["git_dirty"] = !st.empty();
   } else {
     p["git_dirty"] = nullptr;
