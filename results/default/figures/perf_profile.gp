@@ -5,7 +5,7 @@ set grid lc rgb '#dddddd'
 set key box opaque
 set title 'performance profile of solve time (Dolan–Moré), 20 cases'
 set logscale x 2
-set xrange [1:528.386]
+set xrange [1:630.661]
 set yrange [0:1.05]
 set xlabel 'τ: solve time / fastest solve time of the case'
 set ylabel 'fraction of cases solved within τ'
