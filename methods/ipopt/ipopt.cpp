@@ -113,6 +113,29 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
   }
 }
 
+// Solves nlp for each eps2 in turn, warm-starting from the previous optimum when enabled. The
+// NLP's set-up time is charged to the first solve.
+template <class NlpT>
+std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, double setup_s, const Settings& st,
+                               const char* grid_key, const std::vector<double>& eps2) {
+  std::vector<Solution> out;
+  PrimalDual warm;
+  for (double e : eps2) {
+    Stopwatch w;
+    nlp.setEps2(e);
+    const IpoptRun run = ipopt_detail::runIpopt(nlp, st.ipopt, warm);
+    Solution sol;
+    fillCommon(method, nlp, run, e, sol);
+    sol.details.numbers[grid_key] = st.grid;
+    sol.details.numbers["warm_started"] = warm.empty() ? 0.0 : 1.0;
+    if (st.ipopt.warm_start && hasProfile(run.status)) warm = run.solution;
+    sol.solve_time_s = w.seconds() + setup_s;
+    setup_s = 0.0;
+    out.push_back(std::move(sol));
+  }
+  return out;
+}
+
 class IpoptPathMethod final : public Method {
  public:
   explicit IpoptPathMethod(Settings s) : s_(std::move(s)) {}
@@ -122,26 +145,10 @@ class IpoptPathMethod final : public Method {
   }
   std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2) override {
     for (double e : eps2) checkEps2(name(), e);
-    std::vector<Solution> out;
-    if (eps2.empty()) return out;
+    if (eps2.empty()) return {};
     Stopwatch setup;
     PathNlp nlp(problem, s_.grid, s_.torque_points);
-    double setup_s = setup.seconds();  // charged to the first solve
-    PrimalDual warm;
-    for (double e : eps2) {
-      Stopwatch w;
-      nlp.setEps2(e);
-      const IpoptRun run = ipopt_detail::runIpopt(nlp, s_.ipopt, warm);
-      Solution sol;
-      fillCommon(name(), nlp, run, e, sol);
-      sol.details.numbers["grid_intervals"] = s_.grid;
-      sol.details.numbers["warm_started"] = warm.empty() ? 0.0 : 1.0;
-      if (s_.ipopt.warm_start && hasProfile(run.status)) warm = run.solution;
-      sol.solve_time_s = w.seconds() + setup_s;
-      setup_s = 0.0;
-      out.push_back(std::move(sol));
-    }
-    return out;
+    return sweepNlp(name(), nlp, setup.seconds(), s_, "grid_intervals", eps2);
   }
 
  private:
@@ -164,25 +171,10 @@ class IpoptTimeMethod final : public Method {
                                      "ipopt-time: velocity limits are not transcribed (use ipopt)"));
       return out;
     }
-    if (eps2.empty()) return out;
+    if (eps2.empty()) return {};
     Stopwatch setup;
     TimeNlp nlp(problem, s_.grid);
-    double setup_s = setup.seconds();
-    PrimalDual warm;
-    for (double e : eps2) {
-      Stopwatch w;
-      nlp.setEps2(e);
-      const IpoptRun run = ipopt_detail::runIpopt(nlp, s_.ipopt, warm);
-      Solution sol;
-      fillCommon(name(), nlp, run, e, sol);
-      sol.details.numbers["grid_segments"] = s_.grid;
-      sol.details.numbers["warm_started"] = warm.empty() ? 0.0 : 1.0;
-      if (s_.ipopt.warm_start && hasProfile(run.status)) warm = run.solution;
-      sol.solve_time_s = w.seconds() + setup_s;
-      setup_s = 0.0;
-      out.push_back(std::move(sol));
-    }
-    return out;
+    return sweepNlp(name(), nlp, setup.seconds(), s_, "grid_segments", eps2);
   }
 
  private:
