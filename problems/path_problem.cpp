@@ -7,14 +7,9 @@
 
 namespace tebench {
 
-PathPoint::PathPoint(int n)
-    : q(VectorXd::Zero(n)), dq(VectorXd::Zero(n)), m(VectorXd::Zero(n)), c(VectorXd::Zero(n)),
-      g(VectorXd::Zero(n)), dm(VectorXd::Zero(n)), dc(VectorXd::Zero(n)), dg(VectorXd::Zero(n)) {}
+PathPoint::PathPoint(int n) : PathCoefficients(n), q(VectorXd::Zero(n)), dq(VectorXd::Zero(n)) {}
 
-PathWorkspace::PathWorkspace(int n)
-    : path(n), M(MatrixXd::Zero(n, n)), dM(MatrixXd::Zero(n, n)), h(VectorXd::Zero(n)),
-      dh(VectorXd::Zero(n)), hp(VectorXd::Zero(n)), hm(VectorXd::Zero(n)), tmp(VectorXd::Zero(n)),
-      dgq(VectorXd::Zero(n)) {}
+PathWorkspace::PathWorkspace(int n) : path(n) {}
 
 PathProblem::PathProblem(std::string name, std::unique_ptr<RobotModel> robot,
                          std::unique_ptr<Path> path, Limits limits, std::vector<double> default_eps2)
@@ -53,29 +48,8 @@ void PathProblem::evaluate(double s, PathPoint& out, PathWorkspace& ws) const {
   out.s = s;
   out.q = d.q;
   out.dq = d.dq;
-  robot_->inertia(d.q, ws.M);
-  robot_->velocityProduct(d.q, d.dq, ws.h);
-  robot_->gravity(d.q, out.g);
-  out.m.noalias() = ws.M * d.dq;
-  out.c.noalias() = ws.M * d.ddq;
-  out.c += ws.h;
-  // s-derivatives. With D = d/ds along the path and dM = (dM/dq) q':
-  //   m' = dM q' + M q''
-  //   c' = dM q'' + M q''' + (dh/dq) q' + 2 B(q', q'')
-  //   g' = (dg/dq) q'
-  // where h(q, v) is quadratic in v, so its velocity derivative along w is the polarisation
-  //   2 B(v, w) = (h(q, v + w) - h(q, v - w)) / 2, exact (no finite difference).
-  robot_->derivativesAlong(d.q, d.dq, d.dq, ws.dM, ws.dh, out.dg);
-  out.dm.noalias() = ws.dM * d.dq;
-  out.dm.noalias() += ws.M * d.ddq;
-  out.dc.noalias() = ws.dM * d.ddq;
-  out.dc.noalias() += ws.M * d.dddq;
-  out.dc += ws.dh;
-  ws.tmp = d.dq + d.ddq;
-  robot_->velocityProduct(d.q, ws.tmp, ws.hp);
-  ws.tmp = d.dq - d.ddq;
-  robot_->velocityProduct(d.q, ws.tmp, ws.hm);
-  out.dc += 0.5 * (ws.hp - ws.hm);
+  if (!ws.robot) ws.robot = robot_->makeWorkspace();
+  robot_->pathCoefficients(d, out, *ws.robot);
 }
 
 PathPoint PathProblem::evaluate(double s) const {

@@ -22,20 +22,19 @@ struct Limits {
   VectorXd velocity_max;  // |q'_i s'| <= velocity_max_i; empty when there is no velocity limit
 };
 
-// The reduction at one value of s.
-struct PathPoint {
+// The reduction at one value of s: q(s), q'(s) and the coefficients m, c, g of
+// tau = m s'' + c s'^2 + g with their s-derivatives (PathCoefficients).
+struct PathPoint : PathCoefficients {
   double s = 0.0;
-  VectorXd q, dq;      // q(s), q'(s)
-  VectorXd m, c, g;    // coefficients of s'', s'^2 and 1 in tau
-  VectorXd dm, dc, dg; // their derivatives with respect to s
+  VectorXd q, dq;  // q(s), q'(s)
   explicit PathPoint(int n = 0);
 };
 
-// Scratch space for PathProblem::evaluate; one per thread.
+// Scratch space for PathProblem::evaluate; one per thread. The robot model's own scratch is made
+// on the first evaluate (one allocation), so a workspace can be declared by size alone.
 struct PathWorkspace {
   PathDerivatives path;
-  MatrixXd M, dM;
-  VectorXd h, dh, hp, hm, tmp, dgq;
+  std::unique_ptr<RobotWorkspace> robot;
   explicit PathWorkspace(int n = 0);
 };
 

@@ -1,0 +1,46 @@
+// Forward kinematics of a robot's tool frame, the interface Cartesian paths are built on.
+//
+// A Cartesian path x(s) (tool point, and for 6 joints its orientation) becomes a joint path by
+// inverse kinematics, and its derivatives by the differentiated kinematics:
+//   x'   = J q'
+//   x''  = J q''  + x''(q, q', 0, 0)          (the drift: x'' with q'' = 0)
+//   x''' = J q''' + x'''(q, q', q'', 0)
+// so one Jacobian and the jet of the forward kinematics along a joint path (toolJet) give q', q''
+// and q''' from x', x'', x''' by linear solves, with no finite differences.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "problems/paths.h"
+
+namespace tebench {
+
+// The tool frame along a joint path at one s: its position p and the derivatives of p with
+// respect to s, its rotation R, and the angular rate w (R' = [w]x R, w in the base frame) with
+// its derivatives.
+struct ToolJet {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), dp = Eigen::Vector3d::Zero(), ddp = Eigen::Vector3d::Zero(),
+                  dddp = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), dw = Eigen::Vector3d::Zero(), ddw = Eigen::Vector3d::Zero();
+};
+
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+class Kinematics {
+ public:
+  virtual ~Kinematics() = default;
+  virtual int dof() const = 0;
+  // Number of task coordinates the tool can control: 2 for a planar arm (x, y), 3 for a spatial
+  // position, 6 for position and orientation. Cartesian paths constrain this many.
+  virtual int taskDimension() const = 0;
+  // Tool position and orientation in the base frame at q (planar arms: z = 0, rotation about z).
+  virtual void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const = 0;
+  // Geometric Jacobian at q: rows 0..2 the tool point's linear velocity, rows 3..5 the angular
+  // velocity, both in the base frame, per unit joint rate. J is sized 6 x dof().
+  virtual void jacobian(const VectorXd& q, Jacobian& J) const = 0;
+  // The tool frame's jet along the joint path d = (q, q', q'', q''').
+  virtual void toolJet(const PathDerivatives& d, ToolJet& out) const = 0;
+};
+
+}  // namespace tebench
