@@ -1,5 +1,6 @@
 #include "problems/problem_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,8 @@
 #include "problems/paths.h"
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
+#include "problems/serial_chain.h"
+#include "problems/urdf_chain.h"
 
 namespace tebench {
 namespace {
@@ -93,6 +96,124 @@ class Reader {
   std::set<std::string> used_;
 };
 
+// A symmetric inertia tensor from [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Ixz, Iyz], positive semidefinite.
+Eigen::Matrix3d readInertia(Reader& r, const std::string& key) {
+  const VectorXd v = r.vec(key, -1);
+  if (v.size() != 3 && v.size() != 6)
+    r.fail(r.path(key), json(std::vector<double>(v.data(), v.data() + v.size())),
+           "expected [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]");
+  Eigen::Matrix3d I = v.head<3>().asDiagonal();
+  if (v.size() == 6) {
+    I(0, 1) = I(1, 0) = v[3];
+    I(0, 2) = I(2, 0) = v[4];
+    I(1, 2) = I(2, 1) = v[5];
+  }
+  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().minCoeff();
+  if (lmin < -1e-12 * std::max(1.0, I.norm()))
+    r.fail(r.path(key), json(std::vector<double>(v.data(), v.data() + v.size())),
+           "inertia tensor about the centre of mass is not positive semidefinite (smallest eigenvalue " +
+               std::to_string(lmin) + ")");
+  return I;
+}
+
+Eigen::Vector3d vec3(Reader& r, const std::string& key) {
+  const VectorXd v = r.vec(key, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+// Roll-pitch-yaw (about fixed x, then y, then z), as in URDF.
+Eigen::Matrix3d rpyMatrix(const Eigen::Vector3d& rpy) {
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  return (AngleAxisd(rpy[2], Vector3d::UnitZ()) * AngleAxisd(rpy[1], Vector3d::UnitY()) *
+          AngleAxisd(rpy[0], Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// Reflected motor inertia G^2 Jm from the optional "gear_ratio" and "rotor_inertia" of one link.
+double readMotor(Reader& r) {
+  if (!r.has("gear_ratio") && !r.has("rotor_inertia")) return 0.0;
+  if (!r.has("gear_ratio")) r.fail(r.path("gear_ratio"), json(), "missing (rotor_inertia is given)");
+  if (!r.has("rotor_inertia")) r.fail(r.path("rotor_inertia"), json(), "missing (gear_ratio is given)");
+  const double G = r.num("gear_ratio");
+  if (G == 0.0) r.fail(r.path("gear_ratio"), G, "must not be zero");
+  return G * G * r.num("rotor_inertia", false, true);
+}
+
+// serial_dh and urdf robots (docs/problem-format.md).
+std::unique_ptr<RobotModel> readSerialChain(Reader& robot, const std::string& type) {
+  SerialChainSpec spec;
+  if (type == "serial_dh") {
+    const std::string conv = robot.str("convention", "standard");
+    if (conv != "standard" && conv != "modified")
+      robot.fail(robot.path("convention"), conv, "expected \"standard\" or \"modified\"");
+    const json& links = robot.get("links");
+    if (!links.is_array() || links.empty())
+      robot.fail(robot.path("links"), links, "expected a non-empty array of DH rows");
+    std::vector<DHRow> rows;
+    for (size_t k = 0; k < links.size(); ++k) {
+      Reader l(links[k], robot.source(), robot.path("links") + "[" + std::to_string(k) + "]");
+      DHRow row;
+      row.name = l.str("name", "");
+      row.a = l.num("a");
+      row.alpha = l.num("alpha");
+      row.d = l.num("d", 0.0, false, false);
+      row.theta = l.num("theta", 0.0, false, false);
+      const std::string joint = l.str("joint", "revolute");
+      if (joint != "revolute" && joint != "prismatic")
+        l.fail(l.path("joint"), joint, "expected \"revolute\" or \"prismatic\"");
+      row.prismatic = joint == "prismatic";
+      row.mass = l.num("mass", false, true);
+      row.com = vec3(l, "com");
+      row.inertia = readInertia(l, "inertia");
+      row.motor_inertia = readMotor(l);
+      l.finish();
+      rows.push_back(row);
+    }
+    const Eigen::Vector3d g = robot.has("gravity") ? vec3(robot, "gravity") : Eigen::Vector3d(0.0, 0.0, -9.81);
+    Eigen::Matrix3d tool_R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d tool_p = Eigen::Vector3d::Zero();
+    if (robot.has("tool")) {
+      Reader t(robot.get("tool"), robot.source(), robot.path("tool"));
+      if (t.has("position")) tool_p = vec3(t, "position");
+      if (t.has("rpy")) tool_R = rpyMatrix(vec3(t, "rpy"));
+      t.finish();
+    }
+    spec = chainFromDH(rows, conv == "modified", g, tool_R, tool_p);
+  } else {
+    namespace fs = std::filesystem;
+    const std::string file = robot.str("file");
+    fs::path full(file);
+    if (full.is_relative()) full = fs::path(robot.source()).parent_path() / full;
+    const std::string base = robot.str("base"), tip = robot.str("tip");
+    try {
+      spec = chainFromUrdf(full.string(), base, tip);
+    } catch (const std::invalid_argument& e) {
+      robot.fail(robot.path("file"), file, e.what());
+    }
+    if (robot.has("gravity")) spec.gravity = vec3(robot, "gravity");
+    if (robot.has("reflected_motor_inertia")) {
+      const VectorXd r = robot.vec("reflected_motor_inertia", static_cast<Eigen::Index>(spec.joints.size()));
+      for (Eigen::Index i = 0; i < r.size(); ++i) {
+        if (!(r[i] >= 0.0))
+          robot.fail(robot.path("reflected_motor_inertia") + "[" + std::to_string(i) + "]", r[i], "must be non-negative");
+        spec.joints[static_cast<size_t>(i)].motor_inertia = r[i];
+      }
+    }
+  }
+  if (robot.has("task_dimension")) {
+    const double td = robot.num("task_dimension");
+    if (td != 2 && td != 3 && td != 6) robot.fail(robot.path("task_dimension"), td, "expected 2, 3 or 6");
+    spec.task_dimension = static_cast<int>(td);
+  }
+  robot.finish();
+  try {
+    return std::make_unique<SerialChain>(std::move(spec), type);
+  } catch (const std::invalid_argument& e) {
+    robot.fail(robot.path(type == "urdf" ? "file" : "links"), json(), e.what());
+  }
+}
+
 std::unique_ptr<RobotModel> readRobot(Reader& robot, Planar2RParams* p2_out) {
   const std::string type = robot.str("type");
   if (type == "planar2r") {
@@ -114,7 +235,8 @@ std::unique_ptr<RobotModel> readRobot(Reader& robot, Planar2RParams* p2_out) {
     robot.finish();
     return std::make_unique<PointMass>(mass, f);
   }
-  robot.fail(robot.path("type"), type, "unknown robot type (known: planar2r, point_mass)");
+  if (type == "serial_dh" || type == "urdf") return readSerialChain(robot, type);
+  robot.fail(robot.path("type"), type, "unknown robot type (known: planar2r, point_mass, serial_dh, urdf)");
 }
 
 std::unique_ptr<Path> readPath(Reader& path, int n, const RobotModel& robot, const Planar2RParams& p2) {

@@ -16,3 +16,11 @@ foreach(src ${TEBENCH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_dependencies(${name} tebench)
 endforeach()
+
+# serial_chain_test checks the recursive dynamics against KDL, an independent implementation
+# (test-only dependency; Debian's orocos_kdl config defines variables, no imported target).
+if(TARGET serial_chain_test)
+  find_package(orocos_kdl REQUIRED CONFIG)
+  target_include_directories(serial_chain_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(serial_chain_test PRIVATE ${orocos_kdl_LIBRARIES})
+endif()

@@ -1,0 +1,591 @@
+#include "problems/serial_chain.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace tebench {
+namespace {
+
+// Truncated Taylor series x(t) = sum_k c[k] t^k, k <= N. N = 1 is a dual number (value and first
+// derivative); N = 3 carries the third derivative for the tool jet. Products are truncated
+// convolutions; sin and cos follow the recurrences of s = sin x, c = cos x (s' = c x', c' = -s x'):
+//   k s_k = sum_{j=1..k} j x_j c_{k-j},   k c_k = -sum_{j=1..k} j x_j s_{k-j}.
+template <int N>
+struct Taylor {
+  std::array<double, N + 1> c{};
+  Taylor() = default;
+  Taylor(double v) { c[0] = v; }  // NOLINT: constants lift implicitly, as in any AD type
+};
+template <int N>
+Taylor<N> operator+(const Taylor<N>& a, const Taylor<N>& b) {
+  Taylor<N> r;
+  for (int k = 0; k <= N; ++k) r.c[k] = a.c[k] + b.c[k];
+  return r;
+}
+template <int N>
+Taylor<N> operator-(const Taylor<N>& a, const Taylor<N>& b) {
+  Taylor<N> r;
+  for (int k = 0; k <= N; ++k) r.c[k] = a.c[k] - b.c[k];
+  return r;
+}
+template <int N>
+Taylor<N> operator-(const Taylor<N>& a) {
+  Taylor<N> r;
+  for (int k = 0; k <= N; ++k) r.c[k] = -a.c[k];
+  return r;
+}
+template <int N>
+Taylor<N> operator*(const Taylor<N>& a, const Taylor<N>& b) {
+  Taylor<N> r;
+  for (int k = 0; k <= N; ++k)
+    for (int j = 0; j <= k; ++j) r.c[k] += a.c[j] * b.c[k - j];
+  return r;
+}
+template <int N>
+Taylor<N> operator*(double a, const Taylor<N>& b) {
+  Taylor<N> r;
+  for (int k = 0; k <= N; ++k) r.c[k] = a * b.c[k];
+  return r;
+}
+template <int N>
+Taylor<N> operator*(const Taylor<N>& a, double b) {
+  return b * a;
+}
+template <int N>
+void sincos(const Taylor<N>& x, Taylor<N>& s, Taylor<N>& c) {
+  s.c[0] = std::sin(x.c[0]);
+  c.c[0] = std::cos(x.c[0]);
+  for (int k = 1; k <= N; ++k) {
+    double sk = 0.0, ck = 0.0;
+    for (int j = 1; j <= k; ++j) {
+      sk += j * x.c[j] * c.c[k - j];
+      ck -= j * x.c[j] * s.c[k - j];
+    }
+    s.c[k] = sk / k;
+    c.c[k] = ck / k;
+  }
+}
+inline void sincos(double x, double& s, double& c) {
+  s = std::sin(x);
+  c = std::cos(x);
+}
+
+using Dual = Taylor<1>;
+using Jet3 = Taylor<3>;
+
+// 3-vectors and 3x3 matrices over any of these scalars.
+template <class T>
+struct V3 {
+  T x = 0.0, y = 0.0, z = 0.0;
+};
+template <class T>
+V3<T> lift(const Eigen::Vector3d& v) {
+  return {T(v.x()), T(v.y()), T(v.z())};
+}
+template <class T>
+V3<T> operator+(const V3<T>& a, const V3<T>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+V3<T> operator-(const V3<T>& a, const V3<T>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class T>
+V3<T> operator*(const T& s, const V3<T>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+V3<T> scale(double s, const V3<T>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+V3<T> cross(const V3<T>& a, const V3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T>
+V3<T> cross(const Eigen::Vector3d& a, const V3<T>& b) {
+  return {a.y() * b.z - a.z() * b.y, a.z() * b.x - a.x() * b.z, a.x() * b.y - a.y() * b.x};
+}
+template <class T>
+T dot(const Eigen::Vector3d& a, const V3<T>& b) {
+  return a.x() * b.x + a.y() * b.y + a.z() * b.z;
+}
+template <class T>
+V3<T> mul(const Eigen::Matrix3d& A, const V3<T>& v) {
+  return {A(0, 0) * v.x + A(0, 1) * v.y + A(0, 2) * v.z, A(1, 0) * v.x + A(1, 1) * v.y + A(1, 2) * v.z,
+          A(2, 0) * v.x + A(2, 1) * v.y + A(2, 2) * v.z};
+}
+template <class T>
+V3<T> mulT(const Eigen::Matrix3d& A, const V3<T>& v) {
+  return {A(0, 0) * v.x + A(1, 0) * v.y + A(2, 0) * v.z, A(0, 1) * v.x + A(1, 1) * v.y + A(2, 1) * v.z,
+          A(0, 2) * v.x + A(1, 2) * v.y + A(2, 2) * v.z};
+}
+
+// Rotation by angle (sin s, cos c) about the unit axis a, applied to v (Rodrigues):
+//   R v = c v + s (a x v) + (1 - c)(a . v) a;  R^T v is the same with s -> -s.
+template <class T>
+V3<T> rodrigues(const Eigen::Vector3d& a, const T& s, const T& c, const V3<T>& v) {
+  const T k = (T(1.0) - c) * dot(a, v);
+  const V3<T> axv = cross(a, v);
+  return {c * v.x + s * axv.x + k * a.x(), c * v.y + s * axv.y + k * a.y(), c * v.z + s * axv.z + k * a.z()};
+}
+
+// Per-body state of one RNEA pass.
+template <class T>
+struct BodyState {
+  T s = 0.0, c = 1.0;       // sin, cos of a revolute joint's angle
+  V3<T> r;                  // origin of J_i in J_{i-1}
+  V3<T> w, dw, a;           // angular velocity, angular acceleration, linear acceleration of J_i's origin (J_i)
+  V3<T> f, n;               // force and moment body i receives from body i-1, about J_i's origin (J_i)
+};
+
+// Maps a J_i vector into J_{i-1}, and back.
+template <class T>
+V3<T> toParent(const SerialJoint& j, const BodyState<T>& b, const V3<T>& v) {
+  if (j.type == SerialJoint::Type::kRevolute) return mul(j.pre_R, rodrigues(j.axis, b.s, b.c, v));
+  return mul(j.pre_R, v);
+}
+template <class T>
+V3<T> toChild(const SerialJoint& j, const BodyState<T>& b, const V3<T>& v) {
+  const V3<T> u = mulT(j.pre_R, v);
+  if (j.type == SerialJoint::Type::kRevolute) return rodrigues(j.axis, -b.s, b.c, u);
+  return u;
+}
+
+// tau = ID(q, v, a). q, v, a, tau are arrays of n scalars; body holds n states.
+template <class T>
+void rnea(const SerialChainSpec& spec, const T* q, const T* v, const T* a, bool with_gravity, T* tau,
+          BodyState<T>* body) {
+  const int n = static_cast<int>(spec.joints.size());
+  V3<T> w0, dw0, a0;
+  if (with_gravity) a0 = lift<T>(-spec.gravity);
+  for (int i = 0; i < n; ++i) {
+    const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
+    BodyState<T>& b = body[i];
+    const V3<T>& wp = i ? body[i - 1].w : w0;
+    const V3<T>& dwp = i ? body[i - 1].dw : dw0;
+    const V3<T>& ap = i ? body[i - 1].a : a0;
+    const V3<T> ax = lift<T>(j.axis);
+    if (j.type == SerialJoint::Type::kRevolute) {
+      sincos(q[i], b.s, b.c);
+      b.r = lift<T>(j.pre_p);
+    } else {
+      b.r = lift<T>(j.pre_p) + q[i] * mul(j.pre_R, ax);
+    }
+    const V3<T> a_origin = ap + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
+    const V3<T> wpc = toChild(j, b, wp);
+    if (j.type == SerialJoint::Type::kRevolute) {
+      b.w = wpc + v[i] * ax;
+      b.dw = toChild(j, b, dwp) + a[i] * ax + cross(wpc, v[i] * ax);
+      b.a = toChild(j, b, a_origin);
+    } else {
+      b.w = wpc;
+      b.dw = toChild(j, b, dwp);
+      b.a = toChild(j, b, a_origin) + a[i] * ax + cross(b.w, scale(2.0, v[i] * ax));
+    }
+    const V3<T> com = lift<T>(j.com);
+    const V3<T> acom = b.a + cross(b.dw, com) + cross(b.w, cross(b.w, com));
+    b.f = scale(j.mass, acom);
+    b.n = mul(j.inertia, b.dw) + cross(b.w, mul(j.inertia, b.w)) + cross(com, b.f);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
+    BodyState<T>& b = body[i];
+    if (i + 1 < n) {
+      const SerialJoint& jc = spec.joints[static_cast<size_t>(i + 1)];
+      const BodyState<T>& bc = body[i + 1];
+      const V3<T> fc = toParent(jc, bc, bc.f);
+      b.f = b.f + fc;
+      b.n = b.n + toParent(jc, bc, bc.n) + cross(bc.r, fc);
+    }
+    tau[i] = dot(j.axis, j.type == SerialJoint::Type::kRevolute ? b.n : b.f) + j.motor_inertia * a[i];
+  }
+}
+
+template <class T>
+struct Scratch {
+  std::vector<T> q, v, a, tau;
+  std::vector<BodyState<T>> body;
+  explicit Scratch(int n = 0) { resize(n); }
+  void resize(int n) {
+    const size_t m = static_cast<size_t>(n);
+    if (q.size() == m) return;
+    q.assign(m, T(0.0));
+    v.assign(m, T(0.0));
+    a.assign(m, T(0.0));
+    tau.assign(m, T(0.0));
+    body.assign(m, BodyState<T>());
+  }
+  void run(const SerialChainSpec& spec, bool with_gravity) {
+    rnea(spec, q.data(), v.data(), a.data(), with_gravity, tau.data(), body.data());
+  }
+};
+
+// Scratch of the matrix route (const members have no workspace argument): one per thread.
+template <class T>
+Scratch<T>& threadScratch(int n) {
+  thread_local Scratch<T> s;
+  s.resize(n);
+  return s;
+}
+
+// Dual number x + dx e.
+Dual dual(double x, double dx) {
+  Dual r;
+  r.c[0] = x;
+  r.c[1] = dx;
+  return r;
+}
+
+struct SerialChainWorkspace final : RobotWorkspace {
+  Scratch<Dual> g, m, c;
+  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n) {}
+};
+
+template <class T>
+struct M3 {
+  std::array<T, 9> e{};  // row-major
+  T& operator()(int r, int c) { return e[static_cast<size_t>(3 * r + c)]; }
+  const T& operator()(int r, int c) const { return e[static_cast<size_t>(3 * r + c)]; }
+};
+template <class T>
+M3<T> mul(const M3<T>& A, const Eigen::Matrix3d& B) {
+  M3<T> R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = B(0, c) * A(r, 0) + B(1, c) * A(r, 1) + B(2, c) * A(r, 2);
+  return R;
+}
+template <class T>
+M3<T> mul(const M3<T>& A, const M3<T>& B) {
+  M3<T> R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = A(r, 0) * B(0, c) + A(r, 1) * B(1, c) + A(r, 2) * B(2, c);
+  return R;
+}
+template <class T>
+V3<T> mul(const M3<T>& A, const V3<T>& v) {
+  return {A(0, 0) * v.x + A(0, 1) * v.y + A(0, 2) * v.z, A(1, 0) * v.x + A(1, 1) * v.y + A(1, 2) * v.z,
+          A(2, 0) * v.x + A(2, 1) * v.y + A(2, 2) * v.z};
+}
+template <class T>
+V3<T> mul(const M3<T>& A, const Eigen::Vector3d& v) {
+  return mul(A, lift<T>(v));
+}
+
+// Rotation matrix by (s, c) about the unit axis a: c I + s [a]x + (1 - c) a a^T.
+template <class T>
+M3<T> rotation(const Eigen::Vector3d& a, const T& s, const T& c) {
+  M3<T> R;
+  const T k = T(1.0) - c;
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) R(r, col) = (a[r] * a[col]) * k;
+  for (int d = 0; d < 3; ++d) R(d, d) = R(d, d) + c;
+  R(0, 1) = R(0, 1) - a.z() * s;
+  R(1, 0) = R(1, 0) + a.z() * s;
+  R(0, 2) = R(0, 2) + a.y() * s;
+  R(2, 0) = R(2, 0) - a.y() * s;
+  R(1, 2) = R(1, 2) - a.x() * s;
+  R(2, 1) = R(2, 1) + a.x() * s;
+  return R;
+}
+
+// Pose of J_i in the base frame for every i (and the tool), with scalar T.
+template <class T>
+void forwardKinematics(const SerialChainSpec& spec, const T* q, std::vector<M3<T>>* Rs, std::vector<V3<T>>* ps,
+                       M3<T>& R_tool, V3<T>& p_tool) {
+  M3<T> R;
+  for (int d = 0; d < 3; ++d) R(d, d) = T(1.0);
+  V3<T> p;
+  for (size_t i = 0; i < spec.joints.size(); ++i) {
+    const SerialJoint& j = spec.joints[i];
+    p = p + mul(R, j.pre_p);
+    R = mul(R, j.pre_R);
+    if (j.type == SerialJoint::Type::kRevolute) {
+      T s, c;
+      sincos(q[i], s, c);
+      R = mul(R, rotation(j.axis, s, c));
+    } else {
+      p = p + q[i] * mul(R, j.axis);
+    }
+    if (Rs) (*Rs)[i] = R;
+    if (ps) (*ps)[i] = p;
+  }
+  p_tool = p + mul(R, spec.tool_p);
+  R_tool = mul(R, spec.tool_R);
+}
+
+void checkSpec(const SerialChainSpec& spec) {
+  if (spec.joints.empty()) throw std::invalid_argument("a serial chain needs at least one joint");
+  for (size_t i = 0; i < spec.joints.size(); ++i) {
+    const SerialJoint& j = spec.joints[i];
+    const std::string who = "joint " + std::to_string(i + 1) + (j.name.empty() ? "" : " (" + j.name + ")");
+    if (!(std::abs(j.axis.norm() - 1.0) < 1e-9)) throw std::invalid_argument(who + ": axis is not a unit vector");
+    if (!((j.pre_R.transpose() * j.pre_R - Eigen::Matrix3d::Identity()).norm() < 1e-9 && j.pre_R.determinant() > 0))
+      throw std::invalid_argument(who + ": fixed transform is not a rotation");
+    if (!(j.mass >= 0.0)) throw std::invalid_argument(who + ": mass " + std::to_string(j.mass) + " is negative");
+    if (!(j.motor_inertia >= 0.0)) throw std::invalid_argument(who + ": motor inertia is negative");
+    const double scale = std::max(1.0, j.inertia.norm());
+    if (!((j.inertia - j.inertia.transpose()).norm() <= 1e-12 * scale))
+      throw std::invalid_argument(who + ": inertia tensor is not symmetric");
+    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(j.inertia).eigenvalues().minCoeff();
+    if (lmin < -1e-12 * scale)
+      throw std::invalid_argument(who + ": inertia tensor is not positive semidefinite (smallest eigenvalue " +
+                                  std::to_string(lmin) + ")");
+  }
+}
+
+}  // namespace
+
+SerialChainSpec chainFromDH(const std::vector<DHRow>& rows, bool modified, const Eigen::Vector3d& gravity,
+                            const Eigen::Matrix3d& tool_R, const Eigen::Vector3d& tool_p) {
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  SerialChainSpec spec;
+  spec.gravity = gravity;
+  // Fixed transform (R, p) of a DH product with theta and d set to their offsets.
+  auto rotX = [](double t) { return Eigen::Matrix3d(AngleAxisd(t, Vector3d::UnitX())); };
+  auto rotZ = [](double t) { return Eigen::Matrix3d(AngleAxisd(t, Vector3d::UnitZ())); };
+  Eigen::Matrix3d carry_R = Eigen::Matrix3d::Identity();  // standard DH: previous row's trailing part
+  Vector3d carry_p = Vector3d::Zero();
+  for (const DHRow& r : rows) {
+    SerialJoint j;
+    j.type = r.prismatic ? SerialJoint::Type::kPrismatic : SerialJoint::Type::kRevolute;
+    j.name = r.name;
+    j.axis = Vector3d::UnitZ();
+    j.mass = r.mass;
+    j.motor_inertia = r.motor_inertia;
+    // The joint moves about (along) z first: Rz(q) and Tz(q) commute with Rz(theta0) Tz(d0).
+    const Eigen::Matrix3d Rz = rotZ(r.theta);
+    const Vector3d pz(0.0, 0.0, r.d);
+    if (!modified) {
+      // T_i = motion * Rz(theta0) Tz(d0) Tx(a) Rx(alpha): the trailing part carries to the next joint
+      // and maps the link's DH frame into J_i.
+      j.pre_R = carry_R;
+      j.pre_p = carry_p;
+      const Eigen::Matrix3d post_R = Rz * rotX(r.alpha);
+      const Vector3d post_p = pz + Rz * Vector3d(r.a, 0.0, 0.0);
+      j.com = post_R * r.com + post_p;
+      j.inertia = post_R * r.inertia * post_R.transpose();
+      carry_R = post_R;
+      carry_p = post_p;
+    } else {
+      // T_i = Rx(alpha) Tx(a) Rz(theta0) Tz(d0) * motion: the link's DH frame is J_i.
+      j.pre_R = rotX(r.alpha) * Rz;
+      j.pre_p = Vector3d(r.a, 0.0, 0.0) + rotX(r.alpha) * pz;
+      j.com = r.com;
+      j.inertia = r.inertia;
+    }
+    spec.joints.push_back(j);
+  }
+  if (!modified) {
+    spec.tool_R = carry_R * tool_R;
+    spec.tool_p = carry_p + carry_R * tool_p;
+  } else {
+    spec.tool_R = tool_R;
+    spec.tool_p = tool_p;
+  }
+  return spec;
+}
+
+SerialChain::SerialChain(SerialChainSpec spec, std::string type_name)
+    : spec_(std::move(spec)), type_name_(std::move(type_name)), n_(static_cast<int>(spec_.joints.size())) {
+  checkSpec(spec_);
+  if (spec_.task_dimension != 0 && spec_.task_dimension != 2 && spec_.task_dimension != 3 &&
+      spec_.task_dimension != 6)
+    throw std::invalid_argument("task dimension must be 2, 3 or 6");
+  // M(q) = sum of body contributions is positive semidefinite for any inertial data; it is
+  // positive definite unless some joint moves no mass (a massless chain end, a joint whose axis
+  // passes through a point mass). Checked at q = 0 (a singular M there is singular on a set of q).
+  MatrixXd M(n_, n_);
+  inertia(VectorXd::Zero(n_), M);
+  Eigen::LLT<MatrixXd> llt(M);
+  if (llt.info() != Eigen::Success || M.diagonal().minCoeff() <= 1e-12 * std::max(1.0, M.diagonal().maxCoeff()))
+    throw std::invalid_argument("the joint-space inertia matrix is singular at q = 0 (a joint moves no inertia)");
+}
+
+void SerialChain::inverseDynamics(const VectorXd& q, const VectorXd& v, const VectorXd& a, VectorXd& tau) const {
+  auto& s = threadScratch<double>(n_);
+  for (int i = 0; i < n_; ++i) {
+    s.q[static_cast<size_t>(i)] = q[i];
+    s.v[static_cast<size_t>(i)] = v[i];
+    s.a[static_cast<size_t>(i)] = a[i];
+  }
+  s.run(spec_, true);
+  for (int i = 0; i < n_; ++i) tau[i] = s.tau[static_cast<size_t>(i)];
+}
+
+void SerialChain::inertia(const VectorXd& q, MatrixXd& M) const {
+  auto& s = threadScratch<double>(n_);
+  for (int i = 0; i < n_; ++i) {
+    s.q[static_cast<size_t>(i)] = q[i];
+    s.v[static_cast<size_t>(i)] = 0.0;
+  }
+  for (int col = 0; col < n_; ++col) {
+    for (int i = 0; i < n_; ++i) s.a[static_cast<size_t>(i)] = i == col ? 1.0 : 0.0;
+    s.run(spec_, false);
+    for (int i = 0; i < n_; ++i) M(i, col) = s.tau[static_cast<size_t>(i)];
+  }
+  // The RNEA gives M(i, j) and M(j, i) by different sums; make the rounding symmetric.
+  for (int i = 0; i < n_; ++i)
+    for (int j = i + 1; j < n_; ++j) M(i, j) = M(j, i) = 0.5 * (M(i, j) + M(j, i));
+}
+
+void SerialChain::velocityProduct(const VectorXd& q, const VectorXd& v, VectorXd& h) const {
+  auto& s = threadScratch<double>(n_);
+  for (int i = 0; i < n_; ++i) {
+    s.q[static_cast<size_t>(i)] = q[i];
+    s.v[static_cast<size_t>(i)] = v[i];
+    s.a[static_cast<size_t>(i)] = 0.0;
+  }
+  s.run(spec_, false);
+  for (int i = 0; i < n_; ++i) h[i] = s.tau[static_cast<size_t>(i)];
+}
+
+void SerialChain::gravity(const VectorXd& q, VectorXd& g) const {
+  auto& s = threadScratch<double>(n_);
+  for (int i = 0; i < n_; ++i) {
+    s.q[static_cast<size_t>(i)] = q[i];
+    s.v[static_cast<size_t>(i)] = 0.0;
+    s.a[static_cast<size_t>(i)] = 0.0;
+  }
+  s.run(spec_, true);
+  for (int i = 0; i < n_; ++i) g[i] = s.tau[static_cast<size_t>(i)];
+}
+
+void SerialChain::derivativesAlong(const VectorXd& q, const VectorXd& v, const VectorXd& dq, MatrixXd& dM,
+                                   VectorXd& dh, VectorXd& dg) const {
+  // Without gravity the RNEA is M a + h, so its dual part along q + dq e is dM a + dh.
+  auto& s = threadScratch<Dual>(n_);
+  for (int i = 0; i < n_; ++i) {
+    s.q[static_cast<size_t>(i)] = dual(q[i], dq[i]);
+    s.v[static_cast<size_t>(i)] = 0.0;
+  }
+  for (int col = 0; col < n_; ++col) {
+    for (int i = 0; i < n_; ++i) s.a[static_cast<size_t>(i)] = i == col ? 1.0 : 0.0;
+    s.run(spec_, false);
+    for (int i = 0; i < n_; ++i) dM(i, col) = s.tau[static_cast<size_t>(i)].c[1];
+  }
+  for (int i = 0; i < n_; ++i)
+    for (int j = i + 1; j < n_; ++j) dM(i, j) = dM(j, i) = 0.5 * (dM(i, j) + dM(j, i));
+  for (int i = 0; i < n_; ++i) {
+    s.v[static_cast<size_t>(i)] = v[i];
+    s.a[static_cast<size_t>(i)] = 0.0;
+  }
+  s.run(spec_, false);
+  for (int i = 0; i < n_; ++i) dh[i] = s.tau[static_cast<size_t>(i)].c[1];
+  for (int i = 0; i < n_; ++i) s.v[static_cast<size_t>(i)] = 0.0;
+  s.run(spec_, true);
+  for (int i = 0; i < n_; ++i) dg[i] = s.tau[static_cast<size_t>(i)].c[1];
+}
+
+std::unique_ptr<RobotWorkspace> SerialChain::makeWorkspace() const {
+  return std::make_unique<SerialChainWorkspace>(n_);
+}
+
+void SerialChain::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+  auto& ws = static_cast<SerialChainWorkspace&>(base);
+  // Along s: q -> q + q' e, and each argument's dual part is its s-derivative.
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const Dual qi = dual(d.q[i], d.dq[i]);
+    ws.g.q[k] = qi;
+    ws.g.v[k] = 0.0;
+    ws.g.a[k] = 0.0;
+    ws.m.q[k] = qi;
+    ws.m.v[k] = 0.0;
+    ws.m.a[k] = dual(d.dq[i], d.ddq[i]);
+    ws.c.q[k] = qi;
+    ws.c.v[k] = dual(d.dq[i], d.ddq[i]);
+    ws.c.a[k] = dual(d.ddq[i], d.dddq[i]);
+  }
+  ws.g.run(spec_, true);
+  // m and c without gravity: ID(q, 0, q') - g is the gravity-free RNEA (it is linear in the base
+  // acceleration), which saves the subtraction and its rounding.
+  ws.m.run(spec_, false);
+  ws.c.run(spec_, false);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    out.g[i] = ws.g.tau[k].c[0];
+    out.dg[i] = ws.g.tau[k].c[1];
+    out.m[i] = ws.m.tau[k].c[0];
+    out.dm[i] = ws.m.tau[k].c[1];
+    out.c[i] = ws.c.tau[k].c[0];
+    out.dc[i] = ws.c.tau[k].c[1];
+  }
+}
+
+int SerialChain::taskDimension() const {
+  if (spec_.task_dimension) return spec_.task_dimension;
+  return n_ >= 6 ? 6 : std::min(n_, 3);
+}
+
+void SerialChain::toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const {
+  auto& s = threadScratch<double>(n_);
+  for (int i = 0; i < n_; ++i) s.q[static_cast<size_t>(i)] = q[i];
+  M3<double> Rt;
+  V3<double> pt;
+  forwardKinematics<double>(spec_, s.q.data(), nullptr, nullptr, Rt, pt);
+  p = Eigen::Vector3d(pt.x, pt.y, pt.z);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = Rt(r, c);
+}
+
+void SerialChain::jacobian(const VectorXd& q, Jacobian& J) const {
+  thread_local std::vector<M3<double>> Rs;
+  thread_local std::vector<V3<double>> ps;
+  Rs.resize(static_cast<size_t>(n_));
+  ps.resize(static_cast<size_t>(n_));
+  auto& s = threadScratch<double>(n_);
+  for (int i = 0; i < n_; ++i) s.q[static_cast<size_t>(i)] = q[i];
+  M3<double> Rt;
+  V3<double> pt;
+  forwardKinematics<double>(spec_, s.q.data(), &Rs, &ps, Rt, pt);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const SerialJoint& j = spec_.joints[k];
+    const V3<double> z = mul(Rs[k], j.axis);
+    if (j.type == SerialJoint::Type::kRevolute) {
+      const V3<double> lin = cross(z, pt - ps[k]);
+      J.col(i) << lin.x, lin.y, lin.z, z.x, z.y, z.z;
+    } else {
+      J.col(i) << z.x, z.y, z.z, 0.0, 0.0, 0.0;
+    }
+  }
+}
+
+void SerialChain::toolJet(const PathDerivatives& d, ToolJet& out) const {
+  // q(s + t) = q + q' t + q''/2 t^2 + q'''/6 t^3; the k-th Taylor coefficient of the pose times k!
+  // is its k-th s-derivative.
+  auto& s = threadScratch<Jet3>(n_);
+  for (int i = 0; i < n_; ++i) {
+    Jet3& x = s.q[static_cast<size_t>(i)];
+    x.c = {d.q[i], d.dq[i], 0.5 * d.ddq[i], d.dddq[i] / 6.0};
+  }
+  M3<Jet3> R;
+  V3<Jet3> p;
+  forwardKinematics<Jet3>(spec_, s.q.data(), nullptr, nullptr, R, p);
+  out.p = Eigen::Vector3d(p.x.c[0], p.y.c[0], p.z.c[0]);
+  out.dp = Eigen::Vector3d(p.x.c[1], p.y.c[1], p.z.c[1]);
+  out.ddp = 2.0 * Eigen::Vector3d(p.x.c[2], p.y.c[2], p.z.c[2]);
+  out.dddp = 6.0 * Eigen::Vector3d(p.x.c[3], p.y.c[3], p.z.c[3]);
+  std::array<Eigen::Matrix3d, 4> Rk;  // R and its s-derivatives
+  const double fact[4] = {1.0, 1.0, 2.0, 6.0};
+  for (int k = 0; k < 4; ++k)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) Rk[static_cast<size_t>(k)](r, c) = fact[k] * R(r, c).c[static_cast<size_t>(k)];
+  out.R = Rk[0];
+  // [w] = R' R^T, and its derivatives by the product rule.
+  const Eigen::Matrix3d W0 = Rk[1] * Rk[0].transpose();
+  const Eigen::Matrix3d W1 = Rk[2] * Rk[0].transpose() + Rk[1] * Rk[1].transpose();
+  const Eigen::Matrix3d W2 = Rk[3] * Rk[0].transpose() + 2.0 * Rk[2] * Rk[1].transpose() + Rk[1] * Rk[2].transpose();
+  auto vee = [](const Eigen::Matrix3d& W) {
+    return Eigen::Vector3d(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+  };
+  out.w = vee(W0);
+  out.dw = vee(W1);
+  out.ddw = vee(W2);
+}
+
+}  // namespace tebench
