@@ -106,6 +106,125 @@ TEST(ProblemFile, BadInputNamesFileFieldAndValue) {
   }
 }
 
+// The planar two-link arm of kGood (in a vertical plane) as standard DH rows: the link frame sits
+// at the link's far end, so the centre of mass is at (lc - l, 0, 0); gravity along -y.
+const char* kDhPlanar = R"({
+  "name": "dh",
+  "robot": {"type": "serial_dh", "convention": "standard", "gravity": [0, -9.81, 0],
+            "links": [
+              {"a": 1.0, "alpha": 0, "mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]},
+              {"a": 1.0, "alpha": 0, "mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]}]},
+  "path": {"type": "joint_line", "start": [0.1, 0.5], "end": [1.2, 2.0]},
+  "limits": {"torque_max": [40.0, 20.0]}
+})";
+
+TEST(ProblemFile, SerialDhReproducesPlanar2R) {
+  const PathProblem dh = parseProblem(kDhPlanar, "dh.json");
+  const std::string t = R"({
+  "name": "p2",
+  "robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+            "masses": [1.0, 1.0], "inertias": [0.08, 0.08], "gravity": 9.81},
+  "path": {"type": "joint_line", "start": [0.1, 0.5], "end": [1.2, 2.0]},
+  "limits": {"torque_max": [40.0, 20.0]}
+})";
+  const PathProblem p2 = parseProblem(t, "p2.json");
+  ASSERT_EQ(dh.robot().type(), "serial_dh");
+  ASSERT_EQ(p2.robot().type(), "planar2r");
+  for (double s = 0.0; s <= dh.length(); s += dh.length() / 9) {
+    const PathPoint a = dh.evaluate(s), b = p2.evaluate(s);
+    EXPECT_LE((a.m - b.m).norm() + (a.c - b.c).norm() + (a.g - b.g).norm(), 1e-12) << s;
+    EXPECT_LE((a.dm - b.dm).norm() + (a.dc - b.dc).norm() + (a.dg - b.dg).norm(), 1e-12) << s;
+  }
+}
+
+// Writes `text` to a fresh file in the temporary directory and returns its path.
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("tebench_problem_file_test_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A two-link URDF arm; BRANCH is replaced by extra XML.
+const char* kUrdf = R"(<?xml version="1.0"?>
+<robot name="two">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.5 0 0"/><mass value="MASS"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.08" iyz="0" izz="IZZ"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.5 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.08" iyz="0" izz="0.08"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/>
+    <axis xyz="0 0 1"/></joint>
+  BRANCH
+</robot>)";
+
+std::string urdfProblem(const std::string& urdf_file, const std::string& base = "base", const std::string& tip = "l2") {
+  return R"({"name": "u", "robot": {"type": "urdf", "file": ")" + urdf_file + R"(", "base": ")" + base +
+         R"(", "tip": ")" + tip + R"(", "gravity": [0, -9.81, 0]},
+  "path": {"type": "joint_line", "start": [0.1, 0.5], "end": [1.2, 2.0]},
+  "limits": {"torque_max": [40.0, 20.0]}})";
+}
+
+std::string urdfText(const std::string& mass, const std::string& izz, const std::string& branch) {
+  return replace(replace(replace(kUrdf, "MASS", mass), "IZZ", izz), "BRANCH", branch);
+}
+
+TEST(ProblemFile, UrdfArmMatchesItsDhDescription) {
+  const std::string f = writeTemp("good.urdf", urdfText("1", "0.08", ""));
+  const PathProblem u = parseProblem(urdfProblem(f), "u.json");
+  const PathProblem dh = parseProblem(kDhPlanar, "dh.json");
+  for (double s = 0.0; s <= dh.length(); s += dh.length() / 9) {
+    const PathPoint a = dh.evaluate(s), b = u.evaluate(s);
+    EXPECT_LE((a.m - b.m).norm() + (a.c - b.c).norm() + (a.g - b.g).norm(), 1e-12) << s;
+    EXPECT_LE((a.dm - b.dm).norm() + (a.dc - b.dc).norm() + (a.dg - b.dg).norm(), 1e-12) << s;
+  }
+  // A relative file name is read next to the problem file.
+  const std::string dir = std::filesystem::path(f).parent_path().string();
+  EXPECT_NO_THROW(parseProblem(urdfProblem(std::filesystem::path(f).filename().string()), dir + "/p.json"));
+}
+
+TEST(ProblemFile, BadSerialChainsNameFileFieldAndValue) {
+  const std::string d = kDhPlanar;
+  const std::string good_urdf = writeTemp("good2.urdf", urdfText("1", "0.08", ""));
+  const std::vector<BadCase> cases = {
+      {"negative mass", replace(d, R"("mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]},)",
+                                R"("mass": -2.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]},)"),
+       {"bad.json", "robot.links[0].mass", "-2", "non-negative"}},
+      {"inertia not PSD", replace(d, R"("inertia": [0.01, 0.01, 0.08]},)", R"("inertia": [0.01, 0.01, 0.08, 0.5, 0, 0]},)"),
+       {"bad.json", "robot.links[0].inertia", "0.5", "positive semidefinite"}},
+      {"inertia length", replace(d, R"("inertia": [0.01, 0.01, 0.08]},)", R"("inertia": [0.01, 0.08]},)"),
+       {"robot.links[0].inertia", "[Ixx, Iyy, Izz]"}},
+      {"convention", replace(d, R"("convention": "standard")", R"("convention": "craig")"), {"robot.convention", "craig"}},
+      {"joint type", replace(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "joint": "ball", "mass")"),
+       {"robot.links[0].joint", "ball"}},
+      {"gear without rotor", replace(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "gear_ratio": 50, "mass")"),
+       {"robot.links[0].rotor_inertia", "missing"}},
+      {"massless", replace(d, R"("mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]}])",
+                                   R"("mass": 0, "com": [-0.5, 0, 0], "inertia": [0, 0, 0]}])"),
+       {"bad.json", "robot.links", "singular"}},
+      {"unknown link field", replace(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "masss": 1, "mass")"),
+       {"robot.links[0].masss", "unknown field"}},
+      {"missing urdf", urdfProblem("/nonexistent/arm.urdf"), {"bad.json", "robot.file", "/nonexistent/arm.urdf", "no such file"}},
+      {"not urdf", urdfProblem(writeTemp("junk.urdf", "<robot><link></robot>")), {"robot.file", "not a valid URDF"}},
+      {"unknown base", urdfProblem(good_urdf, "world"), {"robot.file", "base link 'world'"}},
+      {"unknown tip", urdfProblem(good_urdf, "base", "l9"), {"robot.file", "tip link 'l9'"}},
+      {"tip above base", urdfProblem(good_urdf, "l2", "l1"), {"robot.file", "does not descend"}},
+      {"urdf inertia not PSD", urdfProblem(writeTemp("npd.urdf", urdfText("1", "-0.5", ""))),
+       {"robot.file", "link 'l1'", "positive semidefinite", "-0.5"}},
+      {"non-serial", urdfProblem(writeTemp("tree.urdf", urdfText("1", "0.08", R"(<link name="side"><inertial><mass value="2"/>
+         <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+         <joint name="js" type="fixed"><parent link="l1"/><child link="side"/></joint>)"))),
+       {"bad.json", "robot.file", "link 'side'", "not a serial chain"}},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = errorOf(c.text);
+    EXPECT_FALSE(msg.empty()) << c.label << ": parsed without error";
+    for (const auto& word : c.must_mention)
+      EXPECT_NE(msg.find(word), std::string::npos) << c.label << ": message '" << msg << "' lacks '" << word << "'";
+  }
+}
+
 TEST(ProblemFile, LimitsThatCannotHoldTheArmAreRejected) {
   std::string t = replace(kGood, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, 0.08], \"gravity\": 9.81");
   t = replace(t, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [1.0, 1.0]");
