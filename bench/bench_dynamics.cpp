@@ -3,7 +3,8 @@
 //   rnea:   SerialChain::pathCoefficients, three dual-number Newton-Euler passes, O(n);
 //   matrix: RobotModel::pathCoefficients, the default through M, h, g and derivativesAlong,
 //           which for this model costs 2n RNEA passes for M and dM plus O(n^2) products.
-// After the runs it prints the growth exponent of each route in n (least squares over n = 2..7).
+// After the runs it prints CPU ns per call and the growth exponent of each route in n (least
+// squares over n = 2..7).
 // The chain is a PUMA-like arm: alternating twists, unit-ish links, random inertial data (seeded).
 #include <benchmark/benchmark.h>
 
@@ -39,7 +40,7 @@ SerialChain makeChain(int n) {
   return SerialChain(chainFromDH(rows, false, Eigen::Vector3d(0, 0, -9.81)));
 }
 
-std::map<std::pair<std::string, int>, double> g_times;  // (route, n) -> ns per call, fastest run
+std::map<std::pair<std::string, int>, double> g_times;  // (route, n) -> CPU ns per call, fastest run
 
 void run(benchmark::State& state, bool rnea) {
   const int n = static_cast<int>(state.range(0));
@@ -85,7 +86,8 @@ class Collector : public benchmark::ConsoleReporter {
       const std::string name = r.benchmark_name();
       const std::string route = name.find("/rnea/") != std::string::npos ? "rnea" : "matrix";
       const int n = std::stoi(name.substr(name.find("dof:") + 4));
-      const double ns = r.GetAdjustedRealTime();  // in the run's time unit (ns by default)
+      // CPU time (single-threaded code): less disturbed than wall time on the shared machine.
+      const double ns = r.GetAdjustedCPUTime();  // in the run's time unit (ns by default)
       auto key = std::make_pair(route, n);
       if (!g_times.count(key) || ns < g_times[key]) g_times[key] = ns;
     }
@@ -116,7 +118,7 @@ int main(int argc, char** argv) {
   addAll();
   Collector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::printf("\nns per pathCoefficients call (fastest run):\n  dof    rnea   matrix  matrix/rnea\n");
+  std::printf("\nCPU ns per pathCoefficients call (fastest run):\n  dof    rnea   matrix  matrix/rnea\n");
   for (int n : kDofs)
     if (g_times.count({"rnea", n}) && g_times.count({"matrix", n}))
       std::printf("  %3d %7.0f %8.0f %8.2f\n", n, g_times[{"rnea", n}], g_times[{"matrix", n}],

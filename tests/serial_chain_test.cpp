@@ -144,6 +144,63 @@ TEST(SerialChain, RneaAndMatricesAgreeWithKdl) {
   }
 }
 
+// chainFromDH against KDL's own DH frames (KDL::Frame::DH, Frame::DH_Craig1989), with revolute
+// and prismatic rows and inertial data given in the DH link frames, as a problem file does.
+TEST(SerialChain, DhRowsAgreeWithKdlDhFrames) {
+  for (bool modified : {false, true}) {
+    std::mt19937 rng(modified ? 2u : 1u);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.2, 2.0);
+    const int n = 6;
+    std::vector<DHRow> rows(n);
+    KDL::Chain kc;
+    for (auto& r : rows) {
+      r.a = u(rng);
+      r.alpha = 3 * u(rng);
+      r.d = u(rng);
+      r.theta = 3 * u(rng);
+      r.prismatic = u(rng) > 0.5;
+      r.mass = pos(rng);
+      r.com = Vector3d(u(rng), u(rng), u(rng)) * 0.3;
+      const Matrix3d R = randomRotation(rng);
+      r.inertia = R * Vector3d(pos(rng), pos(rng), pos(rng)).asDiagonal() * R.transpose() * 0.1;
+      r.motor_inertia = 0.3 * pos(rng);
+      const KDL::RotationalInertia I(r.inertia(0, 0), r.inertia(1, 1), r.inertia(2, 2), r.inertia(0, 1),
+                                     r.inertia(0, 2), r.inertia(1, 2));
+      const KDL::RigidBodyInertia body(r.mass, kv(r.com), I);
+      if (!modified) {
+        // The joint moves about (along) z of the previous frame, then Rz(theta) Tz(d) Tx(a) Rx(alpha).
+        const KDL::Joint j("j", r.prismatic ? KDL::Joint::TransZ : KDL::Joint::RotZ, 1.0, 0.0, r.motor_inertia);
+        kc.addSegment(KDL::Segment(j, KDL::Frame::DH(r.a, r.alpha, r.d, r.theta), body));
+      } else {
+        // Rx(alpha) Tx(a), then the joint about (along) that frame's z, then Rz(theta) Tz(d).
+        const KDL::Vector origin(r.a, 0.0, 0.0);
+        const KDL::Vector axis = KDL::Rotation::RotX(r.alpha) * KDL::Vector(0, 0, 1);
+        const KDL::Joint j("j", origin, axis, r.prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis, 1.0, 0.0,
+                           r.motor_inertia);
+        kc.addSegment(KDL::Segment(j, KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta), body));
+      }
+    }
+    const Vector3d gravity(0.0, 0.0, -9.81);
+    const SerialChain chain(chainFromDH(rows, modified, gravity));
+    KDL::ChainIdSolver_RNE id(kc, kv(gravity));
+    for (int trial = 0; trial < 5; ++trial) {
+      const VectorXd q = randomVector(n, rng, 2.0), v = randomVector(n, rng), a = randomVector(n, rng);
+      VectorXd tau(n);
+      chain.inverseDynamics(q, v, a, tau);
+      KDL::JntArray kt(n);
+      KDL::Wrenches f_ext(kc.getNrOfSegments(), KDL::Wrench::Zero());
+      ASSERT_GE(id.CartToJnt(ka(q), ka(v), ka(a), f_ext, kt), 0);
+      EXPECT_LE((tau - kt.data).norm(), 1e-12 * (1.0 + kt.data.norm())) << (modified ? "modified" : "standard");
+      Vector3d p;
+      Matrix3d R;
+      chain.toolPose(q, p, R);
+      KDL::Frame kf;
+      ASSERT_GE(KDL::ChainFkSolverPos_recursive(kc).JntToCart(ka(q), kf), 0);
+      EXPECT_LE((p - Vector3d(kf.p.x(), kf.p.y(), kf.p.z())).norm(), 1e-12);
+    }
+  }
+}
+
 // A smooth path with exact derivatives: q_i(s) = A_i sin(w_i s + p_i) + B_i s.
 class SinePath final : public Path {
  public:
