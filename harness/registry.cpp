@@ -1,48 +1,45 @@
 #include "harness/registry.h"
 
-// Each method family's library defines TEBENCH_HAVE_<NAME> for its users (see its CMakeLists).
-#ifdef TEBENCH_HAVE_BANGBANG
-#include "methods/bangbang/bangbang.h"
-#endif
-#ifdef TEBENCH_HAVE_IPOPT
-#include "methods/ipopt/ipopt.h"
-#endif
-#ifdef TEBENCH_HAVE_PMP
-#include "methods/pmp/pmp.h"
-#endif
-#ifdef TEBENCH_HAVE_DP
-#include "methods/dp/dp.h"
-#endif
+#include <deque>
+#include <stdexcept>
+
+#include "methods/registered_methods.h"
 
 namespace tebench {
 
+namespace {
+
+std::deque<MethodInfo>& extraMethods() {  // a deque: references stay valid as it grows
+  static std::deque<MethodInfo> extra;
+  return extra;
+}
+
+const MethodInfo* lookup(const std::string& name) {
+  for (const auto& m : methodRegistry())
+    if (m.name == name) return &m;
+  for (const auto& m : extraMethods())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+}  // namespace
+
 const std::vector<MethodInfo>& methodRegistry() {
-  static const std::vector<MethodInfo> registry = [] {
-    std::vector<MethodInfo> r;
-#ifdef TEBENCH_HAVE_BANGBANG
-    r.push_back(bangbangMethodInfo());
-#endif
-#ifdef TEBENCH_HAVE_IPOPT
-    r.push_back(ipoptMethodInfo());
-    r.push_back(ipoptTimeMethodInfo());
-#endif
-#ifdef TEBENCH_HAVE_PMP
-    r.push_back(pmpMethodInfo());
-#endif
-#ifdef TEBENCH_HAVE_DP
-    r.push_back(dpMethodInfo());
-#endif
-    return r;
-  }();
+  static const std::vector<MethodInfo> registry = builtInMethods();
   return registry;
 }
 
+void registerExtraMethod(MethodInfo info) {
+  if (lookup(info.name) != nullptr) throw std::invalid_argument("method '" + info.name + "' is registered twice");
+  extraMethods().push_back(std::move(info));
+}
+
+bool knownMethod(const std::string& name) { return lookup(name) != nullptr; }
+
 const MethodInfo& findMethod(const std::string& name) {
+  if (const MethodInfo* m = lookup(name)) return *m;
   std::string known;
-  for (const auto& m : methodRegistry()) {
-    if (m.name == name) return m;
-    known += (known.empty() ? "" : ", ") + m.name;
-  }
+  for (const auto& m : methodRegistry()) known += (known.empty() ? "" : ", ") + m.name;
   throw InputError("unknown method '" + name + "' (known: " + known + ")");
 }
 

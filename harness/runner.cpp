@@ -152,11 +152,12 @@ class Runner {
         const SweepMethod& meth = sw_.methods[m];
         OptionMap eff = meth.options;
         // Methods with threads of their own share the cores with the other workers.
-        if (jobs_ > 1 && meth.has_threads_option && !eff.count("threads")) eff["threads"] = "1";
+        if (jobs_ > 1 && !meth.threads_option.empty() && !eff.count(meth.threads_option))
+          eff[meth.threads_option] = "1";
         // Methods with a time limit of their own stop a little before the harness would kill them,
         // and report status time_limit with their message.
-        if (meth.has_time_limit_option && !eff.count("time_limit_s"))
-          eff["time_limit_s"] = exactNumber(kOwnTimeLimitShare * sw_.time_limit_s);
+        if (!meth.time_limit_option.empty() && !eff.count(meth.time_limit_option))
+          eff[meth.time_limit_option] = exactNumber(kOwnTimeLimitShare * sw_.time_limit_s);
         for (double e : sw_.problems[p].eps2) {
           Case c{p, m, e, "", eff};
           json in = {{"problem_hash", sw_.problems[p].content_hash},

@@ -9,7 +9,6 @@
 #include "harness/evaluator.h"
 #include "harness/record.h"
 #include "harness/registry.h"
-#include "harness/test_methods.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -41,7 +40,7 @@ std::string fmt(double x, int prec = 6) {
 
 int runSolve(const SolveRequest& req, std::ostream& out) {
   const PathProblem problem = loadProblem(req.problem);
-  const MethodInfo& info = lookupMethod(req.method);
+  const MethodInfo& info = findMethod(req.method);
   const std::vector<double> eps2 = req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
   if (eps2.empty()) throw InputError(req.problem + ": no --eps2 given and the problem lists none");
   std::unique_ptr<Method> method = info.make(req.options);
@@ -100,6 +99,7 @@ int runList(std::ostream& out) {
   out << "Methods:\n";
   for (const auto& m : methodRegistry()) {
     out << "  " << std::left << std::setw(18) << m.name << m.summary << "\n";
+    out << "      " << toString(m.kind) << "; " << describe(m.capabilities) << "\n";
     for (const auto& o : m.options)
       out << "      " << std::left << std::setw(20) << (o.name + "=" + o.default_value + " ") << o.help << "\n";
   }
@@ -113,6 +113,14 @@ int runCheck(const std::string& file, std::ostream& out) {
   const auto zi = p.zeroInertiaPoints();
   out << ", " << zi.size() << " zero-inertia point(s)";
   out << ", s'_max(0) = " << p.mvc(0.0) << "\n";
+  // Which methods apply (their declared capabilities), at eps2 = 0 and at eps2 > 0.
+  const ProblemAttributes a = attributesOf(p);
+  for (const auto& m : methodRegistry()) {
+    for (double e : {0.0, 1.0}) {
+      const std::string why = explainNotApplicable(m, a, e);
+      if (!why.empty()) out << "  " << why << "\n";
+    }
+  }
   return 0;
 }
 

@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "harness/registry.h"
-#include "harness/test_methods.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -106,13 +105,10 @@ SweepMethod makeMethod(const std::string& name, const std::string& label, Option
   m.label = label.empty() ? name : label;
   m.options = std::move(options);
   try {
-    const MethodInfo& info = lookupMethod(name);
+    const MethodInfo& info = findMethod(name);
     for (const auto& o : info.options) m.defaults[o.name] = o.default_value;
-    for (const auto& o : info.options)
-      if (o.name == "threads")
-        m.has_threads_option = true;
-      else if (o.name == "time_limit_s")
-        m.has_time_limit_option = true;
+    m.threads_option = info.capabilities.threads_option;
+    m.time_limit_option = info.capabilities.time_limit_option;
     info.make(m.options);  // validates the options (unknown names, malformed or out-of-range values)
   } catch (const InputError& e) {
     fail(source, field, e.what());
@@ -261,9 +257,7 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
       fail(source, field, "expected a method name, \"all\" or {\"method\": ..., \"options\": {...}}");
     }
     if (optional) {
-      bool known = false;
-      for (const auto& m : methodRegistry()) known = known || m.name == name;
-      if (!known && !(testMethodsEnabled() && name == testPointMassMethodInfo().name)) {
+      if (!knownMethod(name)) {
         sw.skipped.push_back(name + " (" + field + ", optional, not registered in this build)");
         continue;
       }

@@ -21,8 +21,9 @@ struct SweepMethod {
   std::string method;                  // registry name
   OptionMap options;                   // as written
   OptionMap defaults;                  // the method's documented defaults (tebench list)
-  bool has_threads_option = false;     // the method documents a "threads" option
-  bool has_time_limit_option = false;  // ... and a "time_limit_s" option
+  // The method's declared options for its own threads and time limit ("" none; Capabilities).
+  std::string threads_option;
+  std::string time_limit_option;
 };
 
 struct Sweep {

@@ -1,18 +1,16 @@
 # One GoogleTest executable per *_test.cpp file (each module's tests, added as it lands).
 include(GoogleTest)
+add_subdirectory(testing)
 file(GLOB TEBENCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${TEBENCH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE tebench_harness GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tebench_testing GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TEBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                             TEBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+                                             TEBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                                             TEBENCH_TESTING_BINARY="$<TARGET_FILE:tebench-testing>")
   # A hung test fails after 10 minutes instead of stalling CI (the slowest takes ~20 s).
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-endforeach()
-
-# Tests that run the command line need it built first.
-foreach(src ${TEBENCH_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_dependencies(${name} tebench)
+  # Tests that run the command line need it built first.
+  add_dependencies(${name} tebench tebench-testing)
 endforeach()

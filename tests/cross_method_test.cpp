@@ -14,7 +14,7 @@
 #include "harness/evaluator.h"
 #include "harness/registry.h"
 #include "problems/problem_file.h"
-#include "tests/closed_forms.h"
+#include "tests/testing/closed_forms.h"
 
 namespace tebench {
 namespace {
@@ -39,16 +39,17 @@ std::pair<double, double> reference(const std::string& name, double eps2) {
     const auto cf = closed_form::pointMassTimeEnergy(2.0, 1.5, 10.0, eps2);
     return {cf.cost, cf.motion_time};
   }
-  static std::map<double, std::pair<double, double>> cache;
-  if (!cache.count(eps2)) {
+  // Keyed by problem and eps2: each problem gets its own reference.
+  static std::map<std::pair<std::string, double>, std::pair<double, double>> cache;
+  if (!cache.count({name, eps2})) {
     const auto sols = run("ipopt", {{"N", "4000"}}, problem(name), kEps2);
     for (size_t k = 0; k < kEps2.size(); ++k) {
       EXPECT_TRUE(hasProfile(sols[k].status)) << sols[k].message;
       const Metrics m = evaluate(problem(name), sols[k], kEps2[k]);
-      cache[kEps2[k]] = {m.cost, m.motion_time};
+      cache[{name, kEps2[k]}] = {m.cost, m.motion_time};
     }
   }
-  return cache.at(eps2);
+  return cache.at({name, eps2});
 }
 
 // What each method promises at its default options, and why.
@@ -56,29 +57,29 @@ struct Expectation {
   std::string method;
   double cost_rtol;       // |evaluated cost - reference| / reference
   double violation_tol;   // evaluator's max relative torque-limit violation
-  bool handles_zero;      // eps2 = 0 solvable (else not_applicable)
-  bool handles_positive;  // eps2 > 0 solvable
 };
+// Which (problem, eps2) a method addresses is its declared capability set (MethodInfo::
+// capabilities); CatalogueAgreement checks that the method keeps to it.
 
 const std::vector<Expectation> kExpect = {
     // CVODE at rtol 1e-10; the violation is the evaluator's chord (b linear in s between 4001
     // samples) across curved saturated arcs: O(h) in s'' with h = s_f / 4000.
-    {"bangbang", 1e-6, 2e-3, true, false},
+    {"bangbang", 1e-6, 2e-3},
     // N = 1000, torque rows at interval midpoints: second order in cost (measured 1e-6 to 1e-5
     // on these problems); between midpoints the bound can be exceeded by O(h) on saturated arcs.
-    {"ipopt", 1e-4, 1e-2, true, true},
+    {"ipopt", 1e-4, 1e-2},
     // Hermite-Simpson on 200 segments in time, same order of accuracy in cost. Its profile is
     // the cubic interpolant of s(t); at eps2 = 0 the bang-bang switch falls inside a segment and
     // the interpolant exceeds the torque limit there by ~8 % (point mass), independent of N:
     // the bounds hold only at nodes and midpoints. That is a finding the benchmark reports.
-    {"ipopt-time", 1e-4, 0.1, true, true},
+    {"ipopt-time", 1e-4, 0.1},
     // Shooting converged to a 1e-9 miss with CVODE rtol 1e-10; violation: chords between the
     // recorded samples on bound arcs, as for bangbang.
-    {"pmp", 1e-5, 2e-3, false, true},
+    {"pmp", 1e-5, 2e-3},
     // 200 stages x 2000 b-points; constraints checked at the stage ends of each transition.
     // First order in the grid spacings: the measured error is ~1 % at eps2 = 0.1, where the
     // motion uses only a small part of the b range (see DpConvergesToTheConvexOptimum).
-    {"dp", 2e-2, 1e-3, true, true},
+    {"dp", 2e-2, 1e-3},
 };
 
 class CatalogueAgreement : public ::testing::TestWithParam<std::tuple<Expectation, std::string>> {};
@@ -91,9 +92,10 @@ TEST_P(CatalogueAgreement, MatchesReferenceWithinItsTolerance) {
   for (size_t k = 0; k < kEps2.size(); ++k) {
     const double e = kEps2[k];
     SCOPED_TRACE(ex.method + " on " + name + " at eps2 = " + std::to_string(e));
-    const bool expected = e == 0.0 ? ex.handles_zero : ex.handles_positive;
-    if (!expected) {
+    const std::string why = explainNotApplicable(findMethod(ex.method), p, e);
+    if (!why.empty()) {
       EXPECT_EQ(sols[k].status, Status::kNotApplicable) << sols[k].message;
+      EXPECT_EQ(sols[k].message, why);  // the method's own check is the declared one
       continue;
     }
     ASSERT_TRUE(hasProfile(sols[k].status)) << toString(sols[k].status) << ": " << sols[k].message;
@@ -123,7 +125,6 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(CrossMethod, EveryRegisteredMethodIsCovered) {
   for (const auto& m : methodRegistry()) {
-    if (m.name.rfind("test-", 0) == 0) continue;  // the harness's hidden test methods
     EXPECT_TRUE(std::any_of(kExpect.begin(), kExpect.end(), [&](const auto& e) { return e.method == m.name; }))
         << m.name << " has no expectation in tests/cross_method_test.cpp";
   }

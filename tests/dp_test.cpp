@@ -11,7 +11,7 @@
 #include "harness/evaluator.h"
 #include "methods/dp/dp.h"
 #include "problems/problem_file.h"
-#include "tests/closed_forms.h"
+#include "tests/testing/closed_forms.h"
 
 namespace tebench {
 namespace {
@@ -192,9 +192,28 @@ TEST(DpTwoLink, TorqueViolationIsWithinTheStageCheck) {
 }
 
 // The capped second pass spends the N_v points on the range the optimum uses. It keeps the
-// cheaper profile, so it can never lose by its own cost; at large eps2 (the optimum far below the
-// envelope) it must also win by the evaluator's cost.
+// cheaper profile by its own cost, which cannot fail; what can: measured by the evaluator against
+// an independent reference (the point mass's closed form), the kept profile is never further
+// from the optimum than the single pass's, and at large eps2 (the optimum far below the envelope)
+// the capped pass is used and closer. On two-link-line it must win by the evaluator's cost there.
 TEST(DpCapPass, ImprovesLargeEps2AndNeverLoses) {
+  const PathProblem pm = loadProblem("point-mass");
+  for (double eps2 : {1e-3, 0.1, 1.0}) {
+    DpOptions plain = grid(100, 300, 2), capped = grid(100, 300, 2);
+    plain.cap_pass = false;
+    const Solution a = solveDp(pm, eps2, plain), b = solveDp(pm, eps2, capped);
+    ASSERT_EQ(a.status, Status::kSolved) << a.message;
+    ASSERT_EQ(b.status, Status::kSolved) << b.message;
+    const double ref = closed_form::pointMassTimeEnergy(kMass, kDistance, kForce, eps2).cost;
+    const double ea = std::abs(evaluate(pm, a, eps2).cost - ref) / ref;
+    const double eb = std::abs(evaluate(pm, b, eps2).cost - ref) / ref;
+    std::printf("point-mass eps2 = %g, 100 x 300: cost error %.3e without, %.3e with the capped pass\n", eps2, ea, eb);
+    EXPECT_LE(eb, ea) << "eps2 = " << eps2;
+    if (eps2 >= 0.1) {
+      EXPECT_EQ(b.details.text.at("cap_pass"), "used");
+      EXPECT_LT(eb, 0.5 * ea) << "eps2 = " << eps2;
+    }
+  }
   const PathProblem problem = loadProblem("two-link-line");
   for (double eps2 : {1e-3, 0.1, 1.0}) {
     DpOptions plain = grid(100, 300, 2), capped = grid(100, 300, 2);
@@ -202,7 +221,6 @@ TEST(DpCapPass, ImprovesLargeEps2AndNeverLoses) {
     const Solution a = solveDp(problem, eps2, plain), b = solveDp(problem, eps2, capped);
     ASSERT_EQ(a.status, Status::kSolved) << a.message;
     ASSERT_EQ(b.status, Status::kSolved) << b.message;
-    EXPECT_LE(b.cost, a.cost) << "eps2 = " << eps2;
     const Metrics ma = evaluate(problem, a, eps2), mb = evaluate(problem, b, eps2);
     std::printf("two-link eps2 = %g, 100 x 300: measured cost %.6f without, %.6f with the capped pass (%s)\n", eps2,
                 ma.cost, mb.cost, b.details.text.count("cap_pass") ? b.details.text.at("cap_pass").c_str() : "not run");

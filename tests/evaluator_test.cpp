@@ -5,7 +5,7 @@
 
 #include "harness/evaluator.h"
 #include "problems/problem_file.h"
-#include "tests/closed_forms.h"
+#include "tests/testing/closed_forms.h"
 
 namespace tebench {
 namespace {

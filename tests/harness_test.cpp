@@ -2,9 +2,9 @@
 // timeout handling, atomic resumable results), the CSV/JSON keys, `tebench compare`, and a
 // reduced sweep compared with committed expectations (tests/data/).
 //
-// The end-to-end tests run the tebench binary (${TEBENCH_BINARY_DIR}/harness/tebench: build the
-// `tebench` target first) with the hidden test method enabled (TEBENCH_TEST_METHODS=1, see
-// harness/test_methods.h), so they do not depend on which real methods this build has.
+// The end-to-end tests run tebench-testing (tebench with the hidden test method registered, see
+// tests/testing/test_methods.h; building harness_test builds it), so they do not depend on which
+// real methods this build has.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,13 +24,14 @@
 #include "harness/runner.h"
 #include "harness/sweep.h"
 #include "problems/input_error.h"
+#include "tests/testing/test_methods.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-const std::string kTebench = std::string(TEBENCH_BINARY_DIR) + "/harness/tebench";
+const std::string kTebench = TEBENCH_TESTING_BINARY;
 const std::string kData = TEBENCH_TEST_DATA_DIR;
 
 struct Output {
@@ -39,7 +40,7 @@ struct Output {
 };
 
 Output runTebench(const std::string& args) {
-  const std::string cmd = "TEBENCH_TEST_METHODS=1 '" + kTebench + "' " + args + " 2>&1";
+  const std::string cmd = "'" + kTebench + "' " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   Output o{-1, ""};
   if (p == nullptr) return o;
@@ -61,8 +62,8 @@ std::string slurp(const fs::path& f) {
 class HarnessTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ::setenv("TEBENCH_TEST_METHODS", "1", 1);
-    ASSERT_TRUE(fs::exists(kTebench)) << kTebench << " missing: build the tebench target first";
+    tebench::registerTestMethods();  // for the sweeps parsed in this process
+    ASSERT_TRUE(fs::exists(kTebench)) << kTebench << " missing: build the tebench-testing target first";
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
            ("tebench_harness_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));

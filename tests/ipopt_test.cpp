@@ -14,7 +14,7 @@
 #include "methods/ipopt/ipopt.h"
 #include "methods/ipopt/nlp.h"
 #include "problems/problem_file.h"
-#include "tests/closed_forms.h"
+#include "tests/testing/closed_forms.h"
 
 namespace tebench {
 namespace {
@@ -226,7 +226,7 @@ TEST(IpoptDerivatives, CheckerCountsAWrongGradient) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Point mass against the closed forms (tests/closed_forms.h), both regimes (the switch between
+// Point mass against the closed forms (tests/testing/closed_forms.h), both regimes (the switch between
 // saturated and unsaturated is at eps2 = 1/F^2 = 0.01).
 
 // Default grids; measured relative errors of the evaluated cost and time: ipopt (N = 1000)

@@ -14,7 +14,7 @@
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
-#include "tests/closed_forms.h"
+#include "tests/testing/closed_forms.h"
 
 namespace tebench {
 namespace {

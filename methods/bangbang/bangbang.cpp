@@ -995,6 +995,16 @@ class BangBangMethod final : public Method {
   BangBangOptions opt_;
 };
 
+// The time-optimal problem only; zero-inertia points are handled (singular arcs), velocity
+// limits are not.
+Capabilities bangbangCapabilities() {
+  Capabilities c;
+  c.eps2_positive = false;
+  c.velocity_limits = false;
+  c.time_limit_option = "time_limit_s";
+  return c;
+}
+
 std::string fmt(double v) {
   std::ostringstream os;
   os << v;
@@ -1020,12 +1030,9 @@ Solution solveBangBang(const PathProblem& problem, double eps2, const BangBangOp
   if (!(eps2 >= 0.0)) throw InputError("method 'bangbang': eps2 = " + fmt(eps2) + " must be >= 0");
   Stopwatch clock;
   Solution sol;
-  if (eps2 > 0.0) {
-    sol = failedSolution(Status::kNotApplicable,
-                         "bangbang solves the time-optimal problem only (eps2 = 0); eps2 = " + fmt(eps2) + " given");
-  } else if (problem.limits().velocity_max.size() != 0) {
-    sol = failedSolution(Status::kNotApplicable,
-                         "bangbang does not handle joint-velocity limits (problem '" + problem.name() + "' has them)");
+  const std::string na = explainNotApplicable("bangbang", bangbangCapabilities(), attributesOf(problem), eps2);
+  if (!na.empty()) {
+    sol = failedSolution(Status::kNotApplicable, na);
   } else {
     try {
       sol = solveImpl(problem, options, clock);
@@ -1041,6 +1048,8 @@ MethodInfo bangbangMethodInfo() {
   const BangBangOptions d;
   MethodInfo info;
   info.name = "bangbang";
+  info.kind = MethodKind::kTimeOptimalIntegrator;
+  info.capabilities = bangbangCapabilities();
   info.summary =
       "time-optimal (eps2 = 0) phase-plane integration: maximum acceleration/deceleration arcs "
       "joined at switching points on the maximum-velocity curve (CVODE with root finding)";

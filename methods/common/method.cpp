@@ -30,6 +30,14 @@ std::vector<Solution> Method::solveSweep(const PathProblem& problem, const std::
   return out;
 }
 
+std::string explainNotApplicable(const MethodInfo& info, const ProblemAttributes& a, double eps2) {
+  return explainNotApplicable(info.name, info.capabilities, a, eps2);
+}
+
+std::string explainNotApplicable(const MethodInfo& info, const PathProblem& problem, double eps2) {
+  return explainNotApplicable(info, attributesOf(problem), eps2);
+}
+
 Solution failedSolution(Status status, std::string message) {
   Solution s;
   s.status = status;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "methods/common/capabilities.h"
 #include "methods/common/options.h"
 #include "methods/common/solution.h"
 #include "problems/path_problem.h"
@@ -31,10 +32,16 @@ class Method {
 struct MethodInfo {
   std::string name;
   std::string summary;
+  MethodKind kind = MethodKind::kDirectTranscription;
+  Capabilities capabilities;  // what it addresses (methods/common/capabilities.h)
   std::vector<OptionDoc> options;
   // Builds a configured method; throws InputError on a bad or unknown option.
   std::function<std::unique_ptr<Method>(const OptionMap&)> make;
 };
+
+// "" when the method applies to the problem at eps2, else why not (explainNotApplicable).
+std::string explainNotApplicable(const MethodInfo& info, const ProblemAttributes& a, double eps2);
+std::string explainNotApplicable(const MethodInfo& info, const PathProblem& problem, double eps2);
 
 // A Solution with the given status and message (and nothing else).
 Solution failedSolution(Status status, std::string message);

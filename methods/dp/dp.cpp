@@ -560,6 +560,10 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
 MethodInfo dpMethodInfo() {
   MethodInfo info;
   info.name = "dp";
+  info.kind = MethodKind::kDynamicProgramming;
+  // Every problem and eps2 >= 0 (the grid bounds s'^2 directly); its own threads and time limit.
+  info.capabilities.threads_option = "threads";
+  info.capabilities.time_limit_option = "time_limit_s";
   info.summary =
       "dynamic programming on a (s, s'^2) grid with constant-s'' transitions (Shin & McKay 1986); "
       "optimal on the grid, threads inside each stage";

@@ -155,6 +155,20 @@ class IpoptPathMethod final : public Method {
   Settings s_;
 };
 
+// Both transcriptions address every eps2 >= 0. The path-coordinate one bounds s'^2 directly
+// (velocity limits, zero-inertia joints); the time-domain one does not transcribe velocity limits.
+Capabilities ipoptCapabilities() {
+  Capabilities c;
+  c.time_limit_option = "time_limit_s";
+  return c;
+}
+
+Capabilities ipoptTimeCapabilities() {
+  Capabilities c = ipoptCapabilities();
+  c.velocity_limits = false;
+  return c;
+}
+
 class IpoptTimeMethod final : public Method {
  public:
   explicit IpoptTimeMethod(Settings s) : s_(std::move(s)) {}
@@ -164,17 +178,22 @@ class IpoptTimeMethod final : public Method {
   }
   std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2) override {
     for (double e : eps2) checkEps2(name(), e);
-    std::vector<Solution> out;
-    if (problem.limits().velocity_max.size() != 0) {
-      for (size_t i = 0; i < eps2.size(); ++i)
-        out.push_back(failedSolution(Status::kNotApplicable,
-                                     "ipopt-time: velocity limits are not transcribed (use ipopt)"));
-      return out;
-    }
     if (eps2.empty()) return {};
+    const ProblemAttributes attributes = attributesOf(problem);
+    std::vector<Solution> out(eps2.size());
+    std::vector<double> applicable;
+    for (size_t k = 0; k < eps2.size(); ++k) {
+      const std::string na = explainNotApplicable(name(), ipoptTimeCapabilities(), attributes, eps2[k]);
+      if (na.empty()) applicable.push_back(eps2[k]);
+      else out[k] = failedSolution(Status::kNotApplicable, na);
+    }
+    if (applicable.empty()) return out;
     Stopwatch setup;
     TimeNlp nlp(problem, s_.grid);
-    return sweepNlp(name(), nlp, setup.seconds(), s_, "grid_segments", eps2);
+    std::vector<Solution> solved = sweepNlp(name(), nlp, setup.seconds(), s_, "grid_segments", applicable);
+    for (size_t k = 0, j = 0; k < eps2.size(); ++k)
+      if (out[k].status != Status::kNotApplicable) out[k] = std::move(solved[j++]);
+    return out;
   }
 
  private:
@@ -186,6 +205,8 @@ class IpoptTimeMethod final : public Method {
 MethodInfo ipoptMethodInfo() {
   MethodInfo info;
   info.name = "ipopt";
+  info.kind = MethodKind::kDirectTranscription;
+  info.capabilities = ipoptCapabilities();
   info.summary =
       "Convex path-coordinate transcription (b = s'^2 on a uniform grid in s, exact dt per "
       "interval, torque at interval midpoints or ends) solved by Ipopt/MUMPS; sweeps warm-start";
@@ -208,6 +229,8 @@ MethodInfo ipoptMethodInfo() {
 MethodInfo ipoptTimeMethodInfo() {
   MethodInfo info;
   info.name = "ipopt-time";
+  info.kind = MethodKind::kDirectTranscription;
+  info.capabilities = ipoptTimeCapabilities();
   info.summary =
       "Time-domain direct collocation (states s, s', control s'', free final time, "
       "Hermite-Simpson on N segments) solved by Ipopt/MUMPS; non-convex";

@@ -725,15 +725,15 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   return sol;
 }
 
-std::string checkApplicable(const PathProblem& pb) {
-  if (pb.limits().velocity_max.size() != 0)
-    return "the shooting handles torque limits only; this problem has joint velocity limits (a state "
-           "constraint)";
-  const std::vector<double> zi = pb.zeroInertiaPoints();
-  if (!zi.empty())
-    return "the path has a zero-inertia point at s = " + num(zi.front()) +
-           " (some m_i(s) = 0), where the bounds on s'' are singular; the shooting assumes none";
-  return "";
+// eps2 > 0 only (at eps2 = 0 the Hamiltonian is linear in u: bang-bang, singular); torque limits
+// only (a velocity limit is a state constraint); no zero-inertia points.
+Capabilities pmpCapabilities() {
+  Capabilities c;
+  c.eps2_zero = false;
+  c.velocity_limits = false;
+  c.zero_inertia_points = false;
+  c.time_limit_option = "time_limit_s";
+  return c;
 }
 
 }  // namespace
@@ -767,7 +767,7 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return eps2[i] > eps2[j]; });
 
-  const std::string na = checkApplicable(pb);
+  const ProblemAttributes attributes = attributesOf(pb);
   Shooter sh(pb, opt);
   const double sf = pb.length();
   History hist;
@@ -778,11 +778,9 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
     const double target = eps2[idx];
     Stopwatch clock;
     Solution& sol = out[idx];
-    if (target == 0.0) {
-      sol = failedSolution(Status::kNotApplicable, "pmp needs eps2 > 0: at eps2 = 0 H is linear in u "
-                                                   "(bang-bang, singular); use the bangbang method");
-    } else if (!na.empty()) {
-      sol = failedSolution(Status::kNotApplicable, "pmp on " + pb.name() + ": " + na);
+    const std::string na = explainNotApplicable("pmp", pmpCapabilities(), attributes, target);
+    if (!na.empty()) {
+      sol = failedSolution(Status::kNotApplicable, na);
     } else if (!sh.ready()) {
       sol = failedSolution(Status::kError, "could not set up CVODE");
     } else if (!stopped.empty()) {
@@ -882,6 +880,8 @@ MethodInfo pmpMethodInfo() {
   const PmpOptions d;
   MethodInfo info;
   info.name = "pmp";
+  info.kind = MethodKind::kIndirectShooting;
+  info.capabilities = pmpCapabilities();
   info.summary = "Pontryagin indirect shooting on lambda1(0) (Shiller 1996): CVODE forward integration of "
                  "(s, s', lambda1, lambda2) with arc-switch roots, bracketed Brent search, continuation in eps2";
   info.options = {

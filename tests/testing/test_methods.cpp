@@ -1,4 +1,4 @@
-#include "harness/test_methods.h"
+#include "tests/testing/test_methods.h"
 
 #include <chrono>
 #include <cmath>
@@ -6,19 +6,26 @@
 #include <thread>
 
 #include "harness/registry.h"
-#include "tests/closed_forms.h"
+#include "tests/testing/closed_forms.h"
 
 namespace tebench {
 
-bool testMethodsEnabled() {
-  const char* v = std::getenv("TEBENCH_TEST_METHODS");
-  return v != nullptr && std::string(v) == "1";
-}
-
 namespace {
 
-// Relative size under which c(s) and g(s) count as zero for the closed form to apply.
-constexpr double kZeroRelTol = 1e-12;
+// The closed form's assumptions: one joint, constant m > 0, c = g = 0, symmetric limits, no
+// velocity limit; any eps2 >= 0.
+Capabilities testPointMassCapabilities() {
+  Capabilities c;
+  c.max_dof = 1;
+  c.velocity_limits = false;
+  c.zero_inertia_points = false;
+  c.gravity = false;
+  c.velocity_products = false;
+  c.varying_inertia = false;
+  c.asymmetric_limits = false;
+  c.threads_option = "threads";  // ignored by the method; tests the harness's threads=1 rule
+  return c;
+}
 
 class TestPointMass final : public Method {
  public:
@@ -32,17 +39,11 @@ class TestPointMass final : public Method {
       for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     }
     Stopwatch watch;
-    if (problem.dof() != 1) return failedSolution(Status::kNotApplicable, "test-pointmass: needs 1 joint");
-    const PathPoint p0 = problem.evaluate(0.0);
-    const PathPoint p1 = problem.evaluate(problem.length());
-    const double m = p0.m[0];
+    const std::string na =
+        explainNotApplicable("test-pointmass", testPointMassCapabilities(), attributesOf(problem), eps2);
+    if (!na.empty()) return failedSolution(Status::kNotApplicable, na);
+    const double m = problem.evaluate(0.0).m[0];
     const double F = problem.limits().tau_max[0];
-    const double scale = std::abs(m) + F;
-    if (std::abs(p1.m[0] - m) > kZeroRelTol * scale || std::abs(p0.c[0]) > kZeroRelTol * scale ||
-        std::abs(p0.g[0]) > kZeroRelTol * scale || m <= 0.0 ||
-        std::abs(problem.limits().tau_min[0] + F) > kZeroRelTol * scale)
-      return failedSolution(Status::kNotApplicable,
-                            "test-pointmass: needs constant m > 0, c = g = 0, symmetric limits");
     const double D = problem.length();
     double T = 0.0, t1 = 0.0, w = 0.0, tau0 = F;
     if (eps2 == 0.0) {
@@ -126,6 +127,8 @@ MethodInfo testPointMassMethodInfo() {
   MethodInfo info;
   info.name = "test-pointmass";
   info.summary = "hidden test method: point-mass closed form";
+  info.kind = MethodKind::kClosedForm;
+  info.capabilities = testPointMassCapabilities();
   info.options = {{"samples", "2000", "time samples of the profile"},
                   {"crash_at", "-1", "abort() when eps2 equals this (tests)"},
                   {"hang_at", "-1", "never return when eps2 equals this (tests)"},
@@ -142,12 +145,12 @@ MethodInfo testPointMassMethodInfo() {
   return info;
 }
 
-const MethodInfo& lookupMethod(const std::string& name) {
-  if (testMethodsEnabled()) {
-    static const MethodInfo test_pm = testPointMassMethodInfo();
-    if (name == test_pm.name) return test_pm;
-  }
-  return findMethod(name);
+void registerTestMethods() {
+  static const bool once = [] {
+    registerExtraMethod(testPointMassMethodInfo());
+    return true;
+  }();
+  (void)once;
 }
 
 }  // namespace tebench

@@ -1,0 +1,104 @@
+// tebench: the command line. The only translation unit that includes CLI11 (it is slow to
+// compile); each subcommand's work lives in its own file.
+#include "harness/cli.h"
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "harness/compare.h"
+#include "harness/report.h"
+#include "harness/runner.h"
+#include "harness/solve_command.h"
+#include "harness/sweep.h"
+#include "problems/input_error.h"
+
+namespace tebench {
+
+int tebenchMain(int argc, char** argv) {
+  CLI::App app{"tebench: time-energy optimal motion along specified paths, every method family"};
+  app.require_subcommand(1);
+
+  app.add_subcommand("list", "list the catalogue problems and the methods with their options");
+
+  auto* check = app.add_subcommand("check", "validate a problem file");
+  std::string check_file;
+  check->add_option("FILE", check_file, "problem file (JSON)")->required();
+
+  auto* solve = app.add_subcommand("solve", "solve one problem with one method for some eps^2");
+  tebench::SolveRequest req;
+  std::vector<std::string> opts;
+  solve->add_option("--problem", req.problem, "catalogue name or problem file")->required();
+  solve->add_option("--method", req.method, "method name (see `tebench list`)")->required();
+  solve->add_option("--eps2", req.eps2, "eps^2 values, comma-separated (default: the problem's list)")->delimiter(',');
+  solve->add_option("--option,-o", opts, "method option NAME=VALUE (repeatable)");
+  solve->add_option("--eval-intervals", req.eval_intervals, "evaluator grid size")->check(CLI::Range(2, 10000000));
+  solve->add_flag("--json", req.json, "one JSON object per line per (method, eps^2)");
+  solve
+      ->add_option("--profile-points", req.profile_points,
+                   "with --json: add the profile (s, s', t, tau) and detail series, decimated to N intervals")
+      ->check(CLI::Range(0, 100000));
+
+  auto* run = app.add_subcommand("run", "run a sweep file in worker processes; results under OUTPUT/<name>/");
+  std::string sweep_file;
+  tebench::RunOptions run_opt;
+  run->add_option("SWEEP", sweep_file, "sweep file (JSON, docs/sweep-format.md)")->required();
+  run->add_option("--output", run_opt.output_root, "folder holding the run folders")->capture_default_str();
+  run->add_option("--jobs,-j", run_opt.jobs, "worker processes at once (default: number of cores)")
+      ->check(CLI::Range(1, 256));
+  run->add_flag("--force", run_opt.force, "re-run every case, even those done with the same inputs");
+  bool no_figures = false;
+  run->add_flag("--no-figures", no_figures, "skip figures and report.md");
+
+  auto* report = app.add_subcommand("report", "re-make figures/ and report.md of a run folder");
+  std::string report_dir;
+  report->add_option("RUN_DIR", report_dir, "run folder, e.g. results/default")->required();
+
+  auto* compare = app.add_subcommand("compare", "compare two runs case by case; exit 1 on a regression");
+  std::string run_a, run_b;
+  tebench::CompareOptions cmp;
+  compare->add_option("RUN_A", run_a, "reference run folder (or results.json)")->required();
+  compare->add_option("RUN_B", run_b, "new run folder (or results.json)")->required();
+  compare->add_option("--cost-rtol", cmp.cost_rtol, "relative cost tolerance")->capture_default_str();
+  compare->add_option("--time-rtol", cmp.time_rtol, "relative motion-time tolerance")->capture_default_str();
+  compare->add_option("--energy-rtol", cmp.energy_rtol, "relative energy tolerance")->capture_default_str();
+  compare->add_flag("--strict", cmp.strict, "fail on any change beyond tolerance, improvements too");
+  compare->add_flag("--allow-missing-methods", cmp.allow_missing_methods,
+                    "skip cases of methods RUN_B does not have at all");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (app.got_subcommand("list")) return tebench::runList(std::cout);
+    if (app.got_subcommand("check")) return tebench::runCheck(check_file, std::cout);
+    if (app.got_subcommand("solve")) {
+      for (const auto& o : opts) {
+        const auto m = tebench::parseOptionList(o);
+        req.options.insert(m.begin(), m.end());
+      }
+      return tebench::runSolve(req, std::cout);
+    }
+    if (app.got_subcommand("run")) {
+      const tebench::Sweep sweep = tebench::loadSweep(sweep_file);
+      for (int i = 0; i < argc; ++i) run_opt.command_line += (i ? " " : "") + std::string(argv[i]);
+      run_opt.figures = !no_figures;
+      run_opt.sweep_file = sweep_file;
+      return tebench::runSweep(sweep, run_opt, std::cout);
+    }
+    if (app.got_subcommand("report")) {
+      const std::string note = tebench::writeFiguresAndReport(report_dir, std::cout);
+      if (!note.empty()) std::cout << note << "\n";
+      return 0;
+    }
+    if (app.got_subcommand("compare")) return tebench::runCompare(run_a, run_b, cmp, std::cout);
+  } catch (const tebench::InputError& e) {
+    std::cerr << "tebench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tebench: internal error: " << e.what() << "\n";
+    return 4;
+  }
+  return 0;
+}
+
+}  // namespace tebench
