@@ -74,7 +74,9 @@ TEST(Capabilities, ExplanationNamesEachUnsatisfiedAttributeAndItsValue) {
   c.velocity_limits = false;
   c.gravity = false;
   c.asymmetric_limits = false;
-  EXPECT_EQ(explainNotApplicable("m", c, a, 0.0).find("eps2"), std::string::npos);
+  const std::string at_zero = explainNotApplicable("m", c, a, 0.0);  // not applicable, but not for eps2
+  EXPECT_NE(at_zero.find("velocity_limits = yes"), std::string::npos) << at_zero;
+  EXPECT_EQ(at_zero.find("> 0"), std::string::npos) << at_zero;
   const std::string why = explainNotApplicable("m", c, a, 0.5);
   for (const char* part : {"m does not apply to problem 'pm' at eps2 = 0.5", "eps2 = 0.5 > 0", "velocity_limits = yes",
                            "max |g(s)| = 3", "max |tau_min + tau_max| = 6"})
@@ -111,14 +113,18 @@ TEST(Capabilities, EveryMethodKeepsToItsDeclaration) {
       }
     }
   }
-  if (!methodRegistry().empty()) EXPECT_GT(checked, 0);
+  if (!methodRegistry().empty()) {
+    EXPECT_GT(checked, 0);
+  }
 }
 
 // The harness's options come from the declaration: a declared option is a documented one.
 TEST(Capabilities, DeclaredHarnessOptionsAreDocumented) {
   for (const auto& info : methodRegistry()) {
     for (const std::string& opt : {info.capabilities.threads_option, info.capabilities.time_limit_option}) {
-      if (opt.empty()) continue;
+      if (opt.empty()) {
+        continue;
+      }
       bool documented = false;
       for (const auto& o : info.options) documented = documented || o.name == opt;
       EXPECT_TRUE(documented) << info.name << " declares option '" << opt << "' it does not document";
