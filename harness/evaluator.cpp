@@ -66,12 +66,6 @@ Grid resample(const PathProblem& problem, const Solution& sol, int N, std::strin
   return g;
 }
 
-double excess(double tau, double lo, double hi) {
-  if (tau > hi) return (tau - hi) / std::max(std::abs(hi), 1e-300);
-  if (tau < lo) return (lo - tau) / std::max(std::abs(lo), 1e-300);
-  return 0.0;
-}
-
 }  // namespace
 
 std::string checkProfile(const PathProblem& problem, const Solution& sol) {
@@ -122,7 +116,7 @@ Metrics evaluate(const PathProblem& problem, const Solution& sol, double eps2, c
     tau = PathProblem::torque(p, a, b);
     for (int i = 0; i < n; ++i) {
       peak = std::max(peak, std::abs(tau[i]));
-      viol = std::max(viol, excess(tau[i], lim.tau_min[i], lim.tau_max[i]));
+      viol = std::max(viol, problem.torqueViolation(i, tau[i]));
       if (lim.velocity_max.size() != 0)
         vviol = std::max(vviol, std::max(0.0, std::abs(p.dq[i]) * std::sqrt(b) - lim.velocity_max[i]) / lim.velocity_max[i]);
     }

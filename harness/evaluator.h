@@ -29,7 +29,7 @@ struct Metrics {
   double energy = kNaN;       // integral of tau^T tau dt
   double peak_torque = kNaN;  // max_i,t |tau_i|
   double rms_torque = kNaN;   // sqrt(energy / T)
-  // max over t and i of the excess over the limit, relative to |limit| (0 when feasible)
+  // max over t and i of PathProblem::torqueViolation (excess relative to the violated limit; 0 when feasible)
   double max_torque_violation = kNaN;
   double max_velocity_violation = kNaN;  // same, for joint velocity limits (0 when none)
   double start_speed = kNaN, end_speed = kNaN;  // s' at s = 0 and s = s_f

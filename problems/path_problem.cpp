@@ -59,11 +59,21 @@ PathPoint PathProblem::evaluate(double s) const {
   return p;
 }
 
-namespace {
-bool isZeroInertia(const PathPoint& p, int i) {
-  return std::abs(p.m[i]) <= PathProblem::kZeroInertiaRelTol * p.m.cwiseAbs().maxCoeff();
+bool PathProblem::isZeroInertia(const PathPoint& p, int i) {
+  return std::abs(p.m[i]) <= kZeroInertiaRelTol * p.m.cwiseAbs().maxCoeff();
 }
-}  // namespace
+
+double PathProblem::torqueLimitScale(int joint, bool upper) const {
+  const double lo = limits_.tau_min[joint], hi = limits_.tau_max[joint];
+  const double floor = kTorqueScaleFloorRel * std::max(std::abs(lo), std::abs(hi));
+  return std::max(std::abs(upper ? hi : lo), floor);
+}
+
+double PathProblem::torqueViolation(int joint, double tau) const {
+  if (tau > limits_.tau_max[joint]) return (tau - limits_.tau_max[joint]) / torqueLimitScale(joint, true);
+  if (tau < limits_.tau_min[joint]) return (limits_.tau_min[joint] - tau) / torqueLimitScale(joint, false);
+  return 0.0;
+}
 
 AccelBounds PathProblem::accelBounds(const PathPoint& p, double b) const {
   AccelBounds r;
@@ -74,15 +84,17 @@ AccelBounds PathProblem::accelBounds(const PathPoint& p, double b) const {
         r.lo = std::numeric_limits<double>::infinity();
         r.hi = -std::numeric_limits<double>::infinity();
         r.lo_joint = r.hi_joint = i;
+        r.lo_limit = r.hi_limit = std::numeric_limits<double>::quiet_NaN();
         return r;
       }
       continue;
     }
     double lo = (limits_.tau_min[i] - rest) / p.m[i];
     double hi = (limits_.tau_max[i] - rest) / p.m[i];
-    if (p.m[i] < 0.0) std::swap(lo, hi);
-    if (lo > r.lo) { r.lo = lo; r.lo_joint = i; }
-    if (hi < r.hi) { r.hi = hi; r.hi_joint = i; }
+    const bool flip = p.m[i] < 0.0;
+    if (flip) std::swap(lo, hi);
+    if (lo > r.lo) { r.lo = lo; r.lo_joint = i; r.lo_limit = flip ? limits_.tau_max[i] : limits_.tau_min[i]; }
+    if (hi < r.hi) { r.hi = hi; r.hi_joint = i; r.hi_limit = flip ? limits_.tau_min[i] : limits_.tau_max[i]; }
   }
   if (limits_.velocity_max.size() != 0) {
     for (int i = 0; i < n_; ++i) {
@@ -91,6 +103,7 @@ AccelBounds PathProblem::accelBounds(const PathPoint& p, double b) const {
         r.lo = std::numeric_limits<double>::infinity();
         r.hi = -std::numeric_limits<double>::infinity();
         r.lo_joint = r.hi_joint = i;
+        r.lo_limit = r.hi_limit = std::numeric_limits<double>::quiet_NaN();
         return r;
       }
     }
@@ -98,37 +111,94 @@ AccelBounds PathProblem::accelBounds(const PathPoint& p, double b) const {
   return r;
 }
 
-double PathProblem::mvcSquared(const PathPoint& p) const {
-  double best = std::numeric_limits<double>::infinity();
-  // Write each bound as alpha + beta b with the s'' coefficient normalised to 1:
-  //   upper_i(b) = (tau_hi_i - g_i)/m_i - (c_i/m_i) b,  lower_j(b) likewise.
-  // upper_i(b) >= lower_j(b) is affine in b; where it tightens with b it caps b.
+void PathProblem::jointAccelBounds(const PathPoint& p, double b, VectorXd& lo, VectorXd& hi) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n_; ++i) {
+    const double rest = p.c[i] * b + p.g[i];
     if (isZeroInertia(p, i)) {
-      // c_i b + g_i in [tau_min_i, tau_max_i]
-      if (p.c[i] > 0.0) best = std::min(best, (limits_.tau_max[i] - p.g[i]) / p.c[i]);
-      if (p.c[i] < 0.0) best = std::min(best, (limits_.tau_min[i] - p.g[i]) / p.c[i]);
+      const bool ok = rest <= limits_.tau_max[i] && rest >= limits_.tau_min[i];
+      lo[i] = ok ? -kInf : kInf;
+      hi[i] = ok ? kInf : -kInf;
       continue;
     }
-    const double up_i = (p.m[i] > 0.0 ? limits_.tau_max[i] : limits_.tau_min[i]);
+    const double a = (limits_.tau_max[i] - rest) / p.m[i], c = (limits_.tau_min[i] - rest) / p.m[i];
+    hi[i] = p.m[i] > 0.0 ? a : c;
+    lo[i] = p.m[i] > 0.0 ? c : a;
+  }
+}
+
+MvcPoint PathProblem::mvcPoint(const PathPoint& p) const {
+  // Each bound as alpha + beta b with the s'' coefficient normalised to 1:
+  //   upper_i(b) = (U_i - g_i)/m_i - (c_i/m_i) b,  lower_j(b) = (L_j - g_j)/m_j - (c_j/m_j) b,
+  // U_i, L_j the limits that bound s'' from above / below. upper_i(b) >= lower_j(b) is affine in b;
+  // where it tightens with b (beta < 0) it caps b at -alpha/beta. The lowest cap is the vertex.
+  double best = std::numeric_limits<double>::infinity();
+  int up = -1, lo = -1;
+  double up_lim = 0.0, lo_lim = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    if (isZeroInertia(p, i)) {
+      // c_i b + g_i in [tau_min_i, tau_max_i]: a cap on b where c_i pushes towards a limit.
+      if (p.c[i] == 0.0) continue;
+      const double lim = p.c[i] > 0.0 ? limits_.tau_max[i] : limits_.tau_min[i];
+      const double b = (lim - p.g[i]) / p.c[i];
+      if (b < best) { best = b; up = i; lo = -1; up_lim = lim; }
+      continue;
+    }
+    const double U = p.m[i] > 0.0 ? limits_.tau_max[i] : limits_.tau_min[i];
     for (int j = 0; j < n_; ++j) {
       if (j == i || isZeroInertia(p, j)) continue;
-      const double lo_j = (p.m[j] > 0.0 ? limits_.tau_min[j] : limits_.tau_max[j]);
-      const double alpha = (up_i - p.g[i]) / p.m[i] - (lo_j - p.g[j]) / p.m[j];
+      const double Lj = p.m[j] > 0.0 ? limits_.tau_min[j] : limits_.tau_max[j];
+      const double alpha = (U - p.g[i]) / p.m[i] - (Lj - p.g[j]) / p.m[j];
       const double beta = -p.c[i] / p.m[i] + p.c[j] / p.m[j];
-      if (beta < 0.0) best = std::min(best, -alpha / beta);
+      if (!(beta < 0.0)) continue;
+      const double b = -alpha / beta;
+      if (b < best) { best = b; up = i; lo = j; up_lim = U; lo_lim = Lj; }
     }
   }
+  MvcPoint r;
+  if (up < 0) return r;
+  r.b = best;
+  r.up_joint = up;
+  r.lo_joint = lo;
+  r.up_limit = up_lim;
+  r.lo_limit = lo_lim;
+  const int i = up;
+  if (lo < 0) {
+    // b = (lim - g_i) / c_i
+    r.db = (-p.dg[i] * p.c[i] - (up_lim - p.g[i]) * p.dc[i]) / (p.c[i] * p.c[i]);
+    return r;
+  }
+  const int j = lo;
+  // b = -alpha / beta with alpha = A_i - A_j, beta = -C_i + C_j (A = (lim - g)/m, C = c/m).
+  const double Ai = (up_lim - p.g[i]) / p.m[i], Aj = (lo_lim - p.g[j]) / p.m[j];
+  const double alpha = Ai - Aj;
+  const double beta = -p.c[i] / p.m[i] + p.c[j] / p.m[j];
+  const double dAi = (-p.dg[i] * p.m[i] - (up_lim - p.g[i]) * p.dm[i]) / (p.m[i] * p.m[i]);
+  const double dAj = (-p.dg[j] * p.m[j] - (lo_lim - p.g[j]) * p.dm[j]) / (p.m[j] * p.m[j]);
+  const double dCi = (p.dc[i] * p.m[i] - p.c[i] * p.dm[i]) / (p.m[i] * p.m[i]);
+  const double dCj = (p.dc[j] * p.m[j] - p.c[j] * p.dm[j]) / (p.m[j] * p.m[j]);
+  const double dalpha = dAi - dAj, dbeta = -dCi + dCj;
+  r.db = -(dalpha * beta - alpha * dbeta) / (beta * beta);
+  r.a = (up_lim - p.g[i] - p.c[i] * best) / p.m[i];
+  return r;
+}
+
+double PathProblem::velocityCapSquared(const PathPoint& p) const {
+  double best = std::numeric_limits<double>::infinity();
   if (limits_.velocity_max.size() != 0)
     for (int i = 0; i < n_; ++i)
       if (p.dq[i] != 0.0) best = std::min(best, std::pow(limits_.velocity_max[i] / p.dq[i], 2));
-  return std::max(best, 0.0);
+  return best;
+}
+
+double PathProblem::mvcSquared(const PathPoint& p) const {
+  return std::max(std::min(mvcPoint(p).b, velocityCapSquared(p)), 0.0);
 }
 
 double PathProblem::mvc(double s) const { return std::sqrt(mvcSquared(evaluate(s))); }
 
-std::vector<double> PathProblem::zeroInertiaPoints(int samples) const {
-  std::vector<double> out;
+std::vector<ZeroInertiaPoint> PathProblem::zeroInertiaSingularities(int samples, double rel_tol) const {
+  std::vector<ZeroInertiaPoint> out;
   PathPoint p(n_);
   PathWorkspace ws(n_);
   const double sf = length();
@@ -138,18 +208,34 @@ std::vector<double> PathProblem::zeroInertiaPoints(int samples) const {
     for (int k = 1; k <= samples; ++k) {
       const double s1 = sf * k / samples, m1 = m_at(s1, i);
       if ((m0 < 0.0 && m1 > 0.0) || (m0 > 0.0 && m1 < 0.0)) {
-        double a = s0, b = s1, ma = m0;
-        while (b - a > 1e-12 * sf) {
-          const double mid = 0.5 * (a + b), mm = m_at(mid, i);
-          if ((mm < 0.0) == (ma < 0.0)) { a = mid; ma = mm; } else { b = mid; }
+        double a = s0, b = s1;
+        for (int it = 0; it < 200 && b - a > rel_tol * sf; ++it) {
+          const double mid = 0.5 * (a + b);
+          if ((m_at(mid, i) < 0.0) == (m0 < 0.0)) a = mid; else b = mid;
         }
-        out.push_back(0.5 * (a + b));
+        ZeroInertiaPoint z;
+        z.s = 0.5 * (a + b);
+        z.joint = i;
+        evaluate(z.s, p, ws);
+        if (p.c[i] != 0.0) {
+          z.limit = p.c[i] > 0.0 ? limits_.tau_max[i] : limits_.tau_min[i];
+          z.b = (z.limit - p.g[i]) / p.c[i];
+          const double den = p.dm[i] + 2.0 * p.c[i];
+          if (den != 0.0) z.a = -(p.dc[i] * z.b + p.dg[i]) / den;
+        }
+        out.push_back(z);
       }
       s0 = s1;
       m0 = m1;
     }
   }
-  std::sort(out.begin(), out.end());
+  std::stable_sort(out.begin(), out.end(), [](const ZeroInertiaPoint& x, const ZeroInertiaPoint& y) { return x.s < y.s; });
+  return out;
+}
+
+std::vector<double> PathProblem::zeroInertiaPoints(int samples, double rel_tol) const {
+  std::vector<double> out;
+  for (const ZeroInertiaPoint& z : zeroInertiaSingularities(samples, rel_tol)) out.push_back(z.s);
   return out;
 }
 

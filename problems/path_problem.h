@@ -43,7 +43,38 @@ struct AccelBounds {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   int lo_joint = -1, hi_joint = -1;  // joint whose torque limit gives the bound (-1: none)
+  // The torque limit (tau_min or tau_max of lo_joint / hi_joint) that gives each bound.
+  double lo_limit = std::numeric_limits<double>::quiet_NaN();
+  double hi_limit = std::numeric_limits<double>::quiet_NaN();
   bool feasible() const { return lo <= hi; }
+};
+
+// The torque-limit part of the maximum-velocity curve at one s: its value, the constraints that
+// meet there and the slope of the curve (what a switching-point search needs).
+struct MvcPoint {
+  double b = std::numeric_limits<double>::infinity();  // lowest torque cap on b = s'^2
+  double db = 0.0;  // d b / ds of that cap (the MVC's slope where the active pair does not change)
+  // s'' at the vertex (both active bounds agree there); NaN at a zero-inertia joint's cap.
+  double a = std::numeric_limits<double>::quiet_NaN();
+  // The active pair: the upper bound on s'' of up_joint meets the lower bound of lo_joint.
+  // lo_joint = -1: up_joint has zero inertia and caps b by itself (c b + g = up_limit).
+  // Both -1: no torque limit bounds b here.
+  int up_joint = -1, lo_joint = -1;
+  double up_limit = 0.0, lo_limit = 0.0;  // the torque limits of those bounds
+  bool finite() const { return b < std::numeric_limits<double>::infinity(); }
+};
+
+// A zero-inertia point (Pham 2014): m_i(s*) = 0 changes sign, so joint i bounds b instead of s''.
+// On the limit tau_lim with c_i b* + g_i = tau_lim, b* = (tau_lim - g_i) / c_i is joint i's cap
+// on b at s*. A profile that passes through (s*, b*) along joint i's limit satisfies
+// m_i s'' + c_i b + g_i = tau_lim with b' = 2 s''; its first order in (s - s*) gives the singular
+// acceleration a* = -(c_i' b* + g_i') / (m_i' + 2 c_i), the slope of b being 2 a* there.
+struct ZeroInertiaPoint {
+  double s = 0.0;
+  int joint = -1;
+  double limit = 0.0;  // tau_max_i when c_i(s*) > 0, tau_min_i when c_i(s*) < 0 (the one capping b)
+  double b = std::numeric_limits<double>::quiet_NaN();  // b*; NaN when c_i(s*) = 0
+  double a = std::numeric_limits<double>::quiet_NaN();  // a*; NaN when b* is or m_i' + 2 c_i = 0
 };
 
 class PathProblem {
@@ -63,9 +94,6 @@ class PathProblem {
   const Path& path() const { return *path_; }
   const Limits& limits() const { return limits_; }
   const std::vector<double>& defaultEps2() const { return default_eps2_; }
-  // Rest-to-rest: s'(0) = s'(s_f) = 0. (Kept as named values so that a method can say so.)
-  double startSpeed() const { return 0.0; }
-  double endSpeed() const { return 0.0; }
 
   // m, c, g and their s-derivatives at s. Allocates nothing when ws and out are sized dof().
   void evaluate(double s, PathPoint& out, PathWorkspace& ws) const;
@@ -73,18 +101,52 @@ class PathProblem {
 
   // Torque at (s, s'' = a, s'^2 = b).
   static VectorXd torque(const PathPoint& p, double a, double b) { return p.m * a + p.c * b + p.g; }
+  // The same into caller storage; allocates nothing when tau is sized dof().
+  static void torque(const PathPoint& p, double a, double b, VectorXd& tau) { tau = p.m * a + p.c * b + p.g; }
+
+  // Relative torque-limit violation of joint i at torque tau: 0 within [tau_min_i, tau_max_i],
+  // else the excess over the violated limit divided by torqueLimitScale of that limit. The one
+  // definition the evaluator and the methods use (docs/formulation.md).
+  double torqueViolation(int joint, double tau) const;
+  // The scale of a torque limit: max(|limit|, kTorqueScaleFloorRel * max(|tau_min_i|, |tau_max_i|)),
+  // so that a limit at or near zero (a joint that can only push) still gives finite numbers.
+  double torqueLimitScale(int joint, bool upper) const;
+  // A limit below this fraction of the joint's largest limit magnitude is measured against that
+  // fraction instead. Small enough that every limit of the catalogue is measured against itself.
+  static constexpr double kTorqueScaleFloorRel = 1e-3;
+
+  // Whether |m_i| at p counts as zero (kZeroInertiaRelTol).
+  static bool isZeroInertia(const PathPoint& p, int i);
 
   // Bounds on s'' at (p.s, b). Infeasible (lo > hi) above the maximum-velocity curve.
+  // A zero-inertia joint bounds no s'': it only makes the set empty when c_i b + g_i is outside
+  // its limits (one-sided in b).
   AccelBounds accelBounds(const PathPoint& p, double b) const;
+  // The same bounds joint by joint into lo, hi (sized dof(); no allocation): joint i alone
+  // admits lo_i <= s'' <= hi_i. A zero-inertia joint gives (-inf, +inf) when c_i b + g_i is within
+  // its limits and the empty (+inf, -inf) otherwise. Velocity limits are not included.
+  void jointAccelBounds(const PathPoint& p, double b, VectorXd& lo, VectorXd& hi) const;
   // Largest b = s'^2 for which some s'' satisfies every limit at p (the maximum-velocity curve,
   // squared); +inf when no limit bounds it. Exact: the feasible set of (s'', b) at fixed s is a
   // polygon, and its top vertex is the crossing of one upper and one lower torque bound, a
   // zero-inertia joint's own bound on b, or a velocity limit.
   double mvcSquared(const PathPoint& p) const;
   double mvc(double s) const;  // s'_max(s), allocates
+  // The torque-limit vertex of the feasible polygon at p: the lowest cap on b over the pairs
+  // (upper bound of i, lower bound of j) and the zero-inertia joints' own caps, which pair gives
+  // it, the curve's slope d b/ds from the s-derivatives of that pair, and s'' there. Velocity
+  // limits are left out (velocityCapSquared). mvcSquared(p) = max(min(b, velocity cap), 0).
+  MvcPoint mvcPoint(const PathPoint& p) const;
+  // The velocity cap b_max = min_i (v_max_i / |q'_i|)^2 from the joint-velocity limits; +inf when
+  // the problem has none or no joint moves at p.
+  double velocityCapSquared(const PathPoint& p) const;
 
-  // Where some m_i(s) changes sign, located to ~1e-12 s_f by bisection on a scan of `samples`.
-  std::vector<double> zeroInertiaPoints(int samples = 2000) const;
+  // Where some m_i(s) changes sign, located to rel_tol s_f by bisection on a scan of `samples`
+  // uniform intervals; sorted by s.
+  std::vector<double> zeroInertiaPoints(int samples = 2000, double rel_tol = 1e-12) const;
+  // The same points with their joint, limit, b* and singular acceleration a* (ZeroInertiaPoint),
+  // sorted by s.
+  std::vector<ZeroInertiaPoint> zeroInertiaSingularities(int samples = 2000, double rel_tol = 1e-12) const;
 
   // Checks that the arm can be held at rest everywhere on the path (b = 0 admits some s''),
   // scanning `samples` points; throws std::invalid_argument naming s, the joint and the torque.

@@ -2,8 +2,10 @@
 // and the path-coordinate reduction against finite differences, the MVC and zero-inertia points.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "problems/path_problem.h"
 #include "problems/paths.h"
@@ -289,6 +291,196 @@ TEST(PathProblem, FindsZeroInertiaPoints) {
   // There joint 2 bounds s'^2 directly: c_2 b <= 10.
   EXPECT_TRUE(std::isfinite(prob.mvcSquared(p)));
   EXPECT_TRUE(loadProblem("two-link-line").zeroInertiaPoints().empty());
+}
+
+// The problem on the joint-space line through q2 = pi/2 where m_2 changes sign (FindsZeroInertiaPoints).
+PathProblem zeroInertiaProblem(double gravity, Limits lim) {
+  const Planar2RParams par = someArm(gravity);
+  return PathProblem("zi", std::make_unique<Planar2R>(par),
+                     std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-1.0, 2.0)), lim);
+}
+
+PathProblem gravityProblem(bool velocity) {
+  const Planar2RParams par = someArm(9.81);
+  Limits lim{Eigen::Vector2d(-50.0, -15.0), Eigen::Vector2d(70.0, 25.0),
+             velocity ? VectorXd(Eigen::Vector2d(3.0, 2.5)) : VectorXd()};
+  return PathProblem("gravity", std::make_unique<Planar2R>(par),
+                     std::make_unique<Planar2RLinePath>(par.l1, par.l2, Eigen::Vector2d(1.2, 0.3),
+                                                        Eigen::Vector2d(0.2, 1.1), 1),
+                     lim);
+}
+
+// Brute force: the top vertex of the feasible (s'', b) polygon over every crossing of two of the
+// 2n torque lines m_i a + c_i b + g_i = limit, kept where every torque is within its limits.
+struct BruteVertex {
+  double b = -1.0, a = 0.0;
+};
+BruteVertex bruteForceVertex(const PathProblem& prob, const PathPoint& p) {
+  const int n = prob.dof();
+  std::vector<std::array<double, 3>> lines;  // (m, c, limit - g)
+  for (int i = 0; i < n; ++i) {
+    lines.push_back({p.m[i], p.c[i], prob.limits().tau_max[i] - p.g[i]});
+    lines.push_back({p.m[i], p.c[i], prob.limits().tau_min[i] - p.g[i]});
+  }
+  BruteVertex best;
+  for (size_t u = 0; u < lines.size(); ++u)
+    for (size_t v = u + 1; v < lines.size(); ++v) {
+      const double det = lines[u][0] * lines[v][1] - lines[u][1] * lines[v][0];
+      if (std::abs(det) < 1e-14) continue;
+      const double a = (lines[u][2] * lines[v][1] - lines[u][1] * lines[v][2]) / det;
+      const double b = (lines[u][0] * lines[v][2] - lines[u][2] * lines[v][0]) / det;
+      bool ok = b >= 0.0;
+      for (int i = 0; i < n && ok; ++i) {
+        const double tau = p.m[i] * a + p.c[i] * b + p.g[i];
+        const double tol = 1e-9 * prob.torqueLimitScale(i, true);
+        ok = tau <= prob.limits().tau_max[i] + tol && tau >= prob.limits().tau_min[i] - tol;
+      }
+      if (ok && b > best.b) best = BruteVertex{b, a};
+    }
+  return best;
+}
+
+TEST(PathProblem, MvcPointIsTheBruteForceVertexWithItsActivePairAndSlope) {
+  std::vector<PathProblem> problems;
+  problems.push_back(loadProblem("two-link-line"));
+  problems.push_back(gravityProblem(false));
+  for (const PathProblem& prob : problems) {
+    SCOPED_TRACE(prob.name());
+    const double h = 1e-6 * prob.length();
+    int slopes_checked = 0;
+    for (int k = 1; k < 60; ++k) {
+      const double s = prob.length() * (k + 0.31) / 61.0;
+      const PathPoint p = prob.evaluate(s);
+      const MvcPoint v = prob.mvcPoint(p);
+      const BruteVertex bf = bruteForceVertex(prob, p);
+      ASSERT_TRUE(v.finite()) << "s = " << s;
+      EXPECT_NEAR(v.b, bf.b, 1e-10 * bf.b) << "s = " << s;
+      EXPECT_NEAR(v.a, bf.a, 1e-8 * (1.0 + std::abs(bf.a))) << "s = " << s;
+      EXPECT_DOUBLE_EQ(prob.mvcSquared(p), std::max(v.b, 0.0));
+      // The active pair: both torques are at the stated limits at (a, b).
+      ASSERT_GE(v.up_joint, 0);
+      ASSERT_GE(v.lo_joint, 0);
+      const VectorXd tau = PathProblem::torque(p, v.a, v.b);
+      EXPECT_NEAR(tau[v.up_joint], v.up_limit, 1e-9 * std::abs(v.up_limit));
+      EXPECT_NEAR(tau[v.lo_joint], v.lo_limit, 1e-9 * std::abs(v.lo_limit));
+      // The slope against central differences of the vertex, where the pair does not change.
+      const MvcPoint vp = prob.mvcPoint(prob.evaluate(s + h)), vm = prob.mvcPoint(prob.evaluate(s - h));
+      if (vp.up_joint == v.up_joint && vm.up_joint == v.up_joint && vp.lo_joint == v.lo_joint &&
+          vm.lo_joint == v.lo_joint && vp.up_limit == v.up_limit && vm.up_limit == v.up_limit) {
+        ++slopes_checked;
+        // error h^2 |d3b/ds3| / 6 + rounding 1e-16 b / h: ~1e-9 relative here
+        EXPECT_NEAR(v.db, (vp.b - vm.b) / (2 * h), 1e-6 * (std::abs(v.db) + v.b / prob.length())) << "s = " << s;
+      }
+    }
+    EXPECT_GT(slopes_checked, 40);
+  }
+}
+
+TEST(PathProblem, VelocityCapIsTheFastestSpeedEveryJointAllows) {
+  const PathProblem prob = gravityProblem(true);
+  const PathProblem free = gravityProblem(false);
+  for (int k = 0; k <= 40; ++k) {
+    const PathPoint p = prob.evaluate(prob.length() * k / 40.0);
+    const double cap = prob.velocityCapSquared(p);
+    ASSERT_TRUE(std::isfinite(cap));
+    // At b = cap the binding joint runs exactly at its limit and none above.
+    double worst = 0.0;
+    for (int i = 0; i < 2; ++i)
+      worst = std::max(worst, std::abs(p.dq[i]) * std::sqrt(cap) / prob.limits().velocity_max[i]);
+    EXPECT_NEAR(worst, 1.0, 1e-12);
+    EXPECT_DOUBLE_EQ(prob.mvcSquared(p), std::min(prob.mvcPoint(p).b, cap));
+    EXPECT_TRUE(std::isinf(free.velocityCapSquared(p)));
+  }
+}
+
+TEST(PathProblem, JointAccelBoundsAreEachJointsLimits) {
+  const PathProblem prob = gravityProblem(false);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  VectorXd lo(2), hi(2), tau(2);
+  for (int k = 0; k < 200; ++k) {
+    const PathPoint p = prob.evaluate(prob.length() * unit(rng));
+    const double b = 1.2 * prob.mvcSquared(p) * unit(rng);
+    prob.jointAccelBounds(p, b, lo, hi);
+    const AccelBounds ab = prob.accelBounds(p, b);
+    EXPECT_EQ(ab.lo, lo.maxCoeff());
+    EXPECT_EQ(ab.hi, hi.minCoeff());
+    // The stated limits give the bounds.
+    PathProblem::torque(p, ab.hi, b, tau);
+    EXPECT_NEAR(tau[ab.hi_joint], ab.hi_limit, 1e-9 * std::abs(ab.hi_limit));
+    PathProblem::torque(p, ab.lo, b, tau);
+    EXPECT_NEAR(tau[ab.lo_joint], ab.lo_limit, 1e-9 * std::abs(ab.lo_limit));
+    // Joint by joint: a is admissible for joint i exactly when its torque is within its limits.
+    for (int t = 0; t < 10; ++t) {
+      const double a = (unit(rng) - 0.5) * 4.0 * (std::abs(hi.minCoeff()) + std::abs(lo.maxCoeff()) + 1.0);
+      PathProblem::torque(p, a, b, tau);
+      EXPECT_EQ(tau, PathProblem::torque(p, a, b));  // the two torque variants agree
+      for (int i = 0; i < 2; ++i) {
+        const bool inside = tau[i] <= prob.limits().tau_max[i] && tau[i] >= prob.limits().tau_min[i];
+        const bool tight = std::abs(a - lo[i]) < 1e-12 * (1 + std::abs(a)) || std::abs(a - hi[i]) < 1e-12 * (1 + std::abs(a));
+        if (!tight) EXPECT_EQ(inside, a >= lo[i] && a <= hi[i]) << "joint " << i << ", a = " << a;
+      }
+    }
+  }
+  // A zero-inertia joint bounds no s'' while c b + g is within its limits, and empties the set beyond.
+  const PathProblem zi = zeroInertiaProblem(0.0, {VectorXd::Constant(2, -10.0), VectorXd::Constant(2, 10.0), VectorXd()});
+  const PathPoint p = zi.evaluate(zi.zeroInertiaPoints().at(0));
+  ASSERT_TRUE(PathProblem::isZeroInertia(p, 1));
+  const double b_star = 10.0 / p.c[1];
+  ASSERT_GT(b_star, 0.0);
+  zi.jointAccelBounds(p, 0.5 * b_star, lo, hi);
+  EXPECT_TRUE(std::isinf(hi[1]) && hi[1] > 0.0 && std::isinf(lo[1]) && lo[1] < 0.0);
+  zi.jointAccelBounds(p, 1.5 * b_star, lo, hi);
+  EXPECT_GT(lo[1], hi[1]);
+  EXPECT_FALSE(zi.accelBounds(p, 1.5 * b_star).feasible());
+}
+
+TEST(PathProblem, ZeroInertiaSingularSlopeKeepsTheLimitToFirstOrder) {
+  // With gravity too, so that g_i' enters the singular acceleration.
+  for (double gravity : {0.0, 9.81}) {
+    SCOPED_TRACE("gravity " + std::to_string(gravity));
+    const PathProblem prob =
+        zeroInertiaProblem(gravity, {VectorXd::Constant(2, -30.0), VectorXd::Constant(2, 30.0), VectorXd()});
+    const auto zs = prob.zeroInertiaSingularities();
+    ASSERT_EQ(zs.size(), 1u);
+    const ZeroInertiaPoint& z = zs[0];
+    EXPECT_EQ(z.joint, 1);
+    EXPECT_EQ(prob.zeroInertiaPoints(), std::vector<double>{z.s});
+    const PathPoint p = prob.evaluate(z.s);
+    EXPECT_NEAR(p.q[1], M_PI / 2, 1e-9);
+    EXPECT_EQ(z.limit, p.c[1] > 0.0 ? 30.0 : -30.0);
+    EXPECT_NEAR(p.c[1] * z.b + p.g[1], z.limit, 1e-12 * 30.0);
+    ASSERT_TRUE(std::isfinite(z.a));
+    // Along b(s) = b* + 2 a* (s - s*) with s'' = a*, joint i's torque stays at the limit to first
+    // order: its central difference (from m, c, g only, not their derivatives) vanishes, while it
+    // does not for a slightly different a.
+    auto tau_i = [&](double s, double a) {
+      const PathPoint q = prob.evaluate(s);
+      return q.m[1] * a + q.c[1] * (z.b + 2.0 * a * (s - z.s)) + q.g[1];
+    };
+    const double h = 1e-5, a_off = 1.01 * z.a + 0.01;
+    const double slope = (tau_i(z.s + h, z.a) - tau_i(z.s - h, z.a)) / (2 * h);
+    const double off = (tau_i(z.s + h, a_off) - tau_i(z.s - h, a_off)) / (2 * h);
+    // slope: O(h^2) truncation and 1e-16 * 30 / h rounding, ~1e-9
+    EXPECT_LT(std::abs(slope), 1e-7) << "a* = " << z.a;
+    EXPECT_GT(std::abs(off), 1e-4);
+  }
+}
+
+TEST(PathProblem, TorqueViolationIsRelativeToTheViolatedLimitAndSafeAtZero) {
+  const Planar2RParams par = someArm(0.0);
+  Limits lim{Eigen::Vector2d(-40.0, 0.0), Eigen::Vector2d(20.0, 10.0), VectorXd()};
+  const PathProblem prob("v", std::make_unique<Planar2R>(par),
+                         std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(0.5, 0.5)), lim);
+  EXPECT_EQ(prob.torqueViolation(0, 0.0), 0.0);
+  EXPECT_EQ(prob.torqueViolation(0, 20.0), 0.0);
+  EXPECT_EQ(prob.torqueViolation(0, -40.0), 0.0);
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(0, 21.0), 1.0 / 20.0);
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(0, -42.0), 2.0 / 40.0);
+  // Joint 1's lower limit is 0: measured against 1e-3 of its largest limit magnitude (10).
+  EXPECT_DOUBLE_EQ(prob.torqueLimitScale(1, false), PathProblem::kTorqueScaleFloorRel * 10.0);
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(1, -0.005), 0.005 / (PathProblem::kTorqueScaleFloorRel * 10.0));
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(1, 10.5), 0.05);
 }
 
 TEST(PathProblem, RejectsLimitsThatCannotHoldTheArm) {

@@ -19,12 +19,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Admissibility slack on every torque limit, relative to the limit's range tau_max - tau_min.
-// Transitions exactly on a bound (the bang arcs along the grid top, which the envelope pass puts
-// there by construction) must not be lost to rounding. 1e-9 is far above the ~1e-15 relative
-// rounding of the band computation and far below any accuracy the grid can deliver; it is also
-// the largest torque violation the method allows at the stages (see docs/method-dp.md).
-constexpr double kTorqueSlack = 1e-9;
+// Admissibility slack on every torque limit, as a torque violation (PathProblem::torqueViolation,
+// relative to the limit's scale). Transitions exactly on a bound (the bang arcs along the grid
+// top, which the envelope pass puts there by construction) must not be lost to rounding. 2e-9 is
+// far above the ~1e-15 relative rounding of the band computation and far below any accuracy the
+// grid can deliver; it is also the largest torque violation the method allows at the stages (see
+// docs/method-dp.md). (For symmetric limits it is the 1e-9 of the range used before.)
+constexpr double kTorqueSlack = 2e-9;
 // Relative tolerance with which a vertex of the envelope LP must satisfy the other constraints:
 // rounding of a 2x2 solve, well under kTorqueSlack so that the grid top lies inside the band.
 constexpr double kVertexTolerance = 1e-12;
@@ -132,9 +133,8 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, Grid& g)
   g.hi.resize(un);
   const Limits& lim = problem.limits();
   for (int l = 0; l < n; ++l) {
-    const double slack = kTorqueSlack * (lim.tau_max[l] - lim.tau_min[l]);
-    g.lo[l] = lim.tau_min[l] - slack;
-    g.hi[l] = lim.tau_max[l] + slack;
+    g.lo[l] = lim.tau_min[l] - kTorqueSlack * problem.torqueLimitScale(l, false);
+    g.hi[l] = lim.tau_max[l] + kTorqueSlack * problem.torqueLimitScale(l, true);
   }
   PathPoint p(n);
   PathWorkspace ws(n);

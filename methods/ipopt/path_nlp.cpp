@@ -53,12 +53,7 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
     M.col(k) = p.m;
     C.col(k) = p.c;
     G.col(k) = p.g;
-    if (lim.velocity_max.size() != 0) {
-      for (int i = 0; i < n; ++i) {
-        const double dq = std::abs(p.dq[i]);
-        if (dq > 0.0) b_max_[k] = std::min(b_max_[k], std::pow(lim.velocity_max[i] / dq, 2));
-      }
-    }
+    b_max_[k] = std::min(b_max_[k], problem.velocityCapSquared(p));  // +inf without velocity limits
     cap[k] = kInitialMvcFraction * std::min(problem.mvcSquared(p), b_max_[k]);
   }
   tau_min_ = lim.tau_min;
