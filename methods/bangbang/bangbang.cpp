@@ -1,22 +1,19 @@
 #include "methods/bangbang/bangbang.h"
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <vector>
 
+#include "methods/common/cvode_integrator.h"
+
 namespace tebench {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A joint's torque may pass its limit by this much (relative to |limit|, absolute 1e-300 floor)
+// A joint's torque may pass its limit by this much (relative to PathProblem::torqueLimitScale)
 // before the root function reports it. It keeps a constraint that has just stopped being active
 // (or the partner constraint at a switching point, where both are exactly at their limits) from
 // re-triggering on rounding noise; the resulting violation and motion-time change are ~1e-12
@@ -36,15 +33,14 @@ constexpr double kZipRelStep = 1e-6;
 // continued there (the integration cannot pass s*: s'' = 0/0 there and the arc is stiff nearby).
 constexpr double kZipCatchRelS = 1e-3;
 constexpr double kZipCatchRelB = 1e-2;
-// ... provided the bridge's torques stay within the limits up to this (relative to |limit|),
+// ... provided the bridge's torques stay within the limits up to this (relative to
+// PathProblem::torqueLimitScale),
 // checked at kBridgeChecks points per straight piece. (The line has the singular slope only at
 // s*; at a distance d from it the torque error is O(d), so arcs that end too far are not bridged.)
 constexpr double kBridgeTorqueTol = 1e-3;
 constexpr int kBridgeChecks = 8;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
 constexpr double kSameRelS = 1e-9;
-// |m_i| below this (relative to max_j |m_j|) is a zero-inertia joint (as PathProblem does).
-constexpr double kZeroInertiaRelTol = PathProblem::kZeroInertiaRelTol;
 // Integration steps of one arc before it is declared a failure.
 constexpr long kMaxStepsPerArc = 2000000;
 // Constraint switches within one arc before it is declared a failure (chattering).
@@ -122,76 +118,21 @@ struct Candidate {
 };
 
 // ---------------------------------------------------------------------------------------------
-// The maximum-velocity curve with its slope and the acceleration on it.
-struct MvcInfo {
-  double b = kInf, db = 0.0, a = 0.0;
-  int up = -1, lo = -1;  // joints of the upper and lower bounds that cross (lo = -1: zero inertia)
-  double up_lim = 0.0, lo_lim = 0.0;
-  bool finite() const { return std::isfinite(b); }
-  double F() const { return db - 2.0 * a; }
-};
+// The maximum-velocity curve with its slope and the acceleration on it (PathProblem::mvcPoint).
+// F = d(b_mvc)/ds - 2 s''_mvc: its sign change from - to + marks a tangent or kink switching point.
+double switchingFunction(const MvcPoint& m) { return m.db - 2.0 * m.a; }
 
 class Mvc {
  public:
   explicit Mvc(const PathProblem& pb) : pb_(pb), p_(pb.dof()), ws_(pb.dof()) {}
 
-  // MVC at s: b from PathProblem::mvcSquared; the crossing pair, d b/ds and s'' from the same pair.
-  MvcInfo at(double s) {
+  MvcPoint at(double s) {
     pb_.evaluate(s, p_, ws_);
     return at(p_);
   }
-  MvcInfo at(const PathPoint& p) const {
-    MvcInfo r;
-    const int n = pb_.dof();
-    const Limits& L = pb_.limits();
-    const double mmax = p.m.cwiseAbs().maxCoeff();
-    auto zi = [&](int i) { return std::abs(p.m[i]) <= kZeroInertiaRelTol * mmax; };
-    double best = kInf;
-    for (int i = 0; i < n; ++i) {
-      if (zi(i)) {
-        for (double lim : {L.tau_max[i], L.tau_min[i]}) {
-          if ((lim == L.tau_max[i] && p.c[i] > 0.0) || (lim == L.tau_min[i] && p.c[i] < 0.0)) {
-            const double b = (lim - p.g[i]) / p.c[i];
-            if (b < best) {
-              best = b;
-              r = MvcInfo{};
-              r.b = b;
-              r.db = (-p.dg[i] * p.c[i] - (lim - p.g[i]) * p.dc[i]) / (p.c[i] * p.c[i]);
-              r.a = std::numeric_limits<double>::quiet_NaN();
-              r.up = i;
-              r.up_lim = lim;
-            }
-          }
-        }
-        continue;
-      }
-      const double U = p.m[i] > 0.0 ? L.tau_max[i] : L.tau_min[i];
-      for (int j = 0; j < n; ++j) {
-        if (j == i || zi(j)) continue;
-        const double Lj = p.m[j] > 0.0 ? L.tau_min[j] : L.tau_max[j];
-        const double Ai = (U - p.g[i]) / p.m[i], Aj = (Lj - p.g[j]) / p.m[j];
-        const double alpha = Ai - Aj;
-        const double beta = -p.c[i] / p.m[i] + p.c[j] / p.m[j];
-        if (!(beta < 0.0)) continue;
-        const double b = -alpha / beta;
-        if (b < best) {
-          best = b;
-          const double dAi = (-p.dg[i] * p.m[i] - (U - p.g[i]) * p.dm[i]) / (p.m[i] * p.m[i]);
-          const double dAj = (-p.dg[j] * p.m[j] - (Lj - p.g[j]) * p.dm[j]) / (p.m[j] * p.m[j]);
-          const double dCi = (p.dc[i] * p.m[i] - p.c[i] * p.dm[i]) / (p.m[i] * p.m[i]);
-          const double dCj = (p.dc[j] * p.m[j] - p.c[j] * p.dm[j]) / (p.m[j] * p.m[j]);
-          const double dalpha = dAi - dAj, dbeta = -dCi + dCj;
-          r.b = b;
-          r.db = -(dalpha * beta - alpha * dbeta) / (beta * beta);
-          r.a = (U - p.g[i] - p.c[i] * b) / p.m[i];
-          r.up = i;
-          r.lo = j;
-          r.up_lim = U;
-          r.lo_lim = Lj;
-        }
-      }
-    }
-    if (r.finite()) r.b = std::max(pb_.mvcSquared(p), 0.0);  // the shared exact value
+  MvcPoint at(const PathPoint& p) const {
+    MvcPoint r = pb_.mvcPoint(p);
+    if (r.finite()) r.b = std::max(r.b, 0.0);  // as mvcSquared (bangbang has no velocity limits)
     return r;
   }
 
@@ -204,7 +145,7 @@ class Mvc {
 // ---------------------------------------------------------------------------------------------
 // One CVODE instance integrating arcs: states y = (s, s'), independent variable sigma (time along
 // the arc's direction), ds/dsigma = dir s', ds'/dsigma = dir s''(s, s'^2) of the active constraint.
-class ArcIntegrator {
+class ArcIntegrator final : public OdeSystem {
  public:
   enum class Stop { kTarget, kCross, kMvc, kZeroSpeed, kFailure, kTimeLimit };
   struct Result {
@@ -215,36 +156,15 @@ class ArcIntegrator {
   };
 
   ArcIntegrator(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock)
-      : pb_(pb), opt_(opt), clock_(clock), n_(pb.dof()), p_(pb.dof()), ws_(pb.dof()) {
-    nroots_ = 2 * n_ + 3;
-    roots_found_.resize(static_cast<size_t>(nroots_));
+      : pb_(pb), opt_(opt), clock_(clock), n_(pb.dof()), p_(pb.dof()), ws_(pb.dof()), nroots_(2 * n_ + 3),
+        cvode_(*this, config(nroots_, opt)) {
     root_dir_.assign(static_cast<size_t>(nroots_), -1);
     root_dir_[static_cast<size_t>(2 * n_ + 2)] = +1;  // crossing: b - b_curve rises through 0
-    if (SUNContext_Create(nullptr, &ctx_) != 0) { ok_ = false; return; }
-    y_ = N_VNew_Serial(2, ctx_);
-    mem_ = CVodeCreate(CV_ADAMS, ctx_);
-    if (!y_ || !mem_) { ok_ = false; return; }
-    N_VConst(0.0, y_);
-    ok_ = CVodeInit(mem_, &ArcIntegrator::rhs, 0.0, y_) == CV_SUCCESS &&
-          CVodeSetErrHandlerFn(mem_, &ArcIntegrator::errHandler, this) == CV_SUCCESS &&
-          CVodeSStolerances(mem_, opt.rtol, opt.atol) == CV_SUCCESS &&
-          CVodeSetUserData(mem_, this) == CV_SUCCESS &&
-          CVodeRootInit(mem_, nroots_, &ArcIntegrator::roots) == CV_SUCCESS &&
-          CVodeSetNoInactiveRootWarn(mem_) == CV_SUCCESS;
-    if (!ok_) return;
-    nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
-    ok_ = nls_ && CVodeSetNonlinearSolver(mem_, nls_) == CV_SUCCESS;
-  }
-  ~ArcIntegrator() {
-    if (mem_) CVodeFree(&mem_);
-    if (nls_) SUNNonlinSolFree(nls_);
-    if (y_) N_VDestroy(y_);
-    if (ctx_) SUNContext_Free(&ctx_);
   }
   ArcIntegrator(const ArcIntegrator&) = delete;
   ArcIntegrator& operator=(const ArcIntegrator&) = delete;
-  bool ok() const { return ok_; }
-  const std::string& cvodeMessage() const { return cvode_msg_; }
+  bool ok() const { return cvode_.ok(); }
+  const std::string& cvodeMessage() const { return cvode_.message(); }
   long steps() const { return steps_; }
   int segments() const { return segments_; }
 
@@ -266,33 +186,33 @@ class ArcIntegrator {
     double a_in = accel(s0, sd0);
     out.push_back(Node{s0, sd0 * sd0, a_in, a_in, 0.0, active_, false});
     s_origin_ = s0;  // the state is the displacement s - s0: its tolerance is relative to it
-    NV_Ith_S(y_, 0) = 0.0;
-    NV_Ith_S(y_, 1) = sd0;
-    if (CVodeReInit(mem_, 0.0, y_) != CV_SUCCESS || CVodeSetRootDirection(mem_, root_dir_.data()) != CV_SUCCESS)
-      return fail(r, "CVodeReInit failed");
+    double* y = cvode_.state();
+    y[0] = 0.0;
+    y[1] = sd0;
+    if (!cvode_.reinit(0.0) || !cvode_.setRootDirections(root_dir_)) return fail(r, cvode_.message());
     ++segments_;
     long steps = 0;
     int switches = 0;
     for (;;) {
       double t = 0.0;
-      const int flag = CVode(mem_, sigma + 1e10, y_, &t, CV_ONE_STEP);
-      const double s = s_origin_ + NV_Ith_S(y_, 0), sd = NV_Ith_S(y_, 1);
-      if (flag < 0) {
+      const CvodeIntegrator::Step step = cvode_.step(sigma + 1e10, &t);
+      const double s = s_origin_ + y[0], sd = y[1];
+      if (step == CvodeIntegrator::Step::kFailure) {
         r.s = out.back().s;  // the last accepted step
         r.sd = std::sqrt(out.back().b);
         std::ostringstream os;
-        os << "CVODE failed (flag " << flag << ": " << cvode_msg_ << ") at s = " << s << ", s' = " << sd
-           << " on the " << limitName(active_) << " of joint " << active_.joint;
+        os << "CVODE failed (" << cvode_.message() << ") at s = " << s << ", s' = " << sd << " on the "
+           << limitName(active_) << " of joint " << active_.joint;
         return fail(r, os.str());
       }
       ++steps;
       ++steps_;
       sigma = t;
-      if (flag == CV_SUCCESS) {
+      if (step == CvodeIntegrator::Step::kStep) {
         const double a = accel(s, sd);
         out.push_back(Node{s, sd * sd, a, a, t, active_, false});
-      } else if (flag == CV_ROOT_RETURN) {
-        CVodeGetRootInfo(mem_, roots_found_.data());
+      } else {
+        if (!cvode_.rootsFound(roots_found_)) return fail(r, cvode_.message());
         const double a = accel(s, sd);
         r.s = s;
         r.sd = sd;
@@ -324,13 +244,13 @@ class ArcIntegrator {
           // A crossing outside the other curve's range: keep going (restarting, so that CVODE
           // does not refuse a root function that stays at zero next to the root).
           out.push_back(Node{s, sd * sd, a, a, t, active_, false});
-          if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) return fail(r, "CVodeReInit failed");
+          if (!cvode_.reinit(t)) return fail(r, cvode_.message());
           ++segments_;
           continue;
         }
         evalAt(s);
         const double mj = p_.m[hit];
-        const bool zero_inertia = std::abs(mj) <= kZeroInertiaRelTol * p_.m.cwiseAbs().maxCoeff();
+        const bool zero_inertia = PathProblem::isZeroInertia(p_, hit);
         const bool upper = (hit_lim == pb_.limits().tau_max[hit]) == (mj > 0.0);
         if (zero_inertia || upper != (dir_ > 0)) {
           out.push_back(Node{s, sd * sd, a, a, t, active_, true});
@@ -352,10 +272,8 @@ class ArcIntegrator {
         active_ = Constraint{hit, hit_lim};
         const double a_new = accel(s, sd);
         out.push_back(Node{s, sd * sd, a, a_new, t, active_, false});
-        if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) return fail(r, "CVodeReInit failed");
+        if (!cvode_.reinit(t)) return fail(r, cvode_.message());
         ++segments_;
-      } else {
-        return fail(r, "unexpected CVODE return flag " + std::to_string(flag));
       }
       if (steps > kMaxStepsPerArc) {
         std::ostringstream os;
@@ -379,12 +297,9 @@ class ArcIntegrator {
     evalAt(s);
     const AccelBounds ab = pb_.accelBounds(p_, b);
     const int j = dir > 0 ? ab.hi_joint : ab.lo_joint;
-    Constraint c;
-    if (j < 0) return c;
-    const bool want_upper = dir > 0;
-    c.joint = j;
-    c.tau_lim = (want_upper == (p_.m[j] > 0.0)) ? pb_.limits().tau_max[j] : pb_.limits().tau_min[j];
-    return c;
+    const double lim = dir > 0 ? ab.hi_limit : ab.lo_limit;
+    if (j < 0 || std::isnan(lim)) return Constraint{};  // unbounded, or no s'' at all
+    return Constraint{j, lim};
   }
 
   double accelOf(Constraint c, double s, double sd) {
@@ -417,42 +332,45 @@ class ArcIntegrator {
     return (active_.tau_lim - p_.c[j] * sd * sd - p_.g[j]) / p_.m[j];
   }
 
-  static int rhs(double, N_Vector y, N_Vector ydot, void* data) {
-    auto* self = static_cast<ArcIntegrator*>(data);
-    const double s = self->s_origin_ + NV_Ith_S(y, 0), sd = NV_Ith_S(y, 1);
-    const double a = self->accel(s, sd);
+  static CvodeConfig config(int nroots, const BangBangOptions& opt) {
+    CvodeConfig c;
+    c.states = 2;
+    c.method = CvodeConfig::Method::kAdams;
+    c.rtol = opt.rtol;
+    c.atol = opt.atol;
+    c.roots = nroots;
+    return c;
+  }
+
+  int rhs(double, const double* y, double* ydot) override {
+    const double s = s_origin_ + y[0], sd = y[1];
+    const double a = accel(s, sd);
     if (!std::isfinite(a)) return 1;  // recoverable: CVODE retries with a smaller step
-    NV_Ith_S(ydot, 0) = self->dir_ * sd;
-    NV_Ith_S(ydot, 1) = self->dir_ * a;
+    ydot[0] = dir_ * sd;
+    ydot[1] = dir_ * a;
     return 0;
   }
 
-  static int roots(double, N_Vector y, double* g, void* data) {
-    auto* self = static_cast<ArcIntegrator*>(data);
-    const double s = self->s_origin_ + NV_Ith_S(y, 0), sd = NV_Ith_S(y, 1);
+  int roots(double, const double* y, double* g) override {
+    const double s = s_origin_ + y[0], sd = y[1];
     const double b = sd * sd;
-    const double a = self->accel(s, sd);
-    const PathPoint& p = self->p_;
-    const Limits& L = self->pb_.limits();
-    const int n = self->n_;
+    const double a = accel(s, sd);
+    const PathPoint& p = p_;
+    const Limits& L = pb_.limits();
+    const int n = n_;
     for (int j = 0; j < n; ++j) {
-      if (j == self->active_.joint || self->fixed_) {
+      if (j == active_.joint || fixed_) {
         g[2 * j] = g[2 * j + 1] = 1.0;
         continue;
       }
       const double tau = p.m[j] * a + p.c[j] * b + p.g[j];
-      g[2 * j] = L.tau_max[j] - tau + kTorqueRootSlack * std::max(std::abs(L.tau_max[j]), 1e-300);
-      g[2 * j + 1] = tau - L.tau_min[j] + kTorqueRootSlack * std::max(std::abs(L.tau_min[j]), 1e-300);
+      g[2 * j] = L.tau_max[j] - tau + kTorqueRootSlack * pb_.torqueLimitScale(j, true);
+      g[2 * j + 1] = tau - L.tau_min[j] + kTorqueRootSlack * pb_.torqueLimitScale(j, false);
     }
     g[2 * n] = sd;
-    g[2 * n + 1] = self->dir_ > 0 ? self->s_target_ - s : s - self->s_target_;
-    g[2 * n + 2] = self->cross_ ? b - curveB(*self->cross_, s) : -1.0;
+    g[2 * n + 1] = dir_ > 0 ? s_target_ - s : s - s_target_;
+    g[2 * n + 2] = cross_ ? b - curveB(*cross_, s) : -1.0;
     return 0;
-  }
-
-  static void errHandler(int, const char*, const char* function, char* msg, void* data) {
-    auto* self = static_cast<ArcIntegrator*>(data);
-    self->cvode_msg_ = std::string(function) + ": " + msg;
   }
 
   const PathProblem& pb_;
@@ -463,6 +381,7 @@ class ArcIntegrator {
   PathWorkspace ws_;
   double cached_s_ = std::numeric_limits<double>::quiet_NaN();
   int nroots_ = 0;
+  CvodeIntegrator cvode_;
   std::vector<int> roots_found_, root_dir_;
   int dir_ = 1;
   Constraint active_;
@@ -470,12 +389,6 @@ class ArcIntegrator {
   double s_origin_ = 0.0;
   const Curve* cross_ = nullptr;
   bool fixed_ = false;
-  SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr;
-  void* mem_ = nullptr;
-  SUNNonlinearSolver nls_ = nullptr;
-  bool ok_ = true;
-  std::string cvode_msg_;
   long steps_ = 0;
   int segments_ = 0;
 };
@@ -545,7 +458,7 @@ bool pieceTime(ArcIntegrator& integ, const Curve& c, size_t k, double s, double 
 
 // Switching-point candidates on the MVC: sign changes of F = d(b_mvc)/ds - 2 a_mvc from - to +
 // (tangent points and kinks), path breakpoints (discontinuities of the MVC) and zero-inertia
-// points (sign changes of some m_i, found on the same scan).
+// points (sign changes of some m_i, PathProblem::zeroInertiaSingularities on the same scan grid).
 std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptions& opt, Mvc& mvc,
                                       ArcIntegrator& integ) {
   std::vector<Candidate> out;
@@ -555,40 +468,33 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
   const int N = opt.scan_points;
   PathPoint p(n);
   PathWorkspace ws(n);
-  std::vector<MvcInfo> scan(static_cast<size_t>(N) + 1);
-  Eigen::MatrixXd m_scan(n, N + 1);
+  std::vector<MvcPoint> scan(static_cast<size_t>(N) + 1);
   for (int k = 0; k <= N; ++k) {
     pb.evaluate(sf * k / N, p, ws);
     scan[static_cast<size_t>(k)] = mvc.at(p);
-    m_scan.col(k) = p.m;
   }
-  auto usable = [](const MvcInfo& m) { return m.finite() && std::isfinite(m.a) && std::isfinite(m.db); };
+  auto usable = [](const MvcPoint& m) { return m.finite() && std::isfinite(m.a) && std::isfinite(m.db); };
   auto regular = [&](double s, SwitchType type) {
-    const MvcInfo L = mvc.at(std::max(s - side, 0.0)), R = mvc.at(std::min(s + side, sf));
-    const MvcInfo M = mvc.at(s);
+    const MvcPoint L = mvc.at(std::max(s - side, 0.0)), R = mvc.at(std::min(s + side, sf));
+    const MvcPoint M = mvc.at(s);
     Candidate c;
     c.s = c.back_s = c.fwd_s = s;
     c.b = c.back_b = c.fwd_b = std::min({M.b, L.b, R.b});
     c.type = type;
-    if (type == SwitchType::kTangent && (L.up != R.up || L.lo != R.lo)) c.type = SwitchType::kDiscontinuous;
+    if (type == SwitchType::kTangent && (L.up_joint != R.up_joint || L.lo_joint != R.lo_joint))
+      c.type = SwitchType::kDiscontinuous;
     // Arcs leaving it: s''_min of the left side's crossing pair, s''_max of the right side's.
-    if (L.lo >= 0) c.back = Constraint{L.lo, L.lo_lim};
+    if (L.lo_joint >= 0) c.back = Constraint{L.lo_joint, L.lo_limit};
     else c.back = integ.bound(s, c.b * (1.0 - 1e-9), -1);
-    if (R.up >= 0 && R.lo >= 0) c.fwd = Constraint{R.up, R.up_lim};
+    if (R.up_joint >= 0 && R.lo_joint >= 0) c.fwd = Constraint{R.up_joint, R.up_limit};
     else c.fwd = integ.bound(s, c.b * (1.0 - 1e-9), +1);
     if (std::isfinite(c.b) && c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
   };
-  // Zero-inertia point of joint i at s*: on the MVC when joint i's own cap on b,
-  // b* = (tau_lim - g_i)/c_i, is the lowest. Along joint i's limit m_i a + c_i b + g_i = tau_lim
-  // with b' = 2a, the first order in (s - s*) gives the slope a* = -(c_i' b* + g_i')/(m_i' + 2 c_i).
-  auto zeroInertia = [&](double s, int i) {
-    pb.evaluate(s, p, ws);
-    if (p.c[i] == 0.0) return;
-    const double lim = p.c[i] > 0.0 ? pb.limits().tau_max[i] : pb.limits().tau_min[i];
-    const double b = (lim - p.g[i]) / p.c[i];
-    const double den = p.dm[i] + 2.0 * p.c[i];
-    if (!(b > 0.0) || den == 0.0) return;
-    const double a = -(p.dc[i] * b + p.dg[i]) / den;
+  // Zero-inertia point at s* with joint i's cap b* and singular acceleration a*: arcs start on the
+  // line b = b* + 2 a* (s - s*) either side, if the MVC is not below that line there.
+  auto zeroInertia = [&](const ZeroInertiaPoint& z) {
+    const double s = z.s, b = z.b, a = z.a;
+    if (!(b > 0.0) || std::isnan(a)) return;
     const double d = kZipRelStep * sf;
     Candidate c;
     c.s = s;
@@ -607,27 +513,17 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
     c.fwd = integ.bound(c.fwd_s, c.fwd_b, +1);
     if (c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
   };
+  for (const ZeroInertiaPoint& z : pb.zeroInertiaSingularities(N, kBisectRelTol)) zeroInertia(z);
   for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < n; ++i) {
-      double lo = sf * k / N, hi = sf * (k + 1) / N;
-      const double m_lo = m_scan(i, k), m_hi = m_scan(i, k + 1);
-      if (!((m_lo < 0.0 && m_hi > 0.0) || (m_lo > 0.0 && m_hi < 0.0))) continue;
-      for (int it = 0; it < 200 && hi - lo > kBisectRelTol * sf; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        pb.evaluate(mid, p, ws);
-        if ((p.m[i] < 0.0) == (m_lo < 0.0)) lo = mid; else hi = mid;
-      }
-      zeroInertia(0.5 * (lo + hi), i);
-    }
-    const MvcInfo& m0 = scan[static_cast<size_t>(k)];
-    const MvcInfo& m1 = scan[static_cast<size_t>(k) + 1];
-    if (!usable(m0) || !usable(m1) || !(m0.F() < 0.0 && m1.F() >= 0.0)) continue;
+    const MvcPoint& m0 = scan[static_cast<size_t>(k)];
+    const MvcPoint& m1 = scan[static_cast<size_t>(k) + 1];
+    if (!usable(m0) || !usable(m1) || !(switchingFunction(m0) < 0.0 && switchingFunction(m1) >= 0.0)) continue;
     double lo = sf * k / N, hi = sf * (k + 1) / N;
     for (int it = 0; it < 200 && hi - lo > kBisectRelTol * sf; ++it) {
       const double mid = 0.5 * (lo + hi);
-      const MvcInfo mm = mvc.at(mid);
+      const MvcPoint mm = mvc.at(mid);
       if (!usable(mm)) break;
-      if (mm.F() < 0.0) lo = mid; else hi = mid;
+      if (switchingFunction(mm) < 0.0) lo = mid; else hi = mid;
     }
     regular(0.5 * (lo + hi), SwitchType::kTangent);
   }
@@ -678,8 +574,8 @@ bool bridgeFeasible(const PathProblem& pb, std::initializer_list<std::pair<doubl
         const double b = prev->second + x * (pt.second - prev->second);
         for (int i = 0; i < n; ++i) {
           const double tau = p.m[i] * a + p.c[i] * b + p.g[i];
-          if (tau > L.tau_max[i] + kBridgeTorqueTol * std::abs(L.tau_max[i]) ||
-              tau < L.tau_min[i] - kBridgeTorqueTol * std::abs(L.tau_min[i]))
+          if (tau > L.tau_max[i] + kBridgeTorqueTol * pb.torqueLimitScale(i, true) ||
+              tau < L.tau_min[i] - kBridgeTorqueTol * pb.torqueLimitScale(i, false))
             return false;
         }
       }

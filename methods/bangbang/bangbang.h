@@ -16,8 +16,11 @@ struct BangBangOptions {
   // CVODE absolute tolerance on s [m or rad] and s' [per second].
   double atol = 1e-12;
   // Uniform samples of the returned profile; every integration step and junction (switching and
-  // crossing points) is added exactly.
-  // The evaluator's default grid has 4000 intervals: 4001 samples put a sample on each of its nodes.
+  // crossing points) is added exactly. Read with b linear between samples (the evaluator), the
+  // profile's torque is off by (h/2)|ds''/ds| at the samples, O(h): on two-link-line the measured
+  // violation is 1.6e-3, 8.0e-4, 4.0e-4 relative at 2001, 4001, 8001 samples and the measured time
+  // -1.6e-7, -5.4e-8, -3.7e-8 relative. 4001 keeps the violation well under the 1e-2 that
+  // excludes a case from the best cost (harness/results.h) at ~4000 samples per profile.
   int profile_points = 4001;
   // Intervals of the scan for switching points on the maximum-velocity curve.
   int scan_points = 1000;

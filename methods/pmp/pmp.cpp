@@ -1,17 +1,12 @@
 #include "methods/pmp/pmp.h"
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <numeric>
 #include <sstream>
+
+#include "methods/common/cvode_integrator.h"
 
 namespace tebench {
 namespace {
@@ -53,9 +48,11 @@ constexpr double kDecelFloorRel = 1e-3;
 // Integration horizon: this many times a rest-to-rest estimate of the motion time. A trajectory
 // that is still moving then is reported as "end event never reached".
 constexpr double kHorizonFactor = 1e3;
-// Largest torque excess over a limit, relative to the limit range, tolerated at the recorded
-// samples: on bound arcs tau is the limit to rounding; interior arcs are strictly inside.
-constexpr double kSampleTorqueTol = 1e-8;
+// Largest torque violation (PathProblem::torqueViolation, relative to the violated limit)
+// tolerated at the recorded samples: on bound arcs tau is the limit to rounding; interior arcs are
+// strictly inside. 2e-8 of the limit is 1e-8 of the range tau_max - tau_min for symmetric limits,
+// the tolerance this check had when it measured against the range.
+constexpr double kSampleTorqueTol = 2e-8;
 // At the end event an interior control may lie this far (relative to s''_max - s''_min) outside
 // the bounds: the root location's own error. Beyond it the arm was stopped by an interior arc
 // too short to resolve (a jump of u past its bound), which is not a trajectory.
@@ -111,50 +108,16 @@ struct Start {
 };
 
 // The state-costate system and its CVODE integrator for one problem; one eps2 at a time.
-class Shooter {
+class Shooter final : public OdeSystem {
  public:
   Shooter(const PathProblem& problem, const PmpOptions& opt)
       : pb_(problem), opt_(opt), n_(problem.dof()), p_(n_), ws_(n_), tau_(n_), ub_(n_), lb_(n_),
-        tmp_(n_) {
-    if (SUNContext_Create(nullptr, &ctx_) != 0) { ctx_ = nullptr; return; }
-    y_ = N_VNew_Serial(kNumStates, ctx_);
-    ytmp_ = N_VNew_Serial(kNumStates, ctx_);
-    N_VConst(0.0, y_);
-    const bool bdf = opt_.integrator == "bdf";
-    mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx_);
-    if (!mem_ || CVodeInit(mem_, &Shooter::rhsFn, 0.0, y_) != CV_SUCCESS) return;
-    CVodeSetErrHandlerFn(mem_, &Shooter::errFn, this);
-    CVodeSetUserData(mem_, this);
-    CVodeSStolerances(mem_, opt_.rtol, opt_.atol);
-    CVodeSetMaxNumSteps(mem_, opt_.max_steps);
-    CVodeSetMaxHnilWarns(mem_, -1);
-    CVodeRootInit(mem_, kNumRoots, &Shooter::rootFn);
-    int dirs[kNumRoots] = {-1, -1, -1, -1, -1};
-    CVodeSetRootDirection(mem_, dirs);
-    CVodeSetNoInactiveRootWarn(mem_);
-    if (bdf) {
-      A_ = SUNDenseMatrix(kNumStates, kNumStates, ctx_);
-      LS_ = SUNLinSol_Dense(y_, A_, ctx_);
-      CVodeSetLinearSolver(mem_, LS_, A_);
-    } else {
-      NLS_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
-      CVodeSetNonlinearSolver(mem_, NLS_);
-    }
-    ready_ = true;
-  }
-  ~Shooter() {
-    if (mem_) CVodeFree(&mem_);
-    if (NLS_) SUNNonlinSolFree(NLS_);
-    if (LS_) SUNLinSolFree(LS_);
-    if (A_) SUNMatDestroy(A_);
-    if (y_) N_VDestroy(y_);
-    if (ytmp_) N_VDestroy(ytmp_);
-    if (ctx_) SUNContext_Free(&ctx_);
-  }
+        tmp_(n_), cvode_(*this, config(opt)) {}
   Shooter(const Shooter&) = delete;
   Shooter& operator=(const Shooter&) = delete;
 
-  bool ready() const { return ready_; }
+  bool ready() const { return cvode_.ok(); }
+  const std::string& setupMessage() const { return cvode_.message(); }
   int optSamples() const { return opt_.samples; }
   int integrations() const { return integrations_; }
   void setDeadline(const Stopwatch* clock, double limit_s) { clock_ = clock; limit_s_ = limit_s; }
@@ -186,7 +149,7 @@ class Shooter {
       // Bound start (paper eq. 26, with gravity): H = 0 at u = the active bound.
       st.u0 = u_int > hi ? hi : lo;
       st.mode = u_int > hi ? Mode{+1, jhi} : Mode{-1, jlo};
-      tau_ = p_.m * st.u0 + p_.g;
+      PathProblem::torque(p_, st.u0, 0.0, tau_);
       st.lambda2 = -(1.0 + eps2 * tau_.squaredNorm()) / st.u0;
     } else {
       st.u0 = u_int;
@@ -210,13 +173,12 @@ class Shooter {
           std::vector<double>* switches = nullptr, std::vector<int>* switch_arcs = nullptr) {
     ++integrations_;
     Run r;
-    double* y = N_VGetArrayPointer(y_);
+    double* y = cvode_.state();
     y[kS] = 0.0; y[kV] = 0.0; y[kL1] = lambda1; y[kL2] = start_.lambda2; y[kJ] = 0.0;
     mode_ = start_.mode;
     stop_reason_.clear();
-    cvode_msg_.clear();
-    if (CVodeReInit(mem_, 0.0, y_) != CV_SUCCESS) {
-      r.reason = "CVodeReInit failed: " + cvode_msg_;
+    if (!cvode_.reinit(0.0)) {
+      r.reason = cvode_.message();
       return r;
     }
     double t = 0.0;
@@ -224,31 +186,39 @@ class Shooter {
     int k_grid = 1;
     if (rec) rec->push_back(sample(0.0, y));
     if (switches) { switches->clear(); switch_arcs->clear(); }
-    int roots[kNumRoots];
     while (true) {
-      const int flag = CVode(mem_, horizon_, y_, &t, CV_ONE_STEP);
-      if (flag < 0) {
+      const CvodeIntegrator::Step step = cvode_.step(horizon_, &t);
+      if (step == CvodeIntegrator::Step::kFailure) {
         if (!stop_reason_.empty() && stop_reason_ == "time") {
           r.end = RunEnd::kTimeLimit;
           r.reason = "time limit of " + num(limit_s_) + " s reached during an integration";
         } else {
           r.end = RunEnd::kFailure;
-          r.reason = "CVODE failed (flag " + std::to_string(flag) + ") at t = " + num(t) + ", s = " +
-                     num(y[kS]) + ": " + (stop_reason_.empty() ? cvode_msg_ : stop_reason_);
+          r.reason = "CVODE failed at t = " + num(t) + ", s = " + num(y[kS]) + ": " +
+                     (stop_reason_.empty() ? cvode_.message() : stop_reason_ + " (" + cvode_.message() + ")");
         }
         return r;
       }
+      const bool at_root = step == CvodeIntegrator::Step::kRoot;
       if (rec) {
+        double yk[kNumStates];
         while (k_grid * dt_grid < t) {
-          CVodeGetDky(mem_, k_grid * dt_grid, 0, ytmp_);
-          rec->push_back(sample(k_grid * dt_grid, N_VGetArrayPointer(ytmp_)));
+          if (!cvode_.interpolate(k_grid * dt_grid, yk)) {
+            r.reason = "recording the trajectory: " + cvode_.message();
+            return r;
+          }
+          rec->push_back(sample(k_grid * dt_grid, yk));
           ++k_grid;
         }
         rec->push_back(sample(t, y));
-        rec->back().at_root = flag == CV_ROOT_RETURN;
+        rec->back().at_root = at_root;
       }
-      if (flag == CV_ROOT_RETURN) {
-        CVodeGetRootInfo(mem_, roots);
+      if (at_root) {
+        if (!cvode_.rootsFound(roots_)) {
+          r.reason = cvode_.message();
+          return r;
+        }
+        const int* roots = roots_.data();
         if ((roots[kRootStop] != 0 || roots[kRootEnd] != 0) &&
             (roots[kRootLeave] != 0 || roots[kRootJoint] != 0 || roots[kRootMvc] != 0)) {
           // The interior arc has become shorter than the root location resolves: the control
@@ -292,8 +262,8 @@ class Shooter {
           rec->push_back(sample(t, y));
           rec->back().at_root = true;
         }
-        if (CVodeReInit(mem_, t, y_) != CV_SUCCESS) {
-          r.reason = "CVodeReInit failed at an arc switch: " + cvode_msg_;
+        if (!cvode_.reinit(t)) {
+          r.reason = "at an arc switch: " + cvode_.message();
           return r;
         }
         continue;
@@ -324,15 +294,20 @@ class Shooter {
   }
 
  private:
-  // Per-joint bounds on s'' at b = s'^2 at the current point p_ (no zero-inertia joints here).
-  void bounds(double b) {
-    const Limits& L = pb_.limits();
-    for (int i = 0; i < n_; ++i) {
-      const double rest = p_.c[i] * b + p_.g[i];
-      const double a = (L.tau_max[i] - rest) / p_.m[i], c = (L.tau_min[i] - rest) / p_.m[i];
-      ub_[i] = p_.m[i] > 0.0 ? a : c;
-      lb_[i] = p_.m[i] > 0.0 ? c : a;
-    }
+  // Per-joint bounds on s'' at b = s'^2 at the current point p_.
+  void bounds(double b) { pb_.jointAccelBounds(p_, b, lb_, ub_); }
+
+  static CvodeConfig config(const PmpOptions& opt) {
+    CvodeConfig c;
+    c.states = kNumStates;
+    c.method = opt.integrator == "bdf" ? CvodeConfig::Method::kBdf : CvodeConfig::Method::kAdams;
+    c.rtol = opt.rtol;
+    c.atol = opt.atol;
+    c.roots = kNumRoots;
+    c.root_directions.assign(kNumRoots, -1);
+    c.max_steps = opt.max_steps;
+    c.silence_hnil = true;
+    return c;
   }
 
   // Everything at (y, mode): u, tau, nu, the costate rates, the root functions' ingredients.
@@ -346,7 +321,7 @@ class Shooter {
     const double mm = p_.m.squaredNorm();
     u_int_ = -(l2 + 2.0 * e2_ * (p_.m.dot(p_.c) * b + p_.m.dot(p_.g))) / (2.0 * e2_ * mm);
     u_ = mode.arc == 0 ? u_int_ : (mode.arc > 0 ? ub_[mode.joint] : lb_[mode.joint]);
-    tau_ = p_.m * u_ + p_.c * b + p_.g;
+    PathProblem::torque(p_, u_, b, tau_);
     // nu = mu1 - mu2 = -(lambda2 + 2 eps2 m.tau): mu1 >= 0 on upper arcs, mu2 = -nu >= 0 on lower.
     nu_ = mode.arc == 0 ? 0.0 : -(l2 + 2.0 * e2_ * p_.m.dot(tau_));
     // Derivatives of the active bound (tau_lim_j - c_j b - g_j) / m_j at u = that bound.
@@ -358,11 +333,9 @@ class Shooter {
     }
   }
 
-  static int rhsFn(sunrealtype, N_Vector yv, N_Vector ydot, void* user) {
-    auto* self = static_cast<Shooter*>(user);
+  int rhs(double, const double* y, double* f) override {
+    Shooter* self = this;
     if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
-    const double* y = N_VGetArrayPointer(yv);
-    double* f = N_VGetArrayPointer(ydot);
     self->compute(y, self->mode_);
     const double e2 = self->e2_, v = y[kV], u = self->u_;
     const PathPoint& p = self->p_;
@@ -380,9 +353,8 @@ class Shooter {
     return 0;
   }
 
-  static int rootFn(sunrealtype, N_Vector yv, sunrealtype* g, void* user) {
-    auto* self = static_cast<Shooter*>(user);
-    const double* y = N_VGetArrayPointer(yv);
+  int roots(double, const double* y, double* g) override {
+    Shooter* self = this;
     self->compute(y, self->mode_);
     const Mode m = self->mode_;
     const int n = self->n_;
@@ -406,11 +378,6 @@ class Shooter {
     g[kRootStop] = y[kV];
     g[kRootEnd] = self->pb_.length() - y[kS];
     return 0;
-  }
-
-  static void errFn(int, const char* module, const char* function, char* msg, void* user) {
-    auto* self = static_cast<Shooter*>(user);
-    self->cvode_msg_ = std::string(module) + "/" + function + ": " + msg;
   }
 
   // The new arc after a root of kRootLeave or kRootJoint at state y.
@@ -458,16 +425,10 @@ class Shooter {
   double hi_ = kNaN, lo_ = kNaN, u_int_ = kNaN, u_ = kNaN, nu_ = kNaN, dub_ds_ = 0.0, dub_dv_ = 0.0;
   const Stopwatch* clock_ = nullptr;
   double limit_s_ = kInf;
-  std::string stop_reason_, cvode_msg_;
+  std::string stop_reason_;
   int integrations_ = 0;
-
-  SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr, ytmp_ = nullptr;
-  void* mem_ = nullptr;
-  SUNNonlinearSolver NLS_ = nullptr;
-  SUNLinearSolver LS_ = nullptr;
-  SUNMatrix A_ = nullptr;
-  bool ready_ = false;
+  std::vector<int> roots_;
+  CvodeIntegrator cvode_;
 };
 
 // Outcome of the 1-D search on lambda1(0) for one eps2.
@@ -660,7 +621,6 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   }
   // Safety net: every sample's torque within the limits (exact on bound arcs, inside on interior
   // arcs). A violation means an arc switch was stepped over.
-  const Limits& lim = pb.limits();
   double worst = 0.0;
   size_t worst_k = 0;
   for (size_t k = 0; k < rec.size(); ++k) {
@@ -669,15 +629,14 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
     // of eps2 < 1e-15, which last no time. Those samples are left out.
     if (rec[k].at_root) continue;
     for (int i = 0; i < n; ++i) {
-      const double range = lim.tau_max[i] - lim.tau_min[i];
-      const double v = std::max(tau[i][k] - lim.tau_max[i], lim.tau_min[i] - tau[i][k]) / range;
+      const double v = pb.torqueViolation(i, tau[i][k]);
       if (v > worst) { worst = v; worst_k = k; }
     }
   }
   if (worst > kSampleTorqueTol)
     return failedSolution(Status::kNumericalFailure,
                           "the shooting trajectory at eps2 = " + num(eps2) + " exceeds a torque limit by " +
-                              num(worst) + " of its range at t = " + num(rec[worst_k].t) +
+                              num(worst) + " of the limit at t = " + num(rec[worst_k].t) +
                               " (an arc switch was not resolved)");
   // Profile: strictly increasing s, ending exactly at (s_f, 0).
   for (const Sample& smp : rec) {
@@ -784,7 +743,7 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
     } else if (!na.empty()) {
       sol = failedSolution(Status::kNotApplicable, "pmp on " + pb.name() + ": " + na);
     } else if (!sh.ready()) {
-      sol = failedSolution(Status::kError, "could not set up CVODE");
+      sol = failedSolution(Status::kError, "could not set up CVODE: " + sh.setupMessage());
     } else if (!stopped.empty()) {
       sol = failedSolution(stopped_status, "not attempted: " + stopped);
     } else {
