@@ -229,7 +229,8 @@ std::vector<ZeroInertiaPoint> PathProblem::zeroInertiaSingularities(int samples,
       m0 = m1;
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const ZeroInertiaPoint& x, const ZeroInertiaPoint& y) { return x.s < y.s; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const ZeroInertiaPoint& x, const ZeroInertiaPoint& y) { return x.s < y.s; });
   return out;
 }
 

@@ -417,13 +417,18 @@ TEST(PathProblem, JointAccelBoundsAreEachJointsLimits) {
       EXPECT_EQ(tau, PathProblem::torque(p, a, b));  // the two torque variants agree
       for (int i = 0; i < 2; ++i) {
         const bool inside = tau[i] <= prob.limits().tau_max[i] && tau[i] >= prob.limits().tau_min[i];
-        const bool tight = std::abs(a - lo[i]) < 1e-12 * (1 + std::abs(a)) || std::abs(a - hi[i]) < 1e-12 * (1 + std::abs(a));
-        if (!tight) EXPECT_EQ(inside, a >= lo[i] && a <= hi[i]) << "joint " << i << ", a = " << a;
+        // a on a bound: the torque test may go either way by rounding
+        const double tol = 1e-12 * (1 + std::abs(a));
+        const bool tight = std::abs(a - lo[i]) < tol || std::abs(a - hi[i]) < tol;
+        if (!tight) {
+          EXPECT_EQ(inside, a >= lo[i] && a <= hi[i]) << "joint " << i << ", a = " << a;
+        }
       }
     }
   }
   // A zero-inertia joint bounds no s'' while c b + g is within its limits, and empties the set beyond.
-  const PathProblem zi = zeroInertiaProblem(0.0, {VectorXd::Constant(2, -10.0), VectorXd::Constant(2, 10.0), VectorXd()});
+  const PathProblem zi =
+      zeroInertiaProblem(0.0, {VectorXd::Constant(2, -10.0), VectorXd::Constant(2, 10.0), VectorXd()});
   const PathPoint p = zi.evaluate(zi.zeroInertiaPoints().at(0));
   ASSERT_TRUE(PathProblem::isZeroInertia(p, 1));
   const double b_star = 10.0 / p.c[1];
