@@ -441,21 +441,26 @@ TEST(PathProblem, JointAccelBoundsAreEachJointsLimits) {
 }
 
 TEST(PathProblem, ZeroInertiaSingularSlopeKeepsTheLimitToFirstOrder) {
-  // With gravity too, so that g_i' enters the singular acceleration.
+  // On the joint line with direction (1, -1.5), m_2 = (I2 + m2 lc2^2)(1 - 1.5) + m2 l1 lc2 cos(q2)
+  // vanishes at cos(q2) = 0.061 / 0.216 (q2 = 1.2845); there c_2' and (with gravity) g_2' are not
+  // zero, so the singular acceleration is not zero either.
   for (double gravity : {0.0, 9.81}) {
     SCOPED_TRACE("gravity " + std::to_string(gravity));
-    const PathProblem prob =
-        zeroInertiaProblem(gravity, {VectorXd::Constant(2, -30.0), VectorXd::Constant(2, 30.0), VectorXd()});
+    const Planar2RParams par = someArm(gravity);
+    const PathProblem prob("zi2", std::make_unique<Planar2R>(par),
+                           std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 1.6), Eigen::Vector2d(0.4, 1.0)),
+                           Limits{VectorXd::Constant(2, -30.0), VectorXd::Constant(2, 30.0), VectorXd()});
     const auto zs = prob.zeroInertiaSingularities();
     ASSERT_EQ(zs.size(), 1u);
     const ZeroInertiaPoint& z = zs[0];
     EXPECT_EQ(z.joint, 1);
     EXPECT_EQ(prob.zeroInertiaPoints(), std::vector<double>{z.s});
     const PathPoint p = prob.evaluate(z.s);
-    EXPECT_NEAR(p.q[1], M_PI / 2, 1e-9);
+    EXPECT_NEAR(std::cos(p.q[1]), (0.5 * (par.I2 + par.m2 * par.lc2 * par.lc2)) / (par.m2 * par.l1 * par.lc2), 1e-9);
     EXPECT_EQ(z.limit, p.c[1] > 0.0 ? 30.0 : -30.0);
     EXPECT_NEAR(p.c[1] * z.b + p.g[1], z.limit, 1e-12 * 30.0);
     ASSERT_TRUE(std::isfinite(z.a));
+    EXPECT_GT(std::abs(z.a), 1e-2);  // not trivially zero
     // Along b(s) = b* + 2 a* (s - s*) with s'' = a*, joint i's torque stays at the limit to first
     // order: its central difference (from m, c, g only, not their derivatives) vanishes, while it
     // does not for a slightly different a.
