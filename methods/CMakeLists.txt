@@ -1,6 +1,10 @@
 # The common method interface, then one library per method family.
 add_library(tebench_method_api STATIC common/method.cpp common/options.cpp common/capabilities.cpp)
 target_link_libraries(tebench_method_api PUBLIC tebench_problems)
+# The one CVODE wrapper (pmp, bangbang); SUNDIALS headers stay private to it.
+add_library(tebench_cvode STATIC common/cvode_integrator.cpp)
+target_link_libraries(tebench_cvode PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+                                            SUNDIALS::sunlinsoldense)
 
 # THE list of method families: adding one is its folder plus an entry here. Each folder's
 # CMakeLists defines the static library tebench_<m> and its header methods/<m>/<m>.h declares
