@@ -109,7 +109,8 @@ int runList(std::ostream& out) {
 int runCheck(const std::string& file, std::ostream& out) {
   const PathProblem p = loadProblemFile(file);
   out << file << ": ok: problem '" << p.name() << "', robot " << p.robot().type() << " (" << p.dof()
-      << " joints), path " << p.path().type() << " with s_f = " << p.length();
+      << " joints), path " << p.path().type() << " with s_f = " << p.length() << " " << p.path().parameterUnit()
+      << " (" << p.path().parameterMeaning() << "; " << p.path().breakpoints().size() << " breakpoint(s))";
   const auto zi = p.zeroInertiaPoints();
   out << ", " << zi.size() << " zero-inertia point(s)";
   out << ", s'_max(0) = " << p.mvc(0.0) << "\n";

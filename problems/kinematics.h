@@ -34,6 +34,10 @@ class Kinematics {
   // Number of task coordinates the tool can control: 2 for a planar arm (x, y), 3 for a spatial
   // position, 6 for position and orientation. Cartesian paths constrain this many.
   virtual int taskDimension() const = 0;
+  // True when the tool moves in the base xy plane (every joint axis along z): p_z = 0 and the
+  // rotation is about z. Cartesian paths then use the rows (x, y) of the Jacobian for position
+  // and row 5 (angular z) for orientation; otherwise rows 0..2 and 3..5.
+  virtual bool planar() const { return false; }
   // Tool position and orientation in the base frame at q (planar arms: z = 0, rotation about z).
   virtual void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const = 0;
   // Geometric Jacobian at q: rows 0..2 the tool point's linear velocity, rows 3..5 the angular

@@ -8,7 +8,15 @@
 
 namespace tebench {
 
-JointLinePath::JointLinePath(VectorXd start, VectorXd end) : start_(std::move(start)) {
+std::string jointSpaceUnit(const std::vector<std::string>& joint_units) {
+  if (joint_units.empty()) return "rad";
+  for (const auto& u : joint_units)
+    if (u != joint_units.front()) return "rad+m (mixed)";
+  return joint_units.front();
+}
+
+JointLinePath::JointLinePath(VectorXd start, VectorXd end, std::string unit)
+    : start_(std::move(start)), unit_(std::move(unit)) {
   if (start_.size() != end.size() || start_.size() == 0)
     throw std::invalid_argument("joint line: start and end must have the same, non-zero size");
   const VectorXd d = end - start_;
@@ -24,10 +32,14 @@ void JointLinePath::evaluate(double s, PathDerivatives& out) const {
   out.dddq.setZero();
 }
 
-JointSplinePath::JointSplinePath(const std::vector<VectorXd>& waypoints) : waypoints_(waypoints) {
+JointSplinePath::JointSplinePath(const std::vector<VectorXd>& waypoints, const SplineEnds& ends, std::string unit)
+    : waypoints_(waypoints), unit_(std::move(unit)) {
   if (waypoints_.size() < 2) throw std::invalid_argument("joint spline: needs at least 2 waypoints");
   const Eigen::Index n = waypoints_.front().size();
   if (n == 0) throw std::invalid_argument("joint spline: waypoints are empty");
+  for (const VectorXd* t : {&ends.start_tangent, &ends.end_tangent})
+    if (t->size() != 0 && t->size() != n)
+      throw std::invalid_argument("joint spline: an end tangent needs " + std::to_string(n) + " entries");
   knots_.push_back(0.0);
   for (size_t k = 1; k < waypoints_.size(); ++k) {
     if (waypoints_[k].size() != n)
@@ -38,26 +50,42 @@ JointSplinePath::JointSplinePath(const std::vector<VectorXd>& waypoints) : waypo
                                   std::to_string(k) + " coincide");
     knots_.push_back(knots_.back() + h);
   }
-  // Natural spline: second derivatives z_k with z_0 = z_K = 0 and, for interior k,
-  // h_{k-1} z_{k-1} + 2 (h_{k-1} + h_k) z_k + h_k z_{k+1} = 6 (slope_k - slope_{k-1}).
+  // Second derivatives z_k at the knots, from continuity of q' at the interior knots,
+  //   h_{k-1} z_{k-1} + 2 (h_{k-1} + h_k) z_k + h_k z_{k+1} = 6 (slope_k - slope_{k-1}),
+  // and one condition per end: natural z = 0, or clamped q' = d, which reads
+  //   2 h_0 z_0 + h_0 z_1 = 6 (slope_0 - d_0),   h_{K-1} z_{K-1} + 2 h_{K-1} z_K = 6 (d_K - slope_{K-1}).
+  // The system is tridiagonal and strictly diagonally dominant: the Thomas algorithm is stable.
   const size_t K = waypoints_.size() - 1;
-  second_.assign(K + 1, VectorXd::Zero(n));
-  if (K >= 2) {
-    const Eigen::Index m = static_cast<Eigen::Index>(K - 1);
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, m);
-    Eigen::MatrixXd rhs(m, n);
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const size_t k = static_cast<size_t>(i) + 1;
-      const double h0 = knots_[k] - knots_[k - 1], h1 = knots_[k + 1] - knots_[k];
-      if (i > 0) A(i, i - 1) = h0;
-      A(i, i) = 2.0 * (h0 + h1);
-      if (i + 1 < m) A(i, i + 1) = h1;
-      rhs.row(i) = (6.0 * ((waypoints_[k + 1] - waypoints_[k]) / h1 -
-                           (waypoints_[k] - waypoints_[k - 1]) / h0)).transpose();
-    }
-    const Eigen::MatrixXd z = A.partialPivLu().solve(rhs);  // tridiagonal, small
-    for (Eigen::Index i = 0; i < m; ++i) second_[static_cast<size_t>(i) + 1] = z.row(i).transpose();
+  std::vector<double> lo(K + 1, 0.0), di(K + 1, 1.0), up(K + 1, 0.0);
+  std::vector<VectorXd> rhs(K + 1, VectorXd::Zero(n));
+  auto slope = [&](size_t k) -> VectorXd { return (waypoints_[k + 1] - waypoints_[k]) / (knots_[k + 1] - knots_[k]); };
+  for (size_t k = 1; k < K; ++k) {
+    const double h0 = knots_[k] - knots_[k - 1], h1 = knots_[k + 1] - knots_[k];
+    lo[k] = h0;
+    di[k] = 2.0 * (h0 + h1);
+    up[k] = h1;
+    rhs[k] = 6.0 * (slope(k) - slope(k - 1));
   }
+  if (ends.start_tangent.size() != 0) {
+    const double h = knots_[1] - knots_[0];
+    di[0] = 2.0 * h;
+    up[0] = h;
+    rhs[0] = 6.0 * (slope(0) - ends.start_tangent);
+  }
+  if (ends.end_tangent.size() != 0) {
+    const double h = knots_[K] - knots_[K - 1];
+    lo[K] = h;
+    di[K] = 2.0 * h;
+    rhs[K] = 6.0 * (ends.end_tangent - slope(K - 1));
+  }
+  for (size_t k = 1; k <= K; ++k) {  // forward elimination
+    const double f = lo[k] / di[k - 1];
+    di[k] -= f * up[k - 1];
+    rhs[k] -= f * rhs[k - 1];
+  }
+  second_.assign(K + 1, VectorXd::Zero(n));
+  second_[K] = rhs[K] / di[K];
+  for (size_t k = K; k-- > 0;) second_[k] = (rhs[k] - up[k] * second_[k + 1]) / di[k];
 }
 
 std::vector<double> JointSplinePath::breakpoints() const {

@@ -22,6 +22,11 @@ class Path {
   virtual int dof() const = 0;
   virtual std::string type() const = 0;
   virtual double length() const = 0;  // s_f
+  // The unit of s: "m" for a tool arc length, "rad" for a joint-space chord length of revolute
+  // joints (a chord through revolute and prismatic joints mixes both and says so).
+  virtual std::string parameterUnit() const = 0;
+  // One line saying what s is, e.g. "s = arc length of the tool point".
+  virtual std::string parameterMeaning() const = 0;
   // Writes q(s), q'(s), q''(s), q'''(s) into out (already sized dof()).
   virtual void evaluate(double s, PathDerivatives& out) const = 0;
   // Values of s where some derivative up to q''' jumps (spline knots); methods may place grid
@@ -29,35 +34,57 @@ class Path {
   virtual std::vector<double> breakpoints() const { return {}; }
 };
 
-// q(s) = q0 + s (q1 - q0)/|q1 - q0|: s is arc length in joint space.
+// The unit of a joint-space chord length for joints with the given units ("rad" or "m" each):
+// "rad" or "m" when they agree, otherwise "rad+m (mixed)".
+std::string jointSpaceUnit(const std::vector<std::string>& joint_units);
+
+// q(s) = q0 + s (q1 - q0)/|q1 - q0|: s is arc length in joint space, in `unit`
+// (jointSpaceUnit of the robot's joints).
 class JointLinePath final : public Path {
  public:
-  JointLinePath(VectorXd start, VectorXd end);  // throws std::invalid_argument if start == end
+  // Throws std::invalid_argument if start == end.
+  JointLinePath(VectorXd start, VectorXd end, std::string unit = "rad");
   int dof() const override { return static_cast<int>(start_.size()); }
   std::string type() const override { return "joint_line"; }
   double length() const override { return length_; }
+  std::string parameterUnit() const override { return unit_; }
+  std::string parameterMeaning() const override { return "s = joint-space arc length |q(s) - q(0)|"; }
   void evaluate(double s, PathDerivatives& out) const override;
 
  private:
   VectorXd start_, direction_;
   double length_;
+  std::string unit_;
 };
 
-// Natural cubic spline through joint-space waypoints, parameterised by cumulative chord length
-// (s at waypoint k is the sum of |w_j - w_{j-1}| for j <= k).
+// End conditions of a joint spline: an empty vector is a natural end (q'' = 0), a vector of dof()
+// numbers clamps q' (= dq/ds, s being the chord length) at that end.
+struct SplineEnds {
+  VectorXd start_tangent, end_tangent;
+};
+
+// C2 cubic spline through joint-space waypoints, parameterised by cumulative chord length
+// (s at waypoint k is the sum of |w_j - w_{j-1}| for j <= k), natural or clamped at each end.
 class JointSplinePath final : public Path {
  public:
-  explicit JointSplinePath(const std::vector<VectorXd>& waypoints);  // >= 2 distinct waypoints
+  // >= 2 waypoints, consecutive ones distinct; throws std::invalid_argument otherwise.
+  explicit JointSplinePath(const std::vector<VectorXd>& waypoints, const SplineEnds& ends = {},
+                           std::string unit = "rad");
   int dof() const override { return static_cast<int>(waypoints_.front().size()); }
   std::string type() const override { return "joint_spline"; }
   double length() const override { return knots_.back(); }
+  std::string parameterUnit() const override { return unit_; }
+  std::string parameterMeaning() const override {
+    return "s = cumulative joint-space chord length of the waypoints";
+  }
   void evaluate(double s, PathDerivatives& out) const override;
-  std::vector<double> breakpoints() const override;
+  std::vector<double> breakpoints() const override;  // the interior waypoints (q''' jumps there)
 
  private:
   std::vector<VectorXd> waypoints_;
   std::vector<double> knots_;
   std::vector<VectorXd> second_;  // q'' at the knots
+  std::string unit_;
 };
 
 // A straight line of the planar two-link arm's tip from p0 to p1 in its workspace, s = tip arc
@@ -75,6 +102,8 @@ class Planar2RLinePath final : public Path {
   int dof() const override { return 2; }
   std::string type() const override { return "planar2r_line"; }
   double length() const override { return length_; }
+  std::string parameterUnit() const override { return "m"; }
+  std::string parameterMeaning() const override { return "s = arc length of the arm's tip"; }
   void evaluate(double s, PathDerivatives& out) const override;
 
  private:

@@ -52,3 +52,54 @@ void Planar2R::derivativesAlong(const VectorXd& q, const VectorXd& v, const Vect
 }
 
 }  // namespace tebench
+
+namespace tebench {
+
+// Tip p = l1 e(th1) + l2 e(th2), th1 = q1, th2 = q1 + q2, e(t) = (cos t, sin t, 0).
+void Planar2R::toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const {
+  const double t2 = q[0] + q[1];
+  p << p_.l1 * std::cos(q[0]) + p_.l2 * std::cos(t2), p_.l1 * std::sin(q[0]) + p_.l2 * std::sin(t2), 0.0;
+  R = Eigen::AngleAxisd(t2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+void Planar2R::jacobian(const VectorXd& q, Jacobian& J) const {
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+  const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+  J.setZero(6, 2);
+  J(0, 0) = -p_.l1 * s1 - p_.l2 * s12;
+  J(0, 1) = -p_.l2 * s12;
+  J(1, 0) = p_.l1 * c1 + p_.l2 * c12;
+  J(1, 1) = p_.l2 * c12;
+  J(5, 0) = J(5, 1) = 1.0;
+}
+
+// With L_k e(th_k) written as a rotating vector r_k = L_k (cos th_k, sin th_k) and
+// r_k^perp = L_k (-sin th_k, cos th_k), differentiating in s gives
+//   r'   = th' r^perp
+//   r''  = th'' r^perp - th'^2 r
+//   r''' = (th''' - th'^3) r^perp - 3 th' th'' r.
+void Planar2R::toolJet(const PathDerivatives& d, ToolJet& out) const {
+  const double th[2] = {d.q[0], d.q[0] + d.q[1]};
+  const double t1[2] = {d.dq[0], d.dq[0] + d.dq[1]};
+  const double t2[2] = {d.ddq[0], d.ddq[0] + d.ddq[1]};
+  const double t3[2] = {d.dddq[0], d.dddq[0] + d.dddq[1]};
+  const double L[2] = {p_.l1, p_.l2};
+  out.p.setZero();
+  out.dp.setZero();
+  out.ddp.setZero();
+  out.dddp.setZero();
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d r(L[k] * std::cos(th[k]), L[k] * std::sin(th[k]), 0.0);
+    const Eigen::Vector3d rp(-r.y(), r.x(), 0.0);
+    out.p += r;
+    out.dp += t1[k] * rp;
+    out.ddp += t2[k] * rp - t1[k] * t1[k] * r;
+    out.dddp += (t3[k] - t1[k] * t1[k] * t1[k]) * rp - 3.0 * t1[k] * t2[k] * r;
+  }
+  out.R = Eigen::AngleAxisd(th[1], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.w << 0.0, 0.0, t1[1];
+  out.dw << 0.0, 0.0, t2[1];
+  out.ddw << 0.0, 0.0, t3[1];
+}
+
+}  // namespace tebench

@@ -1,6 +1,7 @@
-// The two-link planar arm (revolute joints), closed-form dynamics.
+// The two-link planar arm (revolute joints), closed-form dynamics and kinematics.
 #pragma once
 
+#include "problems/kinematics.h"
 #include "problems/robot_model.h"
 
 namespace tebench {
@@ -17,8 +18,9 @@ struct Planar2RParams {
   double gravity = 0.0;  // acceleration of gravity along -y [m/s^2]; 0 for a horizontal plane
 };
 
-// q1 is measured from the x axis, q2 is the elbow angle relative to link 1.
-class Planar2R final : public RobotModel {
+// q1 is measured from the x axis, q2 is the elbow angle relative to link 1. The tool point is
+// the tip of link 2, the tool frame is rotated by q1 + q2 about z.
+class Planar2R final : public RobotModel, public Kinematics {
  public:
   explicit Planar2R(const Planar2RParams& p) : p_(p) {}
   int dof() const override { return 2; }
@@ -30,6 +32,14 @@ class Planar2R final : public RobotModel {
   void gravity(const VectorXd& q, VectorXd& g) const override;
   void derivativesAlong(const VectorXd& q, const VectorXd& v, const VectorXd& dq, MatrixXd& dM,
                         VectorXd& dh, VectorXd& dg) const override;
+  const Kinematics* kinematics() const override { return this; }
+
+  // Kinematics: the tip (x, y) in the plane.
+  int taskDimension() const override { return 2; }
+  bool planar() const override { return true; }
+  void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const override;
+  void jacobian(const VectorXd& q, Jacobian& J) const override;
+  void toolJet(const PathDerivatives& d, ToolJet& out) const override;
 
  private:
   Planar2RParams p_;

@@ -11,6 +11,7 @@ class PointMass final : public RobotModel {
   PointMass(double mass, double gravity_force) : mass_(mass), gravity_force_(gravity_force) {}
   int dof() const override { return 1; }
   std::string type() const override { return "point_mass"; }
+  std::string jointUnit(int) const override { return "m"; }
   double mass() const { return mass_; }
   double gravityForce() const { return gravity_force_; }
 

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "problems/cartesian_paths.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
@@ -93,7 +94,7 @@ class Reader {
   std::set<std::string> used_;
 };
 
-std::unique_ptr<RobotModel> readRobot(Reader& robot, Planar2RParams* p2_out) {
+std::unique_ptr<RobotModel> readRobot(Reader& robot) {
   const std::string type = robot.str("type");
   if (type == "planar2r") {
     Planar2RParams p;
@@ -105,7 +106,6 @@ std::unique_ptr<RobotModel> readRobot(Reader& robot, Planar2RParams* p2_out) {
     p.m1 = m[0]; p.m2 = m[1]; p.I1 = I[0]; p.I2 = I[1];
     p.gravity = robot.num("gravity", 0.0, false, true);
     robot.finish();
-    *p2_out = p;
     return std::make_unique<Planar2R>(p);
   }
   if (type == "point_mass") {
@@ -117,44 +117,157 @@ std::unique_ptr<RobotModel> readRobot(Reader& robot, Planar2RParams* p2_out) {
   robot.fail(robot.path("type"), type, "unknown robot type (known: planar2r, point_mass)");
 }
 
-std::unique_ptr<Path> readPath(Reader& path, int n, const RobotModel& robot, const Planar2RParams& p2) {
+// Joint waypoints from a CSV file: one waypoint per line, n comma-separated numbers; blank
+// lines and lines starting with '#' are skipped, and so is a first line that is not numeric
+// (a header).
+std::vector<VectorXd> readWaypointsCsv(Reader& path, const std::string& field, const std::string& name, int n) {
+  namespace fs = std::filesystem;
+  fs::path file(name);
+  if (file.is_relative()) file = fs::path(path.source()).parent_path() / file;
+  std::ifstream in(file);
+  if (!in) path.fail(field, name, "cannot open " + file.string());
+  std::vector<VectorXd> pts;
+  std::string line;
+  bool first = true;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto begin = line.find_first_not_of(" \t");
+    if (begin == std::string::npos || line[begin] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    VectorXd q(n);
+    bool numeric = true;
+    std::string bad;
+    for (size_t i = 0; i < cells.size() && static_cast<int>(i) < n; ++i) {
+      const std::string& c = cells[i];
+      char* endp = nullptr;
+      const double v = std::strtod(c.c_str(), &endp);
+      const bool rest_blank = endp != c.c_str() && std::string(endp).find_first_not_of(" \t") == std::string::npos;
+      if (!rest_blank || !std::isfinite(v)) {
+        numeric = false;
+        bad = "column " + std::to_string(i + 1) + " = '" + c + "' is not a finite number";
+        break;
+      }
+      q[static_cast<Eigen::Index>(i)] = v;
+    }
+    if (!numeric && first && pts.empty()) {  // a header line
+      first = false;
+      continue;
+    }
+    first = false;
+    const std::string at = file.string() + " line " + std::to_string(lineno) + ": ";
+    if (!numeric) path.fail(field, name, at + bad);
+    if (static_cast<int>(cells.size()) != n)
+      path.fail(field, name, at + "expected " + std::to_string(n) + " numbers, got " + std::to_string(cells.size()));
+    pts.push_back(q);
+  }
+  if (pts.size() < 2) path.fail(field, name, file.string() + ": expected at least 2 waypoints, got " + std::to_string(pts.size()));
+  return pts;
+}
+
+std::string jointUnitOf(const RobotModel& robot) {
+  std::vector<std::string> units;
+  for (int i = 0; i < robot.dof(); ++i) units.push_back(robot.jointUnit(i));
+  return jointSpaceUnit(units);
+}
+
+// A point of a Cartesian path: (x, y) for a planar robot, (x, y, z) otherwise.
+Eigen::Vector3d readPoint(Reader& path, const std::string& key, bool planar) {
+  const VectorXd v = path.vec(key, planar ? 2 : 3);
+  return planar ? Eigen::Vector3d(v[0], v[1], 0.0) : Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+std::unique_ptr<Path> readPath(Reader& path, int n, const RobotModel& robot) {
   const std::string type = path.str("type");
   try {
     if (type == "joint_line") {
       const VectorXd a = path.vec("start", n), b = path.vec("end", n);
       path.finish();
       if ((a - b).norm() == 0.0) path.fail(path.path("end"), json(), "coincides with start");
-      return std::make_unique<JointLinePath>(a, b);
+      return std::make_unique<JointLinePath>(a, b, jointUnitOf(robot));
     }
     if (type == "joint_spline") {
-      const json& w = path.get("waypoints");
-      if (!w.is_array() || w.size() < 2) path.fail(path.path("waypoints"), w, "expected an array of at least 2 waypoints");
       std::vector<VectorXd> pts;
-      for (size_t k = 0; k < w.size(); ++k) {
-        const std::string f = path.path("waypoints") + "[" + std::to_string(k) + "]";
-        if (!w[k].is_array() || static_cast<int>(w[k].size()) != n)
-          path.fail(f, w[k], "expected " + std::to_string(n) + " numbers");
-        VectorXd q(n);
-        for (int i = 0; i < n; ++i) q[i] = path.checkNum(f, w[k][static_cast<size_t>(i)], false, false);
-        pts.push_back(q);
+      if (path.has("waypoints") == path.has("waypoints_file"))
+        path.fail(path.path("waypoints"), json(), "give exactly one of 'waypoints' and 'waypoints_file'");
+      if (path.has("waypoints")) {
+        const json& w = path.get("waypoints");
+        if (!w.is_array() || w.size() < 2) path.fail(path.path("waypoints"), w, "expected an array of at least 2 waypoints");
+        for (size_t k = 0; k < w.size(); ++k) {
+          const std::string f = path.path("waypoints") + "[" + std::to_string(k) + "]";
+          if (!w[k].is_array() || static_cast<int>(w[k].size()) != n)
+            path.fail(f, w[k], "expected " + std::to_string(n) + " numbers");
+          VectorXd q(n);
+          for (int i = 0; i < n; ++i) q[i] = path.checkNum(f, w[k][static_cast<size_t>(i)], false, false);
+          pts.push_back(q);
+        }
+      } else {
+        pts = readWaypointsCsv(path, path.path("waypoints_file"), path.str("waypoints_file"), n);
       }
+      SplineEnds ends;
+      if (path.has("start_tangent")) ends.start_tangent = path.vec("start_tangent", n);
+      if (path.has("end_tangent")) ends.end_tangent = path.vec("end_tangent", n);
       path.finish();
-      return std::make_unique<JointSplinePath>(pts);
+      for (size_t k = 1; k < pts.size(); ++k)
+        if ((pts[k] - pts[k - 1]).norm() == 0.0)
+          path.fail(path.path(path.has("waypoints") ? "waypoints" : "waypoints_file"), json(),
+                    "waypoints " + std::to_string(k - 1) + " and " + std::to_string(k) + " coincide");
+      return std::make_unique<JointSplinePath>(pts, ends, jointUnitOf(robot));
     }
     if (type == "planar2r_line") {
-      if (robot.type() != "planar2r") path.fail(path.path("type"), type, "needs robot type planar2r");
+      const auto* arm = dynamic_cast<const Planar2R*>(&robot);
+      if (!arm) path.fail(path.path("type"), type, "needs robot type planar2r");
       const VectorXd a = path.vec("start", 2), b = path.vec("end", 2);
       const std::string elbow = path.str("elbow", "up");
       if (elbow != "up" && elbow != "down")
         path.fail(path.path("elbow"), elbow, "expected \"up\" (q2 in (0, pi)) or \"down\" (q2 in (-pi, 0))");
       path.finish();
-      return std::make_unique<Planar2RLinePath>(p2.l1, p2.l2, Eigen::Vector2d(a[0], a[1]),
+      return std::make_unique<Planar2RLinePath>(arm->params().l1, arm->params().l2, Eigen::Vector2d(a[0], a[1]),
                                                 Eigen::Vector2d(b[0], b[1]), elbow == "up" ? 1 : -1);
+    }
+    if (type == "tool_line" || type == "tool_arc") {
+      const Kinematics* kin = robot.kinematics();
+      if (!kin) path.fail(path.path("type"), type, "needs a robot with kinematics (robot type " + robot.type() + " has none)");
+      const bool planar = kin->planar();
+      std::unique_ptr<ToolCurve> curve;
+      if (type == "tool_line") {
+        const Eigen::Vector3d a = readPoint(path, "start", planar), b = readPoint(path, "end", planar);
+        if ((a - b).norm() == 0.0) path.fail(path.path("end"), json(), "coincides with start");
+        curve = std::make_unique<ToolLine>(a, b);
+      } else {
+        const Eigen::Vector3d c = readPoint(path, "centre", planar), a = readPoint(path, "start", planar);
+        const Eigen::Vector3d normal = planar ? Eigen::Vector3d::UnitZ() : readPoint(path, "normal", false);
+        const double angle = path.num("angle");
+        if (!(std::abs(angle) > 0.0) || std::abs(angle) > 2.0 * M_PI)
+          path.fail(path.path("angle"), angle, "expected 0 < |angle| <= 2 pi [rad]");
+        if ((a - c).norm() == 0.0) path.fail(path.path("start"), json(), "coincides with centre (radius 0)");
+        if (!planar && normal.norm() == 0.0) path.fail(path.path("normal"), json(), "must not be zero");
+        if (!planar && std::abs(normal.normalized().dot(a - c)) > 1e-9 * (a - c).norm())
+          path.fail(path.path("start"), json(), "start - centre must be perpendicular to the normal");
+        curve = std::make_unique<ToolArc>(c, a, normal, angle);
+      }
+      const VectorXd seed = path.vec("seed", n);
+      CartesianPathOptions opt;
+      opt.min_singular_value = path.num("min_singular_value", opt.min_singular_value, false, true);
+      if (path.has("joint_min") != path.has("joint_max"))
+        path.fail(path.path(path.has("joint_min") ? "joint_max" : "joint_min"), json(), "missing (joint_min and joint_max go together)");
+      if (path.has("joint_min")) {
+        opt.joint_min = path.vec("joint_min", n);
+        opt.joint_max = path.vec("joint_max", n);
+        for (int i = 0; i < n; ++i)
+          if (!(opt.joint_min[i] < opt.joint_max[i]))
+            path.fail(path.path("joint_min") + "[" + std::to_string(i) + "]", opt.joint_min[i], "must be below joint_max");
+      }
+      path.finish();
+      return std::make_unique<CartesianPath>(*kin, std::move(curve), seed, opt);
     }
   } catch (const std::invalid_argument& e) {
     path.fail(path.path("type"), type, e.what());
   }
-  path.fail(path.path("type"), type, "unknown path type (known: joint_line, joint_spline, planar2r_line)");
+  path.fail(path.path("type"), type,
+            "unknown path type (known: joint_line, joint_spline, planar2r_line, tool_line, tool_arc)");
 }
 
 }  // namespace
@@ -171,12 +284,11 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
   if (top.has("description")) top.str("description");
 
   Reader robot_r(top.get("robot"), source, "robot");
-  Planar2RParams p2;
-  std::unique_ptr<RobotModel> robot = readRobot(robot_r, &p2);
+  std::unique_ptr<RobotModel> robot = readRobot(robot_r);
   const int n = robot->dof();
 
   Reader path_r(top.get("path"), source, "path");
-  std::unique_ptr<Path> path = readPath(path_r, n, *robot, p2);
+  std::unique_ptr<Path> path = readPath(path_r, n, *robot);
 
   Reader lim(top.get("limits"), source, "limits");
   Limits limits;

@@ -64,6 +64,10 @@ class RobotModel {
   // dof()). ws must come from makeWorkspace() of this model. Allocates nothing.
   virtual void pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const;
 
+  // The unit of joint i's coordinate: "rad" for a revolute joint (the default), "m" for a
+  // prismatic one. Joint-space paths derive the unit of s from it.
+  virtual std::string jointUnit(int /*i*/) const { return "rad"; }
+
   // The tool frame's kinematics, or nullptr for a robot that has none (a point mass). Cartesian
   // paths are built on it.
   virtual const Kinematics* kinematics() const { return nullptr; }

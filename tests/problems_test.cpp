@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "problems/cartesian_paths.h"
+#include "problems/kinematics.h"
 #include "problems/path_problem.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
@@ -129,7 +131,193 @@ TEST(Planar2R, DirectionalDerivativesMatchFiniteDifferences) {
   }
 }
 
-// The three kinds of path, with gravity on so that g and g' are exercised.
+// ---- kinematics ----
+
+// The joint path q(t) = q0 + t a + t^2/2 b + t^3/6 c, exactly, with its derivatives at t.
+PathDerivatives cubicJointPath(const PathDerivatives& at0, double t) {
+  PathDerivatives d(static_cast<int>(at0.q.size()));
+  d.q = at0.q + t * at0.dq + t * t / 2 * at0.ddq + t * t * t / 6 * at0.dddq;
+  d.dq = at0.dq + t * at0.ddq + t * t / 2 * at0.dddq;
+  d.ddq = at0.ddq + t * at0.dddq;
+  d.dddq = at0.dddq;
+  return d;
+}
+
+Eigen::Vector3d vee(const Eigen::Matrix3d& S) { return Eigen::Vector3d(S(2, 1), S(0, 2), S(1, 0)); }
+
+// toolJet against central differences of toolPose (p, w) and of the jet's own lower orders
+// along random cubic joint paths; the Jacobian column by column against differences of toolPose.
+void checkKinematicsAgainstFiniteDifferences(const Kinematics& kin, unsigned seed) {
+  const int n = kin.dof();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  const double h = 1e-5;
+  Jacobian J(6, n);
+  for (int trial = 0; trial < 20; ++trial) {
+    PathDerivatives d0(n);
+    for (int i = 0; i < n; ++i) {
+      d0.q[i] = U(rng); d0.dq[i] = U(rng); d0.ddq[i] = U(rng); d0.dddq[i] = U(rng);
+    }
+    ToolJet jet, jp, jm;
+    kin.toolJet(d0, jet);
+    kin.toolJet(cubicJointPath(d0, h), jp);
+    kin.toolJet(cubicJointPath(d0, -h), jm);
+    Eigen::Vector3d p, pp, pm;
+    Eigen::Matrix3d R, Rp, Rm;
+    kin.toolPose(d0.q, p, R);
+    kin.toolPose(cubicJointPath(d0, h).q, pp, Rp);
+    kin.toolPose(cubicJointPath(d0, -h).q, pm, Rm);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    // central differences with h = 1e-5: truncation ~h^2 |f'''| ~ 1e-9, rounding ~1e-16/h ~ 1e-11
+    EXPECT_LT((jet.p - p).norm(), 1e-14);
+    EXPECT_LT((jet.R - R).norm(), 1e-14);
+    EXPECT_LT((jet.dp - (pp - pm) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.ddp - (jp.dp - jm.dp) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.dddp - (jp.ddp - jm.ddp) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.w - vee((Rp - Rm) / (2 * h) * R.transpose())).norm(), 1e-7);
+    EXPECT_LT((jet.dw - (jp.w - jm.w) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.ddw - (jp.dw - jm.dw) / (2 * h)).norm(), 1e-7);
+    kin.jacobian(d0.q, J);
+    ASSERT_EQ(J.cols(), n);
+    for (int k = 0; k < n; ++k) {
+      VectorXd qp = d0.q, qm = d0.q;
+      qp[k] += h;
+      qm[k] -= h;
+      kin.toolPose(qp, pp, Rp);
+      kin.toolPose(qm, pm, Rm);
+      EXPECT_LT((J.col(k).head<3>() - (pp - pm) / (2 * h)).norm(), 1e-7) << "column " << k;
+      EXPECT_LT((J.col(k).tail<3>() - vee((Rp - Rm) / (2 * h) * R.transpose())).norm(), 1e-7) << "column " << k;
+    }
+    // x' = J q' (the identity the Cartesian paths rest on)
+    EXPECT_LT((J.topRows<3>() * d0.dq - jet.dp).norm(), 1e-12);
+    EXPECT_LT((J.bottomRows<3>() * d0.dq - jet.w).norm(), 1e-12);
+  }
+}
+
+TEST(Planar2R, KinematicsMatchFiniteDifferences) {
+  const Planar2R arm(someArm(0.0));
+  ASSERT_EQ(arm.kinematics(), &arm);
+  EXPECT_EQ(arm.taskDimension(), 2);
+  EXPECT_TRUE(arm.planar());
+  checkKinematicsAgainstFiniteDifferences(arm, 5);
+  // The tip in closed form.
+  VectorXd q(2);
+  q << 0.3, 1.1;
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  arm.toolPose(q, p, R);
+  EXPECT_NEAR(p.x(), 0.9 * std::cos(0.3) + 0.7 * std::cos(1.4), 1e-15);
+  EXPECT_NEAR(p.y(), 0.9 * std::sin(0.3) + 0.7 * std::sin(1.4), 1e-15);
+  EXPECT_EQ(p.z(), 0.0);
+}
+
+// Elbow-up inverse kinematics of the planar arm in closed form (for seeds and references).
+VectorXd elbowUp(const Planar2RParams& p, const Eigen::Vector2d& x) {
+  const double q2 = std::acos((x.squaredNorm() - p.l1 * p.l1 - p.l2 * p.l2) / (2 * p.l1 * p.l2));
+  VectorXd q(2);
+  q << std::atan2(x.y(), x.x()) - std::atan2(p.l2 * std::sin(q2), p.l1 + p.l2 * std::cos(q2)), q2;
+  return q;
+}
+
+TEST(CartesianPath, GenericToolLineReproducesTheClosedFormLine) {
+  const Planar2RParams p = someArm(0.0);
+  const Planar2R arm(p);
+  const Eigen::Vector2d a(1.2, 0.3), b(0.2, 1.1);
+  const Planar2RLinePath closed(p.l1, p.l2, a, b, 1);
+  // A seed 0.1 rad off the start: Newton must find the start itself.
+  const VectorXd seed = elbowUp(p, a) + Eigen::Vector2d(0.1, -0.1);
+  const CartesianPath tool(arm, std::make_unique<ToolLine>(Eigen::Vector3d(a.x(), a.y(), 0), Eigen::Vector3d(b.x(), b.y(), 0)),
+                           seed);
+  EXPECT_EQ(tool.type(), "tool_line");
+  EXPECT_EQ(tool.parameterUnit(), "m");
+  EXPECT_FALSE(tool.fixedOrientation());
+  EXPECT_NEAR(tool.length(), closed.length(), 1e-15);
+  PathDerivatives d(2), e(2);
+  double worst[4] = {0, 0, 0, 0};
+  for (int k = 0; k <= 200; ++k) {
+    const double s = closed.length() * k / 200.0 + (k % 3) * 1.234e-4 * (k < 200);  // off the nodes, too
+    closed.evaluate(s, d);
+    tool.evaluate(s, e);
+    worst[0] = std::max(worst[0], (d.q - e.q).norm());
+    worst[1] = std::max(worst[1], (d.dq - e.dq).norm());
+    worst[2] = std::max(worst[2], (d.ddq - e.ddq).norm());
+    worst[3] = std::max(worst[3], (d.dddq - e.dddq).norm());
+  }
+  EXPECT_LT(worst[0], 1e-12);
+  EXPECT_LT(worst[1], 1e-10);
+  EXPECT_LT(worst[2], 1e-10);
+  EXPECT_LT(worst[3], 1e-10);
+  // evaluate is deterministic: the same s gives the same bits.
+  tool.evaluate(0.377, d);
+  tool.evaluate(0.377, e);
+  EXPECT_EQ(d.q, e.q);
+  EXPECT_EQ(d.dddq, e.dddq);
+}
+
+TEST(CartesianPath, PlanarArcKeepsTheTipOnTheCircleAtUnitSpeed) {
+  const Planar2RParams p = someArm(0.0);
+  const Planar2R arm(p);
+  const Eigen::Vector3d c(0.6, 0.4, 0.0), a(1.1, 0.4, 0.0);
+  for (double angle : {2.0, -1.0}) {
+    const CartesianPath path(arm, std::make_unique<ToolArc>(c, a, Eigen::Vector3d::UnitZ(), angle),
+                             elbowUp(p, a.head<2>()));
+    EXPECT_NEAR(path.length(), 0.5 * std::abs(angle), 1e-15);
+    PathDerivatives d(2);
+    Eigen::Vector3d x;
+    Eigen::Matrix3d R;
+    Jacobian J(6, 2);
+    for (int k = 0; k <= 100; ++k) {
+      const double s = path.length() * k / 100.0;
+      path.evaluate(s, d);
+      arm.toolPose(d.q, x, R);
+      const double phi = (angle > 0 ? 1 : -1) * s / 0.5;
+      EXPECT_LT((x - (c + 0.5 * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0))).norm(), 1e-12) << "s = " << s;
+      arm.jacobian(d.q, J);
+      EXPECT_NEAR((J.topRows<3>() * d.dq).norm(), 1.0, 1e-12);
+      EXPECT_GT(d.q[1], 0.0);  // stays on the seed's branch
+    }
+  }
+}
+
+TEST(CartesianPath, RejectsSingularityMarginAndJointLimitsNamingS) {
+  const Planar2RParams p = someArm(0.0);
+  const Planar2R arm(p);
+  // Along y = 0 towards full reach (l1 + l2 = 1.6 m): sin q2 -> 0.
+  const Eigen::Vector3d a(1.0, 0.0, 0.0), b(1.599, 0.0, 0.0);
+  CartesianPathOptions opt;
+  opt.min_singular_value = 0.05;
+  try {
+    CartesianPath path(arm, std::make_unique<ToolLine>(a, b), elbowUp(p, a.head<2>()), opt);
+    FAIL() << "accepted a path into the singularity margin";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("singularity margin at s = "), std::string::npos) << msg;
+    const double s = std::stod(msg.substr(msg.find("s = ") + 4));
+    // The reported s is the first node where sigma_min < 0.05; just before it the path is fine.
+    EXPECT_GT(s, 0.0);
+    EXPECT_LT(s, 0.599);
+    const CartesianPath before(arm, std::make_unique<ToolLine>(a, a + (s - 2e-3) * Eigen::Vector3d::UnitX()),
+                               elbowUp(p, a.head<2>()), opt);
+    EXPECT_GE(before.smallestSingularValue(), 0.05);
+    EXPECT_LT(before.smallestSingularValue(), 0.06);
+  }
+  // Joint limits: q2 shrinks from about 1.6 rad at x = 1 towards 0; a lower bound of 1 rad on q2 is crossed.
+  opt.min_singular_value = 1e-3;
+  opt.joint_min = Eigen::Vector2d(-3.0, 1.0);
+  opt.joint_max = Eigen::Vector2d(3.0, 3.0);
+  try {
+    CartesianPath path(arm, std::make_unique<ToolLine>(a, b), elbowUp(p, a.head<2>()), opt);
+    FAIL() << "accepted a path outside the joint limits";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("joint limits at s = "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("q[1]"), std::string::npos) << msg;
+  }
+  // A 2-joint arm cannot hold an orientation too: the task must fit the robot.
+  EXPECT_THROW(CartesianPath(arm, std::make_unique<ToolLine>(a, b), VectorXd::Zero(3)), std::invalid_argument);
+}
+
+// The kinds of path, with gravity on so that g and g' are exercised.
 std::vector<std::unique_ptr<PathProblem>> samplePaths() {
   std::vector<std::unique_ptr<PathProblem>> out;
   const Planar2RParams p = someArm(9.81);
@@ -144,6 +332,14 @@ std::vector<std::unique_ptr<PathProblem>> samplePaths() {
                              Eigen::Vector2d(1.5, 1.6)};
   out.push_back(std::make_unique<PathProblem>("spline", std::make_unique<Planar2R>(p),
                                               std::make_unique<JointSplinePath>(w), lim));
+  SplineEnds clamped{Eigen::Vector2d(0.6, -0.8), Eigen::Vector2d(0.0, 1.0)};
+  out.push_back(std::make_unique<PathProblem>("clamped-spline", std::make_unique<Planar2R>(p),
+                                              std::make_unique<JointSplinePath>(w, clamped), lim));
+  auto arm = std::make_unique<Planar2R>(p);
+  auto arc = std::make_unique<CartesianPath>(
+      *arm, std::make_unique<ToolArc>(Eigen::Vector3d(0.6, 0.4, 0), Eigen::Vector3d(1.1, 0.4, 0), Eigen::Vector3d::UnitZ(), 2.0),
+      elbowUp(p, Eigen::Vector2d(1.1, 0.4)));
+  out.push_back(std::make_unique<PathProblem>("tool-arc", std::move(arm), std::move(arc), lim));
   return out;
 }
 
@@ -206,6 +402,51 @@ TEST(Paths, SplineInterpolatesWaypointsWithNaturalEnds) {
     EXPECT_LT((l.dq - r.dq).norm(), 1e-7);
     EXPECT_LT((l.ddq - r.ddq).norm(), 1e-6);
   }
+}
+
+TEST(Paths, ClampedSplineTakesTheGivenEndTangents) {
+  std::vector<VectorXd> w = {Eigen::Vector2d(0.0, 0.3), Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.3, 0.8),
+                             Eigen::Vector2d(1.5, 1.6)};
+  const Eigen::Vector2d t0(0.6, -0.8), t1(0.0, 1.0);
+  const JointSplinePath path(w, SplineEnds{t0, t1});
+  PathDerivatives d(2), l(2), r(2);
+  path.evaluate(0.0, d);
+  EXPECT_LT((d.dq - t0).norm(), 1e-12);
+  EXPECT_LT((d.q - w[0]).norm(), 1e-12);
+  path.evaluate(path.length(), d);
+  EXPECT_LT((d.dq - t1).norm(), 1e-12);
+  EXPECT_LT((d.q - w[3]).norm(), 1e-12);
+  ASSERT_EQ(path.breakpoints().size(), 2u);
+  for (double knot : path.breakpoints()) {  // C2 at the knots
+    path.evaluate(knot - 1e-9, l);
+    path.evaluate(knot + 1e-9, r);
+    EXPECT_LT((l.q - r.q).norm(), 1e-8);
+    EXPECT_LT((l.dq - r.dq).norm(), 1e-7);
+    EXPECT_LT((l.ddq - r.ddq).norm(), 1e-6);
+  }
+  // One end clamped, the other natural; two waypoints with both ends clamped is a Hermite cubic.
+  const JointSplinePath half(w, SplineEnds{t0, VectorXd()});
+  half.evaluate(half.length(), d);
+  EXPECT_LT(d.ddq.norm(), 1e-12);
+  half.evaluate(0.0, d);
+  EXPECT_LT((d.dq - t0).norm(), 1e-12);
+  const JointSplinePath hermite({w[0], w[1]}, SplineEnds{t0, t1});
+  hermite.evaluate(hermite.length(), d);
+  EXPECT_LT((d.dq - t1).norm(), 1e-12);
+  EXPECT_THROW(JointSplinePath(w, SplineEnds{Eigen::Vector3d(1, 2, 3), VectorXd()}), std::invalid_argument);
+}
+
+TEST(Paths, EveryPathStatesTheUnitOfS) {
+  for (const auto& prob : samplePaths()) {
+    EXPECT_FALSE(prob->path().parameterMeaning().empty()) << prob->name();
+    const std::string unit = prob->path().parameterUnit();
+    const bool tool = prob->name() == "line" || prob->name() == "tool-arc";
+    EXPECT_EQ(unit, tool ? "m" : "rad") << prob->name();
+  }
+  EXPECT_EQ(jointSpaceUnit({"rad", "rad"}), "rad");
+  EXPECT_EQ(jointSpaceUnit({"m"}), "m");
+  EXPECT_EQ(jointSpaceUnit({"rad", "m", "rad"}), "rad+m (mixed)");
+  EXPECT_EQ(loadProblem("point-mass").path().parameterUnit(), "m");
 }
 
 TEST(PathProblem, ReductionEqualsDirectInverseDynamics) {

@@ -1,0 +1,305 @@
+#include "problems/cartesian_paths.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace tebench {
+
+ToolLine::ToolLine(const Eigen::Vector3d& start, const Eigen::Vector3d& end) : start_(start) {
+  const Eigen::Vector3d d = end - start;
+  length_ = d.norm();
+  if (!(length_ > 0.0)) throw std::invalid_argument("tool line: start and end coincide");
+  u_ = d / length_;
+}
+
+void ToolLine::evaluate(double s, CurvePoint& out) const {
+  out.x = start_ + s * u_;
+  out.dx = u_;
+  out.ddx.setZero();
+  out.dddx.setZero();
+}
+
+ToolArc::ToolArc(const Eigen::Vector3d& centre, const Eigen::Vector3d& start, const Eigen::Vector3d& normal,
+                 double angle)
+    : centre_(centre), angle_(std::abs(angle)) {
+  const Eigen::Vector3d d = start - centre;
+  r_ = d.norm();
+  if (!(r_ > 0.0)) throw std::invalid_argument("tool arc: start and centre coincide (radius 0)");
+  if (!(normal.norm() > 0.0)) throw std::invalid_argument("tool arc: the normal is zero");
+  const Eigen::Vector3d n = normal.normalized();
+  if (std::abs(n.dot(d)) > 1e-9 * r_)
+    throw std::invalid_argument("tool arc: start - centre is not perpendicular to the normal");
+  if (!(angle_ > 0.0) || angle_ > 2.0 * M_PI + 1e-12)
+    throw std::invalid_argument("tool arc: |angle| must be in (0, 2 pi]");
+  e1_ = (d - n.dot(d) * n) / r_;
+  e2_ = (angle > 0.0 ? 1.0 : -1.0) * n.cross(e1_);
+}
+
+void ToolArc::evaluate(double s, CurvePoint& out) const {
+  const double phi = s / r_, c = std::cos(phi), sn = std::sin(phi);
+  out.x = centre_ + r_ * (c * e1_ + sn * e2_);
+  out.dx = -sn * e1_ + c * e2_;
+  out.ddx = -(c * e1_ + sn * e2_) / r_;
+  out.dddx = (sn * e1_ - c * e2_) / (r_ * r_);
+}
+
+struct CartesianPath::Scratch {
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  Jacobian J;
+  ToolJet jet;
+  CurvePoint c;
+  TaskMatrix JT;
+  TaskVector e, rhs, step;
+  void size(int n) {
+    if (J.cols() != n) J.setZero(6, n);
+  }
+};
+
+namespace {
+
+std::string vecText(const VectorXd& v) {
+  std::ostringstream os;
+  os << "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+  os << "]";
+  return os.str();
+}
+
+double sigmaMin(const CartesianPath::TaskMatrix& JT) {
+  Eigen::JacobiSVD<CartesianPath::TaskMatrix> svd(JT);
+  return svd.singularValues().minCoeff();
+}
+
+}  // namespace
+
+CartesianPath::CartesianPath(const Kinematics& kinematics, std::unique_ptr<ToolCurve> curve, const VectorXd& seed,
+                             CartesianPathOptions options)
+    : kin_(kinematics), curve_(std::move(curve)), n_(kinematics.dof()) {
+  if (!curve_) throw std::invalid_argument("Cartesian path: no curve");
+  const bool planar = kin_.planar();
+  const std::vector<int> pos = planar ? std::vector<int>{0, 1} : std::vector<int>{0, 1, 2};
+  const std::vector<int> rot = planar ? std::vector<int>{5} : std::vector<int>{3, 4, 5};
+  const int np = static_cast<int>(pos.size()), nr = static_cast<int>(rot.size());
+  position_rows_ = np;
+  rows_ = pos;
+  if (n_ == np) {
+    fixed_orientation_ = false;
+  } else if (n_ == np + nr) {
+    fixed_orientation_ = true;
+    rows_.insert(rows_.end(), rot.begin(), rot.end());
+  } else {
+    std::ostringstream os;
+    os << "a Cartesian path needs as many joints as task coordinates: " << np << " (" << (planar ? "planar" : "spatial")
+       << " position) or " << np + nr << " (position and fixed orientation); the robot has " << n_;
+    throw std::invalid_argument(os.str());
+  }
+  if (static_cast<int>(rows_.size()) > kin_.taskDimension())
+    throw std::invalid_argument("the robot controls only " + std::to_string(kin_.taskDimension()) +
+                                " task coordinates, the path needs " + std::to_string(rows_.size()));
+  if (seed.size() != n_) throw std::invalid_argument("the seed needs " + std::to_string(n_) + " joint values");
+  const bool limits = options.joint_min.size() != 0 || options.joint_max.size() != 0;
+  if (limits && (options.joint_min.size() != n_ || options.joint_max.size() != n_))
+    throw std::invalid_argument("joint limits need " + std::to_string(n_) + " entries each (min and max)");
+  if (!(options.min_singular_value >= 0.0)) throw std::invalid_argument("min_singular_value must be >= 0");
+
+  Scratch w;
+  w.size(n_);
+  {
+    Eigen::Vector3d p;
+    kin_.toolPose(seed, p, R_target_);
+  }
+  const double L = curve_->length();
+  const int N = std::max(16, static_cast<int>(std::ceil(L / kNodeSpacing)));
+  h_ = L / N;
+
+  // The start: Levenberg-Marquardt from the seed, then undamped Newton to rounding.
+  VectorXd q = seed;
+  curve_->evaluate(0.0, w.c);
+  residual(w.c.x, q, w, w.e);
+  double err = w.e.norm(), lambda = 1e-3;
+  for (int it = 0; it < 500 && err > 1e-12; ++it) {
+    taskJacobian(q, w, w.JT);
+    const TaskMatrix A = w.JT.transpose() * w.JT + lambda * lambda * TaskMatrix::Identity(n_, n_);
+    const TaskVector dq = A.ldlt().solve(w.JT.transpose() * w.e);
+    const VectorXd trial = q + VectorXd(dq);
+    residual(w.c.x, trial, w, w.rhs);
+    if (w.rhs.norm() < err) {
+      q = trial;
+      err = w.rhs.norm();
+      lambda = std::max(lambda / 3.0, 1e-12);
+    } else {
+      lambda *= 4.0;
+      if (lambda > 1e8) break;
+    }
+  }
+  newton(w.c.x, q, 20, w);
+  residual(w.c.x, q, w, w.e);
+  if (!(w.e.norm() <= 1e-10)) {
+    std::ostringstream os;
+    os << "inverse kinematics from the seed " << vecText(seed) << " does not reach the start of the path (residual "
+       << w.e.norm() << ")";
+    throw std::invalid_argument(os.str());
+  }
+
+  sigma_min_ = std::numeric_limits<double>::infinity();
+  sigma_min_s_ = 0.0;
+  // Check the node at s, then store it with its derivatives.
+  auto accept = [&](double s, const VectorXd& qs) {
+    taskJacobian(qs, w, w.JT);
+    const double sigma = sigmaMin(w.JT);
+    if (sigma < sigma_min_) {
+      sigma_min_ = sigma;
+      sigma_min_s_ = s;
+    }
+    if (!(sigma >= options.min_singular_value)) {
+      std::ostringstream os;
+      os << "the path comes within the singularity margin at s = " << s << " m: the smallest singular value of the "
+         << "task Jacobian is " << sigma << " < min_singular_value " << options.min_singular_value
+         << " (q = " << vecText(qs) << ")";
+      throw std::invalid_argument(os.str());
+    }
+    if (limits)
+      for (int i = 0; i < n_; ++i)
+        if (!(qs[i] >= options.joint_min[i] && qs[i] <= options.joint_max[i])) {
+          std::ostringstream os;
+          os << "the path leaves the joint limits at s = " << s << " m: q[" << i << "] = " << qs[i] << " outside ["
+             << options.joint_min[i] << ", " << options.joint_max[i] << "]";
+          throw std::invalid_argument(os.str());
+        }
+    PathDerivatives d(n_);
+    d.q = qs;
+    derivatives(s, d, w);
+    return d;
+  };
+  nodes_.reserve(static_cast<size_t>(N) + 1);
+  nodes_.push_back(accept(0.0, q));
+  // Continuation: node k to k+1 in as many equal sub-steps as it takes for every predictor to
+  // land within kMaxCorrection of its Newton solution.
+  constexpr double kMaxCorrection = 1e-3;  // [rad or m]
+  for (int k = 0; k < N; ++k) {
+    const double s1 = (k + 1) * h_;
+    bool done = false;
+    for (int parts = 1; parts <= 1 << 12 && !done; parts *= 2) {
+      PathDerivatives d = nodes_.back();
+      double s = k * h_;
+      bool ok = true;
+      for (int j = 1; j <= parts && ok; ++j) {
+        const double sn = (j == parts) ? s1 : k * h_ + h_ * j / parts;
+        VectorXd qn(n_);
+        predict(d, sn - s, qn);
+        const VectorXd guess = qn;
+        curve_->evaluate(sn, w.c);
+        const double last = newton(w.c.x, qn, 30, w);
+        ok = last <= 1e-12 && (qn - guess).lpNorm<Eigen::Infinity>() <= kMaxCorrection;
+        if (ok && j < parts) {
+          d.q = qn;
+          derivatives(sn, d, w);
+          s = sn;
+        } else if (ok) {
+          q = qn;
+        }
+      }
+      done = ok;
+    }
+    if (!done) {
+      std::ostringstream os;
+      os << "inverse kinematics cannot follow the path beyond s = " << k * h_ << " m (near a singularity or the "
+         << "edge of the workspace; q = " << vecText(nodes_.back().q) << ")";
+      throw std::invalid_argument(os.str());
+    }
+    nodes_.push_back(accept(s1, q));
+  }
+}
+
+std::string CartesianPath::parameterMeaning() const {
+  return "s = arc length of the tool point along " + curve_->describe() +
+         (fixed_orientation_ ? " (tool orientation held at the seed's)" : " (position only)");
+}
+
+void CartesianPath::residual(const Eigen::Vector3d& x, const VectorXd& q, Scratch& w, TaskVector& e) const {
+  kin_.toolPose(q, w.p, w.R);
+  e.resize(static_cast<Eigen::Index>(rows_.size()));
+  for (int i = 0; i < position_rows_; ++i) e[i] = x[rows_[static_cast<size_t>(i)]] - w.p[rows_[static_cast<size_t>(i)]];
+  if (fixed_orientation_) {
+    // The rotation vector of R_target R^T (base frame): to first order J_w dq.
+    const Eigen::AngleAxisd aa(R_target_ * w.R.transpose());
+    const Eigen::Vector3d rv = aa.angle() * aa.axis();
+    for (size_t i = static_cast<size_t>(position_rows_); i < rows_.size(); ++i)
+      e[static_cast<Eigen::Index>(i)] = rv[rows_[i] - 3];
+  }
+}
+
+void CartesianPath::taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) const {
+  kin_.jacobian(q, w.J);
+  JT.resize(static_cast<Eigen::Index>(rows_.size()), n_);
+  for (size_t i = 0; i < rows_.size(); ++i) JT.row(static_cast<Eigen::Index>(i)) = w.J.row(rows_[i]);
+}
+
+double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iterations, Scratch& w) const {
+  double last = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < max_iterations; ++it) {
+    residual(x, q, w, w.e);
+    taskJacobian(q, w, w.JT);
+    w.step = w.JT.partialPivLu().solve(w.e);
+    if (!w.step.allFinite()) return std::numeric_limits<double>::infinity();
+    q += w.step;
+    last = w.step.lpNorm<Eigen::Infinity>();
+    if (last <= 1e-14 * (1.0 + q.lpNorm<Eigen::Infinity>())) break;
+  }
+  return last;
+}
+
+void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w) const {
+  curve_->evaluate(s, w.c);
+  taskJacobian(out.q, w, w.JT);
+  const Eigen::PartialPivLU<TaskMatrix> lu(w.JT);
+  const auto m = static_cast<Eigen::Index>(rows_.size());
+  // Position rows of the target derivatives; orientation rows of a fixed orientation are 0.
+  auto target = [&](const Eigen::Vector3d& dx, TaskVector& r) {
+    r.setZero(m);
+    for (int i = 0; i < position_rows_; ++i) r[i] = dx[rows_[static_cast<size_t>(i)]];
+  };
+  // The task rows of a jet's (position, angular) derivative pair, subtracted from r.
+  auto minusDrift = [&](const Eigen::Vector3d& dp, const Eigen::Vector3d& dw, TaskVector& r) {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const int row = rows_[static_cast<size_t>(i)];
+      r[i] -= row < 3 ? dp[row] : dw[row - 3];
+    }
+  };
+  target(w.c.dx, w.rhs);
+  w.step = lu.solve(w.rhs);
+  out.dq = w.step;
+  out.ddq.setZero();
+  out.dddq.setZero();
+  kin_.toolJet(out, w.jet);  // with q'' = 0: the drift of the second derivative
+  target(w.c.ddx, w.rhs);
+  minusDrift(w.jet.ddp, w.jet.dw, w.rhs);
+  w.step = lu.solve(w.rhs);
+  out.ddq = w.step;
+  kin_.toolJet(out, w.jet);  // with q''' = 0: the drift of the third derivative
+  target(w.c.dddx, w.rhs);
+  minusDrift(w.jet.dddp, w.jet.ddw, w.rhs);
+  w.step = lu.solve(w.rhs);
+  out.dddq = w.step;
+}
+
+void CartesianPath::predict(const PathDerivatives& d, double ds, VectorXd& q) {
+  q = d.q + ds * (d.dq + (ds / 2.0) * (d.ddq + (ds / 3.0) * d.dddq));
+}
+
+void CartesianPath::evaluate(double s, PathDerivatives& out) const {
+  thread_local Scratch w;
+  w.size(n_);
+  const auto last = static_cast<long>(nodes_.size()) - 1;
+  const auto k = static_cast<size_t>(std::clamp(std::lround(s / h_), 0L, last));
+  predict(nodes_[k], s - static_cast<double>(k) * h_, out.q);
+  curve_->evaluate(s, w.c);
+  newton(w.c.x, out.q, 10, w);
+  derivatives(s, out, w);
+}
+
+}  // namespace tebench
