@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "problems/paths.h"
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
@@ -122,6 +123,134 @@ TEST(ProblemFile, UnknownCatalogueNameListsTheCatalogue) {
     EXPECT_NE(std::string(e.what()).find("two-link-line"), std::string::npos);
   }
   EXPECT_THROW(loadProblemFile("/nonexistent/x.json"), InputError);
+}
+
+// ---- joint waypoints from CSV files, clamped ends, Cartesian tool paths ----
+
+const char* kArm = R"("robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+            "masses": [1.0, 1.0], "inertias": [0.08, 0.08]}, "limits": {"torque_max": [40.0, 20.0]})";
+
+std::string problemWithPath(const std::string& path_json) {
+  return std::string("{\"name\": \"t\", ") + kArm + ", \"path\": " + path_json + "}";
+}
+
+class Files : public ::testing::Test {
+ protected:
+  std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
+                               ("tebench_pf_" + std::to_string(::getpid()));
+  void SetUp() override { std::filesystem::create_directories(dir_ / "sub"); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  // Writes the problem file sub/p.json with the given path and returns the loader's message ("" if it loads).
+  std::string errorOfFile(const std::string& path_json) {
+    try {
+      loadProblemFile(write("sub/p.json", problemWithPath(path_json)));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(Files, WaypointsFromCsvRelativeToTheProblemFile) {
+  write("sub/w.csv", "# planner output\nq1,q2\n0.0, 0.3\n0.5,1.0\r\n\n1.3,0.8\n1.5,1.6\n");
+  const PathProblem p = loadProblemFile(write("sub/p.json", problemWithPath(
+      R"({"type": "joint_spline", "waypoints_file": "w.csv", "start_tangent": [1.0, 0.0]})")));
+  const std::vector<VectorXd> w = {Eigen::Vector2d(0.0, 0.3), Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.3, 0.8),
+                                   Eigen::Vector2d(1.5, 1.6)};
+  const JointSplinePath ref(w, SplineEnds{Eigen::Vector2d(1.0, 0.0), VectorXd()});
+  EXPECT_EQ(p.path().type(), "joint_spline");
+  EXPECT_EQ(p.path().parameterUnit(), "rad");
+  EXPECT_DOUBLE_EQ(p.length(), ref.length());
+  EXPECT_EQ(p.path().breakpoints(), ref.breakpoints());
+  PathDerivatives a(2), b(2);
+  for (double s : {0.0, 0.4, 1.1, ref.length()}) {
+    p.path().evaluate(s, a);
+    ref.evaluate(s, b);
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_EQ(a.dq, b.dq);
+  }
+}
+
+TEST_F(Files, BadWaypointFilesNameFileFieldLineAndValue) {
+  write("sub/letters.csv", "0.0,0.3\n0.5,abc\n");
+  write("sub/short.csv", "0.0,0.3\n0.5\n");
+  write("sub/one.csv", "q1,q2\n0.0,0.3\n");
+  write("sub/same.csv", "0.0,0.3\n0.0,0.3\n");
+  const std::vector<BadCase> cases = {
+      {"missing file", problemWithPath(R"({"type": "joint_spline", "waypoints_file": "nope.csv"})"),
+       {"p.json", "path.waypoints_file", "nope.csv", "cannot open"}},
+      {"not a number", problemWithPath(R"({"type": "joint_spline", "waypoints_file": "letters.csv"})"),
+       {"path.waypoints_file", "letters.csv line 2", "column 2", "'abc'"}},
+      {"wrong width", problemWithPath(R"({"type": "joint_spline", "waypoints_file": "short.csv"})"),
+       {"short.csv line 2", "expected 2 numbers, got 1"}},
+      {"one waypoint", problemWithPath(R"({"type": "joint_spline", "waypoints_file": "one.csv"})"),
+       {"one.csv", "at least 2 waypoints, got 1"}},
+      {"repeated waypoint", problemWithPath(R"({"type": "joint_spline", "waypoints_file": "same.csv"})"),
+       {"path.waypoints_file", "waypoints 0 and 1 coincide"}},
+      {"both sources", problemWithPath(R"({"type": "joint_spline", "waypoints_file": "one.csv", "waypoints": [[0, 0], [1, 1]]})"),
+       {"path.waypoints", "exactly one"}},
+      {"bad tangent", problemWithPath(R"({"type": "joint_spline", "waypoints": [[0, 0], [1, 1]], "end_tangent": [1, 2, 3]})"),
+       {"path.end_tangent", "expected 2 entries"}},
+      {"nan tangent", problemWithPath(R"({"type": "joint_spline", "waypoints": [[0, 0], [1, 1]], "start_tangent": ["nan", 0]})"),
+       {"path.start_tangent[0]", "finite"}},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = errorOfFile(c.text.substr(c.text.find("\"path\": ") + 8, c.text.size() - c.text.find("\"path\": ") - 9));
+    EXPECT_FALSE(msg.empty()) << c.label << ": parsed without error";
+    for (const auto& word : c.must_mention)
+      EXPECT_NE(msg.find(word), std::string::npos) << c.label << ": message '" << msg << "' lacks '" << word << "'";
+  }
+}
+
+TEST(ProblemFile, ToolPathsParseAndBadOnesAreNamed) {
+  // The generic tool line of the catalogue problem gives the same joint path as planar2r_line.
+  const std::string line = problemWithPath(
+      R"({"type": "tool_line", "start": [1.6, 0.4], "end": [0.4, 1.6], "seed": [-0.5, 1.5]})");
+  const PathProblem generic = parseProblem(line, "line.json");
+  const PathProblem closed = loadProblem("two-link-line");
+  EXPECT_EQ(generic.path().type(), "tool_line");
+  EXPECT_EQ(generic.path().parameterUnit(), "m");
+  EXPECT_NEAR(generic.length(), closed.length(), 1e-15);
+  for (double s : {0.0, 0.5, 1.2, closed.length()})
+    EXPECT_LT((generic.evaluate(s).q - closed.evaluate(s).q).norm(), 1e-12) << "s = " << s;
+  const PathProblem arc = parseProblem(problemWithPath(
+      R"({"type": "tool_arc", "centre": [1.0, 0.5], "start": [1.5, 0.5], "angle": 1.5, "seed": [0, 1.5],
+          "min_singular_value": 0.01, "joint_min": [-3, 0], "joint_max": [3, 3]})"), "arc.json");
+  EXPECT_NEAR(arc.length(), 0.75, 1e-15);
+
+  const std::string pm = R"({"name": "t", "robot": {"type": "point_mass", "mass": 1.0}, "limits": {"torque_max": [1.0]},
+      "path": {"type": "tool_line", "start": [0, 0], "end": [1, 0], "seed": [0]}})";
+  const std::string g = line;
+  const std::vector<BadCase> cases = {
+      {"no kinematics", pm, {"path.type", "tool_line", "needs a robot with kinematics", "point_mass"}},
+      {"3-d point on a planar arm", replace(g, "\"start\": [1.6, 0.4]", "\"start\": [1.6, 0.4, 0]"), {"path.start", "expected 2 entries"}},
+      {"missing seed", replace(g, ", \"seed\": [-0.5, 1.5]", ""), {"path.seed", "missing"}},
+      {"seed off the workspace", replace(g, "\"start\": [1.6, 0.4]", "\"start\": [2.6, 0.4]"), {"line.json", "path", "start of the path"}},
+      {"into the singularity margin", replace(replace(g, "\"end\": [0.4, 1.6]", "\"end\": [1.999, 0.0]"), "\"seed\"", "\"min_singular_value\": 0.1, \"seed\""), {"path", "singularity margin at s = "}},
+      {"negative margin", replace(g, "\"seed\"", "\"min_singular_value\": -1, \"seed\""), {"path.min_singular_value", "-1", "non-negative"}},
+      {"joint limits", replace(g, "\"seed\"", "\"joint_min\": [-3, 1.0], \"joint_max\": [3, 1.5], \"seed\""), {"path", "joint limits at s = ", "q[1]"}},
+      {"half the joint limits", replace(g, "\"seed\"", "\"joint_min\": [-3, 1.0], \"seed\""), {"path.joint_max", "missing"}},
+      {"zero angle", problemWithPath(R"({"type": "tool_arc", "centre": [1.0, 0.5], "start": [1.5, 0.5], "angle": 0, "seed": [0, 1.5]})"),
+       {"path.angle", "0 < |angle|"}},
+      {"zero radius", problemWithPath(R"({"type": "tool_arc", "centre": [1.0, 0.5], "start": [1.0, 0.5], "angle": 1, "seed": [0, 1.5]})"),
+       {"path.start", "radius 0"}},
+  };
+  for (const auto& c : cases) {
+    std::string msg;
+    try {
+      parseProblem(c.text, "line.json");
+    } catch (const InputError& e) {
+      msg = e.what();
+    }
+    EXPECT_FALSE(msg.empty()) << c.label << ": parsed without error";
+    for (const auto& word : c.must_mention)
+      EXPECT_NE(msg.find(word), std::string::npos) << c.label << ": message '" << msg << "' lacks '" << word << "'";
+  }
 }
 
 // ---- the command line ----
