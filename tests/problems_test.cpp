@@ -2,6 +2,7 @@
 // and the path-coordinate reduction against finite differences, the MVC and zero-inertia points.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -315,6 +316,223 @@ TEST(CartesianPath, RejectsSingularityMarginAndJointLimitsNamingS) {
   }
   // A 2-joint arm cannot hold an orientation too: the task must fit the robot.
   EXPECT_THROW(CartesianPath(arm, std::make_unique<ToolLine>(a, b), VectorXd::Zero(3)), std::invalid_argument);
+}
+
+// A spatial revolute chain (standard DH rows) for the Cartesian path tests, written independently
+// of any production robot: toolJet by truncated Taylor arithmetic in t along the joint path
+// q(t) = q + t q' + t^2/2 q'' + t^3/6 q''' (coefficient k of a series is its k-th derivative / k!).
+struct Series {
+  double c[4] = {0, 0, 0, 0};
+};
+Series operator+(const Series& a, const Series& b) {
+  Series r;
+  for (int k = 0; k < 4; ++k) r.c[k] = a.c[k] + b.c[k];
+  return r;
+}
+Series operator*(const Series& a, const Series& b) {
+  Series r;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j <= k; ++j) r.c[k] += a.c[j] * b.c[k - j];
+  return r;
+}
+Series operator*(double s, const Series& a) {
+  Series r;
+  for (int k = 0; k < 4; ++k) r.c[k] = s * a.c[k];
+  return r;
+}
+// sin and cos of a series: k s_k = sum_j j u_j c_{k-j}, k c_k = -sum_j j u_j s_{k-j}.
+void sinCos(const Series& u, Series& s, Series& c) {
+  s.c[0] = std::sin(u.c[0]);
+  c.c[0] = std::cos(u.c[0]);
+  for (int k = 1; k < 4; ++k) {
+    s.c[k] = c.c[k] = 0.0;
+    for (int j = 1; j <= k; ++j) {
+      s.c[k] += j * u.c[j] * c.c[k - j] / k;
+      c.c[k] -= j * u.c[j] * s.c[k - j] / k;
+    }
+  }
+}
+using SMat = std::array<std::array<Series, 3>, 3>;
+using SVec = std::array<Series, 3>;
+
+class DhChain final : public Kinematics {
+ public:
+  struct Row {
+    double a, d, alpha;
+  };
+  explicit DhChain(std::vector<Row> rows) : rows_(std::move(rows)) {}
+  int dof() const override { return static_cast<int>(rows_.size()); }
+  int taskDimension() const override { return dof() >= 6 ? 6 : 3; }
+  void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const override {
+    PathDerivatives d(dof());
+    d.q = q;
+    ToolJet jet;
+    toolJet(d, jet);
+    p = jet.p;
+    R = jet.R;
+  }
+  void jacobian(const VectorXd& q, Jacobian& J) const override {
+    J.resize(6, dof());
+    PathDerivatives d(dof());
+    d.q = q;
+    ToolJet jet;
+    for (int k = 0; k < dof(); ++k) {
+      d.dq.setZero();
+      d.dq[k] = 1.0;
+      toolJet(d, jet);
+      J.col(k) << jet.dp, jet.w;
+    }
+  }
+  void toolJet(const PathDerivatives& d, ToolJet& out) const override {
+    SMat R;
+    SVec p;
+    for (int i = 0; i < 3; ++i) R[i][i].c[0] = 1.0;
+    for (size_t j = 0; j < rows_.size(); ++j) {
+      const auto i = static_cast<Eigen::Index>(j);
+      Series th, s, c;
+      th.c[0] = d.q[i]; th.c[1] = d.dq[i]; th.c[2] = d.ddq[i] / 2; th.c[3] = d.dddq[i] / 6;
+      sinCos(th, s, c);
+      const double ca = std::cos(rows_[j].alpha), sa = std::sin(rows_[j].alpha);
+      // A_j = Rz(th) Tz(d) Tx(a) Rx(alpha): rotation and origin in the previous frame.
+      SMat A;
+      A[0][0] = c; A[0][1] = -ca * s; A[0][2] = sa * s;
+      A[1][0] = s; A[1][1] = ca * c;  A[1][2] = -sa * c;
+      A[2][1].c[0] = sa; A[2][2].c[0] = ca;
+      SVec o = {rows_[j].a * c, rows_[j].a * s, Series()};
+      o[2].c[0] = rows_[j].d;
+      SVec pn = p;
+      SMat Rn;
+      for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) pn[r] = pn[r] + R[r][k] * o[k];
+        for (int col = 0; col < 3; ++col) {
+          Rn[r][col] = Series();
+          for (int k = 0; k < 3; ++k) Rn[r][col] = Rn[r][col] + R[r][k] * A[k][col];
+        }
+      }
+      p = pn;
+      R = Rn;
+    }
+    Eigen::Matrix3d Rk[4];
+    for (int k = 0; k < 4; ++k)
+      for (int r = 0; r < 3; ++r) {
+        out_p(out, k)[r] = p[r].c[k] * fact(k);
+        for (int col = 0; col < 3; ++col) Rk[k](r, col) = R[r][col].c[k] * fact(k);
+      }
+    out.R = Rk[0];
+    // Omega = R' R^T and its derivatives: w = vee(Omega), w' = vee(Omega'), w'' = vee(Omega'').
+    out.w = vee(Rk[1] * Rk[0].transpose());
+    out.dw = vee(Rk[2] * Rk[0].transpose() + Rk[1] * Rk[1].transpose());
+    out.ddw = vee(Rk[3] * Rk[0].transpose() + 2 * Rk[2] * Rk[1].transpose() + Rk[1] * Rk[2].transpose());
+  }
+
+ private:
+  static double fact(int k) { return k == 3 ? 6.0 : k == 2 ? 2.0 : 1.0; }
+  static Eigen::Vector3d& out_p(ToolJet& j, int k) { return k == 0 ? j.p : k == 1 ? j.dp : k == 2 ? j.ddp : j.dddp; }
+  std::vector<Row> rows_;
+};
+
+DhChain spatial3() { return DhChain({{0.0, 0.5, M_PI / 2}, {0.6, 0.0, 0.0}, {0.5, 0.0, 0.0}}); }
+DhChain puma6() {  // PUMA 560 geometry (Corke's standard DH rows)
+  return DhChain({{0.0, 0.0, M_PI / 2}, {0.4318, 0.0, 0.0}, {0.0203, 0.15005, -M_PI / 2},
+                  {0.0, 0.4318, M_PI / 2}, {0.0, 0.0, -M_PI / 2}, {0.0, 0.0, 0.0}});
+}
+
+// q', q'', q''' of a path against fourth-order central differences of the path itself,
+//   f'(s) ~ (8 (f(s+h) - f(s-h)) - (f(s+2h) - f(s-2h))) / (12 h),
+// whose truncation error h^4 |f^(5)| / 30 stays small on tight arcs where q''' is of order 1e3.
+void checkPathDerivatives(const Path& path) {
+  const int n = path.dof();
+  PathDerivatives d(n), p1(n), m1(n), p2(n), m2(n);
+  const double h = 1e-4;
+  for (int k = 0; k <= 20; ++k) {
+    const double s = path.length() * (k + 0.37) / 21.3;
+    path.evaluate(s, d);
+    path.evaluate(s + h, p1);
+    path.evaluate(s - h, m1);
+    path.evaluate(s + 2 * h, p2);
+    path.evaluate(s - 2 * h, m2);
+    auto D = [&](const VectorXd PathDerivatives::*f) -> VectorXd {
+      return (8.0 * (p1.*f - m1.*f) - (p2.*f - m2.*f)) / (12.0 * h);
+    };
+    SCOPED_TRACE(path.type() + " at s = " + std::to_string(s));
+    // relative to the size of the derivative: truncation ~1e-16 |f^(5)|, rounding ~1e-16 |f| / h
+    EXPECT_LT((d.dq - D(&PathDerivatives::q)).norm(), 1e-8 * (1 + d.dq.norm())) << d.dq.norm();
+    EXPECT_LT((d.ddq - D(&PathDerivatives::dq)).norm(), 1e-8 * (1 + d.ddq.norm())) << d.ddq.norm();
+    EXPECT_LT((d.dddq - D(&PathDerivatives::ddq)).norm(), 1e-8 * (1 + d.dddq.norm())) << d.dddq.norm();
+  }
+}
+
+TEST(CartesianPath, TestChainKinematicsMatchFiniteDifferences) {
+  checkKinematicsAgainstFiniteDifferences(spatial3(), 21);
+  checkKinematicsAgainstFiniteDifferences(puma6(), 22);
+}
+
+TEST(CartesianPath, SpatialPositionPathsOnAThreeJointArm) {
+  const DhChain arm = spatial3();
+  VectorXd seed(3);
+  seed << 0.3, 0.4, 1.2;
+  Eigen::Vector3d p0;
+  Eigen::Matrix3d R0;
+  arm.toolPose(seed, p0, R0);
+  const Eigen::Vector3d p1 = p0 + Eigen::Vector3d(-0.2, 0.15, 0.1);
+  const Eigen::Vector3d centre = p0 + Eigen::Vector3d(-0.1, 0.0, 0.0), normal(0.0, 0.6, 0.8);
+  const Eigen::Vector3d start = centre + 0.1 * normal.cross(Eigen::Vector3d::UnitZ()).normalized();
+  std::vector<std::unique_ptr<CartesianPath>> paths;
+  paths.push_back(std::make_unique<CartesianPath>(arm, std::make_unique<ToolLine>(p0, p1), seed));
+  paths.push_back(std::make_unique<CartesianPath>(arm, std::make_unique<ToolArc>(centre, start, normal, 4.0), seed));
+  for (const auto& path : paths) {
+    EXPECT_FALSE(path->fixedOrientation());
+    checkPathDerivatives(*path);
+    PathDerivatives d(3);
+    Eigen::Vector3d x;
+    Eigen::Matrix3d R;
+    CurvePoint ref;
+    const ToolLine line(p0, p1);
+    const ToolArc arc(centre, start, normal, 4.0);
+    for (int k = 0; k <= 50; ++k) {
+      const double s = path->length() * k / 50.0;
+      path->evaluate(s, d);
+      arm.toolPose(d.q, x, R);
+      (path->type() == "tool_line" ? static_cast<const ToolCurve&>(line) : arc).evaluate(s, ref);
+      EXPECT_LT((x - ref.x).norm(), 1e-12) << path->type() << " s = " << s;
+    }
+  }
+}
+
+TEST(CartesianPath, SixJointArmHoldsTheSeedOrientation) {
+  const DhChain arm = puma6();
+  VectorXd seed(6);
+  seed << 0.1, -0.6, 0.3, 0.2, 0.9, 0.1;
+  Eigen::Vector3d p0;
+  Eigen::Matrix3d R0;
+  arm.toolPose(seed, p0, R0);
+  const Eigen::Vector3d p1 = p0 + Eigen::Vector3d(0.1, 0.1, -0.05);
+  const CartesianPath line(arm, std::make_unique<ToolLine>(p0, p1), seed);
+  const CartesianPath arc(arm, std::make_unique<ToolArc>(p0 + Eigen::Vector3d(0.05, 0, 0), p0, Eigen::Vector3d::UnitZ(), 3.0),
+                          seed);
+  for (const CartesianPath* path : {&line, &arc}) {
+    EXPECT_TRUE(path->fixedOrientation());
+    EXPECT_GT(path->smallestSingularValue(), 1e-3);
+    checkPathDerivatives(*path);
+    PathDerivatives d(6);
+    Eigen::Vector3d x;
+    Eigen::Matrix3d R;
+    Jacobian J(6, 6);
+    for (int k = 0; k <= 40; ++k) {
+      const double s = path->length() * k / 40.0;
+      path->evaluate(s, d);
+      arm.toolPose(d.q, x, R);
+      EXPECT_LT((R - R0).norm(), 1e-12) << path->type() << " s = " << s;
+      arm.jacobian(d.q, J);
+      EXPECT_NEAR((J.topRows<3>() * d.dq).norm(), 1.0, 1e-12);
+      EXPECT_LT((J.bottomRows<3>() * d.dq).norm(), 1e-12);
+    }
+  }
+  // The wrist singularity (q5 = 0) is refused with its s: a seed at q5 = 0.02 rad.
+  seed[4] = 0.02;
+  CartesianPathOptions opt;
+  opt.min_singular_value = 0.05;
+  EXPECT_THROW(CartesianPath(arm, std::make_unique<ToolLine>(p0, p1), seed, opt), std::invalid_argument);
 }
 
 // The kinds of path, with gravity on so that g and g' are exercised.
