@@ -53,8 +53,8 @@ void runIpopt(benchmark::State& state, const std::string& variant, int N) {
     return;
   }
   state.counters["iterations"] = sol.iterations;
-  state.counters["variables"] = sol.details.numbers.at("nlp_variables");
-  state.counters["constraints"] = sol.details.numbers.at("nlp_constraints");
+  state.counters["variables"] = sol.details.nlp.variables;
+  state.counters["constraints"] = sol.details.nlp.constraints;
   state.counters["cost"] = sol.cost;
   state.counters["eval_cost"] = m.cost;
   state.counters["violation"] = m.max_torque_violation;

@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "harness/metrics_table.h"
 #include "harness/results.h"
 #include "harness/sweep.h"
 
@@ -26,7 +27,7 @@ CaseKey keyOf(const json& r) {
   return {r["problem"].get<std::string>(), r["method"].get<std::string>(), r["eps2"].get<double>()};
 }
 
-double num(const json& r, const char* k) {
+double num(const json& r, const std::string& k) {
   return r.contains(k) && r[k].is_number() ? r[k].get<double>() : std::nan("");
 }
 
@@ -73,30 +74,22 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
              worse || o.strict);
     }
     if (isSuccess(sa) && isSuccess(sb)) {
-      struct M {
-        const char* key;
-        double rtol;
-        bool lower_is_better;
-      };
-      for (const M& m :
-           {M{"cost", o.cost_rtol, true}, M{"motion_time", o.time_rtol, false}, M{"energy", o.energy_rtol, false}}) {
-        const double va = num(ra, m.key), vb = num(rb, m.key);
+      for (const ResultColumn& c : resultColumns()) {
+        const CompareRule& rule = c.compare;
+        if (rule.kind == CompareRule::Kind::kNone) continue;
+        const double va = num(ra, c.name), vb = num(rb, c.name);
         if (std::isnan(va) || std::isnan(vb)) continue;
-        const double rel = (vb - va) / std::max(std::abs(va), 1e-300);
-        if (std::abs(rel) <= m.rtol) continue;
+        const auto over = o.tolerance.find(c.name);
+        const double tol = over == o.tolerance.end() ? rule.tolerance : over->second;
+        const bool relative = rule.kind == CompareRule::Kind::kRelative;
+        const double diff = relative ? (vb - va) / std::max(std::abs(va), 1e-300) : vb - va;
+        if (std::abs(diff) <= tol) continue;
+        const bool worse = c.better == Better::kLower ? diff > 0 : c.better == Better::kHigher ? diff < 0 : true;
+        if (!worse && !rule.report_better) continue;
         std::ostringstream d;
-        d << std::setprecision(10) << va << " -> " << vb << " (" << std::showpos << std::setprecision(3) << rel
-          << std::noshowpos << ", tolerance " << m.rtol << ")";
-        // Cost is the objective: higher is a regression. Time and energy trade against each
-        // other at fixed eps2, so their changes fail only in strict mode (or with the cost).
-        const bool fail = o.strict || (m.lower_is_better && rel > 0);
-        report(m.key, ra, d.str(), fail);
-      }
-      const double va = num(ra, "max_torque_violation"), vb = num(rb, "max_torque_violation");
-      if (!std::isnan(va) && !std::isnan(vb) && vb > va + o.violation_atol) {
-        std::ostringstream d;
-        d << va << " -> " << vb;
-        report("max_torque_violation", ra, d.str(), true);
+        d << std::setprecision(10) << va << " -> " << vb << " (" << std::showpos << std::setprecision(3) << diff
+          << std::noshowpos << (relative ? "" : " absolute") << ", tolerance " << tol << ")";
+        report(c.name, ra, d.str(), o.strict || (rule.worse_fails && worse));
       }
     }
     const double ta = num(ra, "solve_time_s"), tb = num(rb, "solve_time_s");

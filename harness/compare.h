@@ -2,19 +2,15 @@
 #pragma once
 
 #include <iosfwd>
+#include <map>
 #include <string>
 
 namespace tebench {
 
 struct CompareOptions {
-  // Relative tolerances, |b - a| <= rtol * max(|a|, tiny). The defaults allow for a different
-  // machine (BLAS, compiler) re-running converged methods (tolerances ~1e-8) and for the
-  // evaluator's own resampling error, which is identical for identical profiles.
-  double cost_rtol = 1e-4;
-  double time_rtol = 1e-4;
-  double energy_rtol = 1e-3;  // energy is the small term of the cost at small eps2: looser
-  // Absolute increase of the relative torque violation that counts as a regression.
-  double violation_atol = 1e-4;
+  // Tolerances by column name, overriding the defaults of harness/metrics_table.cpp (each column
+  // with a compare rule; `tebench compare` sets them from the rule's option, e.g. --cost-rtol).
+  std::map<std::string, double> tolerance;
   // Fail on any change beyond tolerance, improvements included (for committed expectations).
   bool strict = false;
   // Cases of RUN_A whose method does not appear in RUN_B at all are reported, not failed (a

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "harness/compare.h"
+#include "harness/metrics_table.h"
 #include "harness/report.h"
 #include "harness/runner.h"
 #include "harness/solve_command.h"
@@ -55,9 +56,16 @@ int main(int argc, char** argv) {
   tebench::CompareOptions cmp;
   compare->add_option("RUN_A", run_a, "reference run folder (or results.json)")->required();
   compare->add_option("RUN_B", run_b, "new run folder (or results.json)")->required();
-  compare->add_option("--cost-rtol", cmp.cost_rtol, "relative cost tolerance")->capture_default_str();
-  compare->add_option("--time-rtol", cmp.time_rtol, "relative motion-time tolerance")->capture_default_str();
-  compare->add_option("--energy-rtol", cmp.energy_rtol, "relative energy tolerance")->capture_default_str();
+  // One tolerance option per compared column of the result table (harness/metrics_table.cpp).
+  for (const tebench::ResultColumn& c : tebench::resultColumns()) {
+    if (c.compare.kind == tebench::CompareRule::Kind::kNone) continue;
+    cmp.tolerance[c.name] = c.compare.tolerance;
+    compare
+        ->add_option(c.compare.option, cmp.tolerance[c.name],
+                     std::string(c.compare.kind == tebench::CompareRule::Kind::kRelative ? "relative " : "absolute ") +
+                         c.name + " tolerance")
+        ->capture_default_str();
+  }
   compare->add_flag("--strict", cmp.strict, "fail on any change beyond tolerance, improvements too");
   compare->add_flag("--allow-missing-methods", cmp.allow_missing_methods,
                     "skip cases of methods RUN_B does not have at all");

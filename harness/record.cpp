@@ -1,8 +1,11 @@
 #include "harness/record.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+
+#include "harness/metrics_table.h"
 
 namespace tebench {
 
@@ -67,6 +70,23 @@ nlohmann::json profileRecord(const PathProblem& problem, const Solution& sol, in
   nlohmann::json series = nlohmann::json::object();
   for (const auto& [k, v] : sol.details.series) series[k] = numberArray(decimate(v, points));
   p["series"] = series;
+  nlohmann::json mult = nlohmann::json::array();
+  for (const MultiplierSeries& m : sol.details.multipliers) {
+    const std::vector<size_t> mi = keptIndices(std::min(m.x.size(), m.value.size()), points);
+    mult.push_back({{"name", m.name},
+                    {"joint", m.joint},
+                    {"side", m.side == MultiplierSeries::Side::kUpper   ? "upper"
+                             : m.side == MultiplierSeries::Side::kLower ? "lower"
+                                                                        : "both"},
+                    {"axis", m.axis == MultiplierSeries::Axis::kTime ? "t" : "s"},
+                    {"x", numberArray(pick(m.x, mi))},
+                    {"value", numberArray(pick(m.value, mi))}});
+  }
+  p["multipliers"] = mult;
+  nlohmann::json sw = nlohmann::json::array();
+  for (const SwitchPoint& x : sol.details.switches)
+    sw.push_back({{"s", numberOrNull(x.s)}, {"sdot", numberOrNull(x.sdot)}, {"t", numberOrNull(x.t)}, {"kind", x.kind}});
+  p["switches"] = sw;
   return p;
 }
 
@@ -85,25 +105,16 @@ nlohmann::json caseRecord(const std::string& problem, const std::string& method,
   }
   j["status"] = status;
   j["message"] = message;
-  j["motion_time"] = numberOrNull(m.motion_time);
-  j["cost"] = numberOrNull(m.cost);
-  j["energy"] = numberOrNull(m.energy);
-  j["peak_torque"] = numberOrNull(m.peak_torque);
-  j["rms_torque"] = numberOrNull(m.rms_torque);
-  j["max_torque_violation"] = numberOrNull(m.max_torque_violation);
-  j["max_velocity_violation"] = numberOrNull(m.max_velocity_violation);
-  j["start_speed"] = numberOrNull(m.start_speed);
-  j["end_speed"] = numberOrNull(m.end_speed);
-  j["tau_dot_sq_integral"] = numberOrNull(m.tau_dot_sq_integral);
-  j["peak_tau_dot"] = numberOrNull(m.peak_tau_dot);
-  j["torque_total_variation"] = numberOrNull(m.torque_total_variation);
-  j["solve_time_s"] = numberOrNull(sol.solve_time_s);
-  j["iterations"] = sol.iterations;
-  j["method_motion_time"] = numberOrNull(sol.motion_time);
-  j["method_cost"] = numberOrNull(sol.cost);
+  for (const ResultColumn& c : resultColumns()) {
+    if (c.value == nullptr) continue;
+    const double v = c.value(m, sol);
+    j[c.name] = c.integer ? nlohmann::json(static_cast<long long>(v)) : numberOrNull(v);
+  }
   nlohmann::json d = nlohmann::json::object();
   for (const auto& [k, v] : sol.details.numbers) d[k] = numberOrNull(v);
   for (const auto& [k, v] : sol.details.text) d[k] = v;
+  if (sol.details.nlp.variables >= 0) d["nlp_variables"] = sol.details.nlp.variables;
+  if (sol.details.nlp.constraints >= 0) d["nlp_constraints"] = sol.details.nlp.constraints;
   j["details"] = d;
   return j;
 }

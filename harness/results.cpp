@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "harness/metrics_table.h"
 #include "harness/sweep.h"
 #include "problems/input_error.h"
 
@@ -18,34 +19,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string>& csvColumns() {
-  static const std::vector<std::string> cols = {"problem",
-                                                "method",
-                                                "method_name",
-                                                "eps2",
-                                                "status",
-                                                "motion_time",
-                                                "cost",
-                                                "gap",
-                                                "best_cost",
-                                                "energy",
-                                                "peak_torque",
-                                                "rms_torque",
-                                                "tau_dot_sq_integral",
-                                                "peak_tau_dot",
-                                                "torque_total_variation",
-                                                "max_torque_violation",
-                                                "max_velocity_violation",
-                                                "start_speed",
-                                                "end_speed",
-                                                "iterations",
-                                                "solve_time_s",
-                                                "method_motion_time",
-                                                "method_cost",
-                                                "options",
-                                                "settings",
-                                                "eval_intervals",
-                                                "message",
-                                                "key"};
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c;
+    for (const ResultColumn& col : resultColumns())
+      if (col.csv) c.push_back(col.name);
+    return c;
+  }();
   return cols;
 }
 

@@ -15,7 +15,7 @@ namespace tebench {
 // violates a limit by more than 1% would otherwise look cheaper than every honest one.
 inline constexpr double kBestCostMaxViolation = 1e-2;
 
-// The CSV columns, in order (every record key the CSV carries).
+// The CSV columns, in order: the columns of harness/metrics_table.h marked csv.
 const std::vector<std::string>& csvColumns();
 
 // Sets "gap" (cost / best - 1, null without a cost) and "best_cost" of every record from the

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <thread>
 
+#include "harness/metrics_table.h"
 #include "harness/provenance.h"
 #include "harness/report.h"
 #include "harness/results.h"
@@ -384,11 +385,9 @@ class Runner {
     rec["settings"] = optionsText(settings);
     rec["eval_intervals"] = sw_.eval_intervals;
     rec["key"] = c.key;
-    for (const char* k : {"motion_time", "cost", "energy", "peak_torque", "rms_torque", "max_torque_violation",
-                          "max_velocity_violation", "start_speed", "end_speed", "tau_dot_sq_integral", "peak_tau_dot",
-                          "torque_total_variation", "solve_time_s", "method_motion_time", "method_cost"})
-      if (!rec.contains(k)) rec[k] = nullptr;
-    if (!rec.contains("iterations")) rec["iterations"] = -1;
+    // A crashed or timed-out case has no values: null (integers -1), as a method that reports none.
+    for (const ResultColumn& col : resultColumns())
+      if (col.value != nullptr && !rec.contains(col.name)) rec[col.name] = col.integer ? json(-1) : json();
     if (!rec.contains("details")) rec["details"] = json::object();
     if (rec.contains("profile")) {
       const std::string rel = "profiles/" + caseSlug(rec) + ".json";

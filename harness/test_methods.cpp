@@ -125,6 +125,7 @@ class TestPointMass final : public Method {
 MethodInfo testPointMassMethodInfo() {
   MethodInfo info;
   info.name = "test-pointmass";
+  info.family = "closed-form";
   info.summary = "hidden test method: point-mass closed form";
   info.options = {{"samples", "2000", "time samples of the profile"},
                   {"crash_at", "-1", "abort() when eps2 equals this (tests)"},

@@ -260,7 +260,7 @@ TEST(BangBang, TwoLinkLineMotionTimeConvergesWithTolerance) {
 struct SwitchCase {
   const char* name;
   std::vector<Eigen::Vector2d> waypoints;
-  double type;  // Details series "switch_type": 0 tangent, 1 discontinuous, 2 zero-inertia
+  const char* type;  // Details::switches[].kind: "tangent", "discontinuous" or "zero-inertia"
 };
 
 class BangBangSwitching : public ::testing::TestWithParam<SwitchCase> {};
@@ -271,12 +271,15 @@ TEST_P(BangBangSwitching, SlowsDownThroughSwitchingPointsUnderTheMvc) {
   const Solution sol = solveBangBang(pb, 0.0);
   ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
   ASSERT_GE(sol.details.numbers.at("switching_points"), 1.0) << sol.details.text.at("switching_points");
-  const auto& types = sol.details.series.at("switch_type");
-  EXPECT_TRUE(std::find(types.begin(), types.end(), sc.type) != types.end())
+  const auto& sw = sol.details.switches;
+  ASSERT_EQ(sw.size(), static_cast<size_t>(sol.details.numbers.at("switching_points")));
+  EXPECT_TRUE(std::any_of(sw.begin(), sw.end(), [&](const SwitchPoint& x) { return x.kind == sc.type; }))
       << sol.details.text.at("switching_points");
-  const auto& ss = sol.details.series.at("switch_s");
-  const auto& sds = sol.details.series.at("switch_sdot");
-  ASSERT_EQ(ss.size(), sds.size());
+  std::vector<double> ss, sds;
+  for (const SwitchPoint& x : sw) {
+    ss.push_back(x.s);
+    sds.push_back(x.sdot);
+  }
   PathPoint p(pb.dof());
   PathWorkspace ws(pb.dof());
   for (size_t i = 0; i < ss.size(); ++i) {
@@ -314,8 +317,8 @@ TEST_P(BangBangSwitching, SlowsDownThroughSwitchingPointsUnderTheMvc) {
 
 INSTANTIATE_TEST_SUITE_P(
     TwoLinkSplines, BangBangSwitching,
-    ::testing::Values(SwitchCase{"elbow_reversal_zero_inertia", {{0.0, 0.5}, {1.0, 1.5}, {0.2, 2.0}}, 2.0},
-                      SwitchCase{"staircase_tangent", {{0.0, 0.3}, {1.0, 0.3}, {1.0, 1.3}, {2.0, 1.3}}, 0.0}),
+    ::testing::Values(SwitchCase{"elbow_reversal_zero_inertia", {{0.0, 0.5}, {1.0, 1.5}, {0.2, 2.0}}, "zero-inertia"},
+                      SwitchCase{"staircase_tangent", {{0.0, 0.3}, {1.0, 0.3}, {1.0, 1.3}, {2.0, 1.3}}, "tangent"}),
     [](const ::testing::TestParamInfo<SwitchCase>& p) { return std::string(p.param.name); });
 
 }  // namespace

@@ -16,9 +16,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 
+#include "harness/metrics_table.h"
+#include "harness/record.h"
 #include "harness/registry.h"
 #include "harness/results.h"
 #include "harness/runner.h"
@@ -38,8 +41,8 @@ struct Output {
   std::string text;
 };
 
-Output runTebench(const std::string& args) {
-  const std::string cmd = "TEBENCH_TEST_METHODS=1 '" + kTebench + "' " + args + " 2>&1";
+Output runTebench(const std::string& args, const std::string& env = "") {
+  const std::string cmd = "TEBENCH_TEST_METHODS=1 " + env + " '" + kTebench + "' " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   Output o{-1, ""};
   if (p == nullptr) return o;
@@ -172,31 +175,8 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
   ASSERT_EQ(recs.size(), 3u);
   for (const auto& r : recs) {
     EXPECT_EQ(r["status"], "solved") << r.dump();
-    for (const char* k : {"problem",
-                          "method",
-                          "eps2",
-                          "status",
-                          "message",
-                          "motion_time",
-                          "cost",
-                          "energy",
-                          "peak_torque",
-                          "rms_torque",
-                          "tau_dot_sq_integral",
-                          "peak_tau_dot",
-                          "torque_total_variation",
-                          "max_torque_violation",
-                          "max_velocity_violation",
-                          "iterations",
-                          "solve_time_s",
-                          "gap",
-                          "best_cost",
-                          "options",
-                          "settings",
-                          "eval_intervals",
-                          "key",
-                          "profile_file"})
-      EXPECT_TRUE(r.contains(k)) << k << " missing in " << r.dump();
+    for (const auto& c : tebench::resultColumns())
+      EXPECT_TRUE(r.contains(c.name)) << c.name << " missing in " << r.dump();
     EXPECT_EQ(r["eval_intervals"], 800);
     EXPECT_NE(r["options"].get<std::string>().find("samples=400"), std::string::npos);
     // Two workers: a method with a threads option runs single-threaded.
@@ -212,7 +192,9 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
   std::ifstream csv(run / "results.csv");
   std::string header, line;
   std::getline(csv, header);
-  for (const auto& c : tebench::csvColumns()) EXPECT_NE(header.find(c), std::string::npos) << c;
+  std::string expected_header;
+  for (const auto& c : tebench::csvColumns()) expected_header += (expected_header.empty() ? "" : ",") + c;
+  EXPECT_EQ(header, expected_header);
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 3);
@@ -329,15 +311,18 @@ TEST_F(HarnessTest, CompareFailsOnRegressionAndMissingCase) {
 }
 
 // The reduced sweep (tests/data/harness_reduced_sweep.json: the hidden closed-form method and the
-// fast real methods when this build has them, small grids) against the committed expectations.
-// Regenerate them with scripts/update-test-expectations.sh after an intended change.
+// fast real methods, small grids) against the committed expectations, strictly about missing
+// methods: the test build has every method, and a method that disappeared from it (or from the
+// registry) must fail here rather than be skipped. Regenerate the expectations with
+// scripts/update-test-expectations.sh after an intended change.
 TEST_F(HarnessTest, ReducedSweepMatchesCommittedExpectations) {
   const fs::path out = dir_ / "out";
   Output o = runTebench("run '" + kData + "/harness_reduced_sweep.json' --output '" + out.string() + "' --no-figures");
   ASSERT_EQ(o.code, 0) << o.text;
-  o = runTebench("compare --allow-missing-methods '" + kData + "/harness_reduced_expected.json' '" +
-                 (out / "reduced").string() + "'");
+  EXPECT_EQ(o.text.find("skipped method"), std::string::npos) << "the test build lacks a method:\n" << o.text;
+  o = runTebench("compare '" + kData + "/harness_reduced_expected.json' '" + (out / "reduced").string() + "'");
   EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_EQ(o.text.find("missing"), std::string::npos) << o.text;
 }
 
 TEST(HarnessGaps, GapIsRelativeToTheBestFeasibleCost) {
@@ -399,3 +384,100 @@ TEST(HarnessSweep, DefaultSweepCoversEveryRegisteredMethodAndThePaperEps2) {
 }
 
 }  // namespace
+
+// The column reference docs/results-format.md holds the table generated from
+// harness/metrics_table.cpp between its markers; a column added to the table without its
+// documentation fails here (the message prints the block to paste).
+TEST(HarnessColumns, ColumnReferenceDocMatchesTheTable) {
+  const std::string doc = slurp(kData + "/../../docs/results-format.md");
+  const std::string begin = "<!-- columns: begin -->\n", end = "<!-- columns: end -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos) << "docs/results-format.md lacks " << begin;
+  ASSERT_NE(b, std::string::npos) << "docs/results-format.md lacks " << end;
+  ASSERT_LT(a, b);
+  const std::string expected = tebench::columnReferenceMarkdown();
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), expected) << "expected block:\n" << expected;
+}
+
+// The committed reference run's CSV header is the table's (names and order), so that a column
+// renamed or moved in the table shows up as a failing test, not as a silent format change.
+TEST(HarnessColumns, CommittedCsvHeaderIsTheTables) {
+  std::ifstream csv(kData + "/../../results/default/results.csv");
+  ASSERT_TRUE(csv.good());
+  std::string header, expected;
+  std::getline(csv, header);
+  for (const auto& c : tebench::csvColumns()) expected += (expected.empty() ? "" : ",") + c;
+  EXPECT_EQ(header, expected);
+}
+
+// Every key a case record carries is a column of the table, and every column with a value is
+// written: no key is listed outside harness/metrics_table.cpp.
+TEST(HarnessColumns, CaseRecordKeysAreTableColumns) {
+  tebench::Solution sol;
+  sol.status = tebench::Status::kNotApplicable;
+  sol.iterations = 7;
+  sol.solve_time_s = 0.25;
+  const json r = tebench::caseRecord("p", "m", 1e-3, sol, tebench::Metrics{});
+  for (const auto& [k, v] : r.items()) EXPECT_NE(tebench::findColumn(k), nullptr) << k;
+  for (const auto& c : tebench::resultColumns())
+    if (c.value != nullptr) {
+      EXPECT_TRUE(r.contains(c.name)) << c.name;
+    }
+  EXPECT_EQ(r["iterations"], 7);
+  EXPECT_TRUE(r["iterations"].is_number_integer());
+  EXPECT_EQ(r["solve_time_s"], 0.25);
+  EXPECT_TRUE(r["cost"].is_null());
+  EXPECT_THROW(tebench::column("no_such_column"), std::logic_error);
+}
+
+// The paper's claims are data (harness/claims/*.json): a claim is checked only on the problems it
+// names, its published values come from the file, and a bad file is an InputError naming the field.
+TEST_F(HarnessTest, ClaimsApplyOnlyToTheProblemsTheyConcern) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(
+      runTebench("run '" + writeSweep("small", smallSweep()) + "' --output '" + out.string() + "' --no-figures").code,
+      0);
+  const fs::path run = out / "small";
+  // The shipped claims: the published-ratio claim concerns two-link problems only.
+  Output o = runTebench("report '" + run.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.text;
+  std::string report = slurp(run / "report.md");
+  EXPECT_NE(report.find("point-mass: motion time rises with ε²"), std::string::npos) << report;
+  EXPECT_EQ(report.find("UCLA"), std::string::npos) << report;
+
+  json claims = {{"paper", "Test (2000)"},
+                 {"reference", "a test claims file"},
+                 {"claims",
+                  {{{"id", "mine"},
+                    {"kind", "published_time_ratio"},
+                    {"statement", "published ratio on the point mass"},
+                    {"source", "test table 1"},
+                    {"problems", {"point-mass"}},
+                    {"eps2", 0.1},
+                    {"published_time_optimal_s", 1.0},
+                    {"published_time_energy_s", 2.5}},
+                   {{"id", "other"},
+                    {"kind", "published_time_ratio"},
+                    {"statement", "a claim about another problem"},
+                    {"source", "test table 2"},
+                    {"problems", {"two-link-line"}},
+                    {"eps2", 0.1},
+                    {"published_time_optimal_s", 1.0},
+                    {"published_time_energy_s", 2.0}}}}};
+  const fs::path cf = dir_ / "claims.json";
+  std::ofstream(cf) << claims.dump();
+  o = runTebench("report '" + run.string() + "'", "TEBENCH_CLAIMS='" + cf.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.text;
+  report = slurp(run / "report.md");
+  EXPECT_NE(report.find("| Test (2000) claims |"), std::string::npos) << report;
+  EXPECT_NE(report.find("published ratio on the point mass: T = 1 s → 2.5 s at ε² = 0.1"), std::string::npos)
+      << report;
+  EXPECT_EQ(report.find("a claim about another problem"), std::string::npos) << report;
+
+  claims["claims"][0].erase("published_time_energy_s");
+  std::ofstream(cf) << claims.dump();
+  o = runTebench("report '" + run.string() + "'", "TEBENCH_CLAIMS='" + cf.string() + "'");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find(cf.string()), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("claims[0].published_time_energy_s"), std::string::npos) << o.text;
+}

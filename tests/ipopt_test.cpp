@@ -407,26 +407,35 @@ TEST(IpoptDetails, SizesIterationsAndMultipliers) {
   ASSERT_EQ(s.status, Status::kSolved) << s.message;
   const auto& d = s.details;
   EXPECT_EQ(d.text.at("ipopt_status"), "Solve_Succeeded");
-  EXPECT_EQ(d.numbers.at("nlp_variables"), 199);
-  EXPECT_EQ(d.numbers.at("nlp_constraints"), 200 * 2);
+  EXPECT_EQ(d.nlp.variables, 199);
+  EXPECT_EQ(d.nlp.constraints, 200 * 2);
   EXPECT_GT(d.numbers.at("nlp_jacobian_nonzeros"), 0);
   EXPECT_EQ(d.numbers.at("ipopt_iterations"), s.iterations);
   EXPECT_GT(s.iterations, 0);
-  ASSERT_EQ(d.series.at("mu1_upper").size(), 200u);
-  ASSERT_EQ(d.series.at("mu_s").size(), 200u);
+  const MultiplierSeries* mu1 = d.multiplier("mu1_upper");
+  const MultiplierSeries* mu2 = d.multiplier("mu2_lower");
+  ASSERT_TRUE(mu1 && mu2);
+  EXPECT_EQ(mu1->axis, MultiplierSeries::Axis::kPath);
+  EXPECT_EQ(mu1->side, MultiplierSeries::Side::kUpper);
+  EXPECT_EQ(mu2->side, MultiplierSeries::Side::kLower);
+  EXPECT_EQ(mu1->joint, -1);
+  ASSERT_EQ(mu1->value.size(), 200u);
+  ASSERT_EQ(mu1->x.size(), 200u);
+  ASSERT_EQ(mu2->value.size(), 200u);
   // Time-optimal: a bound is active everywhere, and mu >= 0 by construction.
   double mu_max = 0.0;
   for (size_t k = 0; k < 200; ++k) {
-    EXPECT_GE(d.series.at("mu1_upper")[k], 0.0);
-    EXPECT_GE(d.series.at("mu2_lower")[k], 0.0);
-    mu_max = std::max(mu_max, d.series.at("mu1_upper")[k] + d.series.at("mu2_lower")[k]);
+    EXPECT_GE(mu1->value[k], 0.0);
+    EXPECT_GE(mu2->value[k], 0.0);
+    mu_max = std::max(mu_max, mu1->value[k] + mu2->value[k]);
   }
   EXPECT_GT(mu_max, 0.0);
   const Solution t = make("ipopt-time", {{"N", "20"}})->solve(problem, 0.01);
   ASSERT_EQ(t.status, Status::kSolved) << t.message;
-  EXPECT_EQ(t.details.numbers.at("nlp_variables"), 3 * 41 + 1);
-  EXPECT_EQ(t.details.numbers.at("nlp_constraints"), 4 * 20 + 41 * 2);
-  EXPECT_EQ(t.details.series.at("mu1_upper").size(), 41u);
+  EXPECT_EQ(t.details.nlp.variables, 3 * 41 + 1);
+  EXPECT_EQ(t.details.nlp.constraints, 4 * 20 + 41 * 2);
+  ASSERT_NE(t.details.multiplier("mu1_upper"), nullptr);
+  EXPECT_EQ(t.details.multiplier("mu1_upper")->value.size(), 41u);
 }
 
 TEST(IpoptStatus, LimitsMapToStatuses) {

@@ -21,8 +21,10 @@ namespace {
 
 bool ok(const Solution& s) { return s.status == Status::kSolved || s.status == Status::kAcceptable; }
 
+// A detail series, or the values of the typed multiplier series of that name ("mu", against t).
 const std::vector<double>& series(const Solution& s, const std::string& key) {
   static const std::vector<double> empty;
+  if (const MultiplierSeries* m = s.details.multiplier(key)) return m->value;
   auto it = s.details.series.find(key);
   return it == s.details.series.end() ? empty : it->second;
 }

@@ -969,19 +969,12 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   d.numbers["switching_points"] = static_cast<double>(used.size());
   d.numbers["rtol"] = opt.rtol;
   d.numbers["atol"] = opt.atol;
-  std::vector<double> ss, sds, ts;
   std::ostringstream os;
   for (const UsedSwitch& u : used) {
-    ss.push_back(u.s);
-    sds.push_back(u.sd);
-    ts.push_back(static_cast<double>(static_cast<int>(u.type)));
+    d.switches.push_back({u.s, u.sd, std::numeric_limits<double>::quiet_NaN(), toString(u.type)});
     os << (os.tellp() > 0 ? "; " : "") << toString(u.type) << " at s = " << u.s << ", s' = " << u.sd;
   }
-  d.series["switch_s"] = ss;
-  d.series["switch_sdot"] = sds;
-  d.series["switch_type"] = ts;
   d.text["switching_points"] = used.empty() ? "none" : os.str();
-  d.text["switch_type_codes"] = "0 tangent, 1 discontinuous, 2 zero-inertia";
   return sol;
 }
 
@@ -1041,6 +1034,7 @@ MethodInfo bangbangMethodInfo() {
   const BangBangOptions d;
   MethodInfo info;
   info.name = "bangbang";
+  info.family = "phase-plane";
   info.summary =
       "time-optimal (eps2 = 0) phase-plane integration: maximum acceleration/deceleration arcs "
       "joined at switching points on the maximum-velocity curve (CVODE with root finding)";

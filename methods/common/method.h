@@ -31,6 +31,9 @@ class Method {
 struct MethodInfo {
   std::string name;
   std::string summary;
+  // The method family ("shooting", "dynamic-programming", "transcription", "phase-plane", ...):
+  // report.md's claims about families of methods (harness/claims/) select methods by it.
+  std::string family;
   std::vector<OptionDoc> options;
   // Builds a configured method; throws InputError on a bad or unknown option.
   std::function<std::unique_ptr<Method>(const OptionMap&)> make;

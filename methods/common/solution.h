@@ -26,12 +26,56 @@ const char* toString(Status s);
 // True when the solution carries a profile that the evaluator should measure.
 inline bool hasProfile(Status s) { return s == Status::kSolved || s == Status::kAcceptable; }
 
-// What only one method knows (Drake's per-solver details): lambda1(0) for shooting, Ipopt's
-// status and NLP size, DP grid sizes, switching points, time series of costates...
+// A bound multiplier as a series (the paper's mu): which bound it belongs to and on which axis
+// its samples lie. The harness draws these (the report's torque figure); methods fill them.
+struct MultiplierSeries {
+  enum class Side {
+    kUpper,  // the upper bound (tau <= tau_max, or s'' at its maximum)
+    kLower,  // the lower bound
+    kBoth,   // one series for both sides (at most one is active at a time; the sign tells which)
+  };
+  enum class Axis { kTime, kPath };  // x holds t [s] or s
+  std::string name;  // label in figures and profile files, e.g. "mu1_upper"
+  // The joint whose torque bound this is; -1: the bound on the path acceleration s'' into which
+  // every joint's torque bound maps (the scalar control bound of the paper's formulation).
+  int joint = -1;
+  Side side = Side::kBoth;
+  Axis axis = Axis::kTime;
+  std::vector<double> x, value;  // same length
+};
+
+// A switching point of a bang-bang profile (NaN where the method does not know the coordinate).
+struct SwitchPoint {
+  double s = std::numeric_limits<double>::quiet_NaN();
+  double sdot = std::numeric_limits<double>::quiet_NaN();
+  double t = std::numeric_limits<double>::quiet_NaN();
+  std::string kind;  // e.g. "tangent", "discontinuous", "zero-inertia"
+};
+
+// The size of a transcription's nonlinear program (-1: not a transcription).
+struct NlpSize {
+  int variables = -1;
+  int constraints = -1;
+};
+
+// What only one method knows (Drake's per-solver details). The few things the harness depends on
+// are typed (multipliers, switching points, NLP size; iteration counts are Solution::iterations);
+// the free maps hold the rest: lambda1(0) for shooting, Ipopt's status, DP grid sizes, costate
+// series...
 struct Details {
+  std::vector<MultiplierSeries> multipliers;
+  std::vector<SwitchPoint> switches;
+  NlpSize nlp;
   std::map<std::string, double> numbers;
   std::map<std::string, std::string> text;
   std::map<std::string, std::vector<double>> series;
+
+  // The multiplier series of that name, or nullptr.
+  const MultiplierSeries* multiplier(const std::string& name) const {
+    for (const auto& m : multipliers)
+      if (m.name == name) return &m;
+    return nullptr;
+  }
 };
 
 struct Solution {

@@ -560,6 +560,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
 MethodInfo dpMethodInfo() {
   MethodInfo info;
   info.name = "dp";
+  info.family = "dynamic-programming";
   info.summary =
       "dynamic programming on a (s, s'^2) grid with constant-s'' transitions (Shin & McKay 1986); "
       "optimal on the grid, threads inside each stage";

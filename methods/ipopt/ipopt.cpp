@@ -91,8 +91,7 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
   d.text["ipopt_status"] = run.status_name;
   d.numbers["ipopt_status_code"] = run.status_code;
   d.numbers["ipopt_iterations"] = run.iterations;
-  d.numbers["nlp_variables"] = nlp.numVariables();
-  d.numbers["nlp_constraints"] = nlp.numConstraints();
+  d.nlp = {nlp.numVariables(), nlp.numConstraints()};
   d.numbers["nlp_jacobian_nonzeros"] = nlp.jacobianStructure().size();
   d.numbers["nlp_hessian_nonzeros"] = nlp.hessianStructure().size();
   if (run.derivative_errors != -1 || !run.checker_output.empty()) {
@@ -186,6 +185,7 @@ class IpoptTimeMethod final : public Method {
 MethodInfo ipoptMethodInfo() {
   MethodInfo info;
   info.name = "ipopt";
+  info.family = "transcription";
   info.summary =
       "Convex path-coordinate transcription (b = s'^2 on a uniform grid in s, exact dt per "
       "interval, torque at interval midpoints or ends) solved by Ipopt/MUMPS; sweeps warm-start";
@@ -208,6 +208,7 @@ MethodInfo ipoptMethodInfo() {
 MethodInfo ipoptTimeMethodInfo() {
   MethodInfo info;
   info.name = "ipopt-time";
+  info.family = "transcription";
   info.summary =
       "Time-domain direct collocation (states s, s', control s'', free final time, "
       "Hermite-Simpson on N segments) solved by Ipopt/MUMPS; non-convex";

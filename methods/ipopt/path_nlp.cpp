@@ -298,10 +298,11 @@ void PathNlp::multipliers(const double* x, const double* lambda, Details& detail
       }
     }
   }
-  details.series["mu_s"] = ms;
-  details.series["mu1_upper"] = mu1;
-  details.series["mu2_lower"] = mu2;
-  for (int i = 0; i < n_; ++i) details.series["torque_multiplier_j" + std::to_string(i)] = raw[i];
+  using MS = MultiplierSeries;
+  details.multipliers.push_back({"mu1_upper", -1, MS::Side::kUpper, MS::Axis::kPath, ms, mu1});
+  details.multipliers.push_back({"mu2_lower", -1, MS::Side::kLower, MS::Axis::kPath, ms, mu2});
+  for (int i = 0; i < n_; ++i)
+    details.multipliers.push_back({"torque_multiplier_j" + std::to_string(i), i, MS::Side::kBoth, MS::Axis::kPath, ms, raw[i]});
 }
 
 }  // namespace tebench::ipopt_detail

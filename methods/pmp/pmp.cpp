@@ -712,12 +712,12 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   D.text["end_event"] = r.end == RunEnd::kStopped ? "s' = 0" : "s = s_f";
   D.series["switch_times"] = switches;
   D.series["switch_arcs"] = std::vector<double>(switch_arcs.begin(), switch_arcs.end());
+  D.multipliers.push_back({"mu", -1, MultiplierSeries::Side::kBoth, MultiplierSeries::Axis::kTime, t, std::move(mu)});
   D.series["t"] = std::move(t);
   D.series["s_t"] = std::move(s_t);
   D.series["sdot_t"] = std::move(sdot_t);
   D.series["lambda1"] = std::move(lam1);
   D.series["lambda2"] = std::move(lam2);
-  D.series["mu"] = std::move(mu);
   D.series["u"] = std::move(u);
   D.series["H"] = std::move(H);
   D.series["arc"] = std::move(arc);
@@ -882,6 +882,7 @@ MethodInfo pmpMethodInfo() {
   const PmpOptions d;
   MethodInfo info;
   info.name = "pmp";
+  info.family = "shooting";
   info.summary = "Pontryagin indirect shooting on lambda1(0) (Shiller 1996): CVODE forward integration of "
                  "(s, s', lambda1, lambda2) with arc-switch roots, bracketed Brent search, continuation in eps2";
   info.options = {

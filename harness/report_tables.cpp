@@ -1,0 +1,156 @@
+#include "harness/report_tables.h"
+
+#include <cmath>
+#include <ostream>
+
+#include "harness/results.h"
+
+namespace tebench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+void writeMethodsSummary(std::ostream& md, const Run& run) {
+  // Per-method summary.
+  md << "## Methods at a glance\n\n| method | cases | solved | not applicable | failed | median solve [s] | max gap "
+        "(solved) |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const auto& m : run.methods) {
+    int n = 0, ok = 0, na = 0, bad = 0;
+    std::vector<double> st;
+    double maxgap = NAN;
+    for (const auto& r : run.recs) {
+      if (r["method"] != m) continue;
+      ++n;
+      const std::string s = r.value("status", "");
+      if (isSuccess(s)) {
+        ++ok;
+        st.push_back(num(r, "solve_time_s"));
+        const double g = num(r, "gap");
+        if (std::isfinite(g)) maxgap = std::isnan(maxgap) ? g : std::max(maxgap, g);
+      } else if (s == "not_applicable") {
+        ++na;
+      } else {
+        ++bad;
+      }
+    }
+    md << "| " << m << " | " << n << " | " << ok << " | " << na << " | " << bad << " | " << fmt(median(st), 3) << " | "
+       << fmt(maxgap, 3) << " |\n";
+  }
+  md << "\nSettings (each method's documented options with the values it ran with):\n\n";
+  for (const auto& m : run.methods) {
+    for (const auto& r : run.recs) {
+      if (r["method"] != m) continue;
+      std::string st = r.value("settings", "");
+      for (size_t k = 0; (k = st.find(';', k)) != std::string::npos; k += 2) st.replace(k, 1, "; ");
+      md << "- " << m << ": " << (st.empty() ? "defaults" : "`" + st + "`") << "\n";
+      break;
+    }
+  }
+  md << "\n";
+
+}
+
+void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs, const fs::path& figdir) {
+  // Per problem: table and figures.
+  for (const auto& p : run.problems) {
+    md << "## " << p
+       << "\n\nEach cell: motion time T [s], gap to the best cost, solve time; or the status.\n\n| ε² | best cost |";
+    for (const auto& m : run.methods) md << " " << m << " |";
+    md << "\n|---|---|";
+    for (size_t k = 0; k < run.methods.size(); ++k) md << "---|";
+    md << "\n";
+    for (double e : run.eps2.at(p)) {
+      const json* any = nullptr;
+      for (const auto& m : run.methods)
+        if (run.find(p, m, e)) any = run.find(p, m, e);
+      md << "| " << eps2Label(e) << " | " << (any ? fmt(num(*any, "best_cost"), 6) : "–") << " |";
+      for (const auto& m : run.methods) {
+        const json* r = run.find(p, m, e);
+        if (!r) {
+          md << " |";
+        } else if (isSuccess(r->value("status", ""))) {
+          md << " " << fmt(num(*r, "motion_time"), 5) << ", " << fmt(num(*r, "gap"), 2) << ", "
+             << fmt(num(*r, "solve_time_s"), 2) << " s"
+             << (r->value("status", "") == "acceptable" ? " (acceptable)" : "") << " |";
+        } else {
+          md << " " << r->value("status", "") << " |";
+        }
+      }
+      md << "\n";
+    }
+    md << "\n";
+    for (const auto& f : figs.by_problem.at(p))
+      if (fs::exists(figdir / f.file))
+        md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
+  }
+  if (!figs.global.empty() && fs::exists(figdir / figs.global.front().file)) {
+    md << "## All cases\n\n";
+    for (const auto& f : figs.global)
+      md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
+  }
+
+}
+
+void writeFailures(std::ostream& md, const Run& run, const FigureSet& figs) {
+  // Failures.
+  md << "## Failures\n\n";
+  int nfail = 0, nna = 0;
+  for (const auto& r : run.recs) {
+    const std::string s = r.value("status", "");
+    if (s == "not_applicable") ++nna;
+    if (isSuccess(s) || s == "not_applicable") continue;
+    std::string msg = r.value("message", "");
+    if (msg.size() > 300) msg = msg.substr(0, 300) + "...";
+    for (char& c : msg)
+      if (c == '|' || c == '\n') c = ' ';
+    if (nfail++ == 0) md << "| case | status | message |\n|---|---|---|\n";
+    md << "| " << caseName(r) << " | " << s << " | " << msg << " |\n";
+  }
+  if (nfail == 0) md << "None.";
+  md << "\n"
+     << nna << " case(s) were not applicable (a method that does not address that problem or ε²).\n\n";
+  if (!figs.notes.empty()) {
+    md << "Figure notes: ";
+    for (const auto& n : figs.notes) md << n << " ";
+    md << "\n\n";
+  }
+
+}
+
+void writeProvenance(std::ostream& md, const Run& run) {
+  const json& pv = run.prov;
+  // Provenance.
+  md << "## Provenance\n\n";
+  if (pv.is_object()) {
+    md << "- commit `" << (pv["git_commit"].is_string() ? pv["git_commit"].get<std::string>() : "unknown") << "`"
+       << (pv["git_dirty"].is_boolean() && pv["git_dirty"].get<bool>() ? " (tree dirty)" : "") << ", tebench "
+       << pv.value("tebench_version", "?") << ", " << pv.value("build_type", "?") << " build, "
+       << pv.value("compiler", "?") << ", flags `" << pv.value("cxx_flags", "?") << "`\n";
+    if (pv.contains("versions")) {
+      md << "- ";
+      bool first = true;
+      for (const auto& [k, v] : pv["versions"].items()) {
+        md << (first ? "" : ", ") << k << " " << (v.is_string() ? v.get<std::string>() : v.dump());
+        first = false;
+      }
+      md << "\n";
+    }
+    md << "- " << (pv["cpu"].is_string() ? pv["cpu"].get<std::string>() : "unknown CPU") << ", "
+       << pv.value("cores", json(0)).dump() << " cores, " << pv.value("os", "") << "; "
+       << pv.value("workers", json(0)).dump() << " worker process(es); " << pv.value("cases_run_this_time", json(0)).dump()
+       << " case(s) run in " << fmt(pv.value("elapsed_s", NAN), 3) << " s, " << pv.value("cases_reused", json(0)).dump()
+       << " reused from an earlier run\n";
+    md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `"
+       << pv.value("sweep_file", "") << "` (its content is in provenance.json)\n";
+    if (pv.contains("skipped_methods") && !pv["skipped_methods"].empty()) {
+      md << "- methods of the sweep not in this build:";
+      for (const auto& s : pv["skipped_methods"]) md << " " << s.get<std::string>() << ";";
+      md << "\n";
+    }
+  } else {
+    md << "provenance.json missing.\n";
+  }
+}
+
+}  // namespace tebench
