@@ -29,6 +29,13 @@ const std::vector<double>& series(const Solution& s, const std::string& key) {
   return it == s.details.series.end() ? empty : it->second;
 }
 
+// The times of the arc switches (Details::switches).
+std::vector<double> switchTimes(const Solution& s) {
+  std::vector<double> t;
+  for (const SwitchPoint& w : s.details.switches) t.push_back(w.t);
+  return t;
+}
+
 PathProblem pointMass(double mass, double D, double gravity_force, double tau_min, double tau_max) {
   Limits lim;
   lim.tau_min = VectorXd::Constant(1, tau_min);
@@ -82,7 +89,7 @@ TEST(Pmp, PointMassClosedFormBothRegimes) {
     const std::string arcs = s.details.text.at("arc_sequence");
     if (cf.saturated && eps2[k] * F * F < 0.99) {
       EXPECT_EQ(arcs, "upper interior lower");
-      const auto& sw = series(s, "switch_times");
+      const auto sw = switchTimes(s);
       ASSERT_EQ(sw.size(), 2u);
       EXPECT_NEAR(sw[0], cf.saturated_time, 1e-7 * cf.motion_time);
       EXPECT_NEAR(sw[1], cf.motion_time - cf.saturated_time, 1e-7 * cf.motion_time);
@@ -228,7 +235,7 @@ TEST_F(PmpTwoLink, ControlIsContinuousAndSaturatesAtSmallEps) {
     SCOPED_TRACE("eps2 = " + std::to_string(eps2_[k]));
     ASSERT_TRUE(ok(s)) << s.message;
     const auto& t = series(s, "t");
-    const auto& sw = series(s, "switch_times");
+    const auto sw = switchTimes(s);
     bool saturated = false;
     for (int i = 0; i < 2; ++i) {
       const auto& tau = series(s, "tau_" + std::to_string(i));

@@ -49,7 +49,9 @@ struct SwitchPoint {
   double s = std::numeric_limits<double>::quiet_NaN();
   double sdot = std::numeric_limits<double>::quiet_NaN();
   double t = std::numeric_limits<double>::quiet_NaN();
-  std::string kind;  // e.g. "tangent", "discontinuous", "zero-inertia"
+  // The method's name for it: bangbang's "tangent", "discontinuous", "zero-inertia"; pmp's arc
+  // entered there, "upper", "interior", "lower".
+  std::string kind;
 };
 
 // The size of a transcription's nonlinear program (-1: not a transcription).

@@ -710,8 +710,8 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   for (int a : switch_arcs) seq += std::string(" ") + arcName(a);
   D.text["arc_sequence"] = seq;
   D.text["end_event"] = r.end == RunEnd::kStopped ? "s' = 0" : "s = s_f";
-  D.series["switch_times"] = switches;
-  D.series["switch_arcs"] = std::vector<double>(switch_arcs.begin(), switch_arcs.end());
+  for (size_t k = 0; k < switches.size() && k < switch_arcs.size(); ++k)  // kind: the arc it enters
+    D.switches.push_back({std::nan(""), std::nan(""), switches[k], arcName(switch_arcs[k])});
   D.multipliers.push_back({"mu", -1, MultiplierSeries::Side::kBoth, MultiplierSeries::Axis::kTime, t, std::move(mu)});
   D.series["t"] = std::move(t);
   D.series["s_t"] = std::move(s_t);
