@@ -1,5 +1,6 @@
-add_library(tebench_harness STATIC evaluator.cpp record.cpp registry.cpp solve_command.cpp
-            sweep.cpp results.cpp runner.cpp provenance.cpp report.cpp compare.cpp)
+add_library(tebench_harness STATIC evaluator.cpp metrics_table.cpp record.cpp registry.cpp solve_command.cpp
+            sweep.cpp results.cpp runner.cpp provenance.cpp report.cpp report_run.cpp report_figures.cpp
+            report_tables.cpp claims.cpp compare.cpp)
 # Every method family of the build (the list TEBENCH_METHODS in methods/CMakeLists.txt).
 target_link_libraries(tebench_harness PUBLIC tebench_methods nlohmann_json::nlohmann_json)
 
@@ -11,5 +12,10 @@ set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
 # registered (tests/testing/); tebench itself is main.cpp alone.
 add_library(tebench_cli STATIC cli.cpp)
 target_link_libraries(tebench_cli PUBLIC tebench_harness PRIVATE CLI11::CLI11)
+
+# The paper's claims (report.md) are data: the file compiled in is the default, $TEBENCH_CLAIMS overrides it.
+set_source_files_properties(claims.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TEBENCH_CLAIMS_FILE=\"${CMAKE_CURRENT_SOURCE_DIR}/claims/shiller1996.json\"")
+
 add_executable(tebench main.cpp)
 target_link_libraries(tebench PRIVATE tebench_cli)

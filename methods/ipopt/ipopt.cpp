@@ -91,8 +91,7 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
   d.text["ipopt_status"] = run.status_name;
   d.numbers["ipopt_status_code"] = run.status_code;
   d.numbers["ipopt_iterations"] = run.iterations;
-  d.numbers["nlp_variables"] = nlp.numVariables();
-  d.numbers["nlp_constraints"] = nlp.numConstraints();
+  d.nlp = {nlp.numVariables(), nlp.numConstraints()};
   d.numbers["nlp_jacobian_nonzeros"] = nlp.jacobianStructure().size();
   d.numbers["nlp_hessian_nonzeros"] = nlp.hessianStructure().size();
   if (run.derivative_errors != -1 || !run.checker_output.empty()) {
