@@ -1,7 +1,9 @@
 // The `ipopt` and `ipopt-time` methods: options, sweeps with warm starts, solution assembly.
 #include "methods/ipopt/ipopt.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -31,7 +33,7 @@ constexpr double kDefaultTimeLimit = 600.0;
 struct Settings {
   IpoptSettings ipopt;
   int grid = 0;
-  ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kMidpoint;
+  ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kEndsMidpoint;
 };
 
 Settings readSettings(const OptionMap& options, const std::string& method, int default_grid,
@@ -46,10 +48,12 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
   s.ipopt.warm_start = r.getBool("warm_start", default_warm);
   s.ipopt.derivative_test =
       r.getString("derivative_test", "none", {"none", "first-order", "second-order"});
-  if (method == "ipopt")
-    s.torque_points = r.getString("torque_at", "midpoint", {"midpoint", "ends"}) == "ends"
-                          ? ipopt_detail::TorquePoints::kEnds
-                          : ipopt_detail::TorquePoints::kMidpoint;
+  if (method == "ipopt") {
+    const std::string at = r.getString("torque_at", "ends-midpoint", {"ends-midpoint", "midpoint", "ends"});
+    s.torque_points = at == "ends"       ? ipopt_detail::TorquePoints::kEnds
+                      : at == "midpoint" ? ipopt_detail::TorquePoints::kMidpoint
+                                         : ipopt_detail::TorquePoints::kEndsMidpoint;
+  }
   const std::string ls = r.getString("linear_solver", "mumps");
   if (ls != "mumps")
     throw InputError("method '" + method + "': option linear_solver=" + ls +
@@ -113,21 +117,71 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
   }
 }
 
+// The final check of a profile-carrying answer (nlp.h: checkLimits): records the measured
+// violation; returns true when it is within the target.
+bool limitsHold(const PathProblem& problem, Solution& sol) {
+  if (!hasProfile(sol.status)) return true;
+  const ipopt_detail::LimitCheck c =
+      ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions);
+  sol.details.numbers["checked_torque_violation"] = c.torque;
+  sol.details.numbers["checked_velocity_violation"] = c.velocity;
+  return c.worst() <= ipopt_detail::kCheckTarget;
+}
+
+// Turns an answer that failed the final check into a flagged one without a profile.
+void flagViolation(const std::string& method, const PathProblem& problem, Solution& sol,
+                   const std::string& why) {
+  const ipopt_detail::LimitCheck c =
+      ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions);
+  std::ostringstream os;
+  os << method << ": the optimum of the transcription exceeds the limits by " << c.worst()
+     << " (relative; torque " << c.torque << " on joint " << c.torque_joint << " at s = " << c.torque_s
+     << ", velocity " << c.velocity << ") " << why << "; tolerance " << ipopt_detail::kFeasibilityTol
+     << " (" << sol.message << ")";
+  sol.status = Status::kNumericalFailure;
+  sol.message = os.str();
+  sol.s.clear();
+  sol.sdot.clear();
+  sol.motion_time = sol.cost = std::numeric_limits<double>::quiet_NaN();
+}
+
 // Solves nlp for each eps2 in turn, warm-starting from the previous optimum when enabled. The
-// NLP's set-up time is charged to the first solve.
-template <class NlpT>
-std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, double setup_s, const Settings& st,
-                               const char* grid_key, const std::vector<double>& eps2) {
+// NLP's set-up time is charged to the first solve. After each solve the final check measures the
+// profile; while it exceeds the target, `tighten` moves the violated torque rows inward by the
+// measured excess and Ipopt re-solves from the last iterate (kMaxTightenings rounds at most),
+// then an answer still above the tolerance is flagged.
+template <class NlpT, class Tighten>
+std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathProblem& problem, double setup_s,
+                               const Settings& st, const char* grid_key, const std::vector<double>& eps2,
+                               Tighten tighten, PrimalDual warm = {}, PrimalDual* last = nullptr) {
   std::vector<Solution> out;
-  PrimalDual warm;
   for (double e : eps2) {
     Stopwatch w;
+    nlp.clearMargins();
     nlp.setEps2(e);
-    const IpoptRun run = ipopt_detail::runIpopt(nlp, st.ipopt, warm);
+    const bool warm_started = !warm.empty();
+    IpoptRun run = ipopt_detail::runIpopt(nlp, st.ipopt, warm);
     Solution sol;
     fillCommon(method, nlp, run, e, sol);
+    int iterations = std::max(run.iterations, 0), rounds = 0;
+    while (!limitsHold(problem, sol) && rounds < ipopt_detail::kMaxTightenings) {
+      tighten(nlp, run, sol);
+      ++rounds;
+      IpoptRun again = ipopt_detail::runIpopt(nlp, st.ipopt, run.solution);
+      iterations += std::max(again.iterations, 0);
+      run = std::move(again);
+      sol = Solution();
+      fillCommon(method, nlp, run, e, sol);
+    }
+    sol.iterations = iterations;
+    sol.details.numbers["ipopt_iterations"] = iterations;
+    sol.details.numbers["tightening_rounds"] = rounds;
+    if (rounds > 0) sol.message += " (total over " + std::to_string(rounds + 1) + " solves, rows tightened)";
+    if (!limitsHold(problem, sol))
+      flagViolation(method, problem, sol, "after " + std::to_string(rounds) + " tightening rounds");
     sol.details.numbers[grid_key] = st.grid;
-    sol.details.numbers["warm_started"] = warm.empty() ? 0.0 : 1.0;
+    sol.details.numbers["warm_started"] = warm_started ? 1.0 : 0.0;
+    if (last && hasProfile(sol.status)) *last = run.solution;
     if (st.ipopt.warm_start && hasProfile(run.status)) warm = run.solution;
     sol.solve_time_s = w.seconds() + setup_s;
     setup_s = 0.0;
@@ -148,12 +202,67 @@ class IpoptPathMethod final : public Method {
     if (eps2.empty()) return {};
     Stopwatch setup;
     PathNlp nlp(problem, s_.grid, s_.torque_points);
-    return sweepNlp(name(), nlp, setup.seconds(), s_, "grid_intervals", eps2);
+    // The profile's samples are the grid nodes: profile interval k is NLP interval k.
+    auto tighten = [&problem](PathNlp& n, const IpoptRun&, const Solution& sol) {
+      std::vector<double> hi, lo;
+      ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions, &hi, &lo);
+      n.tighten(hi, lo);
+    };
+    return sweepNlp(name(), nlp, problem, setup.seconds(), s_, "grid_intervals", eps2, tighten);
   }
 
  private:
   Settings s_;
 };
+
+// Intervals of the s-domain solve that starts `ipopt-time` (a tenth of its N = 1000 default
+// run time; the collocation only needs a starting point near the optimum).
+constexpr int kStartIntervals = 400;
+
+// The starting point of `ipopt-time` at eps2: the s-domain optimum (midpoint rows, no final
+// check) mapped to time. On each interval of that solution s'' = a is constant, so
+// t(s), s(t), s'(t) are exact: s = s_k + v_k tau + a tau^2 / 2, s' = v_k + a tau, s'' = a.
+// Empty (the NLP's own accelerate/decelerate guess is used) when the s-domain solve fails.
+PrimalDual pathStart(const PathProblem& problem, const TimeNlp& tnlp, double eps2) {
+  PrimalDual start;
+  PathNlp pnlp(problem, kStartIntervals, ipopt_detail::TorquePoints::kMidpoint);
+  pnlp.setEps2(eps2);
+  IpoptSettings st;
+  st.tol = 1e-8;
+  st.mu_strategy = "monotone";
+  st.mumps_pivot_order = 6;
+  const IpoptRun run = ipopt_detail::runIpopt(pnlp, st, {});
+  if (!hasProfile(run.status)) return start;
+  std::vector<double> s, v;
+  pnlp.profile(run.solution.x.data(), s, v);
+  const size_t K = s.size() - 1;
+  std::vector<double> t(K + 1, 0.0), a(K);
+  for (size_t k = 0; k < K; ++k) {
+    const double ds = s[k + 1] - s[k];
+    a[k] = (v[k + 1] * v[k + 1] - v[k] * v[k]) / (2.0 * ds);
+    t[k + 1] = t[k] + 2.0 * ds / (v[k] + v[k + 1]);
+  }
+  const double T = t[K];
+  const int P = 2 * tnlp.segments() + 1;
+  start.x.assign(static_cast<size_t>(3 * P + 1), 0.0);
+  size_t k = 0;
+  for (int j = 0; j < P; ++j) {
+    const double tj = T * j / (P - 1);
+    while (k + 1 < K && t[k + 1] <= tj) ++k;
+    const double tau = std::clamp(tj - t[k], 0.0, t[k + 1] - t[k]);
+    start.x[3 * j] = std::clamp(s[k] + v[k] * tau + 0.5 * a[k] * tau * tau, 0.0, problem.length());
+    start.x[3 * j + 1] = std::max(v[k] + a[k] * tau, 0.0);
+    start.x[3 * j + 2] = a[k];
+  }
+  start.x[0] = start.x[1] = 0.0;
+  start.x[3 * (P - 1)] = problem.length();
+  start.x[3 * (P - 1) + 1] = 0.0;
+  start.x[3 * P] = T;
+  start.z_l.assign(start.x.size(), 0.0);
+  start.z_u.assign(start.x.size(), 0.0);
+  start.lambda.assign(static_cast<size_t>(tnlp.numConstraints()), 0.0);
+  return start;
+}
 
 class IpoptTimeMethod final : public Method {
  public:
@@ -174,7 +283,31 @@ class IpoptTimeMethod final : public Method {
     if (eps2.empty()) return {};
     Stopwatch setup;
     TimeNlp nlp(problem, s_.grid);
-    return sweepNlp(name(), nlp, setup.seconds(), s_, "grid_segments", eps2);
+    auto tighten = [&problem](TimeNlp& n, const IpoptRun& run, const Solution&) {
+      std::vector<double> s, sdot, hi, lo;
+      std::vector<int> from;
+      n.profile(run.solution.x.data(), s, sdot, &from);
+      ipopt_detail::checkLimits(problem, s, sdot, ipopt_detail::kCheckSubdivisions, &hi, &lo);
+      n.tighten(from, hi, lo);
+    };
+    PrimalDual previous;
+    double setup_s = setup.seconds();
+    for (double e : eps2) {
+      // Start from the s-domain optimum at the same eps2 mapped to time, unless warm starts are
+      // on and a previous optimum exists.
+      Stopwatch w;
+      PrimalDual start = (s_.ipopt.warm_start && !previous.empty()) ? previous : pathStart(problem, nlp, e);
+      Settings one = s_;
+      one.ipopt.warm_start = false;
+      const bool warm = s_.ipopt.warm_start && !previous.empty();
+      Solution sol = sweepNlp(name(), nlp, problem, setup_s + w.seconds(), one, "grid_segments", {e}, tighten,
+                              start, &previous).front();
+      sol.details.numbers["warm_started"] = warm ? 1.0 : 0.0;
+      sol.details.numbers["started_from_path_solution"] = (!warm && !start.empty()) ? 1.0 : 0.0;
+      setup_s = 0.0;
+      out.push_back(std::move(sol));
+    }
+    return out;
   }
 
  private:
@@ -192,10 +325,11 @@ MethodInfo ipoptMethodInfo() {
   info.options = optionDocs(kDefaultIntervals, "number of intervals of the grid in s", true,
                             "in an eps2 sweep, start each solve from the previous optimum (primal "
                             "and dual, small initial barrier parameter)");
-  info.options.push_back({"torque_at", "midpoint",
-                          "where the torque is taken on each interval: midpoint (one row per "
-                          "joint, second order in cost) or ends (two rows, bounds hold at every "
-                          "node, first order in cost on saturated arcs)"});
+  info.options.push_back({"torque_at", "ends-midpoint",
+                          "where the torque bound is imposed on each interval: ends-midpoint (three "
+                          "rows per joint, midpoint cost), midpoint (one row: the ends exceed the "
+                          "bound by O(h) and the final check flags it) or ends (two rows, "
+                          "trapezoidal cost)"});
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -47,17 +48,45 @@ class Nlp {
 // by both initial points; positive.
 double safeAcceleration(const PathProblem& problem, int samples);
 
+// The final check of both methods: a profile (s, s') read as the evaluator reads it (b = s'^2
+// linear in s between samples, constant s'' per interval), torques and joint speeds taken at
+// `sub` + 1 equally spaced points of every interval (ends included) from the robot model.
+// Violations relative to each limit's magnitude, as the evaluator reports them.
+struct LimitCheck {
+  double torque = 0.0, velocity = 0.0;
+  double torque_s = 0.0;  // where the largest torque excess is
+  int torque_joint = -1;
+  double worst() const { return std::max(torque, velocity); }
+};
+// With over_hi / over_lo: per interval k and joint i (index k n + i), the largest torque excess
+// over tau_max_i, resp. under tau_min_i, in torque units (<= 0 where the bound holds).
+LimitCheck checkLimits(const PathProblem& problem, const std::vector<double>& s,
+                       const std::vector<double>& sdot, int sub, std::vector<double>* over_hi = nullptr,
+                       std::vector<double>* over_lo = nullptr);
+// How often the final check tightens the torque rows and re-solves before the answer is flagged,
+// and by how much more than the measured excess each round tightens (a hedge against the shift
+// of the optimum that the tightening itself causes).
+constexpr int kMaxTightenings = 6;
+constexpr double kTightenFactor = 1.2;
+// Largest relative violation a `solved` answer may have (the evaluator's feasibility tolerance).
+constexpr double kFeasibilityTol = 1e-6;
+// Points per interval of the final check; the checks aim at half the tolerance, leaving the
+// other half for peaks between the check points (excess O((h / sub)^2) there).
+constexpr int kCheckSubdivisions = 8;
+constexpr double kCheckTarget = 0.5 * kFeasibilityTol;
+
 // ---------------------------------------------------------------------------------------------
 // `ipopt`: nodes s_k = k h, h = s_f / N. Variables b_1 .. b_{N-1} (b_0 = b_N = 0 are constants);
 // a_k = (b_{k+1} - b_k) / (2h) is substituted, so b_{k+1} - b_k = 2 a_k h holds exactly.
 // Interval k: dt_k = 2h / (sqrt(b_k) + sqrt(b_{k+1})) (exact for constant a_k). The torque is
 // taken at E points per interval, tau_{k,e} = m(s_e) a_k + c(s_e) b_e + g(s_e), b_e linear in b:
 //   midpoint (E = 1): s_e = s_{k+1/2}, b_e = (b_k + b_{k+1})/2, weight 1;
-//   ends (E = 2):     s_e = s_k, s_{k+1}, b_e = b_k, b_{k+1}, weights 1/2 (trapezoid).
+//   ends (E = 2):     s_e = s_k, s_{k+1}, b_e = b_k, b_{k+1}, weights 1/2 (trapezoid);
+//   ends and midpoint (E = 3): the three points above, weights 0, 1, 0 (the midpoint's cost).
 // Cost sum_k dt_k (1 + eps2 sum_e w_e |tau_{k,e}|^2); rows tau_min <= tau_{k,e} <= tau_max
 // (row (E k + e) n + i); velocity limits as bounds on b. Convex: dt_k is convex in b and
 // |tau|^2 / (sqrt(b_k) + sqrt(b_{k+1})) is quadratic-over-concave.
-enum class TorquePoints { kMidpoint, kEnds };
+enum class TorquePoints { kMidpoint, kEnds, kEndsMidpoint };
 
 class PathNlp final : public Nlp {
  public:
@@ -78,6 +107,11 @@ class PathNlp final : public Nlp {
   bool constraintsLinear() const override { return true; }
 
   int intervals() const { return N_; }
+  // Moves the torque rows of interval k and joint i inward by kTightenFactor times the excess
+  // measured on that interval (index k n + i, as checkLimits reports it on this profile), on top
+  // of earlier tightenings; clearMargins() restores the limits.
+  void tighten(const std::vector<double>& over_hi, const std::vector<double>& over_lo);
+  void clearMargins();
   double motionTime(const double* x) const;
   void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
   // The paper's mu from the torque-row multipliers, and the rows' multipliers per joint
@@ -103,6 +137,7 @@ class PathNlp final : public Nlp {
   // Hessian of Q with respect to (b_k, b_{k+1}), constant per interval.
   std::vector<double> Q00_, Q01_, Q11_;
   VectorXd tau_min_, tau_max_;
+  std::vector<double> margin_hi_, margin_lo_;  // per interval and joint (k n + i)
   Triplets jac_, hess_;
   std::vector<double> jac_values_;
 };
@@ -135,7 +170,15 @@ class TimeNlp final : public Nlp {
 
   int segments() const { return N_; }
   double motionTime(const double* x) const { return x[Tidx()]; }
-  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
+  // The profile (s_j, v_j), dropping points that do not advance in s; `from` (if given) receives
+  // the collocation point of each sample.
+  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot,
+               std::vector<int>* from = nullptr) const;
+  // As PathNlp::tighten, for the excess measured on the profile's interval q (index q n + i):
+  // applied to the rows of every collocation point from from[q] to from[q + 1].
+  void tighten(const std::vector<int>& from, const std::vector<double>& over_hi,
+               const std::vector<double>& over_lo);
+  void clearMargins();
   void multipliers(const double* x, const double* lambda, Details& details);
 
   // Step of the central differences for m'', c'', g'', relative to s_f: cbrt(machine eps) balances
@@ -152,6 +195,7 @@ class TimeNlp final : public Nlp {
   int N_, n_, P_;
   double sf_, eps2_ = 0.0, a_safe_;
   VectorXd tau_min_, tau_max_;
+  std::vector<double> margin_hi_, margin_lo_;  // per point and joint (j n + i)
   Triplets jac_, hess_;
   // Cache of the point data for the last x.
   std::vector<double> x_cache_;

@@ -36,7 +36,7 @@ double safeAcceleration(const PathProblem& problem, int samples) {
 PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
     : N_(intervals),
       n_(problem.dof()),
-      E_(points == TorquePoints::kMidpoint ? 1 : 2),
+      E_(points == TorquePoints::kMidpoint ? 1 : points == TorquePoints::kEnds ? 2 : 3),
       h_(problem.length() / intervals),
       sf_(problem.length()) {
   const int n = n_, N = N_, E = E_;
@@ -63,29 +63,37 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
   }
   tau_min_ = lim.tau_min;
   tau_max_ = lim.tau_max;
+  margin_hi_.assign(static_cast<size_t>(N) * n, 0.0);
+  margin_lo_.assign(static_cast<size_t>(N) * n, 0.0);
 
   const double inv2h = 1.0 / (2.0 * h_);
   A0_.assign(E, MatrixXd(n, N));
   A1_.assign(E, MatrixXd(n, N));
   G_.assign(E, MatrixXd(n, N));
   M_.assign(E, MatrixXd(n, N));
-  w_.assign(E, E == 1 ? 1.0 : 0.5);
+  // Point order per interval: midpoint alone (E = 1); start, end (E = 2); start, midpoint, end
+  // (E = 3, the cost from the midpoint alone: weights 0, 1, 0).
+  if (E == 1) w_ = {1.0};
+  else if (E == 2) w_ = {0.5, 0.5};
+  else w_ = {0.0, 1.0, 0.0};
+  const int e_start = E == 1 ? -1 : 0, e_mid = E == 2 ? -1 : (E == 1 ? 0 : 1), e_end = E - 1;
   for (int k = 0; k < N; ++k) {
-    if (E == 1) {
+    if (e_mid >= 0) {
       problem.evaluate(0.5 * (s_[k] + s_[k + 1]), p, ws);
-      A0_[0].col(k) = -p.m * inv2h + 0.5 * p.c;
-      A1_[0].col(k) = p.m * inv2h + 0.5 * p.c;
-      G_[0].col(k) = p.g;
-      M_[0].col(k) = p.m;
-    } else {
-      A0_[0].col(k) = -M.col(k) * inv2h + C.col(k);
-      A1_[0].col(k) = M.col(k) * inv2h;
-      G_[0].col(k) = G.col(k);
-      M_[0].col(k) = M.col(k);
-      A0_[1].col(k) = -M.col(k + 1) * inv2h;
-      A1_[1].col(k) = M.col(k + 1) * inv2h + C.col(k + 1);
-      G_[1].col(k) = G.col(k + 1);
-      M_[1].col(k) = M.col(k + 1);
+      A0_[e_mid].col(k) = -p.m * inv2h + 0.5 * p.c;
+      A1_[e_mid].col(k) = p.m * inv2h + 0.5 * p.c;
+      G_[e_mid].col(k) = p.g;
+      M_[e_mid].col(k) = p.m;
+    }
+    if (e_start >= 0) {
+      A0_[e_start].col(k) = -M.col(k) * inv2h + C.col(k);
+      A1_[e_start].col(k) = M.col(k) * inv2h;
+      G_[e_start].col(k) = G.col(k);
+      M_[e_start].col(k) = M.col(k);
+      A0_[e_end].col(k) = -M.col(k + 1) * inv2h;
+      A1_[e_end].col(k) = M.col(k + 1) * inv2h + C.col(k + 1);
+      G_[e_end].col(k) = G.col(k + 1);
+      M_[e_end].col(k) = M.col(k + 1);
     }
   }
   Q00_.assign(N, 0.0);
@@ -166,9 +174,22 @@ void PathNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
     for (int e = 0; e < E_; ++e)
       for (int i = 0; i < n_; ++i) {
         const int r = (E_ * k + e) * n_ + i;
-        g_l[r] = tau_min_[i] - G_[e](i, k);
-        g_u[r] = tau_max_[i] - G_[e](i, k);
+        const size_t c = static_cast<size_t>(k * n_ + i);
+        g_l[r] = tau_min_[i] + margin_lo_[c] - G_[e](i, k);
+        g_u[r] = tau_max_[i] - margin_hi_[c] - G_[e](i, k);
       }
+}
+
+void PathNlp::tighten(const std::vector<double>& over_hi, const std::vector<double>& over_lo) {
+  for (size_t c = 0; c < margin_hi_.size() && c < over_hi.size(); ++c) {
+    if (over_hi[c] > 0.0) margin_hi_[c] += kTightenFactor * over_hi[c];
+    if (over_lo[c] > 0.0) margin_lo_[c] += kTightenFactor * over_lo[c];
+  }
+}
+
+void PathNlp::clearMargins() {
+  std::fill(margin_hi_.begin(), margin_hi_.end(), 0.0);
+  std::fill(margin_lo_.begin(), margin_lo_.end(), 0.0);
 }
 
 void PathNlp::initialPoint(double* x) const {

@@ -27,6 +27,8 @@ TimeNlp::TimeNlp(const PathProblem& problem, int segments)
       a_safe_(safeAcceleration(problem, 1000)),
       tau_min_(problem.limits().tau_min),
       tau_max_(problem.limits().tau_max),
+      margin_hi_(static_cast<size_t>(P_) * n_, 0.0),
+      margin_lo_(static_cast<size_t>(P_) * n_, 0.0),
       x_cache_(3 * P_ + 1, 0.0),
       M_(n_, P_), C_(n_, P_), G_(n_, P_), dM_(n_, P_), dC_(n_, P_), dG_(n_, P_),
       d2M_(n_, P_), d2C_(n_, P_), d2G_(n_, P_),
@@ -83,8 +85,8 @@ void TimeNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
   for (int r = 0; r < 4 * N_; ++r) g_l[r] = g_u[r] = 0.0;
   for (int j = 0; j < P_; ++j)
     for (int i = 0; i < n_; ++i) {
-      g_l[4 * N_ + j * n_ + i] = tau_min_[i];
-      g_u[4 * N_ + j * n_ + i] = tau_max_[i];
+      g_l[4 * N_ + j * n_ + i] = tau_min_[i] + margin_lo_[static_cast<size_t>(j * n_ + i)];
+      g_u[4 * N_ + j * n_ + i] = tau_max_[i] - margin_hi_[static_cast<size_t>(j * n_ + i)];
     }
 }
 
@@ -274,9 +276,33 @@ bool TimeNlp::hessian(const double* x, double obj_factor, const double* lambda, 
   return true;
 }
 
-void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const {
+void TimeNlp::tighten(const std::vector<int>& from, const std::vector<double>& over_hi,
+                      const std::vector<double>& over_lo) {
+  // A point's rows border two profile intervals: the larger excess of the two moves them.
+  std::vector<double> add_hi(margin_hi_.size(), 0.0), add_lo(margin_lo_.size(), 0.0);
+  for (size_t q = 0; q + 1 < from.size(); ++q)
+    for (int i = 0; i < n_; ++i) {
+      const size_t c = q * static_cast<size_t>(n_) + static_cast<size_t>(i);
+      if (c >= over_hi.size()) break;
+      for (int j = from[q]; j <= from[q + 1]; ++j) {
+        const size_t r = static_cast<size_t>(j * n_ + i);
+        add_hi[r] = std::max(add_hi[r], kTightenFactor * over_hi[c]);
+        add_lo[r] = std::max(add_lo[r], kTightenFactor * over_lo[c]);
+      }
+    }
+  for (size_t r = 0; r < add_hi.size(); ++r) margin_hi_[r] += add_hi[r], margin_lo_[r] += add_lo[r];
+}
+
+void TimeNlp::clearMargins() {
+  std::fill(margin_hi_.begin(), margin_hi_.end(), 0.0);
+  std::fill(margin_lo_.begin(), margin_lo_.end(), 0.0);
+}
+
+void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot,
+                      std::vector<int>* from) const {
   s.clear();
   sdot.clear();
+  if (from) from->clear();
   // Relative spacing under which a collocation point repeats the previous one in s (the evaluator
   // needs s strictly increasing).
   constexpr double kMinSpacingRel = 1e-12;
@@ -285,12 +311,16 @@ void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<doubl
     const double vj = std::max(x[3 * j + 1], 0.0);
     if (j == P_ - 1) {
       sj = sf_;
-      while (!s.empty() && s.back() >= sf_ - kMinSpacingRel * sf_) s.pop_back(), sdot.pop_back();
+      while (!s.empty() && s.back() >= sf_ - kMinSpacingRel * sf_) {
+        s.pop_back(), sdot.pop_back();
+        if (from) from->pop_back();
+      }
     } else if (!s.empty() && sj <= s.back() + kMinSpacingRel * sf_) {
       continue;
     }
     s.push_back(j == 0 ? 0.0 : sj);
     sdot.push_back(j == 0 || j == P_ - 1 ? 0.0 : vj);
+    if (from) from->push_back(j);
   }
 }
 
