@@ -33,6 +33,11 @@ const PathProblem& problem(const std::string& name) {
 
 const std::vector<double> kEps2 = {0.0, 1e-3, 0.1};
 
+// The reference transcription: midpoint rows, second order in cost, without the final check
+// (which makes the answer feasible at a first-order cost, docs/method-ipopt.md); its optimum
+// exceeds the bounds between rows by O(h), 8e-4 at N = 4000, and comes back `acceptable`.
+const OptionMap kReferenceOptions = {{"N", "4000"}, {"torque_at", "midpoint"}, {"final_check", "false"}};
+
 // Reference cost (and motion time) for a catalogue problem at eps2.
 std::pair<double, double> reference(const std::string& name, double eps2) {
   if (name == "point-mass") {
@@ -41,7 +46,7 @@ std::pair<double, double> reference(const std::string& name, double eps2) {
   }
   static std::map<double, std::pair<double, double>> cache;
   if (!cache.count(eps2)) {
-    const auto sols = run("ipopt", {{"N", "4000"}}, problem(name), kEps2);
+    const auto sols = run("ipopt", kReferenceOptions, problem(name), kEps2);
     for (size_t k = 0; k < kEps2.size(); ++k) {
       EXPECT_TRUE(hasProfile(sols[k].status)) << sols[k].message;
       const Metrics m = evaluate(problem(name), sols[k], kEps2[k]);
@@ -64,14 +69,14 @@ const std::vector<Expectation> kExpect = {
     // CVODE at rtol 1e-10; the violation is the evaluator's chord (b linear in s between 4001
     // samples) across curved saturated arcs: O(h) in s'' with h = s_f / 4000.
     {"bangbang", 1e-6, 2e-3, true, false},
-    // N = 1000, torque rows at interval midpoints: second order in cost (measured 1e-6 to 1e-5
-    // on these problems); between midpoints the bound can be exceeded by O(h) on saturated arcs.
-    {"ipopt", 1e-4, 1e-2, true, true},
-    // Hermite-Simpson on 200 segments in time, same order of accuracy in cost. Its profile is
-    // the cubic interpolant of s(t); at eps2 = 0 the bang-bang switch falls inside a segment and
-    // the interpolant exceeds the torque limit there by ~8 % (point mass), independent of N:
-    // the bounds hold only at nodes and midpoints. That is a finding the benchmark reports.
-    {"ipopt-time", 1e-4, 0.1, true, true},
+    // N = 1000, torque rows at both ends and the midpoint of each interval, then the final
+    // check: feasible to 1e-6, first order in cost on saturated arcs (measured 4.8e-4 above the
+    // reference on two-link-line at eps2 = 0; 2e-6 at eps2 >= 1e-3 where no bound is active).
+    {"ipopt", 1e-3, 1e-6, true, true},
+    // Hermite-Simpson on 200 segments in time, started from the s-domain optimum mapped to time.
+    // With the final check (rows tightened until the profile read with b linear holds the
+    // limits to 1e-6): measured 1.1e-3 above the reference at eps2 = 0.
+    {"ipopt-time", 2e-3, 1e-6, true, true},
     // Shooting converged to a 1e-9 miss with CVODE rtol 1e-10; violation: chords between the
     // recorded samples on bound arcs, as for bangbang.
     {"pmp", 1e-5, 2e-3, false, true},
@@ -134,8 +139,8 @@ TEST(CrossMethod, PmpMatchesConvexTranscriptionOnTwoLinkLine) {
   const std::vector<double> eps2 = {1e-1, 1e-2, 1e-3, 1e-4, 5.8e-5, 1e-5};
   const PathProblem& p = problem("two-link-line");
   const auto pmp = run("pmp", {}, p, eps2);
-  const auto ipo = run("ipopt", {{"N", "4000"}}, p, eps2);
-  const auto col = run("ipopt-time", {{"N", "800"}}, p, eps2);
+  const auto ipo = run("ipopt", kReferenceOptions, p, eps2);
+  const auto col = run("ipopt-time", {{"N", "800"}, {"final_check", "false"}}, p, eps2);
   for (size_t k = 0; k < eps2.size(); ++k) {
     SCOPED_TRACE("eps2 = " + std::to_string(eps2[k]));
     ASSERT_TRUE(hasProfile(pmp[k].status)) << pmp[k].message;
@@ -175,7 +180,7 @@ TEST(CrossMethod, TimeEnergyMotionTimeApproachesBangBang) {
   EXPECT_LT(prev, 1.01 * T0);
 
   // The direct methods at eps2 = 0 reproduce the bang-bang time within their discretisation.
-  const auto ipo = run("ipopt", {{"N", "2000"}}, p, {0.0});
+  const auto ipo = run("ipopt", {{"N", "2000"}, {"torque_at", "midpoint"}, {"final_check", "false"}}, p, {0.0});
   ASSERT_TRUE(hasProfile(ipo[0].status)) << ipo[0].message;
   EXPECT_NEAR(evaluate(p, ipo[0], 0.0).motion_time, T0, 2e-5 * T0);
 }

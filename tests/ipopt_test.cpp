@@ -265,8 +265,13 @@ INSTANTIATE_TEST_SUITE_P(Ipopt, PointMass, ::testing::Values("ipopt", "ipopt-tim
 
 // ---------------------------------------------------------------------------------------------
 // two-link-line, eps2 = 0: motion time against bangbang (CVODE, ~1e-10 accurate).
-// Measured: ipopt N = 1000 is 6.5e-6 below, ipopt-time N = 200 3e-6 above (relative).
-constexpr double kTimeOptimalTol = 2e-5;
+// With the torque bounds held along every interval (s'' constant per interval, the evaluator's
+// reading) a feasible answer is slower than the optimum, by O(h) on saturated arcs. Measured:
+// ipopt N = 1000 (rows at ends and midpoint) 4.8e-4 above, ipopt-time N = 200 (tightened rows)
+// 1.1e-3 above. (Before the final check the two were 6.5e-6 below and 3e-6 above, infeasible by
+// 3.2e-3 and 7.8e-3.) Feasible answers cannot be faster than the optimum: checked from above.
+constexpr double kTimeOptimalTol = 2e-3;
+constexpr double kFasterThanOptimumTol = 1e-6;
 
 TEST(IpoptTwoLink, TimeOptimalMotionTimeAgreesWithBangBang) {
   const PathProblem problem = loadProblem("two-link-line");
@@ -288,6 +293,8 @@ TEST(IpoptTwoLink, TimeOptimalMotionTimeAgreesWithBangBang) {
     const Metrics m = evaluate(problem, s, 0.0);
     EXPECT_NEAR(m.motion_time / reference, 1.0, kTimeOptimalTol) << name << " vs " << source;
     EXPECT_NEAR(s.motion_time / reference, 1.0, kTimeOptimalTol) << name << " (claimed) vs " << source;
+    EXPECT_GE(m.motion_time / reference, 1.0 - kFasterThanOptimumTol) << name << " vs " << source;
+    EXPECT_LE(m.max_torque_violation, ipopt_detail::kFeasibilityTol) << name;
   }
 }
 
@@ -299,6 +306,9 @@ TEST(IpoptTwoLink, TimeOptimalMotionTimeAgreesWithBangBang) {
 //               torque bound active), measured 4.0-4.4; with active bounds the kinks of s'' limit
 //               it, measured >= 1.3 over N = 12 -> 100 (irregular, errors change sign).
 // The reference is ipopt-time with N = 400 (its own change from N = 400 to 800 is <= 3e-7).
+// Only eps2 >= 1e-3, where no torque bound is active: there the final check changes nothing and
+// the transcriptions' own orders show. With active bounds the feasible answers are first order
+// (tightened rows, TimeOptimalMotionTimeAgreesWithBangBang; random problems below).
 constexpr double kPathOrderMin = 1.2;
 constexpr double kTimeSmoothOrderMin = 3.5;
 constexpr double kTimeKinkedOrderMin = 1.0;
@@ -307,7 +317,7 @@ constexpr double kAgreementTol = 3e-5;
 
 TEST(IpoptTwoLink, VariantsConvergeToEachOtherAtTheClaimedOrders) {
   const PathProblem problem = loadProblem("two-link-line");
-  const std::vector<double> eps2 = {1e-5, 5.8e-5, 1e-4, 1e-3, 1e-2, 1e-1};
+  const std::vector<double> eps2 = {1e-3, 1e-2, 1e-1};
   const auto ref = make("ipopt-time", {{"N", "400"}, {"tol", "1e-10"}})->solveSweep(problem, eps2);
   const std::vector<int> path_n = {125, 250, 500, 1000}, time_n = {12, 25, 50, 100};
   std::vector<std::vector<Solution>> path, time;
@@ -408,7 +418,7 @@ TEST(IpoptDetails, SizesIterationsAndMultipliers) {
   const auto& d = s.details;
   EXPECT_EQ(d.text.at("ipopt_status"), "Solve_Succeeded");
   EXPECT_EQ(d.numbers.at("nlp_variables"), 199);
-  EXPECT_EQ(d.numbers.at("nlp_constraints"), 200 * 2);
+  EXPECT_EQ(d.numbers.at("nlp_constraints"), 200 * 2 * 3);  // ends and midpoint, 2 joints
   EXPECT_GT(d.numbers.at("nlp_jacobian_nonzeros"), 0);
   EXPECT_EQ(d.numbers.at("ipopt_iterations"), s.iterations);
   EXPECT_GT(s.iterations, 0);
@@ -478,6 +488,184 @@ TEST(IpoptLock, ConcurrentSolvesAreSerialisedAndSucceed) {
   tb.join();
   EXPECT_EQ(a.status, Status::kSolved) << a.message;
   EXPECT_EQ(b.status, Status::kSolved) << b.message;
+}
+
+}  // namespace
+}  // namespace tebench
+
+namespace tebench {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Issue 12: feasible or flagged, over seeded random problems of the kinds users bring.
+
+// Largest relative torque excess along a profile, recomputed from the robot model itself
+// (tau = M(q) q'' + C(q, q') q' + g(q) with q' = dq s', q'' = dq s'' + ddq s'^2), independently of
+// PathProblem's reduction and of the methods' checks: b = s'^2 linear between the profile's
+// samples (the evaluator's reading), 32 points per interval.
+double independentViolation(const PathProblem& p, const Solution& sol) {
+  const int n = p.dof();
+  PathDerivatives d;
+  d.q = d.dq = d.ddq = d.dddq = VectorXd::Zero(n);
+  MatrixXd M(n, n);
+  VectorXd h(n), g(n);
+  double worst = 0.0;
+  for (size_t k = 0; k + 1 < sol.s.size(); ++k) {
+    const double ds = sol.s[k + 1] - sol.s[k];
+    const double b0 = sol.sdot[k] * sol.sdot[k], b1 = sol.sdot[k + 1] * sol.sdot[k + 1];
+    const double a = (b1 - b0) / (2.0 * ds);
+    for (int j = 0; j <= 32; ++j) {
+      const double w = j / 32.0, s = sol.s[k] + w * ds, b = (1 - w) * b0 + w * b1;
+      p.path().evaluate(s, d);
+      const VectorXd qd = d.dq * std::sqrt(std::max(b, 0.0)), qdd = d.dq * a + d.ddq * b;
+      p.robot().inertia(d.q, M);
+      p.robot().velocityProduct(d.q, qd, h);
+      p.robot().gravity(d.q, g);
+      const VectorXd tau = M * qdd + h + g;
+      for (int i = 0; i < n; ++i) {
+        const double hi = p.limits().tau_max[i], lo = p.limits().tau_min[i];
+        if (tau[i] > hi) worst = std::max(worst, (tau[i] - hi) / std::abs(hi));
+        if (tau[i] < lo) worst = std::max(worst, (lo - tau[i]) / std::abs(lo));
+      }
+    }
+  }
+  return worst;
+}
+
+std::string twoLinkRobot(double gravity) {
+  return R"("robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+             "masses": [1.0, 1.0], "inertias": [0.08, 0.08], "gravity": )" +
+         std::to_string(gravity) + "}";
+}
+
+// One random problem of family f (0: point mass on a reversing spline, 1: two-link joint
+// spline, 2: two-link tip line), with gravity or without; nullptr when the draw is not a valid
+// problem (a line leaving the workspace, say).
+std::unique_ptr<PathProblem> randomProblem(int family, bool gravity, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  char buf[1024];
+  if (family == 0) {
+    const double w1 = 0.5 + U(rng), w2 = w1 * (0.2 + 0.6 * U(rng)), tau = 5.0 + 10.0 * U(rng);
+    std::snprintf(buf, sizeof buf,
+                  R"({"name": "rand-pm", "robot": {"type": "point_mass", "mass": %.6f, "gravity_force": %.6f},
+                      "path": {"type": "joint_spline", "waypoints": [[0], [%.6f], [%.6f]]},
+                      "limits": {"torque_max": [%.6f]}})",
+                  1.0 + 2.0 * U(rng), gravity ? 0.3 * tau * U(rng) : 0.0, w1, w2, tau);
+  } else if (family == 1) {
+    std::string wps;
+    double q1 = 2.0 * U(rng) - 1.0, q2 = 0.3 + 2.0 * U(rng);
+    for (int k = 0; k < 4; ++k) {
+      if (k) wps += ", ";
+      wps += "[" + std::to_string(q1) + ", " + std::to_string(q2) + "]";
+      q1 += 0.3 + 0.7 * U(rng);
+      q2 = 0.3 + 2.0 * U(rng);
+    }
+    std::snprintf(buf, sizeof buf,
+                  R"({"name": "rand-js", %s, "path": {"type": "joint_spline", "waypoints": [%s]},
+                      "limits": {"torque_max": [%.6f, %.6f]}})",
+                  twoLinkRobot(gravity ? 9.81 : 0.0).c_str(), wps.c_str(), 30.0 + 30.0 * U(rng),
+                  12.0 + 15.0 * U(rng));
+  } else {
+    auto point = [&](double& x, double& y) {
+      const double r = 0.6 + 1.2 * U(rng), th = 3.0 * U(rng) - 1.0;
+      x = r * std::cos(th), y = r * std::sin(th);
+    };
+    double x0, y0, x1, y1;
+    point(x0, y0);
+    point(x1, y1);
+    std::snprintf(buf, sizeof buf,
+                  R"({"name": "rand-line", %s, "path": {"type": "planar2r_line", "start": [%.6f, %.6f],
+                      "end": [%.6f, %.6f], "elbow": "up"}, "limits": {"torque_max": [%.6f, %.6f]}})",
+                  twoLinkRobot(gravity ? 9.81 : 0.0).c_str(), x0, y0, x1, y1, 30.0 + 30.0 * U(rng),
+                  12.0 + 15.0 * U(rng));
+  }
+  try {
+    return std::make_unique<PathProblem>(parseProblem(buf, "random"));
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// Every `solved` answer of `ipopt` (default options) is feasible to 1e-6 as measured from the
+// robot model, and its cost agrees with a fine reference (ipopt, N = 4000) within 2e-3: the
+// documented accuracy with the rows at both ends of each interval (first order on saturated arcs,
+// docs/method-ipopt.md) at N = 1000 against N = 4000.
+TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
+  const unsigned seed0 = 12000;
+  const std::vector<double> eps2 = {0.0, 1e-3};
+  int solved = 0, cases = 0;
+  for (int family = 0; family < 3; ++family)
+    for (int gravity = 0; gravity < 2; ++gravity)
+      for (unsigned c = 0; c < 3; ++c) {
+        const unsigned seed = seed0 + 100 * family + 10 * gravity + c;
+        std::mt19937 rng(seed);
+        auto p = randomProblem(family, gravity != 0, rng);
+        for (int retry = 0; !p && retry < 20; ++retry) p = randomProblem(family, gravity != 0, rng);
+        ASSERT_TRUE(p) << "seed " << seed << ": no valid problem drawn";
+        const auto sols = make("ipopt")->solveSweep(*p, eps2);
+        const auto ref = make("ipopt", {{"N", "4000"}})->solveSweep(*p, eps2);
+        for (size_t k = 0; k < eps2.size(); ++k) {
+          ++cases;
+          SCOPED_TRACE("seed " + std::to_string(seed) + ", family " + std::to_string(family) +
+                       ", gravity " + std::to_string(gravity) + ", eps2 = " + std::to_string(eps2[k]));
+          if (sols[k].status != Status::kSolved) {
+            EXPECT_FALSE(sols[k].message.empty());
+            EXPECT_TRUE(sols[k].s.empty()) << "a flagged answer carries no profile";
+            continue;
+          }
+          ++solved;
+          EXPECT_LE(independentViolation(*p, sols[k]), ipopt_detail::kFeasibilityTol) << sols[k].message;
+          EXPECT_LE(evaluate(*p, sols[k], eps2[k]).max_torque_violation, ipopt_detail::kFeasibilityTol);
+          if (ref[k].status == Status::kSolved) {
+            const double c0 = evaluate(*p, sols[k], eps2[k]).cost, c1 = evaluate(*p, ref[k], eps2[k]).cost;
+            EXPECT_NEAR(c0, c1, 2e-3 * c1);
+          }
+        }
+      }
+  std::printf("ipopt: %d of %d random cases solved feasibly\n", solved, cases);
+  EXPECT_GE(solved, cases / 2) << "most random cases should be solved";
+}
+
+// `ipopt-time` (N = 100 to keep the test short): every `solved` answer feasible to 1e-6 from the
+// robot model and within 1e-3 of the `ipopt` cost at N = 4000 (both transcriptions converge to
+// the same optimum; 1e-3 covers the first-order loss of the tightened rows).
+TEST(IpoptRandom, TimeDomainSolvedAnswersAreFeasible) {
+  const unsigned seed0 = 12500;
+  int solved = 0, cases = 0;
+  for (int family = 0; family < 3; ++family)
+    for (int gravity = 0; gravity < 2; ++gravity) {
+      const unsigned seed = seed0 + 10 * family + gravity;
+      std::mt19937 rng(seed);
+      auto p = randomProblem(family, gravity != 0, rng);
+      for (int retry = 0; !p && retry < 20; ++retry) p = randomProblem(family, gravity != 0, rng);
+      ASSERT_TRUE(p) << "seed " << seed << ": no valid problem drawn";
+      const Solution sol = make("ipopt-time", {{"N", "100"}})->solve(*p, 1e-2);
+      ++cases;
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", family " + std::to_string(family));
+      if (sol.status != Status::kSolved) {
+        EXPECT_TRUE(sol.s.empty()) << "a flagged answer carries no profile";
+        continue;
+      }
+      ++solved;
+      EXPECT_LE(independentViolation(*p, sol), ipopt_detail::kFeasibilityTol) << sol.message;
+      const Solution ref = make("ipopt", {{"N", "4000"}})->solve(*p, 1e-2);
+      if (ref.status == Status::kSolved) {
+        EXPECT_NEAR(evaluate(*p, sol, 1e-2).cost, evaluate(*p, ref, 1e-2).cost, 1e-3 * ref.cost);
+      }
+    }
+  std::printf("ipopt-time: %d of %d random cases solved feasibly\n", solved, cases);
+}
+
+// The final check is what makes the answers honest: with the midpoint rows alone the optimum of
+// the transcription exceeds the bounds by O(h) at the interval ends (3.2e-3 on two-link-line at
+// eps2 = 0); the tightening rounds bring it within the tolerance, or the answer is flagged.
+TEST(IpoptFinalCheck, MidpointRowsAreTightenedUntilFeasible) {
+  const PathProblem p = loadProblem("two-link-line");
+  const Solution sol = make("ipopt", {{"torque_at", "midpoint"}})->solve(p, 0.0);
+  ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+  EXPECT_GE(sol.details.numbers.at("tightening_rounds"), 1.0);
+  EXPECT_LE(evaluate(p, sol, 0.0).max_torque_violation, ipopt_detail::kFeasibilityTol);
+  EXPECT_LE(independentViolation(p, sol), ipopt_detail::kFeasibilityTol);
 }
 
 }  // namespace

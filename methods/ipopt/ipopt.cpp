@@ -33,6 +33,7 @@ constexpr double kDefaultTimeLimit = 600.0;
 struct Settings {
   IpoptSettings ipopt;
   int grid = 0;
+  bool final_check = true;
   ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kEndsMidpoint;
 };
 
@@ -46,6 +47,7 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
   s.ipopt.time_limit_s = r.getDouble("time_limit_s", kDefaultTimeLimit, 1e-3, 1e7);
   s.ipopt.print_level = r.getInt("print_level", 0, 0, 12);
   s.ipopt.warm_start = r.getBool("warm_start", default_warm);
+  s.final_check = r.getBool("final_check", true);
   s.ipopt.derivative_test =
       r.getString("derivative_test", "none", {"none", "first-order", "second-order"});
   if (method == "ipopt") {
@@ -76,6 +78,10 @@ std::vector<OptionDoc> optionDocs(int default_grid, const char* grid_help, bool 
        "run Ipopt's derivative checker (none, first-order, second-order); the error count goes "
        "into details.numbers.derivative_checker_errors"},
       {"linear_solver", "mumps", "Ipopt's linear solver; only mumps is available"},
+      {"final_check", "true",
+       "measure the profile's torques and speeds between the rows and tighten the violated rows "
+       "until they hold to 1e-6 (else a failure status); false returns the transcription's own "
+       "optimum, as `acceptable` with the measured violation when it exceeds 1e-6"},
   };
 }
 
@@ -164,7 +170,7 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     Solution sol;
     fillCommon(method, nlp, run, e, sol);
     int iterations = std::max(run.iterations, 0), rounds = 0;
-    while (!limitsHold(problem, sol) && rounds < ipopt_detail::kMaxTightenings) {
+    while (st.final_check && !limitsHold(problem, sol) && rounds < ipopt_detail::kMaxTightenings) {
       tighten(nlp, run, sol);
       ++rounds;
       IpoptRun again = ipopt_detail::runIpopt(nlp, st.ipopt, run.solution);
@@ -177,8 +183,19 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     sol.details.numbers["ipopt_iterations"] = iterations;
     sol.details.numbers["tightening_rounds"] = rounds;
     if (rounds > 0) sol.message += " (total over " + std::to_string(rounds + 1) + " solves, rows tightened)";
-    if (!limitsHold(problem, sol))
-      flagViolation(method, problem, sol, "after " + std::to_string(rounds) + " tightening rounds");
+    if (!limitsHold(problem, sol)) {
+      if (st.final_check) {
+        flagViolation(method, problem, sol, "after " + std::to_string(rounds) + " tightening rounds");
+      } else {
+        std::ostringstream os;
+        os << sol.message << "; final check off: limits exceeded by "
+           << std::max(sol.details.numbers["checked_torque_violation"],
+                       sol.details.numbers["checked_velocity_violation"])
+           << " (relative) between the rows";
+        sol.status = Status::kAcceptable;
+        sol.message = os.str();
+      }
+    }
     sol.details.numbers[grid_key] = st.grid;
     sol.details.numbers["warm_started"] = warm_started ? 1.0 : 0.0;
     if (last && hasProfile(sol.status)) *last = run.solution;
