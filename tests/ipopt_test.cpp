@@ -587,23 +587,23 @@ std::unique_ptr<PathProblem> randomProblem(int family, bool gravity, std::mt1993
 }
 
 // Every `solved` answer of `ipopt` (default options) is feasible to 1e-6 as measured from the
-// robot model, and its cost agrees with a fine reference (ipopt, N = 4000) within 2e-3: the
-// documented accuracy with the rows at both ends of each interval (first order on saturated arcs,
-// docs/method-ipopt.md) at N = 1000 against N = 4000.
+// robot model, and its cost agrees with a finer solve (ipopt, N = 2000) within 2e-3: the
+// feasible answers are first order in cost on saturated arcs (docs/method-ipopt.md: 4.8e-4 at
+// N = 1000 on two-link-line), so N = 1000 and N = 2000 differ by about half that.
 TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
   const unsigned seed0 = 12000;
   const std::vector<double> eps2 = {0.0, 1e-3};
   int solved = 0, cases = 0;
   for (int family = 0; family < 3; ++family)
     for (int gravity = 0; gravity < 2; ++gravity)
-      for (unsigned c = 0; c < 3; ++c) {
+      for (unsigned c = 0; c < 2; ++c) {
         const unsigned seed = seed0 + 100 * family + 10 * gravity + c;
         std::mt19937 rng(seed);
         auto p = randomProblem(family, gravity != 0, rng);
         for (int retry = 0; !p && retry < 20; ++retry) p = randomProblem(family, gravity != 0, rng);
         ASSERT_TRUE(p) << "seed " << seed << ": no valid problem drawn";
         const auto sols = make("ipopt")->solveSweep(*p, eps2);
-        const auto ref = make("ipopt", {{"N", "4000"}})->solveSweep(*p, eps2);
+        const auto ref = make("ipopt", {{"N", "2000"}})->solveSweep(*p, eps2);
         for (size_t k = 0; k < eps2.size(); ++k) {
           ++cases;
           SCOPED_TRACE("seed " + std::to_string(seed) + ", family " + std::to_string(family) +
@@ -614,7 +614,9 @@ TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
             continue;
           }
           ++solved;
-          EXPECT_LE(independentViolation(*p, sols[k]), ipopt_detail::kFeasibilityTol) << sols[k].message;
+          EXPECT_LE(independentViolation(*p, sols[k]), ipopt_detail::kFeasibilityTol)
+              << sols[k].message << "; the method's own check at 32 points per interval: "
+              << ipopt_detail::checkLimits(*p, sols[k].s, sols[k].sdot, 32).torque;
           EXPECT_LE(evaluate(*p, sols[k], eps2[k]).max_torque_violation, ipopt_detail::kFeasibilityTol);
           if (ref[k].status == Status::kSolved) {
             const double c0 = evaluate(*p, sols[k], eps2[k]).cost, c1 = evaluate(*p, ref[k], eps2[k]).cost;

@@ -170,7 +170,8 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     Solution sol;
     fillCommon(method, nlp, run, e, sol);
     int iterations = std::max(run.iterations, 0), rounds = 0;
-    while (st.final_check && !limitsHold(problem, sol) && rounds < ipopt_detail::kMaxTightenings) {
+    bool holds = limitsHold(problem, sol);
+    while (st.final_check && !holds && rounds < ipopt_detail::kMaxTightenings) {
       tighten(nlp, run, sol);
       ++rounds;
       IpoptRun again = ipopt_detail::runIpopt(nlp, st.ipopt, run.solution);
@@ -178,12 +179,13 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
       run = std::move(again);
       sol = Solution();
       fillCommon(method, nlp, run, e, sol);
+      holds = limitsHold(problem, sol);
     }
     sol.iterations = iterations;
     sol.details.numbers["ipopt_iterations"] = iterations;
     sol.details.numbers["tightening_rounds"] = rounds;
     if (rounds > 0) sol.message += " (total over " + std::to_string(rounds + 1) + " solves, rows tightened)";
-    if (!limitsHold(problem, sol)) {
+    if (!holds) {
       if (st.final_check) {
         flagViolation(method, problem, sol, "after " + std::to_string(rounds) + " tightening rounds");
       } else {

@@ -71,8 +71,9 @@ constexpr double kTightenFactor = 1.2;
 // Largest relative violation a `solved` answer may have (the evaluator's feasibility tolerance).
 constexpr double kFeasibilityTol = 1e-6;
 // Points per interval of the final check; the checks aim at half the tolerance, leaving the
-// other half for peaks between the check points (excess O((h / sub)^2) there).
-constexpr int kCheckSubdivisions = 8;
+// other half for peaks between the check points (excess O((h / sub)^2) there). 8 missed a peak
+// of 3.6e-6 on a random joint spline with gravity (seed 12110 in ipopt_test) that 32 found.
+constexpr int kCheckSubdivisions = 32;
 constexpr double kCheckTarget = 0.5 * kFeasibilityTol;
 
 // ---------------------------------------------------------------------------------------------
