@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace tebench {
@@ -9,67 +10,301 @@ namespace {
 
 // Relative tolerance on the profile's end points.
 constexpr double kEndTolerance = 1e-9;
+// A piece whose smaller end value of b is below this fraction of its larger one is halved
+// (towards that end) before quadrature: 1/sqrt(b) is then analytic on a disc around the piece at
+// least 2/3 as wide as the piece, and the Gauss-Legendre rules below converge like 4.4^-2K.
+constexpr double kGradeRatio = 0.4;
+// Halvings of one piece at most (a b that comes within 2^-kMaxGradeDepth of a piece's length of
+// zero without reaching it is measured with the last, coarser piece).
+constexpr int kMaxGradeDepth = 60;
 
-// b = s'^2 at s by linear interpolation of b between the profile's samples.
-class ProfileB {
+// Gauss-Legendre nodes and weights on [0, 1].
+template <int K>
+struct GaussLegendre {
+  double x[K], w[K];
+  GaussLegendre() {
+    for (int i = 0; i < K; ++i) {
+      // Newton on P_K from the Chebyshev-like guess; P_K and P_K' by the three-term recurrence.
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (K + 0.5)), dp = 0.0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1.0, p1 = z;
+        for (int j = 2; j <= K; ++j) {
+          const double p2 = ((2.0 * j - 1.0) * z * p1 - (j - 1.0) * p0) / j;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = K * (z * p1 - p0) / (z * z - 1.0);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[i] = 0.5 * (1.0 - z);
+      w[i] = 1.0 / ((1.0 - z * z) * dp * dp);  // 2 / ((1 - z^2) P'^2), halved for [0, 1]
+    }
+  }
+};
+// Time: ds / sqrt(b), b only (cheap). Torques and energy: needs the dynamics at every node.
+constexpr int kTimeNodes = 10;
+constexpr int kTorqueNodes = 5;
+const GaussLegendre<kTimeNodes>& timeRule() {
+  static const GaussLegendre<kTimeNodes> r;
+  return r;
+}
+const GaussLegendre<kTorqueNodes>& torqueRule() {
+  static const GaussLegendre<kTorqueNodes> r;
+  return r;
+}
+
+// b = s'^2 on one interval [s0, s0 + h] of the profile: linear, or the cubic Hermite interpolant
+// of (b0, d0) and (b1, d1) with d = db/ds = 2 s''.
+struct Reading {
+  double s0, s1, h, b0, b1, d0, d1;
+  bool linear;
+  double sAt(double x) const { return x == h ? s1 : s0 + x; }
+  double b(double x) const {
+    if (linear) return b0 + (b1 - b0) * (x / h);
+    const double t = x / h, u = 1.0 - t;
+    return u * u * (1.0 + 2.0 * t) * b0 + t * u * u * h * d0 + t * t * (3.0 - 2.0 * t) * b1 - t * t * u * h * d1;
+  }
+  double db(double x) const {
+    if (linear) return (b1 - b0) / h;
+    const double t = x / h;
+    return 6.0 * t * (t - 1.0) * (b0 - b1) / h + (3.0 * t - 1.0) * (t - 1.0) * d0 + t * (3.0 * t - 2.0) * d1;
+  }
+};
+
+// The profile read as b(s): one Reading per interval of the method's samples.
+std::vector<Reading> readProfile(const Solution& sol) {
+  const size_t n = sol.s.size();
+  std::vector<Reading> r(n - 1);
+  const bool smooth = sol.profile_kind == Solution::ProfileKind::kSmoothArcs;
+  size_t br = 0;
+  for (size_t k = 0; k + 1 < n; ++k) {
+    Reading& q = r[k];
+    q.s0 = sol.s[k];
+    q.s1 = sol.s[k + 1];
+    q.h = q.s1 - q.s0;
+    q.b0 = sol.sdot[k] * sol.sdot[k];
+    q.b1 = sol.sdot[k + 1] * sol.sdot[k + 1];
+    q.linear = !smooth;
+    if (smooth) {
+      while (br < sol.sddot_breaks.size() && sol.sddot_breaks[br].index < k + 1) ++br;
+      const bool brk = br < sol.sddot_breaks.size() && sol.sddot_breaks[br].index == k + 1;
+      q.d0 = 2.0 * sol.sddot[k];
+      q.d1 = 2.0 * (brk ? sol.sddot_breaks[br].sddot_left : sol.sddot[k + 1]);
+    } else {
+      q.d0 = q.d1 = (q.b1 - q.b0) / q.h;
+    }
+  }
+  return r;
+}
+
+// One point of the reconstruction where torques are taken.
+struct Node {
+  double s, b, a;
+};
+
+// Walks the reconstruction piece by piece, in increasing s. Each method interval is split into
+// ceil(N h / s_f) equal pieces, and pieces next to a small b are halved further (kGradeRatio).
+// For each piece the visitor gets its ends (s'' one-sided, from inside the piece), the time and
+// the torque-quadrature nodes with their weights in time.
+class Walker {
  public:
-  explicit ProfileB(const Solution& sol) : s_(sol.s), b_(sol.sdot.size()) {
-    for (size_t i = 0; i < b_.size(); ++i) b_[i] = sol.sdot[i] * sol.sdot[i];
+  Walker(const PathProblem& problem, const Solution& sol, int N) : sf_(problem.length()), N_(N), read_(readProfile(sol)) {}
+
+  // Returns "" or why the profile cannot be read.
+  template <class Visit>
+  std::string walk(Visit&& visit) {
+    for (const Reading& q : read_) {
+      if (q.b0 <= 0.0 && q.b1 <= 0.0 && q.linear) {
+        std::ostringstream os;
+        os << "the profile stops (s' = 0) on [" << q.s0 << ", " << q.s0 + q.h << "] inside the path";
+        return os.str();
+      }
+      if (!q.linear && ((q.b0 <= 0.0 && !(q.d0 > 0.0)) || (q.b1 <= 0.0 && !(q.d1 < 0.0)))) {
+        std::ostringstream os;
+        const bool left = q.b0 <= 0.0 && !(q.d0 > 0.0);
+        os << "the profile is at rest at s = " << (left ? q.s0 : q.s0 + q.h) << " with s'' = "
+           << 0.5 * (left ? q.d0 : q.d1) << (left ? " on its right" : " on its left")
+           << ": it never leaves or reaches that point";
+        return os.str();
+      }
+      int m = std::max(1, static_cast<int>(std::ceil(N_ * q.h / sf_ - 1e-9)));
+      if (q.b0 <= 0.0 && q.b1 <= 0.0) m = std::max(m, 2);
+      for (int j = 0; j < m; ++j) {
+        const double xa = q.h * j / m, xb = (j + 1 == m) ? q.h : q.h * (j + 1) / m;
+        const std::string e = piece(q, xa, xb, 0, visit);
+        if (!e.empty()) return e;
+      }
+    }
+    return "";
   }
-  double operator()(double s) const {
-    if (s <= s_.front()) return b_.front();
-    if (s >= s_.back()) return b_.back();
-    const size_t k = static_cast<size_t>(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin());
-    const double w = (s - s_[k - 1]) / (s_[k] - s_[k - 1]);
-    return (1.0 - w) * b_[k - 1] + w * b_[k];
-  }
+
+  struct Piece {
+    Node left, right;  // s'' from inside the piece
+    double dt;
+    int nodes;
+    Node node[kTorqueNodes];
+    double wt[kTorqueNodes];  // time weight of each node
+  };
 
  private:
-  const std::vector<double>& s_;
-  std::vector<double> b_;
-};
-
-struct Grid {
-  std::vector<double> s, b, a, dt;  // a and dt per interval
-};
-
-Grid resample(const PathProblem& problem, const Solution& sol, int N, std::string* error) {
-  Grid g;
-  const ProfileB prof(sol);
-  const double h = problem.length() / N;
-  // Uniform nodes plus the profile's own samples: s'' may jump at a sample, and an evaluation
-  // interval straddling one would replace the profile by a chord (an O(h) error in time).
-  const double merge_tol = kEndTolerance * problem.length();
-  for (int k = 0, j = 0; k <= N; ++k) {
-    const double su = (k == N) ? problem.length() : k * h;
-    for (; j < static_cast<int>(sol.s.size()) && sol.s[j] < su - merge_tol; ++j)
-      if (sol.s[j] > (g.s.empty() ? -1.0 : g.s.back() + merge_tol)) g.s.push_back(sol.s[j]);
-    g.s.push_back(su);
-  }
-  N = static_cast<int>(g.s.size()) - 1;
-  g.b.resize(g.s.size());
-  for (int k = 0; k <= N; ++k) g.b[k] = std::max(prof(g.s[k]), 0.0);
-  g.a.resize(static_cast<size_t>(N));
-  g.dt.resize(static_cast<size_t>(N));
-  for (int k = 0; k < N; ++k) {
-    const double hk = g.s[k + 1] - g.s[k];
-    const double den = std::sqrt(g.b[k]) + std::sqrt(g.b[k + 1]);
-    if (!(den > 0.0)) {
-      std::ostringstream os;
-      os << "the profile stops (s' = 0) on [" << g.s[k] << ", " << g.s[k + 1] << "] inside the path";
-      *error = os.str();
-      return g;
+  template <class Visit>
+  std::string piece(const Reading& q, double xa, double xb, int depth, Visit& visit) {
+    const double ba = xa == 0.0 ? q.b0 : q.b(xa), bb = xb == q.h ? q.b1 : q.b(xb);
+    const bool zero_a = xa == 0.0 && q.b0 <= 0.0, zero_b = xb == q.h && q.b1 <= 0.0;
+    if (!zero_a && !zero_b && std::min(ba, bb) < kGradeRatio * std::max(ba, bb) && depth < kMaxGradeDepth) {
+      const double xm = 0.5 * (xa + xb);
+      std::string e = piece(q, xa, xm, depth + 1, visit);
+      if (e.empty()) e = piece(q, xm, xb, depth + 1, visit);
+      return e;
     }
-    g.a[k] = (g.b[k + 1] - g.b[k]) / (2.0 * hk);
-    g.dt[k] = 2.0 * hk / den;
+    // Variable u in [0, 1]: x = xa + L phi(u). At a rest end b ~ |x - x_end| and 1/sqrt(b) is
+    // singular; x = x_end + L u^2 makes ds / sqrt(b) = 2 L u du / sqrt(b) smooth (it tends to
+    // 2 sqrt(L / |b'|) as u -> 0), so Gauss-Legendre in u converges as on a regular piece.
+    const double L = xb - xa;
+    auto map = [&](double u, double* x, double* jac) {
+      if (zero_a) { *x = xa + L * u * u; *jac = 2.0 * L * u; }
+      else if (zero_b) { const double v = 1.0 - u; *x = xb - L * v * v; *jac = 2.0 * L * v; }
+      else { *x = xa + L * u; *jac = L; }
+    };
+    auto stop = [&](double x, double b) {
+      std::ostringstream os;
+      os << "the profile read between its samples reaches s' = 0 (b = " << b << ") at s = " << q.s0 + x
+         << " inside the path";
+      return os.str();
+    };
+    Piece p;
+    p.left = Node{q.sAt(xa), std::max(ba, 0.0), 0.5 * q.db(xa)};
+    p.right = Node{q.sAt(xb), std::max(bb, 0.0), 0.5 * q.db(xb)};
+    if (q.linear) {
+      p.dt = 2.0 * L / (std::sqrt(std::max(ba, 0.0)) + std::sqrt(std::max(bb, 0.0)));  // exact
+    } else {
+      const auto& R = timeRule();
+      p.dt = 0.0;
+      for (int i = 0; i < kTimeNodes; ++i) {
+        double x, jac;
+        map(R.x[i], &x, &jac);
+        const double b = q.b(x);
+        if (!(b > 0.0)) return stop(x, b);
+        p.dt += R.w[i] * jac / std::sqrt(b);
+      }
+    }
+    const auto& G = torqueRule();
+    p.nodes = kTorqueNodes;
+    double wsum = 0.0;
+    for (int i = 0; i < kTorqueNodes; ++i) {
+      double x, jac;
+      map(G.x[i], &x, &jac);
+      const double b = q.b(x);
+      if (!(b > 0.0)) return stop(x, b);
+      p.node[i] = Node{q.s0 + x, b, 0.5 * q.db(x)};
+      p.wt[i] = G.w[i] * jac / std::sqrt(b);
+      wsum += p.wt[i];
+    }
+    // The torque rule's own time (wsum) differs from dt by its quadrature error; scaling its
+    // weights to dt makes a constant torque integrate exactly.
+    for (int i = 0; i < kTorqueNodes; ++i) p.wt[i] *= p.dt / wsum;
+    visit(p);
+    return "";
   }
-  return g;
-}
+
+  double sf_;
+  int N_;
+  std::vector<Reading> read_;
+};
 
 double excess(double tau, double lo, double hi) {
   if (tau > hi) return (tau - hi) / std::max(std::abs(hi), 1e-300);
   if (tau < lo) return (lo - tau) / std::max(std::abs(lo), 1e-300);
   return 0.0;
+}
+
+// tau = m s'' + c s'^2 + g into preallocated storage (PathProblem::torque returns a new vector).
+void torqueInto(const PathPoint& p, double a, double b, VectorXd& tau) {
+  tau = p.m * a + p.c * b + p.g;
+}
+
+// Everything evaluate() reports except the error estimate, on sub-sampling N.
+Metrics measure(const PathProblem& problem, const Solution& sol, double eps2, int N) {
+  Metrics m;
+  const int n = problem.dof();
+  const Limits& lim = problem.limits();
+  PathPoint p(n), pe(n);
+  PathWorkspace ws(n);
+  VectorXd tau(n), node_tau(n), prev_tau(n);
+  const bool vlim = lim.velocity_max.size() != 0;
+
+  double T = 0.0, energy = 0.0, peak = 0.0, viol = 0.0, vviol = 0.0;
+  double tds = 0.0, peak_td = 0.0, tv = 0.0;
+  auto check = [&](const PathPoint& pt, double a, double b) {
+    torqueInto(pt, a, b, tau);
+    for (int i = 0; i < n; ++i) {
+      peak = std::max(peak, std::abs(tau[i]));
+      viol = std::max(viol, excess(tau[i], lim.tau_min[i], lim.tau_max[i]));
+      if (vlim)
+        vviol = std::max(vviol, std::max(0.0, std::abs(pt.dq[i]) * std::sqrt(b) - lim.velocity_max[i]) /
+                                    lim.velocity_max[i]);
+    }
+  };
+  // Node torques for the smoothness metrics: s'' at a node is the mean of its two sides.
+  bool have_prev = false;
+  double prev_a_right = 0.0, prev_s = 0.0, prev_b = 0.0, prev_dt = 0.0;
+  auto nodeDifference = [&](double dt_before) {
+    const double d2 = (node_tau - prev_tau).squaredNorm();
+    tds += d2 / dt_before;
+    peak_td = std::max(peak_td, std::sqrt(d2) / dt_before);
+    tv += (node_tau - prev_tau).cwiseAbs().sum();
+  };
+  Walker walker(problem, sol, N);
+  const std::string err = walker.walk([&](const Walker::Piece& pc) {
+    // Left end: pe holds the dynamics at the previous piece's right end (the same s).
+    if (!have_prev || pc.left.s != prev_s) problem.evaluate(pc.left.s, pe, ws);
+    check(pe, pc.left.a, pc.left.b);
+    if (have_prev) {
+      // The node between the previous piece and this one.
+      torqueInto(pe, 0.5 * (prev_a_right + pc.left.a), pc.left.b, node_tau);
+      if (prev_dt > 0.0) nodeDifference(prev_dt);
+      prev_tau = node_tau;
+    } else {
+      torqueInto(pe, pc.left.a, pc.left.b, prev_tau);
+    }
+    T += pc.dt;
+    for (int i = 0; i < pc.nodes; ++i) {
+      problem.evaluate(pc.node[i].s, p, ws);
+      check(p, pc.node[i].a, pc.node[i].b);
+      energy += pc.wt[i] * tau.squaredNorm();
+    }
+    problem.evaluate(pc.right.s, pe, ws);
+    check(pe, pc.right.a, pc.right.b);
+    have_prev = true;
+    prev_a_right = pc.right.a;
+    prev_s = pc.right.s;
+    prev_b = pc.right.b;
+    prev_dt = pc.dt;
+  });
+  if (!err.empty()) {
+    m.error = err;
+    return m;
+  }
+  // The last node: one-sided.
+  torqueInto(pe, prev_a_right, prev_b, node_tau);
+  nodeDifference(prev_dt);
+
+  m.valid = true;
+  m.motion_time = T;
+  m.energy = energy;
+  m.cost = T + eps2 * energy;
+  m.peak_torque = peak;
+  m.rms_torque = std::sqrt(energy / T);
+  m.max_torque_violation = viol;
+  m.max_velocity_violation = vviol;
+  m.start_speed = sol.sdot.front();
+  m.end_speed = sol.sdot.back();
+  m.tau_dot_sq_integral = tds;
+  m.peak_tau_dot = peak_td;
+  m.torque_total_variation = tv;
+  return m;
 }
 
 }  // namespace
@@ -97,6 +332,30 @@ std::string checkProfile(const PathProblem& problem, const Solution& sol) {
       return os.str();
     }
   }
+  if (sol.profile_kind == Solution::ProfileKind::kSmoothArcs) {
+    if (sol.sddot.size() != sol.s.size()) {
+      os << "smooth-arc profile has " << sol.s.size() << " samples but " << sol.sddot.size() << " s'' values";
+      return os.str();
+    }
+    for (size_t i = 0; i < sol.sddot.size(); ++i) {
+      if (!std::isfinite(sol.sddot[i])) {
+        os << "profile s'' at sample " << i << " (s = " << sol.s[i] << ") is not finite: " << sol.sddot[i];
+        return os.str();
+      }
+    }
+    for (size_t j = 0; j < sol.sddot_breaks.size(); ++j) {
+      const Solution::SddotBreak& br = sol.sddot_breaks[j];
+      if (br.index == 0 || br.index + 1 >= sol.s.size() || (j > 0 && !(br.index > sol.sddot_breaks[j - 1].index))) {
+        os << "profile s'' break " << j << " has sample index " << br.index
+           << ": expected increasing interior indices (1 to " << sol.s.size() - 2 << ")";
+        return os.str();
+      }
+      if (!std::isfinite(br.sddot_left)) {
+        os << "profile s'' break at sample " << br.index << " has a left value that is not finite: " << br.sddot_left;
+        return os.str();
+      }
+    }
+  }
   return "";
 }
 
@@ -104,101 +363,44 @@ Metrics evaluate(const PathProblem& problem, const Solution& sol, double eps2, c
   Metrics m;
   m.error = checkProfile(problem, sol);
   if (!m.error.empty()) return m;
-  const Grid g = resample(problem, sol, std::max(opt.intervals, 2), &m.error);
-  if (!m.error.empty()) return m;
-  const int N = static_cast<int>(g.a.size());
-
-  const int n = problem.dof();
-  const Limits& lim = problem.limits();
-  PathPoint p(n);
-  PathWorkspace ws(n);
-  VectorXd tau(n);
-  // 3-point Gauss-Legendre on [0, 1]
-  const double gx[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
-  const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
-
-  double T = 0.0, energy = 0.0, peak = 0.0, viol = 0.0, vviol = 0.0;
-  auto check = [&](double a, double b) {
-    tau = PathProblem::torque(p, a, b);
-    for (int i = 0; i < n; ++i) {
-      peak = std::max(peak, std::abs(tau[i]));
-      viol = std::max(viol, excess(tau[i], lim.tau_min[i], lim.tau_max[i]));
-      if (lim.velocity_max.size() != 0)
-        vviol = std::max(vviol, std::max(0.0, std::abs(p.dq[i]) * std::sqrt(b) - lim.velocity_max[i]) / lim.velocity_max[i]);
-    }
-  };
-  for (int k = 0; k < N; ++k) {
-    const double a = g.a[k], dt = g.dt[k], v0 = std::sqrt(g.b[k]);
-    T += dt;
-    for (int q = 0; q < 3; ++q) {
-      const double t = gx[q] * dt;
-      const double s = g.s[k] + v0 * t + 0.5 * a * t * t;
-      const double v = v0 + a * t;
-      problem.evaluate(s, p, ws);
-      check(a, v * v);
-      energy += gw[q] * dt * tau.squaredNorm();
-    }
-    // interval ends, with this interval's s''
-    problem.evaluate(g.s[k], p, ws);
-    check(a, g.b[k]);
-    problem.evaluate(g.s[k + 1], p, ws);
-    check(a, g.b[k + 1]);
-  }
-
-  // Smoothness from node torques.
-  double tds = 0.0, peak_td = 0.0, tv = 0.0;
-  VectorXd prev(n);
-  for (int k = 0; k <= N; ++k) {
-    const double a = (k == 0) ? g.a[0] : (k == N) ? g.a[N - 1] : 0.5 * (g.a[k - 1] + g.a[k]);
-    problem.evaluate(g.s[k], p, ws);
-    tau = PathProblem::torque(p, a, g.b[k]);
-    if (k > 0) {
-      const VectorXd d = tau - prev;
-      const double dt = g.dt[k - 1];
-      tds += d.squaredNorm() / dt;
-      peak_td = std::max(peak_td, d.norm() / dt);
-      tv += d.cwiseAbs().sum();
-    }
-    prev = tau;
-  }
-
-  m.valid = true;
-  m.motion_time = T;
-  m.energy = energy;
-  m.cost = T + eps2 * energy;
-  m.peak_torque = peak;
-  m.rms_torque = std::sqrt(energy / T);
-  m.max_torque_violation = viol;
-  m.max_velocity_violation = vviol;
-  m.start_speed = sol.sdot.front();
-  m.end_speed = sol.sdot.back();
-  m.tau_dot_sq_integral = tds;
-  m.peak_tau_dot = peak_td;
-  m.torque_total_variation = tv;
+  const int N = std::max(opt.intervals, 2);
+  m = measure(problem, sol, eps2, N);
+  if (!m.valid || !opt.estimate_error) return m;
+  // The finer sub-sampling also halves the pieces of profiles sampled more densely than N.
+  const Metrics fine = measure(problem, sol, eps2, 2 * N);
+  m.eval_error_estimate = fine.valid ? std::max(std::abs(fine.motion_time - m.motion_time) / m.motion_time,
+                                                std::abs(fine.cost - m.cost) / m.cost)
+                                     : Metrics::kNaN;
   return m;
 }
 
 Trajectory sampleTrajectory(const PathProblem& problem, const Solution& sol, const EvalOptions& opt) {
   Trajectory tr;
-  std::string error;
-  const Grid g = resample(problem, sol, std::max(opt.intervals, 2), &error);
-  if (!error.empty()) return tr;
-  const int N = static_cast<int>(g.a.size());
+  if (!checkProfile(problem, sol).empty()) return tr;
   const int n = problem.dof();
   PathPoint p(n);
   PathWorkspace ws(n);
-  double t = 0.0;
-  for (int k = 0; k <= N; ++k) {
-    const double a = (k == 0) ? g.a[0] : (k == N) ? g.a[N - 1] : 0.5 * (g.a[k - 1] + g.a[k]);
-    problem.evaluate(g.s[k], p, ws);
-    const VectorXd tau = PathProblem::torque(p, a, g.b[k]);
+  VectorXd tau(n);
+  double t = 0.0, prev_a_right = 0.0;
+  auto push = [&](const Node& nd, double a) {
+    problem.evaluate(nd.s, p, ws);
+    torqueInto(p, a, nd.b, tau);
     tr.t.push_back(t);
-    tr.s.push_back(g.s[k]);
-    tr.sdot.push_back(std::sqrt(g.b[k]));
+    tr.s.push_back(nd.s);
+    tr.sdot.push_back(std::sqrt(nd.b));
     tr.sddot.push_back(a);
     tr.tau.emplace_back(tau.data(), tau.data() + n);
-    if (k < N) t += g.dt[k];
-  }
+  };
+  Node last{};
+  Walker walker(problem, sol, std::max(opt.intervals, 2));
+  const std::string err = walker.walk([&](const Walker::Piece& pc) {
+    push(pc.left, tr.s.empty() ? pc.left.a : 0.5 * (prev_a_right + pc.left.a));
+    t += pc.dt;
+    prev_a_right = pc.right.a;
+    last = pc.right;
+  });
+  if (!err.empty()) return Trajectory{};
+  push(last, last.a);
   return tr;
 }
 

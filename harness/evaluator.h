@@ -13,12 +13,16 @@
 namespace tebench {
 
 struct EvalOptions {
-  // Uniform intervals in s on which the profile is resampled (the profile's own samples are added
-  // as extra nodes). The profile is taken with b = s'^2
-  // linear in s between the method's samples; on each evaluation interval s'' is constant, time
-  // is exact (dt = 2 ds / (sqrt(b_k) + sqrt(b_k+1))) and the torque integrals use 3-point
-  // Gauss-Legendre quadrature in time (no singularity at rest).
+  // Sub-sampling: each interval [s_k, s_k+1] of the method's profile is split into
+  // ceil(intervals (s_k+1 - s_k) / s_f) equal pieces (pieces next to a small s' are halved
+  // further). The profile is read as the method declares (Solution::ProfileKind): b = s'^2
+  // linear in s (time exact: 2 ds / (sqrt(b_k) + sqrt(b_k+1))) or the cubic Hermite interpolant
+  // with b' = 2 s'' (time by 10-point Gauss-Legendre of ds / sqrt(b), with s - s_end ~ u^2 at a
+  // rest end). Torques, energy and violations at 5 Gauss-Legendre nodes and both ends of every
+  // piece, with s'' = b'/2 of the reading. No allocation per piece.
   int intervals = 4000;
+  // Also measure at 2 x intervals and report the change as Metrics::eval_error_estimate.
+  bool estimate_error = true;
 };
 
 struct Metrics {
@@ -39,10 +43,16 @@ struct Metrics {
   double torque_total_variation = kNaN;  // sum_k sum_i |dtau_i|
   // Torque jumps make the first two grow without bound as the grid is refined (they are infinite
   // for bang-bang); total variation converges.
+  // The evaluator's own numerical error (dimensionless): the larger relative change of motion
+  // time and cost from intervals to 2 x intervals (an estimate of the error at intervals, the
+  // quadrature converging at high order). It does not cover how well the method's samples
+  // describe its trajectory, which is the method's accuracy.
+  double eval_error_estimate = kNaN;
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 };
 
-// Node-wise samples of the resampled trajectory (for figures and tests).
+// Node-wise samples of the read trajectory at the pieces' ends (for figures and tests); s'' at a
+// node is the mean of its two sides.
 struct Trajectory {
   std::vector<double> t, s, sdot, sddot;
   std::vector<std::vector<double>> tau;  // tau[k][i]

@@ -102,13 +102,6 @@ double curveB(const Curve& c, double s) {
   if (s >= c.back().s) return c.back().b;
   return hermiteB(c, findInterval(c, s), s);
 }
-// The same for increasing s: *hint is the interval of the previous call.
-double curveBSweep(const Curve& c, double s, size_t* hint) {
-  if (s <= c.front().s) return c.front().b;
-  if (s >= c.back().s) return c.back().b;
-  while (*hint + 2 < c.size() && c[*hint + 1].s <= s) ++*hint;
-  return hermiteB(c, *hint, s);
-}
 
 // A switching point (s, b) on the MVC. The backward arc starts at (back_s, back_b) with
 // constraint `back`, the forward arc at (fwd_s, fwd_b) with `fwd`. They coincide with (s, b)
@@ -704,6 +697,129 @@ void appendBridge(Curve& c, std::initializer_list<std::pair<double, double>> poi
   }
 }
 
+// The returned profile (Solution::ProfileKind::kSmoothArcs) from the curve P.
+//
+// b between P's samples: quintic Hermite with b' = 2 s'' and b'' = 2 ds''/ds of the interval's
+// constraint at both ends (the arc's own ODE), and s'' the constraint's at (s, b). Adams takes
+// long steps (a few hundred per profile at rtol 1e-10), over which the cubic interpolant (curveB)
+// is off by ~1e-12 in b, enough to move s'' = b'/2 by ~1e-6 of a torque limit.
+class ProfileSampler {
+ public:
+  ProfileSampler(const PathProblem& pb, const Curve& c) : pb_(pb), c_(c), p_(pb.dof()), ws_(pb.dof()) {}
+  // b and s'' at s, and the active constraint there (joint -1 on a zero-inertia bridge); point()
+  // then holds the path coefficients at s.
+  Constraint at(double s, double* b, double* a) {
+    const size_t k = findInterval(c_, s);
+    const Node& n0 = c_[k];
+    const Node& n1 = c_[k + 1];
+    const int j = n0.seg.joint;
+    pb_.evaluate(s, p_, ws_);
+    if (j < 0) {  // a zero-inertia bridge: b linear, s'' constant
+      *b = n0.b + (n1.b - n0.b) * (s - n0.s) / (n1.s - n0.s);
+      *a = n0.ar;
+      return n0.seg;
+    }
+    if (loaded_ != k) {
+      end(n0, j, n0.seg.tau_lim, &d0_, &dd0_);
+      end(n1, j, n0.seg.tau_lim, &d1_, &dd1_);
+      loaded_ = k;
+      pb_.evaluate(s, p_, ws_);
+    }
+    const double h = n1.s - n0.s, x = (s - n0.s) / h, x2 = x * x, x3 = x2 * x;
+    const double y = 1.0 - x, y2 = y * y, y3 = y2 * y;
+    // The quintic Hermite basis as products of powers of x and 1 - x (no cancellation at the ends).
+    *b = y3 * (1.0 + 3.0 * x + 6.0 * x2) * n0.b + y3 * x * (1.0 + 3.0 * x) * h * d0_ +
+         0.5 * y3 * x2 * h * h * dd0_ + x3 * (1.0 + 3.0 * y + 6.0 * y2) * n1.b -
+         x3 * y * (1.0 + 3.0 * y) * h * d1_ + 0.5 * x3 * y2 * h * h * dd1_;
+    *b = std::max(*b, 0.0);
+    *a = (n0.seg.tau_lim - p_.c[j] * *b - p_.g[j]) / p_.m[j];
+    return n0.seg;
+  }
+  const PathPoint& point() const { return p_; }
+
+ private:
+  // b' = 2 s'' and b'' = 2 ds''/ds on joint j's limit at node n, from
+  // m s'' + c b + g = tau_lim: ds''/ds = -(m' s'' + c' b + 2 c s'' + g') / m.
+  void end(const Node& n, int j, double lim, double* d, double* dd) {
+    pb_.evaluate(n.s, p_, ws_);
+    const double a = (lim - p_.c[j] * n.b - p_.g[j]) / p_.m[j];
+    *d = 2.0 * a;
+    *dd = -2.0 * (p_.dm[j] * a + p_.dc[j] * n.b + 2.0 * p_.c[j] * a + p_.dg[j]) / p_.m[j];
+  }
+
+  const PathProblem& pb_;
+  const Curve& c_;
+  PathPoint p_;
+  PathWorkspace ws_;
+  size_t loaded_ = static_cast<size_t>(-1);
+  double d0_ = 0, dd0_ = 0, d1_ = 0, dd1_ = 0;
+};
+
+// Samples: uniform (profile_points) merged with the arcs' junctions and their integration steps.
+// s'' at a sample: its arc's at (s, b), or at an arc sample the
+// one stored on each side (a break where they differ); on a zero-inertia bridge the bridge's.
+void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Solution& sol) {
+  const double sf = pb.length();
+  const int M = profile_points - 1;
+  struct Sample {
+    double s, b, a, a_left;
+  };
+  std::vector<Sample> base;
+  base.reserve(static_cast<size_t>(M) + 1 + P.size());
+  ProfileSampler sampler(pb, P);
+  auto push = [&](double s, const Node* at) {
+    if (!base.empty() && s - base.back().s <= 1e-12 * sf) return;
+    Sample x{s, 0.0, 0.0, 0.0};
+    if (at) {
+      x.b = std::max(at->b, 0.0);
+      x.a = at->ar;
+      x.a_left = at->al;
+    } else {
+      sampler.at(s, &x.b, &x.a);
+      x.a_left = x.a;
+    }
+    base.push_back(x);
+  };
+  // Integration steps are left out when closer than step_gap to another sample, and inside the
+  // first and last uniform intervals: next to the rest points b carries CVODE's absolute error in
+  // s relative to a tiny s, ~1e-8 of b at s = 1e-6, which the reading's b' = 2 s'' would show as
+  // a torque error of that order.
+  const double step_gap = 1e-3 * sf / M, rest_gap = sf / M;
+  size_t j = 0;
+  for (int i = 0; i <= M; ++i) {
+    const double s = (i == M) ? sf : sf * i / M;
+    while (j < P.size() && P[j].s < s - 1e-12 * sf) {
+      const bool keep = P[j].junction || (P[j].s - base.back().s >= step_gap && s - P[j].s >= step_gap &&
+                                          P[j].s >= rest_gap && sf - P[j].s >= rest_gap);
+      if (P[j].s > 0.0 && keep) {
+        if (P[j].s - base.back().s <= 1e-12 * sf) base.pop_back();
+        push(P[j].s, &P[j]);
+      }
+      ++j;
+    }
+    push(s, i == 0 ? &P.front() : i == M ? &P.back() : nullptr);
+  }
+  base.front().s = 0.0;
+  base.front().b = 0.0;
+  base.back().s = sf;
+  base.back().b = 0.0;
+  base.back().a = base.back().a_left = P.back().al;
+
+  const std::vector<Sample>& out = base;
+  sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
+  sol.s.resize(out.size());
+  sol.sdot.resize(out.size());
+  sol.sddot.resize(out.size());
+  sol.sddot_breaks.clear();
+  for (size_t k = 0; k < out.size(); ++k) {
+    sol.s[k] = out[k].s;
+    sol.sdot[k] = std::sqrt(out[k].b);
+    sol.sddot[k] = out[k].a;
+    if (k > 0 && k + 1 < out.size() && out[k].a_left != out[k].a) sol.sddot_breaks.push_back({k, out[k].a_left});
+  }
+  sol.sddot.back() = out.back().a_left;
+}
+
 Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock) {
   const double sf = pb.length();
   const double min_ds = 1e-14 * sf;  // samples closer than this are one sample
@@ -928,38 +1044,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   sol.motion_time = P.back().t - P.front().t;
   sol.cost = sol.motion_time;
   sol.iterations = arcs;
-  // Profile: uniform samples merged with every sample of the arcs (their integration steps,
-  // small where s'' changes fast) and the junctions (switching and crossing points).
-  const int M = opt.profile_points - 1;
-  sol.s.reserve(static_cast<size_t>(M) + 1 + P.size());
-  sol.sdot.reserve(sol.s.capacity());
-  size_t j = 0, hint = 0;
-  auto push = [&](double s) {
-    if (!sol.s.empty() && s - sol.s.back() <= 1e-12 * sf) return;
-    sol.s.push_back(s);
-    sol.sdot.push_back(std::sqrt(std::max(curveBSweep(P, s, &hint), 0.0)));
-  };
-  // Integration steps closer than this to another sample are left out: next to the rest points
-  // the first steps are tiny, and b there carries CVODE's absolute error in s (atol) relative to
-  // a tiny s, which the evaluator's 2 ds / (sqrt(b0) + sqrt(b1)) would turn into ~atol/s'.
-  const double step_gap = 1e-3 * sf / M;
-  for (int i = 0; i <= M; ++i) {
-    const double s = (i == M) ? sf : sf * i / M;
-    while (j < P.size() && P[j].s < s - 1e-12 * sf) {
-      const bool keep = P[j].junction ||
-                        (P[j].s - sol.s.back() >= step_gap && s - P[j].s >= step_gap);
-      if (P[j].s > 0.0 && keep) {
-        if (P[j].s - sol.s.back() <= 1e-12 * sf) { sol.s.pop_back(); sol.sdot.pop_back(); }
-        push(P[j].s);
-      }
-      ++j;
-    }
-    push(s);
-  }
-  sol.s.front() = 0.0;
-  sol.s.back() = sf;
-  sol.sdot.back() = 0.0;
-  sol.sdot.front() = 0.0;
+  writeProfile(pb, P, opt.profile_points, sol);
 
   Details& d = sol.details;
   d.numbers["arcs"] = arcs;

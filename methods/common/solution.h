@@ -1,6 +1,7 @@
 // The one result type every method returns.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <map>
 #include <string>
@@ -38,10 +39,27 @@ struct Solution {
   Status status = Status::kError;
   std::string message;  // human-readable reason, always set on failure
 
-  // Phase-plane profile s'(s): s increasing from 0 to s_f, s' >= 0. Between samples the
-  // evaluator takes b = s'^2 linear in s, i.e. constant s'' per interval (exact for bang-bang
-  // arcs of a point mass and for every piecewise-constant-s'' transcription).
+  // Phase-plane profile s'(s): s strictly increasing from 0 to s_f, s' >= 0.
   std::vector<double> s, sdot;
+  // How the evaluator reads b = s'^2 between samples (docs/harness.md, "Reading a profile").
+  enum class ProfileKind {
+    // b exactly linear in s on each interval, i.e. constant s'' = (b_k+1 - b_k) / (2 ds): the
+    // s-domain transcriptions and DP. sddot is not used.
+    kPiecewiseConstantAccel,
+    // Smooth arcs with s'' known at every sample (integrators, collocation): b is read as the
+    // cubic Hermite interpolant with b' = 2 s'' at both ends of each interval. s'' may jump only
+    // at a sample (switching point, constraint switch): sddot[k] is s'' just right of sample k
+    // (on [s_k, s_k+1]; at the last sample its left value) and each sample where s'' jumps is
+    // listed in sddot_breaks with its left value. Arcs are never interpolated across a sample.
+    kSmoothArcs,
+  };
+  struct SddotBreak {
+    size_t index;       // sample k, 0 < k < size - 1, in increasing order
+    double sddot_left;  // s'' just left of s_k (sddot[k] is the right value)
+  };
+  ProfileKind profile_kind = ProfileKind::kPiecewiseConstantAccel;
+  std::vector<double> sddot;
+  std::vector<SddotBreak> sddot_breaks;
 
   // The method's own claims; the evaluator measures the profile independently.
   double motion_time = std::numeric_limits<double>::quiet_NaN();

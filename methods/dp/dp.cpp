@@ -484,6 +484,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     return sol;
   }
   sol.s = g.s;
+  sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;  // one s'' per transition
   double peak_b = 0.0;
   sol.motion_time = extract(g, policy, sol.sdot, &peak_b);
   sol.cost = r1.v0;

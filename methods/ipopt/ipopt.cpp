@@ -106,7 +106,7 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
   if (run.solution.x.empty()) return;
   d.numbers["objective"] = run.objective;
   if (hasProfile(run.status)) {
-    nlp.profile(run.solution.x.data(), sol.s, sol.sdot);
+    nlp.profile(run.solution.x.data(), sol);
     sol.motion_time = nlp.motionTime(run.solution.x.data());
     sol.cost = run.objective;
     nlp.multipliers(run.solution.x.data(), run.solution.lambda.data(), d);

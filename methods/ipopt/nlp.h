@@ -79,7 +79,8 @@ class PathNlp final : public Nlp {
 
   int intervals() const { return N_; }
   double motionTime(const double* x) const;
-  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
+  // s, s' and the profile kind: b linear in s per interval (s'' is constant there).
+  void profile(const double* x, Solution& sol) const;
   // The paper's mu from the torque-row multipliers, and the rows' multipliers per joint
   // (summed over the interval's points), all per interval.
   void multipliers(const double* x, const double* lambda, Details& details) const;
@@ -135,7 +136,8 @@ class TimeNlp final : public Nlp {
 
   int segments() const { return N_; }
   double motionTime(const double* x) const { return x[Tidx()]; }
-  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
+  // s, s' and s'' = u at the nodes and midpoints, read as smooth arcs.
+  void profile(const double* x, Solution& sol) const;
   void multipliers(const double* x, const double* lambda, Details& details);
 
   // Step of the central differences for m'', c'', g'', relative to s_f: cbrt(machine eps) balances

@@ -274,10 +274,11 @@ double PathNlp::motionTime(const double* x) const {
   return T;
 }
 
-void PathNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const {
-  s = s_;
-  sdot.resize(N_ + 1);
-  for (int k = 0; k <= N_; ++k) sdot[k] = std::sqrt(std::max(b(x, k), 0.0));
+void PathNlp::profile(const double* x, Solution& sol) const {
+  sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;
+  sol.s = s_;
+  sol.sdot.resize(N_ + 1);
+  for (int k = 0; k <= N_; ++k) sol.sdot[k] = std::sqrt(std::max(b(x, k), 0.0));
 }
 
 void PathNlp::multipliers(const double* x, const double* lambda, Details& details) const {

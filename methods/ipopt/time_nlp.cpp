@@ -274,9 +274,18 @@ bool TimeNlp::hessian(const double* x, double obj_factor, const double* lambda, 
   return true;
 }
 
-void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const {
+void TimeNlp::profile(const double* x, Solution& sol) const {
+  // The collocation knows s'' = u at every node and midpoint, and the torque rows hold there:
+  // read as smooth arcs through them (b' = 2u), not as chords (which would put a kink at each
+  // point and miss the curvature between them).
+  sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
+  std::vector<double>& s = sol.s;
+  std::vector<double>& sdot = sol.sdot;
+  std::vector<double>& sddot = sol.sddot;
   s.clear();
   sdot.clear();
+  sddot.clear();
+  sol.sddot_breaks.clear();
   // Relative spacing under which a collocation point repeats the previous one in s (the evaluator
   // needs s strictly increasing).
   constexpr double kMinSpacingRel = 1e-12;
@@ -285,12 +294,13 @@ void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<doubl
     const double vj = std::max(x[3 * j + 1], 0.0);
     if (j == P_ - 1) {
       sj = sf_;
-      while (!s.empty() && s.back() >= sf_ - kMinSpacingRel * sf_) s.pop_back(), sdot.pop_back();
+      while (!s.empty() && s.back() >= sf_ - kMinSpacingRel * sf_) s.pop_back(), sdot.pop_back(), sddot.pop_back();
     } else if (!s.empty() && sj <= s.back() + kMinSpacingRel * sf_) {
       continue;
     }
     s.push_back(j == 0 ? 0.0 : sj);
     sdot.push_back(j == 0 || j == P_ - 1 ? 0.0 : vj);
+    sddot.push_back(x[3 * j + 2]);
   }
 }
 

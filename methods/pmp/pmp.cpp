@@ -679,17 +679,31 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
                           "the shooting trajectory at eps2 = " + num(eps2) + " exceeds a torque limit by " +
                               num(worst) + " of its range at t = " + num(rec[worst_k].t) +
                               " (an arc switch was not resolved)");
-  // Profile: strictly increasing s, ending exactly at (s_f, 0).
-  for (const Sample& smp : rec) {
-    const double s = smp.y[kS];
+  // Profile: smooth arcs with s'' = u at every sample; at an arc switch (two samples at one time,
+  // the old arc's and the new arc's) u may jump, which is a break. The recorded run comes to rest
+  // at s_end = s_f + miss; scaled by s_f / s_end (s, s' and s'' alike, so the time is unchanged)
+  // it comes to rest exactly at (s_f, 0). Clamping the last sample to (s_f, 0) instead would read
+  // the final approach 2 miss / s' too fast, ~1e-6 of the motion time at miss = 1e-9 s_f.
+  sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
+  const double scale = sf / r.s_end;
+  for (size_t k = 0; k + 1 < rec.size(); ++k) {
+    const double s = rec[k].y[kS] * scale;
     if (s >= sf) break;
-    if (!sol.s.empty() && !(s > sol.s.back())) continue;
+    if (!sol.s.empty() && !(s > sol.s.back())) {
+      if (s == sol.s.back() && sol.s.size() > 1 && u[k] * scale != sol.sddot.back()) {
+        if (sol.sddot_breaks.empty() || sol.sddot_breaks.back().index != sol.s.size() - 1)
+          sol.sddot_breaks.push_back({sol.s.size() - 1, sol.sddot.back()});
+        sol.sddot.back() = u[k] * scale;
+      }
+      continue;
+    }
     sol.s.push_back(s);
-    sol.sdot.push_back(std::max(smp.y[kV], 0.0));
+    sol.sdot.push_back(std::max(rec[k].y[kV], 0.0) * scale);
+    sol.sddot.push_back(u[k] * scale);
   }
-  if (!sol.s.empty() && sol.s.back() >= sf) { sol.s.pop_back(); sol.sdot.pop_back(); }
   sol.s.push_back(sf);
   sol.sdot.push_back(0.0);
+  sol.sddot.push_back(u.back() * scale);
 
   sol.status = shot.status;
   sol.message = shot.message;
