@@ -186,16 +186,15 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
 
 TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {
   const PathProblem pb = loadProblem("two-link-line");
-  // The evaluator checks the torque at each interval's ends with that interval's constant s''
-  // (the chord of b). For an exact bang-bang profile the chord differs from s'' at the ends by
-  // (h/2)|da/ds|, so the measured violation is O(h): about |m| (h/2) |da/ds| / |limit| ~ 1e-3 at
-  // h = s_f/4000 here. Refining evaluator and profile by 4 must shrink it about 4 times, which
-  // shows it is the evaluator's resolution and not the method's error.
+  // The profile carries s'' at its samples and is read as smooth arcs (cubic Hermite in b), so
+  // the measured violation is the method's: ~2e-8 at the default rtol 1e-10 (the integration's
+  // own error in b between samples), ~3e-10 at rtol 1e-12 (evaluator_test). A finer output must
+  // not make it worse than that (the chord reading of old shrank only like 1/profile_points).
   const Solution sol = solveBangBang(pb, 0.0);
   ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
   const Metrics m = evaluate(pb, sol, 0.0);
   ASSERT_TRUE(m.valid) << m.error;
-  EXPECT_LT(m.max_torque_violation, 2e-3);
+  EXPECT_LT(m.max_torque_violation, 1e-7);
   BangBangOptions fine;
   fine.profile_points = 16001;
   const Solution sol_fine = solveBangBang(pb, 0.0, fine);
@@ -204,10 +203,10 @@ TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {
   eo.intervals = 16000;
   const Metrics mf = evaluate(pb, sol_fine, 0.0, eo);
   ASSERT_TRUE(mf.valid) << mf.error;
-  EXPECT_LT(mf.max_torque_violation, 0.35 * m.max_torque_violation);
-  // The evaluator's time (trapezoid-like in 1/s', O(h^2)) agrees with the method's.
-  EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5);
-  EXPECT_NEAR(mf.motion_time / sol.motion_time - 1.0, 0.0, 1e-6);
+  EXPECT_LT(mf.max_torque_violation, 1e-7);
+  // The evaluator's time agrees with the method's to the integration tolerance.
+  EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-9);
+  EXPECT_NEAR(mf.motion_time / sol.motion_time - 1.0, 0.0, 1e-9);
 }
 
 TEST(BangBang, TwoLinkLineHasAJointAtItsLimitAlmostEverywhere) {
@@ -289,12 +288,12 @@ TEST_P(BangBangSwitching, SlowsDownThroughSwitchingPointsUnderTheMvc) {
     pb.evaluate(sol.s[k], p, ws);
     EXPECT_LE(sol.sdot[k] * sol.sdot[k], pb.mvcSquared(p) * (1.0 + 1e-9)) << "s = " << sol.s[k];
   }
-  // The evaluator's violation is its O(h) resolution (see TwoLinkLineRespectsTorqueLimits):
-  // ~1e-2 at 4000 intervals where s'' varies fast near the switching points; refining 4 times
-  // must shrink it about 4 times.
+  // Read as smooth arcs, the violation is the method's integration error in b between samples
+  // (measured 8e-6 to 5e-5 at rtol 1e-10, near the switching points, where s'' varies fast); it
+  // was ~1e-2 with the chord reading.
   const Metrics m = evaluate(pb, sol, 0.0);
   ASSERT_TRUE(m.valid) << m.error;
-  EXPECT_LT(m.max_torque_violation, 2e-2);
+  EXPECT_LT(m.max_torque_violation, 2e-4);
   EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5);
   BangBangOptions fine;
   fine.profile_points = 16001;
@@ -302,7 +301,7 @@ TEST_P(BangBangSwitching, SlowsDownThroughSwitchingPointsUnderTheMvc) {
   eo.intervals = 16000;
   const Metrics mf = evaluate(pb, solveBangBang(pb, 0.0, fine), 0.0, eo);
   ASSERT_TRUE(mf.valid) << mf.error;
-  EXPECT_LT(mf.max_torque_violation, 0.35 * m.max_torque_violation);
+  EXPECT_LT(mf.max_torque_violation, 2e-4);
   // Converges in the tolerance through the switching points too.
   BangBangOptions tight;
   tight.rtol = 1e-13;

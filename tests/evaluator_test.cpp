@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "harness/evaluator.h"
+#include "methods/bangbang/bangbang.h"
+#include "methods/pmp/pmp.h"
 #include "problems/problem_file.h"
 #include "tests/closed_forms.h"
 
@@ -108,6 +110,60 @@ TEST(Evaluator, MeasuresTorqueViolation) {
   const Metrics m = evaluate(pm, sol, 0.0);
   ASSERT_TRUE(m.valid);
   EXPECT_NEAR(m.max_torque_violation, 0.2, 1e-12);
+}
+
+
+// Bang-bang on the point mass read as smooth arcs with the break at the switch: exact.
+TEST(Evaluator, SmoothArcsKeepBreaks) {
+  const PathProblem pm = loadProblem("point-mass");
+  Solution sol = bangBangPointMass();
+  sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
+  sol.sddot = {5.0, -5.0, -5.0};
+  sol.sddot_breaks = {{1, 5.0}};
+  const Metrics m = evaluate(pm, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  // 10-point Gauss-Legendre of ds / sqrt(b) per piece, summed over 1000 pieces: rounding ~1e-13.
+  EXPECT_NEAR(m.motion_time, 2.0 * std::sqrt(0.3), 1e-12);
+  EXPECT_LT(m.max_torque_violation, 1e-12);
+  sol.sddot_breaks.clear();  // without the break the left arc would end decelerating: wrong
+  const Metrics w = evaluate(pm, sol, 0.0);
+  ASSERT_TRUE(w.valid) << w.error;
+  EXPECT_GT(w.max_torque_violation, 0.1);
+}
+
+// bangbang's two-link-line profile at rtol 1e-12 (its claim accurate to ~1e-12) is measured to
+// within 1e-9 in motion time with a torque violation below 1e-9.
+TEST(Evaluator, BangBangTwoLinkLineAgreesWithItsTightClaim) {
+  const PathProblem pb = loadProblem("two-link-line");
+  BangBangOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-14;
+  const Solution sol = solveBangBang(pb, 0.0, tight);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-9);
+  EXPECT_LT(m.max_torque_violation, 1e-9);
+  EXPECT_LT(m.eval_error_estimate, 1e-12);
+}
+
+// pmp at a tight tolerance: cost within 1e-9, motion time within 1e-7 (measured 2e-10 and 2e-8:
+// the remaining motion-time difference is not yet understood, see the branch report).
+TEST(Evaluator, PmpTwoLinkLineAgreesWithItsTightClaim) {
+  const PathProblem pb = loadProblem("two-link-line");
+  PmpOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-14;
+  tight.miss_tol = 1e-11;
+  for (double eps2 : {1e-3, 1e-5}) {
+    const Solution sol = solvePmp(pb, eps2, tight);
+    ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+    const Metrics m = evaluate(pb, sol, eps2);
+    ASSERT_TRUE(m.valid) << m.error;
+    EXPECT_NEAR(m.cost / sol.cost - 1.0, 0.0, 1e-9) << eps2;
+    EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-7) << eps2;
+    EXPECT_LT(m.eval_error_estimate, 1e-12);
+  }
 }
 
 }  // namespace
