@@ -68,10 +68,11 @@ const std::vector<Expectation> kExpect = {
     // on these problems); between midpoints the bound can be exceeded by O(h) on saturated arcs.
     {"ipopt", 1e-4, 1e-2, true, true},
     // Hermite-Simpson on 200 segments in time, same order of accuracy in cost. Its profile is
-    // the cubic interpolant of s(t); at eps2 = 0 the bang-bang switch falls inside a segment and
-    // the interpolant exceeds the torque limit there by ~8 % (point mass), independent of N:
-    // the bounds hold only at nodes and midpoints. That is a finding the benchmark reports.
-    {"ipopt-time", 1e-4, 0.1, true, true},
+    // read as smooth arcs through its nodes and midpoints (s'' = u there); at eps2 = 0 the
+    // bang-bang switch falls inside a segment, where no smooth reading can follow the jump of u,
+    // and the torque exceeds the limit there by ~12 % (point mass; ~8 % with the chord reading),
+    // independent of N: the bounds hold only at nodes and midpoints. A finding the benchmark reports.
+    {"ipopt-time", 1e-4, 0.15, true, true},
     // Shooting converged to a 1e-9 miss with CVODE rtol 1e-10; violation: chords between the
     // recorded samples on bound arcs, as for bangbang.
     {"pmp", 1e-5, 2e-3, false, true},
