@@ -115,7 +115,7 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
   if (run.solution.x.empty()) return;
   d.numbers["objective"] = run.objective;
   if (hasProfile(run.status)) {
-    nlp.profile(run.solution.x.data(), sol.s, sol.sdot);
+    nlp.profile(run.solution.x.data(), sol);
     sol.motion_time = nlp.motionTime(run.solution.x.data());
     sol.cost = run.objective;
     nlp.multipliers(run.solution.x.data(), run.solution.lambda.data(), d);
@@ -265,8 +265,10 @@ PrimalDual pathStart(const PathProblem& problem, const TimeNlp& tnlp, double eps
   st.mumps_pivot_order = 6;
   const IpoptRun run = ipopt_detail::runIpopt(pnlp, st, {});
   if (!hasProfile(run.status)) return start;
-  std::vector<double> s, v;
-  pnlp.profile(run.solution.x.data(), s, v);
+  Solution path_solution;
+  pnlp.profile(run.solution.x.data(), path_solution);
+  const std::vector<double>& s = path_solution.s;
+  const std::vector<double>& v = path_solution.sdot;
   const size_t K = s.size() - 1;
   std::vector<double> t(K + 1, 0.0), a(K);
   for (size_t k = 0; k < K; ++k) {

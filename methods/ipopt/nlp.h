@@ -114,7 +114,8 @@ class PathNlp final : public Nlp {
   void tighten(const std::vector<double>& over_hi, const std::vector<double>& over_lo);
   void clearMargins();
   double motionTime(const double* x) const;
-  void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot) const;
+  // s, s' and the profile kind: b linear in s per interval (s'' is constant there).
+  void profile(const double* x, Solution& sol) const;
   // The paper's mu from the torque-row multipliers, and the rows' multipliers per joint
   // (summed over the interval's points), all per interval.
   void multipliers(const double* x, const double* lambda, Details& details) const;
@@ -180,6 +181,8 @@ class TimeNlp final : public Nlp {
   void tighten(const std::vector<int>& from, const std::vector<double>& over_hi,
                const std::vector<double>& over_lo);
   void clearMargins();
+  // The same profile into a Solution, declared as constant s'' per interval (b linear in s).
+  void profile(const double* x, Solution& sol) const;
   void multipliers(const double* x, const double* lambda, Details& details);
 
   // Step of the central differences for m'', c'', g'', relative to s_f: cbrt(machine eps) balances

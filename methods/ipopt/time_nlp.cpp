@@ -324,6 +324,16 @@ void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<doubl
   }
 }
 
+void TimeNlp::profile(const double* x, Solution& sol) const {
+  // Read as b linear in s between the collocation points (constant s'' per interval): the final
+  // feasibility check (limit_check.cpp) measures the profile that way, so the evaluator must
+  // read it the same way for the check to mean what it says.
+  sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;
+  sol.sddot.clear();
+  sol.sddot_breaks.clear();
+  profile(x, sol.s, sol.sdot);
+}
+
 void TimeNlp::multipliers(const double* x, const double* lambda, Details& details) {
   if (!update(x, false)) return;
   std::vector<double> ms(P_), mu1(P_, 0.0), mu2(P_, 0.0);
