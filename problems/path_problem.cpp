@@ -171,4 +171,37 @@ void PathProblem::checkHoldable(int samples) const {
   }
 }
 
+void PathProblem::checkRestToRest() const {
+  PathPoint p(n_);
+  PathWorkspace ws(n_);
+  const double sf = length();
+  // One end: sign +1 needs some s'' > 0 at b = 0 (start), -1 some s'' < 0 (stop).
+  auto check = [&](double s, int sign) {
+    evaluate(s, p, ws);
+    const AccelBounds ab = accelBounds(p, 0.0);
+    const bool ok = ab.feasible() && (sign > 0 ? ab.hi > 0.0 : ab.lo < 0.0);
+    if (ok) return true;
+    std::ostringstream os;
+    const int j = sign > 0 ? ab.hi_joint : ab.lo_joint;
+    os << (sign > 0 ? "the arm cannot leave s = 0 forward from rest" : "the arm cannot stop at s_f from rest")
+       << ": at s = " << s << " the torque limits allow s'' in [" << ab.lo << ", " << ab.hi << "] at s' = 0";
+    if (j >= 0)
+      os << " (joint " << j << ": static torque g = " << p.g[j] << ", limits [" << limits_.tau_min[j] << ", "
+         << limits_.tau_max[j] << "], m = " << p.m[j] << ")";
+    os << ", so no rest-to-rest motion exists";
+    throw std::invalid_argument(os.str());
+  };
+  // A zero-inertia joint whose static torque is on a limit: s'' is then bounded only off the end.
+  auto onLimitWithoutInertia = [&]() {
+    for (int i = 0; i < n_; ++i)
+      if (isZeroInertia(p, i) && (p.g[i] >= limits_.tau_max[i] || p.g[i] <= limits_.tau_min[i])) return true;
+    return false;
+  };
+  constexpr double kInside = 1e-6;  // relative to s_f: just inside the path, still "at" the end
+  check(0.0, +1);
+  if (onLimitWithoutInertia()) check(kInside * sf, +1);
+  check(sf, -1);
+  if (onLimitWithoutInertia()) check((1.0 - kInside) * sf, -1);
+}
+
 }  // namespace tebench

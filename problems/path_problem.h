@@ -89,6 +89,13 @@ class PathProblem {
   // Checks that the arm can be held at rest everywhere on the path (b = 0 admits some s''),
   // scanning `samples` points; throws std::invalid_argument naming s, the joint and the torque.
   void checkHoldable(int samples = 1000) const;
+  // Checks that a rest-to-rest motion can start and end: at b = 0 the admissible s'' must contain
+  // a positive value at s = 0 (leave forward) and a negative one at s = s_f (arrive and stop).
+  // With s''_max(0) = 0 the motion could only creep off exponentially slowly (infinite time).
+  // A joint with zero inertia at an end does not bound s'' there (accelBounds); if its static
+  // torque sits on a limit, the check is repeated just inside the path, where it does bound s''.
+  // Throws std::invalid_argument naming the end, s, the interval and the joint that bounds it.
+  void checkRestToRest() const;
 
  private:
   std::string name_;

@@ -323,6 +323,7 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
   try {
     PathProblem problem(name, std::move(robot), std::move(path), std::move(limits), std::move(eps2));
     problem.checkHoldable();
+    problem.checkRestToRest();
     return problem;
   } catch (const std::invalid_argument& e) {
     throw InputError(source + ": field 'limits': " + e.what());

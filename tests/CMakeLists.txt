@@ -24,3 +24,15 @@ if(TARGET serial_chain_test)
   target_include_directories(serial_chain_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(serial_chain_test PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
+
+# Seeded random problems for the randomised regression (tests/testing/random_problems.h); a
+# library so that benchmarks can draw the same cases.
+add_library(tebench_random_problems STATIC testing/random_problems.cpp)
+target_link_libraries(tebench_random_problems PUBLIC tebench_problems PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET random_regression_test)
+  target_link_libraries(random_regression_test PRIVATE tebench_random_problems)
+  # The sanitizer build runs ~10x slower: 100 cases by default there (TEBENCH_RANDOM_CASES overrides).
+  if(TEBENCH_SANITIZE)
+    target_compile_definitions(random_regression_test PRIVATE TEBENCH_RANDOM_DEFAULT_CASES=100)
+  endif()
+endif()

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "problems/planar2r.h"
@@ -231,6 +232,43 @@ TEST(ProblemFile, LimitsThatCannotHoldTheArmAreRejected) {
   const std::string msg = errorOf(t);
   EXPECT_NE(msg.find("cannot hold the arm"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
+}
+
+// A point mass pushed by a constant force f (m q'' + f = tau) whose torque limit equals f: the
+// limits hold it at rest everywhere (tau = f is allowed), but from rest s''_max = (tau_max - f)/m = 0,
+// so it can never leave s = 0. Reversing the path makes the same arm unable to stop at s_f.
+std::string pushedPointMass(double force, double tau_min, double tau_max, double q0, double q1) {
+  std::ostringstream os;
+  os << R"({"name": "pushed", "robot": {"type": "point_mass", "mass": 2.0, "gravity_force": )" << force
+     << R"(}, "path": {"type": "joint_line", "start": [)" << q0 << "], \"end\": [" << q1
+     << R"(]}, "limits": {"torque_min": [)" << tau_min << "], \"torque_max\": [" << tau_max << "]}}";
+  return os.str();
+}
+
+TEST(ProblemFile, HoldableEverywhereButUnableToStartOrStopIsRejected) {
+  // Can be held everywhere, cannot start: checkHoldable alone accepts it.
+  const std::string cannot_start = pushedPointMass(5.0, -10.0, 5.0, 0.0, 1.0);
+  std::string msg = errorOf(cannot_start);
+  EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot leave s = 0 forward"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("at s = 0 "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("joint 0"), std::string::npos) << msg;
+  {
+    Limits lim{VectorXd::Constant(1, -10.0), VectorXd::Constant(1, 5.0), VectorXd()};
+    const PathProblem p("pushed", std::make_unique<PointMass>(2.0, 5.0),
+                        std::make_unique<JointLinePath>(VectorXd::Zero(1), VectorXd::Ones(1)), lim);
+    EXPECT_NO_THROW(p.checkHoldable());
+    EXPECT_THROW(p.checkRestToRest(), std::invalid_argument);
+  }
+  // The force pulls towards s = 0 at the lower limit: it starts (s''_max = 15/2) but cannot brake.
+  msg = errorOf(pushedPointMass(-5.0, -5.0, 10.0, 0.0, 1.0));
+  EXPECT_NE(msg.find("cannot stop at s_f"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("at s = 1 "), std::string::npos) << msg;
+  // Moving the other way (q' = -1, m = -2) it brakes easily but now cannot start: s'' <= 0 at s = 0.
+  msg = errorOf(pushedPointMass(-5.0, -5.0, 10.0, 1.0, 0.0));
+  EXPECT_NE(msg.find("cannot leave s = 0 forward"), std::string::npos) << msg;
+  // A margin in the limit is enough to start.
+  EXPECT_EQ(errorOf(pushedPointMass(5.0, -10.0, 5.5, 0.0, 1.0)), "");
 }
 
 TEST(ProblemFile, UnknownCatalogueNameListsTheCatalogue) {

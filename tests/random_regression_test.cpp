@@ -1,0 +1,416 @@
+// Randomised regression (Ruckig-style): every registered method on seeded random problems
+// (tests/testing/random_problems.h), at eps2 = 0 and a positive value. Each answer must be
+//   - an honest non-solved status (not_applicable, infeasible, iteration_limit, ...) with a
+//     message, or
+//   - solved/acceptable AND feasible as measured by the shared evaluator (torque and velocity
+//     violation <= kFeasibilityTol relative to each limit) AND within the method's documented
+//     accuracy of the best feasible cost any method found for that case.
+// Anything else fails with the seed, the case and its problem file (replay it with
+// `tebench solve --problem FILE --method M --eps2 E`), unless it matches kKnownIssues: then it is
+// printed and counted as a known failure. Per-method statistics are printed at the end.
+//
+// Size: TEBENCH_RANDOM_CASES (default 1000, 100 in the sanitizer build) cases, seeds from
+// TEBENCH_RANDOM_FIRST_SEED (default 0), split over kBlocks value-parameterised tests so that
+// ctest runs the blocks in parallel. TEBENCH_RANDOM_SEED=N runs only seed N (in block 0).
+// See docs/testing.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "harness/evaluator.h"
+#include "harness/registry.h"
+#include "tests/testing/random_problems.h"
+
+#ifndef TEBENCH_RANDOM_DEFAULT_CASES
+#define TEBENCH_RANDOM_DEFAULT_CASES 1000
+#endif
+
+namespace tebench {
+namespace {
+
+using testing::RandomCase;
+using testing::CaseKind;
+
+// A claimed solution is feasible when the evaluator's largest torque and velocity excess is at
+// most this fraction of the limit (issue 12's feasibility tolerance: round-off in the evaluator's
+// resampling is ~1e-12, so anything above 1e-6 is a real violation of the constraint).
+constexpr double kFeasibilityTol = 1e-6;
+
+constexpr int kBlocks = 10;
+
+long envInt(const char* name, long fallback) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return fallback;
+  char* end = nullptr;
+  const long x = std::strtol(v, &end, 10);
+  if (*end != '\0' || x < 0) {
+    ADD_FAILURE() << name << "=" << v << ": expected a non-negative integer";
+    return fallback;
+  }
+  return x;
+}
+
+// Cheap settings for each method and the accuracy it promises at them: |cost - best| / best.
+struct MethodSetup {
+  OptionMap options;
+  double cost_rtol;
+};
+
+const std::map<std::string, MethodSetup>& setups() {
+  static const std::map<std::string, MethodSetup> s = {
+      // Default CVODE tolerances (rtol 1e-10): motion time to ~1e-7 (docs/method-bangbang.md);
+      // the reference may be an s-domain transcription with its own O(h^2) error, hence 1e-4.
+      {"bangbang", {{{"time_limit_s", "5"}}, 1e-4}},
+      // N = 200 intervals: the cost is second order in h (docs/method-ipopt.md), measured ~1e-4
+      // on the catalogue at N = 200; near rest b ~ s gives first-order terms, so allow 2e-3.
+      {"ipopt", {{{"N", "200"}, {"time_limit_s", "5"}}, 2e-3}},
+      // 40 Hermite-Simpson segments: fourth order where smooth, first order across switches.
+      {"ipopt-time", {{{"N", "40"}, {"time_limit_s", "5"}}, 5e-3}},
+      // Shooting to a 1e-9 miss: integration accuracy (docs/method-pmp.md); reference error as
+      // for bangbang.
+      {"pmp", {{{"time_limit_s", "5"}}, 1e-4}},
+      // Coarse grid: 100 stages x 400 velocity points, first order in both (docs/method-dp.md):
+      // a few per cent; 10 % is the documented coarse-grid envelope.
+      {"dp", {{{"stages", "100"}, {"velocity_points", "400"}, {"threads", "1"}, {"time_limit_s", "5"}}, 0.1}},
+  };
+  return s;
+}
+
+// What is known about a case when classifying a failure.
+struct CaseTags {
+  CaseKind kind;
+  bool gravity, velocity_limits, zero_inertia;
+  double eps2;
+};
+
+// Failure kinds.
+constexpr const char* kViolation = "claimed solved but infeasible";
+constexpr const char* kInaccurate = "solved but outside its accuracy";
+constexpr const char* kUnmeasurable = "solved but the profile cannot be evaluated";
+constexpr const char* kNoMessage = "non-solved status without a message";
+constexpr const char* kThrew = "threw an exception";
+
+// Known failures, each with its issue. The integrator removes entries as the fixes land; an entry
+// that no longer matches anything is harmless but should be removed (the summary prints how
+// often each one fired).
+struct KnownIssue {
+  std::string method;
+  std::string failure;  // one of the failure kinds above
+  std::string when;     // human-readable condition
+  std::function<bool(const CaseTags&)> applies;
+  int issue;
+};
+
+const std::vector<KnownIssue>& knownIssues() {
+  static const std::vector<KnownIssue> k = {
+      {"ipopt-time", kViolation, "any case (bounds only at collocation points)", [](const CaseTags&) { return true; }, 12},
+      {"ipopt-time", kInaccurate, "any case (infeasible profiles cost less than the optimum)",
+       [](const CaseTags&) { return true; }, 12},
+      {"ipopt", kViolation, "any case (torque rows at interval midpoints only)", [](const CaseTags&) { return true; }, 12},
+      {"bangbang", kViolation, "paths with zero-inertia points (bridged to first order)",
+       [](const CaseTags& t) { return t.zero_inertia; }, 12},
+      {"bangbang", kViolation, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
+      {"bangbang", kInaccurate, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
+      {"pmp", kViolation, "paths with zero-inertia points", [](const CaseTags& t) { return t.zero_inertia; }, 12},
+      {"dp", kViolation, "any case (torque checked only at stage ends)", [](const CaseTags&) { return true; }, 12},
+  };
+  return k;
+}
+
+const KnownIssue* findKnown(const std::string& method, const std::string& failure, const CaseTags& t) {
+  for (const auto& k : knownIssues())
+    if (k.method == method && k.failure == failure && k.applies(t)) return &k;
+  return nullptr;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+struct MethodStats {
+  long answers = 0, feasible = 0, honest = 0, claimed_infeasible = 0, inaccurate = 0, other_failures = 0;
+  long known = 0, unknown = 0;
+  std::map<std::string, long> statuses;
+  std::vector<double> rel_error, solve_time;
+};
+
+struct Stats {
+  std::mutex mu;
+  long cases = 0;
+  double wall_s = 0.0;
+  std::map<std::string, MethodStats> methods;
+  std::map<const KnownIssue*, long> known_hits;
+
+  void print(std::ostream& os, const std::string& title) {
+    std::lock_guard<std::mutex> lock(mu);
+    os << "\n=== random regression: " << title << ": " << cases << " cases, " << std::fixed << std::setprecision(1)
+       << wall_s << " s ===\n";
+    os << std::left << std::setw(11) << "method" << std::right << std::setw(8) << "answers" << std::setw(10) << "feasible"
+       << std::setw(9) << "honest" << std::setw(12) << "infeas.claim" << std::setw(11) << "inaccurate"
+       << std::setw(8) << "other" << std::setw(8) << "known" << std::setw(9) << "unknown" << std::setw(13)
+       << "med.rel.err" << std::setw(12) << "med.time_s" << "\n";
+    for (auto& [name, m] : methods) {
+      const double n = std::max<double>(1.0, static_cast<double>(m.answers));
+      auto pct = [&](long x) {
+        std::ostringstream p;
+        p << std::fixed << std::setprecision(1) << 100.0 * static_cast<double>(x) / n << "%";
+        return p.str();
+      };
+      os << std::left << std::setw(11) << name << std::right << std::setw(8) << m.answers << std::setw(10)
+         << pct(m.feasible) << std::setw(9) << pct(m.honest) << std::setw(12) << pct(m.claimed_infeasible)
+         << std::setw(11) << pct(m.inaccurate) << std::setw(8) << pct(m.other_failures) << std::setw(8) << m.known
+         << std::setw(9) << m.unknown << std::setw(13) << std::scientific << std::setprecision(2) << median(m.rel_error)
+         << std::setw(12) << median(m.solve_time) << std::fixed << "\n";
+      os << "    statuses:";
+      for (const auto& [st, count] : m.statuses) os << " " << st << "=" << count;
+      os << "\n";
+    }
+    if (!known_hits.empty()) {
+      os << "known failures (kKnownIssues):\n";
+      for (const auto& [k, count] : known_hits)
+        os << "  " << count << "x " << k->method << ": " << k->failure << " - " << k->when << " (issue " << k->issue
+           << ")\n";
+    }
+  }
+};
+
+Stats& globalStats() {
+  static Stats s;
+  return s;
+}
+
+struct Answer {
+  std::string method;
+  Solution sol;
+  Metrics metrics;
+  bool feasible = false;
+  std::string failure;  // empty: fine
+  std::string detail;
+};
+
+std::string replayText(const RandomCase& c, const std::string& method, double eps2) {
+  std::ostringstream os;
+  os << "  " << c.description << "\n  replay: save the JSON below as case.json, then\n"
+     << "    tebench solve --problem case.json --method " << method << " --eps2 " << eps2 << "\n"
+     << "  (regression test: TEBENCH_RANDOM_SEED=" << c.seed << " build/tests/random_regression_test)\n"
+     << c.json << "\n";
+  return os.str();
+}
+
+// Runs every method on one case, checks the answers, and adds them to `stats`.
+void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
+  const RandomCase c = testing::randomCase(seed);
+  const PathProblem problem = c.problem();
+  const bool zero_inertia = !problem.zeroInertiaPoints(400).empty();
+
+  std::map<std::string, std::vector<Solution>> sols;
+  for (const auto& info : methodRegistry()) {
+    const auto it = setups().find(info.name);
+    if (it == setups().end()) {
+      ADD_FAILURE() << "method " << info.name << " has no setup in tests/random_regression_test.cpp";
+      continue;
+    }
+    std::vector<Solution> out;
+    try {
+      out = info.make(it->second.options)->solveSweep(problem, c.eps2);
+    } catch (const std::exception& e) {
+      out.assign(c.eps2.size(), failedSolution(Status::kError, std::string("exception: ") + e.what()));
+      out[0].details.text["threw"] = "1";
+    }
+    EXPECT_EQ(out.size(), c.eps2.size()) << info.name;
+    out.resize(c.eps2.size(), failedSolution(Status::kError, "missing from the sweep"));
+    sols[info.name] = std::move(out);
+  }
+
+  for (size_t k = 0; k < c.eps2.size(); ++k) {
+    const double eps2 = c.eps2[k];
+    std::vector<Answer> answers;
+    for (auto& [name, v] : sols) {
+      Answer a;
+      a.method = name;
+      a.sol = v[k];
+      if (a.sol.details.text.count("threw")) {
+        a.failure = kThrew;
+        a.detail = a.sol.message;
+      } else if (hasProfile(a.sol.status)) {
+        a.metrics = evaluate(problem, a.sol, eps2);
+        if (!a.metrics.valid) {
+          a.failure = kUnmeasurable;
+          a.detail = a.metrics.error;
+        } else {
+          const double viol = std::max(a.metrics.max_torque_violation, a.metrics.max_velocity_violation);
+          if (!(viol <= kFeasibilityTol)) {
+            a.failure = kViolation;
+            std::ostringstream os;
+            os << "torque violation " << a.metrics.max_torque_violation << ", velocity violation "
+               << a.metrics.max_velocity_violation << " (tolerance " << kFeasibilityTol << ")";
+            a.detail = os.str();
+          } else {
+            a.feasible = true;
+          }
+        }
+      } else if (a.sol.message.empty()) {
+        a.failure = kNoMessage;
+      }
+      answers.push_back(std::move(a));
+    }
+    double best = INFINITY;
+    std::string best_method;
+    for (const auto& a : answers)
+      if (a.feasible && a.metrics.cost < best) {
+        best = a.metrics.cost;
+        best_method = a.method;
+      }
+    const CaseTags tags{c.kind, c.gravity, c.velocity_limits, zero_inertia, eps2};
+    std::lock_guard<std::mutex> lock(stats.mu);
+    for (auto& a : answers) {
+      MethodStats& ms = stats.methods[a.method];
+      ++ms.answers;
+      ++ms.statuses[toString(a.sol.status)];
+      if (std::isfinite(a.sol.solve_time_s)) ms.solve_time.push_back(a.sol.solve_time_s);
+      if (a.feasible) {
+        const double rel = (a.metrics.cost - best) / best;
+        ms.rel_error.push_back(rel);
+        if (rel > setups().at(a.method).cost_rtol) {
+          a.failure = kInaccurate;
+          std::ostringstream os;
+          os << "cost " << std::setprecision(10) << a.metrics.cost << " is " << std::setprecision(3) << rel
+             << " above the best feasible cost " << std::setprecision(10) << best << " (" << best_method
+             << "); tolerance " << setups().at(a.method).cost_rtol;
+          a.detail = os.str();
+          ++ms.inaccurate;
+        } else {
+          ++ms.feasible;
+        }
+      } else if (a.failure.empty()) {
+        ++ms.honest;
+      } else if (a.failure == kViolation) {
+        ++ms.claimed_infeasible;
+      } else {
+        ++ms.other_failures;
+      }
+      if (a.failure.empty()) continue;
+      std::ostringstream what;
+      what << a.method << " at eps2 = " << eps2 << ": " << a.failure << ": " << a.detail << " [status "
+           << toString(a.sol.status) << ": " << a.sol.message << "]";
+      if (const KnownIssue* known = findKnown(a.method, a.failure, tags)) {
+        ++ms.known;
+        ++stats.known_hits[known];
+        if (printed_known < 5) {
+          ++printed_known;
+          std::cout << "known failure (issue " << known->issue << "), seed " << seed << ": " << what.str() << "\n";
+        }
+      } else {
+        ++ms.unknown;
+        ADD_FAILURE() << what.str() << "\n" << replayText(c, a.method, eps2);
+      }
+    }
+  }
+  ++stats.cases;
+}
+
+class RandomRegression : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
+  const int block = GetParam();
+  const long total = envInt("TEBENCH_RANDOM_CASES", TEBENCH_RANDOM_DEFAULT_CASES);
+  const long first = envInt("TEBENCH_RANDOM_FIRST_SEED", 0);
+  const long only = envInt("TEBENCH_RANDOM_SEED", -1);
+  std::vector<std::uint64_t> seeds;
+  if (std::getenv("TEBENCH_RANDOM_SEED")) {
+    if (block == 0) seeds.push_back(static_cast<std::uint64_t>(only));
+  } else {
+    const long per = (total + kBlocks - 1) / kBlocks;
+    for (long i = block * per; i < std::min(total, (block + 1) * per); ++i)
+      seeds.push_back(static_cast<std::uint64_t>(first + i));
+  }
+  Stats local;
+  int printed_known = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto seed : seeds) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    runCase(seed, local, printed_known);
+  }
+  local.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  local.print(std::cout, "block " + std::to_string(block));
+  // Merge into the whole-run statistics, printed when the program ends.
+  Stats& g = globalStats();
+  std::lock_guard<std::mutex> lock(g.mu);
+  g.cases += local.cases;
+  g.wall_s += local.wall_s;
+  for (auto& [name, m] : local.methods) {
+    MethodStats& t = g.methods[name];
+    t.answers += m.answers;
+    t.feasible += m.feasible;
+    t.honest += m.honest;
+    t.claimed_infeasible += m.claimed_infeasible;
+    t.inaccurate += m.inaccurate;
+    t.other_failures += m.other_failures;
+    t.known += m.known;
+    t.unknown += m.unknown;
+    for (const auto& [st, n] : m.statuses) t.statuses[st] += n;
+    t.rel_error.insert(t.rel_error.end(), m.rel_error.begin(), m.rel_error.end());
+    t.solve_time.insert(t.solve_time.end(), m.solve_time.begin(), m.solve_time.end());
+  }
+  for (const auto& [k, n] : local.known_hits) g.known_hits[k] += n;
+}
+
+INSTANTIATE_TEST_SUITE_P(SeedBlocks, RandomRegression, ::testing::Range(0, kBlocks));
+
+// The generator itself: deterministic, and every case loads and is what it says.
+TEST(RandomProblems, SameSeedSameCaseAndEveryCaseLoads) {
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const RandomCase a = testing::randomCase(seed), b = testing::randomCase(seed);
+    EXPECT_EQ(a.json, b.json) << seed;
+    const PathProblem p = a.problem();
+    EXPECT_EQ(p.dof(), a.kind == CaseKind::kPlanar3RSpline || a.kind == CaseKind::kSpatial3RSpline ? 3 : 2);
+    EXPECT_EQ(p.limits().velocity_max.size() != 0, a.velocity_limits) << a.description;
+    EXPECT_NO_THROW(p.checkHoldable());
+    EXPECT_NO_THROW(p.checkRestToRest());
+    ASSERT_EQ(a.eps2.size(), 2u);
+    EXPECT_EQ(a.eps2[0], 0.0);
+    EXPECT_GT(a.eps2[1], 0.0);
+  }
+  EXPECT_NE(testing::randomCase(1).json, testing::randomCase(6).json);
+}
+
+// Reversing splines do reverse: some q_i' changes sign inside the path.
+TEST(RandomProblems, ReversingSplinesHaveAJointAtRestInside) {
+  int checked = 0;
+  for (std::uint64_t seed = 2; seed < 200; seed += 5) {
+    const RandomCase c = testing::randomCase(seed);
+    ASSERT_EQ(c.kind, CaseKind::kReversingSpline);
+    const PathProblem p = c.problem();
+    const Eigen::VectorXd d0 = p.evaluate(0.0).dq;
+    bool reverses = false;
+    for (int k = 1; k <= 400 && !reverses; ++k) {
+      const Eigen::VectorXd d = p.evaluate(p.length() * k / 400).dq;
+      for (int i = 0; i < p.dof(); ++i) reverses |= d[i] * d0[i] < 0.0;
+    }
+    EXPECT_TRUE(reverses) << c.description;
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+}
+
+class PrintTotals : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (globalStats().cases > 0) globalStats().print(std::cout, "all blocks run in this process");
+  }
+};
+const auto* const kPrintTotals = ::testing::AddGlobalTestEnvironment(new PrintTotals);
+
+}  // namespace
+}  // namespace tebench
