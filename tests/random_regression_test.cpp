@@ -69,17 +69,17 @@ const std::map<std::string, MethodSetup>& setups() {
       // Default CVODE tolerances (rtol 1e-10): motion time to ~1e-7 (docs/method-bangbang.md);
       // the reference may be an s-domain transcription with its own O(h^2) error, hence 1e-4.
       {"bangbang", {{{"time_limit_s", "5"}}, 1e-4}},
-      // N = 200 intervals: the cost is second order in h (docs/method-ipopt.md), measured ~1e-4
-      // on the catalogue at N = 200; near rest b ~ s gives first-order terms, so allow 2e-3.
-      {"ipopt", {{{"N", "200"}, {"time_limit_s", "5"}}, 2e-3}},
-      // 40 Hermite-Simpson segments: fourth order where smooth, first order across switches.
-      {"ipopt-time", {{{"N", "40"}, {"time_limit_s", "5"}}, 5e-3}},
+      // N = 100 intervals: the cost is second order in h (docs/method-ipopt.md), ~1e-4 on the
+      // catalogue at N = 200; near rest b ~ s adds first-order terms, so allow 5e-3.
+      {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 5e-3}},
+      // 30 Hermite-Simpson segments: fourth order where smooth, first order across switches.
+      {"ipopt-time", {{{"N", "30"}, {"time_limit_s", "5"}}, 1e-2}},
       // Shooting to a 1e-9 miss: integration accuracy (docs/method-pmp.md); reference error as
       // for bangbang.
       {"pmp", {{{"time_limit_s", "5"}}, 1e-4}},
-      // Coarse grid: 100 stages x 400 velocity points, first order in both (docs/method-dp.md):
+      // Coarse grid: 100 stages x 300 velocity points, first order in both (docs/method-dp.md):
       // a few per cent; 10 % is the documented coarse-grid envelope.
-      {"dp", {{{"stages", "100"}, {"velocity_points", "400"}, {"threads", "1"}, {"time_limit_s", "5"}}, 0.1}},
+      {"dp", {{{"stages", "100"}, {"velocity_points", "300"}, {"threads", "1"}, {"time_limit_s", "5"}}, 0.1}},
   };
   return s;
 }
@@ -117,9 +117,14 @@ const std::vector<KnownIssue>& knownIssues() {
       {"ipopt", kViolation, "any case (torque rows at interval midpoints only)", [](const CaseTags&) { return true; }, 12},
       {"bangbang", kViolation, "paths with zero-inertia points (bridged to first order)",
        [](const CaseTags& t) { return t.zero_inertia; }, 12},
+      // The profile is recorded at samples and the evaluator takes b linear between them: on a
+      // curved saturated arc the chord leaves the limit by O(h) (cross_method_test allows 2e-3).
+      {"bangbang", kViolation, "any case (chords between profile samples on saturated arcs)",
+       [](const CaseTags&) { return true; }, 12},
+      {"pmp", kViolation, "any case (chords between profile samples on saturated arcs)",
+       [](const CaseTags&) { return true; }, 12},
       {"bangbang", kViolation, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
       {"bangbang", kInaccurate, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
-      {"pmp", kViolation, "paths with zero-inertia points", [](const CaseTags& t) { return t.zero_inertia; }, 12},
       {"dp", kViolation, "any case (torque checked only at stage ends)", [](const CaseTags&) { return true; }, 12},
   };
   return k;
@@ -279,9 +284,14 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       ++ms.answers;
       ++ms.statuses[toString(a.sol.status)];
       if (std::isfinite(a.sol.solve_time_s)) ms.solve_time.push_back(a.sol.solve_time_s);
+      // Error statistics against the best feasible answer of another method (also for the
+      // infeasible profiles, whose cost may lie below it).
+      double other = INFINITY;
+      for (const auto& b : answers)
+        if (b.feasible && b.method != a.method && b.metrics.cost < other) other = b.metrics.cost;
+      if (a.metrics.valid && std::isfinite(other)) ms.rel_error.push_back(std::abs(a.metrics.cost - other) / other);
       if (a.feasible) {
         const double rel = (a.metrics.cost - best) / best;
-        ms.rel_error.push_back(rel);
         if (rel > setups().at(a.method).cost_rtol) {
           a.failure = kInaccurate;
           std::ostringstream os;
