@@ -125,6 +125,10 @@ const std::vector<KnownIssue>& knownIssues() {
        [](const CaseTags&) { return true; }, 12},
       {"bangbang", kViolation, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
       {"bangbang", kInaccurate, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
+      // Issue 12 item 2 (end-of-path check): an `acceptable` shooting whose profile stops a miss
+      // of ~1e-9 s_f short of s_f.
+      {"pmp", kUnmeasurable, "any case (profile stops short of s_f by the shooting miss)",
+       [](const CaseTags&) { return true; }, 12},
       {"dp", kViolation, "any case (torque checked only at stage ends)", [](const CaseTags&) { return true; }, 12},
   };
   return k;
@@ -154,13 +158,16 @@ struct Stats {
   std::mutex mu;
   long cases = 0;
   double wall_s = 0.0;
+  std::map<std::string, long> case_tags;  // how many cases of each kind and property
   std::map<std::string, MethodStats> methods;
   std::map<const KnownIssue*, long> known_hits;
 
   void print(std::ostream& os, const std::string& title) {
     std::lock_guard<std::mutex> lock(mu);
     os << "\n=== random regression: " << title << ": " << cases << " cases, " << std::fixed << std::setprecision(1)
-       << wall_s << " s ===\n";
+       << wall_s << " s ===\ncases:";
+    for (const auto& [tag, count] : case_tags) os << " " << tag << "=" << count;
+    os << "\n";
     os << std::left << std::setw(11) << "method" << std::right << std::setw(8) << "answers" << std::setw(10) << "feasible"
        << std::setw(9) << "honest" << std::setw(12) << "infeas.claim" << std::setw(11) << "inaccurate"
        << std::setw(8) << "other" << std::setw(8) << "known" << std::setw(9) << "unknown" << std::setw(13)
@@ -328,6 +335,10 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
     }
   }
   ++stats.cases;
+  ++stats.case_tags[testing::toString(c.kind)];
+  if (c.gravity) ++stats.case_tags["gravity"];
+  if (c.velocity_limits) ++stats.case_tags["velocity_limits"];
+  if (zero_inertia) ++stats.case_tags["zero_inertia"];
 }
 
 class RandomRegression : public ::testing::TestWithParam<int> {};
@@ -358,6 +369,7 @@ TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
   Stats& g = globalStats();
   std::lock_guard<std::mutex> lock(g.mu);
   g.cases += local.cases;
+  for (const auto& [tag, n] : local.case_tags) g.case_tags[tag] += n;
   g.wall_s += local.wall_s;
   for (auto& [name, m] : local.methods) {
     MethodStats& t = g.methods[name];
