@@ -290,7 +290,8 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       MethodStats& ms = stats.methods[a.method];
       ++ms.answers;
       ++ms.statuses[toString(a.sol.status)];
-      if (std::isfinite(a.sol.solve_time_s)) ms.solve_time.push_back(a.sol.solve_time_s);
+      // Time of the answers that carry a profile (a not_applicable answer takes microseconds).
+      if (hasProfile(a.sol.status) && std::isfinite(a.sol.solve_time_s)) ms.solve_time.push_back(a.sol.solve_time_s);
       // Error statistics against the best feasible answer of another method (also for the
       // infeasible profiles, whose cost may lie below it).
       double other = INFINITY;
