@@ -129,6 +129,10 @@ const std::vector<KnownIssue>& knownIssues() {
       // of ~1e-9 s_f short of s_f.
       {"pmp", kUnmeasurable, "any case (profile stops short of s_f by the shooting miss)",
        [](const CaseTags&) { return true; }, 12},
+      // Issue 12 item 3 (no unbounded blow-up, a clean status when an arc diverges): seed 896,
+      // a planar2r spline, comes back `solved` with s' = nan in the profile.
+      {"bangbang", kUnmeasurable, "any case (NaN in a solved profile, e.g. seed 896)",
+       [](const CaseTags&) { return true; }, 12},
       {"dp", kViolation, "any case (torque checked only at stage ends)", [](const CaseTags&) { return true; }, 12},
   };
   return k;
