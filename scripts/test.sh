@@ -9,15 +9,23 @@ JOBS=$(nproc 2>/dev/null || echo 2)
 
 bash scripts/install-deps.sh
 
+# ccache, when installed, makes rebuilds cheap; paths are rewritten relative to this checkout so
+# that another clone of the same tree hits the same cache entries.
+LAUNCHER=()
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+  LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+
 echo "== Release build and tests"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${LAUNCHER[@]}" >/dev/null
 cmake --build build -j"$JOBS"
 ctest --test-dir build --output-on-failure -j"$JOBS"
 
 if [ "${TEBENCH_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEBENCH_SANITIZE=ON \
-        -DTEBENCH_BUILD_BENCHMARKS=OFF >/dev/null
+        -DTEBENCH_BUILD_BENCHMARKS=OFF "${LAUNCHER[@]}" >/dev/null
   cmake --build build-asan -j"$JOBS"
   # Ipopt's Fortran/MUMPS internals are not built with ASan; leak checking would report their
   # allocations, so only memory errors and undefined behaviour in our code fail the run.
