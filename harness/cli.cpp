@@ -34,6 +34,11 @@ int tebenchMain(int argc, char** argv) {
   solve->add_option("--eps2", req.eps2, "eps^2 values, comma-separated (default: the problem's list)")->delimiter(',');
   solve->add_option("--option,-o", opts, "method option NAME=VALUE (repeatable)");
   solve->add_option("--eval-intervals", req.eval_intervals, "evaluator grid size")->check(CLI::Range(2, 10000000));
+  solve
+      ->add_option("--feasibility-tolerance", req.feasibility_tolerance,
+                   "largest torque / joint velocity violation, relative to |limit|, of a feasible case")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   solve->add_flag("--json", req.json, "one JSON object per line per (method, eps^2)");
   solve
       ->add_option("--profile-points", req.profile_points,
@@ -62,7 +67,8 @@ int tebenchMain(int argc, char** argv) {
   compare->add_option("RUN_B", run_b, "new run folder (or results.json)")->required();
   // One tolerance option per compared column of the result table (harness/metrics_table.cpp).
   for (const tebench::ResultColumn& c : tebench::resultColumns()) {
-    if (c.compare.kind == tebench::CompareRule::Kind::kNone) continue;
+    if (c.compare.kind == tebench::CompareRule::Kind::kNone || c.compare.kind == tebench::CompareRule::Kind::kFlag)
+      continue;
     cmp.tolerance[c.name] = c.compare.tolerance;
     compare
         ->add_option(c.compare.option, cmp.tolerance[c.name],

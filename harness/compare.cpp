@@ -77,6 +77,21 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
       for (const ResultColumn& c : resultColumns()) {
         const CompareRule& rule = c.compare;
         if (rule.kind == CompareRule::Kind::kNone) continue;
+        if (rule.kind == CompareRule::Kind::kFlag) {
+          if (!ra.contains(c.name) || !rb.contains(c.name) || !ra[c.name].is_boolean() || !rb[c.name].is_boolean() ||
+              ra[c.name] == rb[c.name])
+            continue;
+          const bool fa = ra[c.name].get<bool>(), fb = rb[c.name].get<bool>();
+          const bool worse = c.better == Better::kHigher ? !fb : c.better == Better::kLower ? fb : true;
+          if (!worse && !rule.report_better) continue;
+          std::ostringstream d;
+          d << std::boolalpha << fa << " -> " << fb << " (max_torque_violation " << std::setprecision(3)
+            << num(ra, "max_torque_violation") << " -> " << num(rb, "max_torque_violation")
+            << ", max_velocity_violation " << num(ra, "max_velocity_violation") << " -> "
+            << num(rb, "max_velocity_violation") << ")";
+          report(c.name, ra, d.str(), o.strict || (rule.worse_fails && worse));
+          continue;
+        }
         const double va = num(ra, c.name), vb = num(rb, c.name);
         if (std::isnan(va) || std::isnan(vb)) continue;
         const auto over = o.tolerance.find(c.name);

@@ -20,6 +20,8 @@ constexpr CompareRule kCostRule{K::kRelative, 1e-4, true, true, "--cost-rtol"};
 constexpr CompareRule kTimeRule{K::kRelative, 1e-4, false, true, "--time-rtol"};
 constexpr CompareRule kEnergyRule{K::kRelative, 1e-3, false, true, "--energy-rtol"};
 constexpr CompareRule kViolationRule{K::kAbsolute, 1e-4, true, false, "--violation-atol"};
+// A case feasible in RUN_A and infeasible in RUN_B is a regression, whatever the size of the change.
+constexpr CompareRule kFeasibleRule{K::kFlag, 0.0, true, true, ""};
 
 double iterationsOf(const Metrics&, const Solution& s) { return s.iterations; }
 
@@ -37,10 +39,11 @@ const std::vector<ResultColumn> kColumns = {
      false, [](const Metrics& m, const Solution&) { return m.motion_time; }},
     {"cost", "s", "cost J = T + ε² · energy, measured", O::kEvaluator, Better::kLower, kCostRule, true, false,
      [](const Metrics& m, const Solution&) { return m.cost; }},
-    {"gap", "", "cost / best_cost − 1 (null without a cost or a best cost)", O::kHarness, Better::kLower},
-    {"best_cost", "s",
-     "lowest cost among solved/acceptable cases of the same (problem, ε²) whose max_torque_violation is at most "
-     "1% (kBestCostMaxViolation)",
+    {"gap", "",
+     "cost / best_cost − 1 (null without a cost or a best cost); negative only for an infeasible case (below the "
+     "best feasible cost)",
+     O::kHarness, Better::kLower},
+    {"best_cost", "s", "lowest cost among the solved/acceptable, feasible cases of the same (problem, ε²)",
      O::kHarness},
     {"energy", "(N·m)²·s", "∫ τᵀτ dt, measured", O::kEvaluator, Better::kLower, kEnergyRule, true, false,
      [](const Metrics& m, const Solution&) { return m.energy; }},
@@ -63,6 +66,11 @@ const std::vector<ResultColumn> kColumns = {
     {"max_velocity_violation", "", "the same for joint velocity limits (0 when feasible or without limits)",
      O::kEvaluator, Better::kLower, {}, true, false,
      [](const Metrics& m, const Solution&) { return m.max_velocity_violation; }},
+    {"feasible", "",
+     "true when max_torque_violation and max_velocity_violation are both at most the sweep's "
+     "feasibility_tolerance (relative to the limit's magnitude; default 1e-6); null without a profile. Only feasible cases "
+     "count for best_cost, gap rankings and the performance profile",
+     O::kHarness, Better::kHigher, kFeasibleRule, true},
     {"eval_error_estimate", "", "the evaluator's own error: larger relative change of motion time and cost when its sub-sampling is doubled",
      O::kEvaluator, Better::kLower, {}, true, false,
      [](const Metrics& m, const Solution&) { return m.eval_error_estimate; }},
@@ -124,6 +132,7 @@ std::string toString(Better b) {
 
 std::string describe(const CompareRule& r) {
   if (r.kind == CompareRule::Kind::kNone) return "–";
+  if (r.kind == CompareRule::Kind::kFlag) return r.worse_fails ? "flag, worse fails" : "flag, reported";
   std::ostringstream os;
   os << (r.kind == CompareRule::Kind::kRelative ? "relative " : "absolute ") << r.tolerance << " (`" << r.option
      << "`), " << (r.worse_fails ? "worse fails" : "reported");

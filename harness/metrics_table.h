@@ -20,14 +20,15 @@ enum class ColumnOrigin {
   kCase,       // identifies the case or its inputs (problem, method, eps2, options, key, ...)
   kEvaluator,  // measured by the shared evaluator on the method's profile (harness/evaluator.h)
   kMethod,     // reported by the method itself (its claims, iterations, solve time, details)
-  kHarness,    // computed by the harness over all records of a run (gap, best_cost)
+  kHarness,    // computed by the harness (feasible; over all records of a run: gap, best_cost)
 };
 
 enum class Better { kLower, kHigher, kNeither };
 
 // How `tebench compare` treats a column of two cases solved in both runs.
 struct CompareRule {
-  enum class Kind { kNone, kRelative, kAbsolute };
+  // kFlag: a true/false column (no tolerance); a change away from the better value is worse.
+  enum class Kind { kNone, kRelative, kAbsolute, kFlag };
   Kind kind = Kind::kNone;
   double tolerance = 0.0;  // |b - a| <= tolerance (absolute) or tolerance * |a| (relative)
   // A change in the worse direction beyond the tolerance is a regression (exit 1). Otherwise, and

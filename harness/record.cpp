@@ -90,8 +90,19 @@ nlohmann::json profileRecord(const PathProblem& problem, const Solution& sol, in
   return p;
 }
 
+nlohmann::json feasibleFlag(const nlohmann::json& r, double tol) {
+  const auto value = [&](const char* k) {
+    return r.contains(k) && r[k].is_number() ? r[k].get<double>() : std::nan("");
+  };
+  const double tv = value("max_torque_violation"), vv = value("max_velocity_violation");
+  if (std::isnan(tv)) return nullptr;
+  return tv <= tol && !(vv > tol);
+}
+
+void setFeasible(nlohmann::json& r, double tol) { r["feasible"] = feasibleFlag(r, tol); }
+
 nlohmann::json caseRecord(const std::string& problem, const std::string& method, double eps2, const Solution& sol,
-                          const Metrics& m) {
+                          const Metrics& m, double feasibility_tolerance) {
   nlohmann::json j;
   j["problem"] = problem;
   j["method"] = method;
@@ -110,6 +121,7 @@ nlohmann::json caseRecord(const std::string& problem, const std::string& method,
     const double v = c.value(m, sol);
     j[c.name] = c.integer ? nlohmann::json(static_cast<long long>(v)) : numberOrNull(v);
   }
+  setFeasible(j, feasibility_tolerance);
   nlohmann::json d = nlohmann::json::object();
   for (const auto& [k, v] : sol.details.numbers) d[k] = numberOrNull(v);
   for (const auto& [k, v] : sol.details.text) d[k] = v;

@@ -7,7 +7,9 @@
 #include <map>
 #include <sstream>
 
+#include "harness/registry.h"
 #include "harness/results.h"
+#include "harness/sweep.h"
 
 namespace tebench {
 
@@ -106,6 +108,7 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
   for (double e : run.eps2.at(p)) {
     if (!run.solved(p, m, e)) continue;
     const json prof = run.profile(*run.find(p, m, e));
+    if (!prof.is_object()) continue;  // no profile stored (profile_points 0)
     const auto s = numbers(prof["s"]), v = numbers(prof["sdot"]);
     if (s.empty()) continue;
     std::ostringstream d;
@@ -153,15 +156,28 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   const auto& eps = run.eps2.at(p);
   const double e1 = nearestPositiveEps2(eps, kTorqueFigureEps2);
   if (std::isnan(e1)) return;
-  // Time-optimal panel: the best-ranked method that solved eps2 = 0. Time-energy panel: a method
-  // that reports a multiplier series, preferably against time (the paper's Fig. 3 is PMP's), else
-  // the best-ranked one.
+  // Time-optimal panel: the best feasible answer at eps2 = 0, from a method declared a time-optimal
+  // integrator (MethodInfo::kind) when one solved it feasibly (a transcription's torques ripple at
+  // the limits), else the cheapest feasible one. Time-energy panel: a method that reports a
+  // multiplier series, preferably against time (the paper's Fig. 3 is PMP's), else the best-ranked
+  // one; feasible cases only.
   std::string m0, m;
+  double m0_score = INFINITY;
+  for (const auto& c : run.methods) {
+    if (!run.feasiblySolved(p, c, 0.0)) continue;
+    const std::string& name = run.method_name.count(c) ? run.method_name.at(c) : c;
+    const bool integrator = knownMethod(name) && findMethod(name).kind == MethodKind::kTimeOptimalIntegrator;
+    // Integrators first (score below 0), then by cost.
+    const double score = num(*run.find(p, c, 0.0), "cost") - (integrator ? 1e300 : 0.0);
+    if (score < m0_score) {
+      m0 = c;
+      m0_score = score;
+    }
+  }
   int m_score = -1;
   bool m_has_mu = false;
   for (const auto& c : ranked) {
-    if (m0.empty() && run.solved(p, c, 0.0)) m0 = c;
-    if (!run.solved(p, c, e1)) continue;
+    if (!run.feasiblySolved(p, c, e1)) continue;
     const json prof = run.profile(*run.find(p, c, e1));
     int score = 0;
     for (const json* mu : pathBoundMultipliers(prof)) score = std::max(score, mu->value("axis", "") == "t" ? 2 : 1);
@@ -172,6 +188,7 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
     }
   }
   if (m.empty() || m0.empty()) return;
+  if (!run.profile(*run.find(p, m0, 0.0)).is_object() || !run.profile(*run.find(p, m, e1)).is_object()) return;
   const json mvc = run.mvc(p);
   const auto tmin = numbers(mvc["tau_min"]), tmax = numbers(mvc["tau_max"]);
   const std::string base = "torques_" + fileSafe(p);
@@ -234,14 +251,17 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   g << "unset multiplot\n";
   const std::string err = gp.render(base, g.str(), 900, 300 * rows);
   if (!err.empty()) notes.push_back(err);
-  figs.push_back({base + ".png", "Joint torques of " + p + " over time: time-optimal (bang-bang, " + m0 +
-                                     ") and ε² = " + eps2Label(e1) + " (" + m + "); dashed: limits" +
+  const std::string& name0 = run.method_name.count(m0) ? run.method_name.at(m0) : m0;
+  const std::string kind0 = knownMethod(name0) ? std::string(", ") + toString(findMethod(name0).kind) : "";
+  figs.push_back({base + ".png", "Joint torques of " + p + " over time: time-optimal (best feasible answer, " + m0 +
+                                     kind0 + ") and ε² = " + eps2Label(e1) + " (" + m + "); dashed: limits" +
                                      (m_has_mu ? "; bottom: the bound multiplier μ" : "") + ". Paper Fig. 3."});
 }
 
 // Per-method series over the categorical eps2 axis.
+// Only feasible cases are drawn when feasible_only (the gap: an infeasible case's is no ranking).
 std::string methodLines(const Run& run, const std::string& p, const std::string& base, const char* key, Gnuplot& gp,
-                        double floor = 0.0) {
+                        double floor = 0.0, bool feasible_only = false) {
   std::string parts;
   const auto& eps = run.eps2.at(p);
   int lc = 0;
@@ -250,7 +270,8 @@ std::string methodLines(const Run& run, const std::string& p, const std::string&
     std::ostringstream d;
     int n = 0;
     for (size_t k = 0; k < eps.size(); ++k) {
-      double v = run.solved(p, m, eps[k]) ? num(*run.find(p, m, eps[k]), key) : NAN;
+      const bool drawn = feasible_only ? run.feasiblySolved(p, m, eps[k]) : run.solved(p, m, eps[k]);
+      double v = drawn ? num(*run.find(p, m, eps[k]), key) : NAN;
       if (floor > 0 && std::isfinite(v)) v = std::max(v, floor);
       if (std::isfinite(v)) ++n;
       d << k << " " << v << "\n";
@@ -303,20 +324,41 @@ void figSolver(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Fi
                std::vector<std::string>& notes) {
   const std::string base = "solver_" + fileSafe(p);
   const std::string times = methodLines(run, p, base, "solve_time_s", gp, 1e-6);
-  const std::string gaps = methodLines(run, p, base, "gap", gp, kGapFloor);
+  std::string gaps = methodLines(run, p, base, "gap", gp, kGapFloor, true);
   if (times.empty()) return;
+  // Solved-but-infeasible cases: their |gap| (negative when cheaper than the best feasible cost),
+  // drawn as red crosses apart from the methods' lines, never as a method's point.
+  std::ostringstream bad;
+  int nbad = 0;
+  const auto& eps = run.eps2.at(p);
+  for (size_t k = 0; k < eps.size(); ++k) {
+    for (const auto& m : run.methods) {
+      if (!run.solved(p, m, eps[k]) || run.feasiblySolved(p, m, eps[k])) continue;
+      const double gap = num(*run.find(p, m, eps[k]), "gap");
+      if (!std::isfinite(gap)) continue;
+      bad << k << " " << std::max(std::abs(gap), kGapFloor) << "\n";
+      ++nbad;
+    }
+  }
+  if (nbad > 0)
+    gaps += (gaps.empty() ? "" : ", ") + std::string("'") + gp.data(base + "_gap_infeasible.dat", bad.str()) +
+            "' w p pt 2 ps 2 lw 2 lc rgb 'red' t 'infeasible: |gap|, not ranked'";
+  if (gaps.empty()) gaps = "NaN notitle";
   std::ostringstream g;
   g << "set multiplot layout 1,2 title " << quote(p + ": solvers") << "\n"
     << eps2Tics(run.eps2.at(p)) << "set logscale y\nset format y '10^{%L}'\nset key top left\n"
     << "set ylabel 'solve time [s]'\nset title 'solve time vs ε² (solved cases)'\nplot " << times << "\n"
-    << "set ylabel 'cost / best cost - 1'\nset title 'cost gap vs ε² (gaps below " << fmt(kGapFloor)
-    << " drawn at it)'\n"
+    << "set ylabel 'cost / best feasible cost - 1'\nset title 'cost gap vs ε², feasible cases (gaps below "
+    << fmt(kGapFloor) << " drawn at it)'\n"
     << "plot " << gaps << "\nunset multiplot\n";
   const std::string err = gp.render(base, g.str(), 1200, 500);
   if (!err.empty()) notes.push_back(err);
   figs.push_back(
       {base + ".png",
-       "Solve time per case and the gap of each method's cost to the best cost any method found, " + p + "."});
+       "Solve time per case and the gap of each method's cost to the best feasible cost any method found, " + p +
+           "; solved-but-infeasible cases (violation above " + exactNumber(run.feasibility_tolerance) +
+           " relative to |limit|) are drawn as red crosses at |gap| (a negative gap is only possible for them), "
+           "never as a method's result."});
 }
 
 // (5) Dolan-More performance profile of solve time.
@@ -328,10 +370,10 @@ void figPerfProfile(const Run& run, Gnuplot& gp, std::vector<Figure>& figs, std:
       double best = INFINITY;
       std::map<std::string, double> t;
       for (const auto& m : run.methods) {
-        if (!run.solved(p, m, e)) continue;
+        if (!run.feasiblySolved(p, m, e)) continue;
         const json& r = *run.find(p, m, e);
         const double g = num(r, "gap"), st = num(r, "solve_time_s");
-        if (!(g <= kProfileGapTol) || !(st >= 0)) continue;
+        if (!(g <= kPerfProfileAccuracy) || !(st >= 0)) continue;
         t[m] = std::max(st, 1e-6);
         best = std::min(best, t[m]);
       }
@@ -363,7 +405,8 @@ void figPerfProfile(const Run& run, Gnuplot& gp, std::vector<Figure>& figs, std:
              "' w steps lw 2 lc " + std::to_string(lc) + " t " + quote(m);
   }
   std::ostringstream g;
-  g << "set title 'performance profile of solve time (Dolan–Moré), " << cases << " cases'\n"
+  g << "set title 'performance profile of solve time (Dolan–Moré), " << cases << " cases, accuracy "
+    << fmt(kPerfProfileAccuracy) << "'\n"
     << "set logscale x 2\nset xrange [1:" << rmax * 2 << "]\nset yrange [0:1.05]\n"
     << "set xlabel 'τ: solve time / fastest solve time of the case'\nset ylabel 'fraction of cases solved within τ'\n"
     << "set key bottom right\nplot " << parts << "\n";
@@ -371,10 +414,13 @@ void figPerfProfile(const Run& run, Gnuplot& gp, std::vector<Figure>& figs, std:
   if (!err.empty()) notes.push_back(err);
   figs.push_back(
       {"perf_profile.png", "Dolan–Moré performance profile of solve time over all " + std::to_string(cases) +
-                               " (problem, ε²) cases: a method is credited with a case when it solved it within " +
-                               fmt(100 * kProfileGapTol) +
-                               "% of the best cost; failures and not-applicable cases never count, so a curve's height "
-                               "at the right is the share of cases the method solved."});
+                               " (problem, ε²) cases, at the accuracy " + fmt(kPerfProfileAccuracy) +
+                               ": a method is credited with a case when it solved it feasibly (violation at most " +
+                               exactNumber(run.feasibility_tolerance) +
+                               " relative to |limit|) with a gap to the best feasible cost of at most " +
+                               fmt(kPerfProfileAccuracy) +
+                               "; infeasible, failed and not-applicable cases never count, so a curve's height at the "
+                               "right is the share of cases the method solved to that accuracy."});
 }
 
 }  // namespace

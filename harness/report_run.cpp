@@ -25,6 +25,11 @@ bool Run::solved(const std::string& p, const std::string& m, double e) const {
   return r && isSuccess(r->value("status", "")) && (*r)["cost"].is_number();
 }
 
+bool Run::feasiblySolved(const std::string& p, const std::string& m, double e) const {
+  const json* r = find(p, m, e);
+  return r && isFeasibleSuccess(*r);
+}
+
 json Run::profile(const json& r) const {
   if (!r.contains("profile_file") || !r["profile_file"].is_string()) return json();
   return readJson(dir / r["profile_file"].get<std::string>());
@@ -36,8 +41,13 @@ Run loadRun(const std::string& dir) {
   Run run;
   run.dir = dir;
   run.recs = readResults(dir);
-  computeGaps(run.recs);  // as `tebench run` does (the same records give the same gaps)
   run.prov = readJson(run.dir / "provenance.json");
+  run.feasibility_tolerance = run.prov.is_object() && run.prov.contains("feasibility_tolerance") &&
+                                      run.prov["feasibility_tolerance"].is_number()
+                                  ? run.prov["feasibility_tolerance"].get<double>()
+                                  : kDefaultFeasibilityTolerance;
+  markFeasible(run.recs, run.feasibility_tolerance);
+  computeGaps(run.recs);  // as `tebench run` does (the same records give the same gaps)
   for (const auto& r : run.recs) {
     const std::string p = r["problem"], m = r["method"];
     if (std::find(run.problems.begin(), run.problems.end(), p) == run.problems.end()) run.problems.push_back(p);
@@ -58,7 +68,7 @@ std::vector<std::string> rankMethods(const Run& run, const std::string& p) {
     int good = 0;
     double gaps = 0.0;
     for (double e : run.eps2.at(p)) {
-      if (!run.solved(p, m, e)) continue;
+      if (!run.feasiblySolved(p, m, e)) continue;
       const double g = num(*run.find(p, m, e), "gap");
       if (std::isfinite(g) && g <= kProfileGapTol) {
         ++good;

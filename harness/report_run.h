@@ -12,15 +12,22 @@
 
 namespace tebench {
 
-// Dolan-More profiles and the figures' reference method: a case counts as solved by a method when
-// its status is solved/acceptable and its cost is within this relative gap of the best cost for
-// that (problem, eps2); a method that "converges" to a clearly worse answer is not credited.
+// The figures' reference method (rankMethods): a case counts as solved by a method when it is
+// solved/acceptable, feasible, and its cost is within this relative gap of the best feasible cost
+// for that (problem, eps2); a method that "converges" to a clearly worse answer is not credited.
 inline constexpr double kProfileGapTol = 1e-2;
+// The Dolan-More performance profile's accuracy: a method is credited with a case when it solved
+// it feasibly with a gap of at most this (stated in the figure's caption). 1e-3 separates a
+// converged answer from a coarse grid's (dp's default grid is ~1e-2 off on the catalogue).
+inline constexpr double kPerfProfileAccuracy = 1e-3;
 
 struct Run {
   std::filesystem::path dir;
   std::vector<nlohmann::json> recs;
   nlohmann::json prov;
+  // The run's tolerance (provenance.json; the default for a run without one): loadRun resets every
+  // record's "feasible" with it.
+  double feasibility_tolerance = 0.0;
   std::vector<std::string> problems, methods;       // in the order of the records
   std::map<std::string, std::vector<double>> eps2;  // per problem, sorted
   std::map<std::string, std::string> method_name;   // label -> registry name
@@ -28,6 +35,8 @@ struct Run {
 
   const nlohmann::json* find(const std::string& p, const std::string& m, double e) const;
   bool solved(const std::string& p, const std::string& m, double e) const;
+  // Solved (as above) and feasible: the cases a ranking counts.
+  bool feasiblySolved(const std::string& p, const std::string& m, double e) const;
   nlohmann::json profile(const nlohmann::json& r) const;  // the case's profile file, or null
   nlohmann::json mvc(const std::string& p) const;         // the problem's MVC file, or null
 };

@@ -4,21 +4,38 @@
 #include <ostream>
 
 #include "harness/results.h"
+#include "harness/sweep.h"
 
 namespace tebench {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+
+// The larger of a record's torque and joint velocity violations (relative to |limit|).
+double violationOf(const json& r) {
+  const double tv = num(r, "max_torque_violation"), vv = num(r, "max_velocity_violation");
+  return std::isnan(vv) ? tv : std::isnan(tv) ? vv : std::max(tv, vv);
+}
+
+}  // namespace
+
 void writeMethodsSummary(std::ostream& md, const Run& run) {
   // Per-method summary.
-  md << "## Methods at a glance\n\n| method | cases | solved | not applicable | failed | median solve [s] | max gap "
-        "(solved) |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md << "## Methods at a glance\n\n"
+     << "*Violation*: the largest max_torque_violation or max_velocity_violation of the method's solved cases, "
+        "relative to |limit| (0.01 = 1 % over a limit); a case above the feasibility tolerance "
+     << exactNumber(run.feasibility_tolerance)
+     << " is *infeasible*: it counts in no gap, best cost or performance profile. *Max gap*: over the "
+        "feasible solved cases.\n\n"
+     << "| method | cases | solved | of which infeasible | not applicable | failed | median solve [s] | max gap "
+        "(feasible) | max violation [rel. to \\|limit\\|] |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : run.methods) {
-    int n = 0, ok = 0, na = 0, bad = 0;
+    int n = 0, ok = 0, infeasible = 0, na = 0, bad = 0;
     std::vector<double> st;
-    double maxgap = NAN;
+    double maxgap = NAN, maxviol = NAN;
     for (const auto& r : run.recs) {
       if (r["method"] != m) continue;
       ++n;
@@ -26,6 +43,12 @@ void writeMethodsSummary(std::ostream& md, const Run& run) {
       if (isSuccess(s)) {
         ++ok;
         st.push_back(num(r, "solve_time_s"));
+        const double v = violationOf(r);
+        if (std::isfinite(v)) maxviol = std::isnan(maxviol) ? v : std::max(maxviol, v);
+        if (!isFeasibleSuccess(r)) {
+          ++infeasible;
+          continue;
+        }
         const double g = num(r, "gap");
         if (std::isfinite(g)) maxgap = std::isnan(maxgap) ? g : std::max(maxgap, g);
       } else if (s == "not_applicable") {
@@ -34,8 +57,8 @@ void writeMethodsSummary(std::ostream& md, const Run& run) {
         ++bad;
       }
     }
-    md << "| " << m << " | " << n << " | " << ok << " | " << na << " | " << bad << " | " << fmt(median(st), 3) << " | "
-       << fmt(maxgap, 3) << " |\n";
+    md << "| " << m << " | " << n << " | " << ok << " | " << infeasible << " | " << na << " | " << bad << " | "
+       << fmt(median(st), 3) << " | " << fmt(maxgap, 3) << " | " << fmt(maxviol, 2) << " |\n";
   }
   md << "\nSettings (each method's documented options with the values it ran with):\n\n";
   for (const auto& m : run.methods) {
@@ -55,7 +78,11 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
   // Per problem: table and figures.
   for (const auto& p : run.problems) {
     md << "## " << p
-       << "\n\nEach cell: motion time T [s], gap to the best cost, solve time; or the status.\n\n| ε² | best cost |";
+       << "\n\nEach cell: motion time T [s], gap to the best feasible cost, solve time; or the status. An infeasible "
+          "case (violation above "
+       << exactNumber(run.feasibility_tolerance)
+       << " relative to |limit|) is marked **infeasible** with its violation; its gap is not a ranking.\n\n"
+          "| ε² | best feasible cost [s] |";
     for (const auto& m : run.methods) md << " " << m << " |";
     md << "\n|---|---|";
     for (size_t k = 0; k < run.methods.size(); ++k) md << "---|";
@@ -72,7 +99,8 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
         } else if (isSuccess(r->value("status", ""))) {
           md << " " << fmt(num(*r, "motion_time"), 5) << ", " << fmt(num(*r, "gap"), 2) << ", "
              << fmt(num(*r, "solve_time_s"), 2) << " s"
-             << (r->value("status", "") == "acceptable" ? " (acceptable)" : "") << " |";
+             << (r->value("status", "") == "acceptable" ? " (acceptable)" : "")
+             << (isFeasibleSuccess(*r) ? "" : ", **infeasible** (violation " + fmt(violationOf(*r), 2) + ")") << " |";
         } else {
           md << " " << r->value("status", "") << " |";
         }
@@ -90,6 +118,30 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
       md << "![" << f.file << "](figures/" << f.file << ")\n\n*" << f.caption << "*\n\n";
   }
 
+}
+
+void writeInfeasible(std::ostream& md, const Run& run) {
+  md << "## Solved but infeasible\n\n"
+     << "Cases a method reported solved or acceptable whose measured torque or joint velocity violation exceeds the "
+        "feasibility tolerance "
+     << exactNumber(run.feasibility_tolerance)
+     << " (relative to |limit|). Their status stays the method's own; they count in no ranking. *Below best*: how "
+        "much cheaper than the best feasible cost of the same (problem, ε²) the case is, 1 − cost / best (negative: "
+        "dearer).\n\n";
+  int n = 0;
+  for (const auto& r : run.recs) {
+    if (!isSuccess(r.value("status", "")) || isFeasibleSuccess(r)) continue;
+    if (n++ == 0)
+      md << "| problem | method | ε² | status | torque violation | velocity violation | cost [s] | best feasible "
+            "cost [s] | below best |\n|---|---|---|---|---|---|---|---|---|\n";
+    const double c = num(r, "cost"), b = num(r, "best_cost");
+    md << "| " << r.value("problem", "") << " | " << r.value("method", "") << " | "
+       << eps2Label(r["eps2"].get<double>()) << " | " << r.value("status", "") << " | "
+       << fmt(num(r, "max_torque_violation"), 2) << " | " << fmt(num(r, "max_velocity_violation"), 2) << " | "
+       << fmt(c, 8) << " | " << fmt(b, 8) << " | " << fmt(1.0 - c / b, 2) << " |\n";
+  }
+  if (n == 0) md << "None.\n";
+  md << "\n";
 }
 
 void writeFailures(std::ostream& md, const Run& run, const FigureSet& figs) {

@@ -12,6 +12,9 @@ namespace tebench {
 
 void writeMethodsSummary(std::ostream& md, const Run& run);
 void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs, const std::filesystem::path& figdir);
+// Every solved/acceptable case that is not feasible: problem, method, eps2, status, violations,
+// cost and how far below the best feasible cost it is.
+void writeInfeasible(std::ostream& md, const Run& run);
 void writeFailures(std::ostream& md, const Run& run, const FigureSet& figs);
 void writeProvenance(std::ostream& md, const Run& run);
 

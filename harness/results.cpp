@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "harness/metrics_table.h"
+#include "harness/record.h"
 #include "harness/sweep.h"
 #include "problems/input_error.h"
 
@@ -30,12 +31,19 @@ const std::vector<std::string>& csvColumns() {
 
 bool isSuccess(const std::string& status) { return status == "solved" || status == "acceptable"; }
 
+void markFeasible(std::vector<json>& records, double tol) {
+  for (auto& r : records) setFeasible(r, tol);
+}
+
+bool isFeasibleSuccess(const json& r) {
+  return isSuccess(r.value("status", "")) && r.contains("cost") && r["cost"].is_number() && r.contains("feasible") &&
+         r["feasible"].is_boolean() && r["feasible"].get<bool>();
+}
+
 void computeGaps(std::vector<json>& records) {
   std::map<std::pair<std::string, double>, double> best;
   for (const auto& r : records) {
-    if (!isSuccess(r.value("status", "")) || !r["cost"].is_number()) continue;
-    const json& v = r["max_torque_violation"];
-    if (!v.is_number() || v.get<double>() > kBestCostMaxViolation) continue;
+    if (!isFeasibleSuccess(r)) continue;
     const auto key = std::make_pair(r["problem"].get<std::string>(), r["eps2"].get<double>());
     const double c = r["cost"].get<double>();
     auto it = best.find(key);

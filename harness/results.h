@@ -7,19 +7,19 @@
 
 namespace tebench {
 
-// Cases whose max_torque_violation (relative to the limit) exceeds this do not count as the best
-// cost of their (problem, eps2). Transcriptions enforce the torque bounds at their nodes only, and
-// the evaluator, resampling between the nodes, measures relative violations of a few 1e-3 on the
-// reference run's default grids (ipopt 3e-3, pmp 1.6e-3 on two-link-line): those are the
-// discretisation's and must not hand the "best" to a coarser feasible grid. A profile that
-// violates a limit by more than 1% would otherwise look cheaper than every honest one.
-inline constexpr double kBestCostMaxViolation = 1e-2;
-
 // The CSV columns, in order: the columns of harness/metrics_table.h marked csv.
 const std::vector<std::string>& csvColumns();
 
-// Sets "gap" (cost / best - 1, null without a cost) and "best_cost" of every record from the
-// best feasible cost among solved/acceptable records of the same (problem, eps2).
+// Sets "feasible" of every record for the tolerance (setFeasible, harness/record.h).
+void markFeasible(std::vector<nlohmann::json>& records, double feasibility_tolerance);
+// The record is solved/acceptable, has a cost and is feasible (its "feasible" is true): the cases
+// every ranking counts.
+bool isFeasibleSuccess(const nlohmann::json& record);
+
+// Sets "best_cost" of every record to the lowest cost among the feasible solved/acceptable records
+// of the same (problem, eps2) (isFeasibleSuccess; reads "feasible", see markFeasible), and "gap"
+// (cost / best_cost - 1) of every solved/acceptable record with a cost, infeasible ones included:
+// their gap may be negative (a cost below the best feasible one), and no ranking counts them.
 void computeGaps(std::vector<nlohmann::json>& records);
 
 // Writes text to file through a temporary file in the same folder and a rename, so readers see

@@ -427,6 +427,7 @@ class Runner {
       auto it = records_.find(c.key);
       if (it != records_.end()) recs.push_back(it->second);
     }
+    markFeasible(recs, sw_.feasibility_tolerance);  // also for records reused from a run with another tolerance
     computeGaps(recs);
     writeResults(dir_, recs);
   }
@@ -489,6 +490,7 @@ class Runner {
     p["sweep"] = sw_.text;
     p["command_line"] = opt_.command_line;
     p["workers"] = jobs_;
+    p["feasibility_tolerance"] = sw_.feasibility_tolerance;
     p["complete"] = complete;
     p["elapsed_s"] = complete ? now() - start_ : 0.0;  // wall clock of this invocation's cases
     p["cases_planned"] = plan_.size();

@@ -60,13 +60,13 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
   if (!req.json) {
     out << std::left << std::setw(16) << "method" << std::setw(10) << "eps2" << std::setw(18) << "status"
         << std::setw(13) << "time [s]" << std::setw(13) << "cost" << std::setw(13) << "energy" << std::setw(12)
-        << "viol" << std::setw(11) << "solve [s]"
+        << "viol" << std::setw(10) << "feasible" << std::setw(11) << "solve [s]"
         << "\n";
   }
   for (size_t k = 0; k < eps2.size(); ++k) {
     const Solution& sol = sols[k];
     const Metrics m = hasProfile(sol.status) ? evaluate(problem, sol, eps2[k], eo) : Metrics{};
-    const nlohmann::json rec = caseRecord(problem.name(), info.name, eps2[k], sol, m);
+    const nlohmann::json rec = caseRecord(problem.name(), info.name, eps2[k], sol, m, req.feasibility_tolerance);
     const std::string status = rec["status"];
     if (status != "solved" && status != "acceptable" && status != "not_applicable") code = 3;
     if (req.json) {
@@ -76,7 +76,8 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
     } else {
       out << std::left << std::setw(16) << info.name << std::setw(10) << fmt(eps2[k], 3) << std::setw(18) << status
           << std::setw(13) << fmt(m.motion_time, 8) << std::setw(13) << fmt(m.cost, 8) << std::setw(13)
-          << fmt(m.energy, 7) << std::setw(12) << fmt(m.max_torque_violation, 2) << std::setw(11)
+          << fmt(m.energy, 7) << std::setw(12) << fmt(m.max_torque_violation, 2) << std::setw(10)
+          << (rec["feasible"].is_boolean() ? (rec["feasible"].get<bool>() ? "yes" : "NO") : "-") << std::setw(11)
           << fmt(sol.solve_time_s, 3) << "\n";
       if (status != "solved" && status != "acceptable" && !rec["message"].get<std::string>().empty())
         out << "    " << rec["message"].get<std::string>() << "\n";

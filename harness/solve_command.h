@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "harness/sweep.h"
 #include "methods/common/method.h"
 #include "methods/common/options.h"
 
@@ -17,6 +18,8 @@ struct SolveRequest {
   std::vector<std::string> eps2;  // as typed; each must parse to a finite number >= 0
   OptionMap options;              // method options
   int eval_intervals = 4000;
+  // Sets each record's "feasible" (max torque and joint velocity violation, relative to |limit|).
+  double feasibility_tolerance = kDefaultFeasibilityTolerance;
   bool json = false;
   // > 0: each JSON record also carries "profile" (see profileRecord) on this many intervals.
   int profile_points = 0;

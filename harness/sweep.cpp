@@ -126,7 +126,8 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
     fail(source, "(document)", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) fail(source, "(document)", "expected a JSON object");
-  checkKeys(j, {"name", "description", "problems", "methods", "eps2", "time_limit_s", "evaluator", "profile_points"},
+  checkKeys(j, {"name", "description", "problems", "methods", "eps2", "time_limit_s", "evaluator", "profile_points",
+                "feasibility_tolerance"},
             source, "");
   Sweep sw;
   sw.file = source;
@@ -164,6 +165,13 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
         j["profile_points"].get<long long>() > 100000)
       fail(source, "profile_points", j["profile_points"].dump() + ": expected an integer in [0, 100000]");
     sw.profile_points = j["profile_points"].get<int>();
+  }
+  if (j.contains("feasibility_tolerance")) {
+    const json& t = j["feasibility_tolerance"];
+    // 0 is allowed (any violation is infeasible); 1 would accept a torque twice its limit.
+    if (!t.is_number() || !(t.get<double>() >= 0.0) || !(t.get<double>() < 1.0))
+      fail(source, "feasibility_tolerance", t.dump() + ": expected a number in [0, 1) (relative to |limit|)");
+    sw.feasibility_tolerance = t.get<double>();
   }
   std::vector<double> sweep_eps2;
   if (j.contains("eps2")) sweep_eps2 = parseEps2(j["eps2"], source, "eps2");

@@ -9,6 +9,10 @@
 
 namespace tebench {
 
+// The default feasibility tolerance: the largest max_torque_violation and max_velocity_violation
+// (each relative to |limit|, as PathProblem::torqueViolation defines it) of a feasible case.
+inline constexpr double kDefaultFeasibilityTolerance = 1e-6;
+
 struct SweepProblem {
   std::string spec;          // as written: catalogue name or file (resolved relative to the sweep file)
   std::string name;          // the problem's own name
@@ -36,6 +40,9 @@ struct Sweep {
   double time_limit_s = 60.0;        // per case
   int eval_intervals = 4000;         // evaluator grid
   int profile_points = 300;          // decimated profiles for figures (0: none)
+  // A case whose max torque or joint velocity violation (relative to |limit|) exceeds this is
+  // infeasible for every ranking (record key "feasible"; docs/sweep-format.md).
+  double feasibility_tolerance = kDefaultFeasibilityTolerance;
   std::vector<std::string> skipped;  // optional methods that are not registered, with reason
 };
 

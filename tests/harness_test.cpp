@@ -144,6 +144,126 @@ TEST_F(HarnessTest, SweepErrorsNameFileAndField) {
   s = smallSweep();
   s["name"] = "../escape";
   expectSweepError(s, "name");
+
+  for (const json& bad : {json(-1e-6), json(1.5), json("1e-6"), json(nullptr)}) {
+    s = smallSweep();
+    s["feasibility_tolerance"] = bad;
+    expectSweepError(s, "feasibility_tolerance", bad.dump());
+  }
+}
+
+// The sweep's feasibility tolerance: default 1e-6, read from the file, recorded in provenance and
+// applied to every record of the run.
+TEST_F(HarnessTest, FeasibilityToleranceIsReadAndEveryRecordIsJudged) {
+  json s = smallSweep();
+  EXPECT_EQ(tebench::loadSweep(writeSweep("plain", s)).feasibility_tolerance, 1e-6);
+  s["feasibility_tolerance"] = 2.5e-4;
+  const std::string file = writeSweep("small", s);
+  EXPECT_EQ(tebench::loadSweep(file).feasibility_tolerance, 2.5e-4);
+  s["feasibility_tolerance"] = 0;
+  EXPECT_EQ(tebench::loadSweep(writeSweep("zero", s)).feasibility_tolerance, 0.0);
+
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runTebench("run '" + file + "' --output '" + out.string() + "' --no-figures").code, 0);
+  EXPECT_EQ(json::parse(slurp(out / "small" / "provenance.json"))["feasibility_tolerance"].get<double>(), 2.5e-4);
+  const auto recs = tebench::readResults((out / "small").string());
+  ASSERT_FALSE(recs.empty());
+  for (const auto& r : recs) {
+    ASSERT_TRUE(r.contains("feasible")) << r.dump();
+    if (r["max_torque_violation"].is_number()) {
+      ASSERT_TRUE(r["feasible"].is_boolean()) << r.dump();
+      EXPECT_EQ(r["feasible"].get<bool>(), r["max_torque_violation"].get<double>() <= 2.5e-4 &&
+                                               r["max_velocity_violation"].get<double>() <= 2.5e-4)
+          << r.dump();
+    } else {
+      EXPECT_TRUE(r["feasible"].is_null()) << r.dump();
+    }
+  }
+  // The CSV has the column, with the JSON's values.
+  std::ifstream csv(out / "small" / "results.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(("," + header + ",").find(",feasible,"), std::string::npos) << header;
+}
+
+// "feasible" on a record: both violations (relative to |limit|) at most the tolerance; null
+// without a profile.
+TEST(HarnessFeasible, RecordFlagFollowsBothViolations) {
+  tebench::Solution sol;
+  sol.status = tebench::Status::kSolved;
+  tebench::Metrics m;
+  m.valid = true;
+  m.max_torque_violation = 2e-6;
+  m.max_velocity_violation = 0.0;
+  json r = tebench::caseRecord("p", "m", 0.0, sol, m);
+  ASSERT_TRUE(r["feasible"].is_boolean());
+  EXPECT_FALSE(r["feasible"].get<bool>());  // 2e-6 > the default 1e-6
+  r = tebench::caseRecord("p", "m", 0.0, sol, m, 1e-5);
+  EXPECT_TRUE(r["feasible"].get<bool>());
+  m.max_velocity_violation = 3e-5;  // now the joint velocity breaks the 1e-5
+  r = tebench::caseRecord("p", "m", 0.0, sol, m, 1e-5);
+  EXPECT_FALSE(r["feasible"].get<bool>());
+  m.max_torque_violation = 0.0;
+  m.max_velocity_violation = 1e-6;  // at the tolerance: feasible
+  EXPECT_TRUE(tebench::caseRecord("p", "m", 0.0, sol, m)["feasible"].get<bool>());
+  sol.status = tebench::Status::kNotApplicable;
+  EXPECT_TRUE(tebench::caseRecord("p", "m", 0.0, sol, tebench::Metrics{})["feasible"].is_null());
+}
+
+// The cheapest answer breaks a limit by 1e-3 (relative): it is not the best, the feasible one is;
+// the report lists it as solved but infeasible, never gives it a gap as a ranking, and the
+// performance profile and the gap figure do not credit it.
+TEST_F(HarnessTest, CheapestInfeasibleIsNotBestAndIsListedInTheReport) {
+  auto rec = [](const std::string& method, double cost, double viol) {
+    return json{{"problem", "p"},
+                {"method", method},
+                {"method_name", method},
+                {"eps2", 0.0},
+                {"status", "solved"},
+                {"cost", cost},
+                {"motion_time", cost},
+                {"solve_time_s", 0.01},
+                {"max_torque_violation", viol},
+                {"max_velocity_violation", 0.0},
+                {"profile_file", nullptr}};
+  };
+  std::vector<json> recs = {rec("cheap", 1.0, 1e-3), rec("honest", 1.01, 0.0), rec("coarse", 1.05, 5e-7)};
+  tebench::markFeasible(recs, tebench::kDefaultFeasibilityTolerance);
+  tebench::computeGaps(recs);
+  EXPECT_FALSE(recs[0]["feasible"].get<bool>());
+  EXPECT_TRUE(recs[1]["feasible"].get<bool>());
+  EXPECT_TRUE(recs[2]["feasible"].get<bool>());
+  for (const auto& r : recs) EXPECT_DOUBLE_EQ(r["best_cost"].get<double>(), 1.01) << r.dump();
+  EXPECT_DOUBLE_EQ(recs[1]["gap"].get<double>(), 0.0);
+  EXPECT_NEAR(recs[0]["gap"].get<double>(), 1.0 / 1.01 - 1.0, 1e-12);  // negative: shown, not ranked
+  EXPECT_NEAR(recs[2]["gap"].get<double>(), 1.05 / 1.01 - 1.0, 1e-12);
+
+  const fs::path run = dir_ / "synthetic";
+  fs::create_directories(run);
+  tebench::writeResults(run.string(), recs);
+  std::ofstream(run / "provenance.json") << json{{"sweep_name", "synthetic"}, {"feasibility_tolerance", 1e-6}}.dump();
+  const Output o = runTebench("report '" + run.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.text;
+  const std::string report = slurp(run / "report.md");
+  const size_t section = report.find("## Solved but infeasible");
+  ASSERT_NE(section, std::string::npos) << report;
+  const std::string listed = report.substr(section, report.find("\n## ", section + 1) - section);
+  EXPECT_NE(listed.find("| p | cheap | 0 | solved | 0.001 | 0 | 1 | 1.01 | 0.0099 |"), std::string::npos) << listed;
+  EXPECT_EQ(listed.find("honest"), std::string::npos) << listed;
+  EXPECT_EQ(listed.find("coarse"), std::string::npos) << listed;
+  // The problem table: best feasible cost 1.01, the cheap case marked with its violation.
+  EXPECT_NE(report.find("| 0 | 1.01 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("**infeasible** (violation 0.001)"), std::string::npos) << report;
+  // The gap figure draws the infeasible case apart (red crosses), not as cheap's point.
+  EXPECT_FALSE(fs::exists(run / "figures" / "data" / "solver_p_gap_cheap.dat"));
+  EXPECT_TRUE(fs::exists(run / "figures" / "data" / "solver_p_gap_honest.dat"));
+  EXPECT_TRUE(fs::exists(run / "figures" / "data" / "solver_p_gap_infeasible.dat"));
+  // The performance profile credits honest (gap 0) alone: coarse's 4e-2 is above its accuracy 1e-3.
+  const std::string honest = slurp(run / "figures" / "data" / "perf_profile_honest.dat");
+  const std::string cheap = slurp(run / "figures" / "data" / "perf_profile_cheap.dat");
+  EXPECT_NE(honest.find("\n1 1\n"), std::string::npos) << honest;
+  EXPECT_NE(cheap.find(" 0\n"), std::string::npos) << cheap;
+  EXPECT_EQ(cheap.find(" 1\n"), std::string::npos) << cheap;
 }
 
 TEST_F(HarnessTest, BadInputExitsNonZeroAndWritesNothing) {
@@ -309,6 +429,23 @@ TEST_F(HarnessTest, CompareFailsOnRegressionAndMissingCase) {
   failed[0]["status"] = "numerical_failure";
   tebench::writeResults((dir_ / "failed").string(), failed);
   EXPECT_EQ(runTebench("compare '" + a.string() + "' '" + (dir_ / "failed").string() + "'").code, 1);
+  // A case feasible in A that breaks a limit in B by 5e-5 (below the violation's own compare
+  // tolerance, above the feasibility tolerance): one regression, on one line.
+  ASSERT_TRUE(recs[0]["feasible"].is_boolean() && recs[0]["feasible"].get<bool>()) << recs[0].dump();
+  fs::create_directories(dir_ / "infeasible");
+  auto infeasible = recs;
+  infeasible[0]["max_torque_violation"] = recs[0]["max_torque_violation"].get<double>() + 5e-5;
+  tebench::setFeasible(infeasible[0], tebench::kDefaultFeasibilityTolerance);
+  tebench::writeResults((dir_ / "infeasible").string(), infeasible);
+  o = runTebench("compare '" + a.string() + "' '" + (dir_ / "infeasible").string() + "'");
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("1 regression(s)"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("REGRESSION " + tebench::caseName(recs[0]) + ": feasible true -> false"), std::string::npos)
+      << o.text;
+  // And back: an improvement, reported, not failing.
+  o = runTebench("compare '" + (dir_ / "infeasible").string() + "' '" + a.string() + "'");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("feasible false -> true"), std::string::npos) << o.text;
 }
 
 // The reduced sweep (tests/data/harness_reduced_sweep.json: the hidden closed-form method and the
@@ -358,6 +495,7 @@ TEST(HarnessGaps, GapIsRelativeToTheBestFeasibleCost) {
                              {"status", "solved"},
                              {"cost", 5.0},
                              {"max_torque_violation", 0.0}}};
+  tebench::markFeasible(recs, tebench::kDefaultFeasibilityTolerance);
   tebench::computeGaps(recs);
   EXPECT_DOUBLE_EQ(recs[0]["gap"].get<double>(), 0.0);
   EXPECT_NEAR(recs[1]["gap"].get<double>(), 0.1, 1e-12);
