@@ -68,8 +68,8 @@ const std::vector<ResultColumn> kColumns = {
      [](const Metrics& m, const Solution&) { return m.max_velocity_violation; }},
     {"feasible", "",
      "true when max_torque_violation and max_velocity_violation are both at most the sweep's "
-     "feasibility_tolerance (relative to the limit's magnitude; default 1e-6); null without a profile. Only feasible cases "
-     "count for best_cost, gap rankings and the performance profile",
+     "feasibility_tolerance (relative to the limit's magnitude; default 1e-6); null without a profile. Only "
+     "feasible cases count for best_cost, gap rankings and the performance profile",
      O::kHarness, Better::kHigher, kFeasibleRule, true},
     {"eval_error_estimate", "", "the evaluator's own error: larger relative change of motion time and cost when its sub-sampling is doubled",
      O::kEvaluator, Better::kLower, {}, true, false,

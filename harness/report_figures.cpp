@@ -348,7 +348,8 @@ void figSolver(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Fi
   g << "set multiplot layout 1,2 title " << quote(p + ": solvers") << "\n"
     << eps2Tics(run.eps2.at(p)) << "set logscale y\nset format y '10^{%L}'\nset key top left\n"
     << "set ylabel 'solve time [s]'\nset title 'solve time vs ε² (solved cases)'\nplot " << times << "\n"
-    << "set ylabel 'cost / best feasible cost - 1'\nset title 'cost gap vs ε², feasible cases (gaps below "
+    << "set key below\nset ylabel 'cost / best feasible cost - 1'\n"
+    << "set title 'cost gap vs ε², feasible cases (gaps below "
     << fmt(kGapFloor) << " drawn at it)'\n"
     << "plot " << gaps << "\nunset multiplot\n";
   const std::string err = gp.render(base, g.str(), 1200, 500);

@@ -179,6 +179,14 @@ TEST_F(HarnessTest, FeasibilityToleranceIsReadAndEveryRecordIsJudged) {
       EXPECT_TRUE(r["feasible"].is_null()) << r.dump();
     }
   }
+  // `tebench solve` takes the tolerance too, and refuses one outside [0, 1].
+  Output o = runTebench("solve --problem point-mass --method test-pointmass --eps2 0 --json --feasibility-tolerance 0.5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  const json line = json::parse(o.text.substr(0, o.text.find('\n')));
+  EXPECT_TRUE(line["feasible"].is_boolean() && line["feasible"].get<bool>()) << o.text;
+  o = runTebench("solve --problem point-mass --method test-pointmass --eps2 0 --feasibility-tolerance -1");
+  EXPECT_NE(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("--feasibility-tolerance"), std::string::npos) << o.text;
   // The CSV has the column, with the JSON's values.
   std::ifstream csv(out / "small" / "results.csv");
   std::string header;
