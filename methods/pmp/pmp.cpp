@@ -22,13 +22,14 @@ enum StateIndex { kS = 0, kV = 1, kL1 = 2, kL2 = 3, kJ = 4 };
 
 // Root functions; every one is positive while the current arc is valid and the event is its
 // crossing to negative (CVODE direction -1 for all).
-constexpr int kNumRoots = 5;
+constexpr int kNumRoots = 6;
 enum RootIndex {
   kRootLeave = 0,   // interior: s''_max - u_int;  bound arc: +-nu (the multiplier's sign)
   kRootJoint = 1,   // interior: u_int - s''_min;  bound arc: another joint becomes tighter
   kRootMvc = 2,     // bound arc: s''_max - s''_min (the maximum-velocity curve); interior: 1
   kRootStop = 3,    // s' (returning to rest: the end event)
   kRootEnd = 4,     // s_f - s (reaching the end of the path while still moving)
+  kRootBreak = 5,   // s_k - s at the next path breakpoint (q''' jumps: the integrator restarts)
 };
 
 // Bracketing: a cold guess moves by this fraction of itself, and each failed step grows by
@@ -57,6 +58,14 @@ constexpr double kSampleTorqueTol = 2e-8;
 // the bounds: the root location's own error. Beyond it the arm was stopped by an interior arc
 // too short to resolve (a jump of u past its bound), which is not a trajectory.
 constexpr double kArcSlackRel = 1e-6;
+// A run reaching the MVC within this relative distance in lambda1(0) of the best stopped run marks
+// an optimum that touches the curve (shoot()): the bracket collapsed onto that jump.
+constexpr double kMvcContactRel = 1e-9;
+// Recorded samples closer than this (relative to s_f) to the end are left out of the profile.
+constexpr double kEndSampleRel = 1e-12;
+// Automatic start: when neither the continuation from the last solved value nor a cold start at
+// the target succeeds, cold starts at 10, 100, ... times the target (continuing down) are tried.
+constexpr int kColdStartDecades = 3;
 // Continuation: halve the log-step at most this many times before giving up.
 constexpr int kMaxContinuationRefinements = 6;
 // Two eps2 closer than this (relative) are the same continuation step (1e-5 / 10 != 1e-6).
@@ -112,7 +121,9 @@ class Shooter final : public OdeSystem {
  public:
   Shooter(const PathProblem& problem, const PmpOptions& opt)
       : pb_(problem), opt_(opt), n_(problem.dof()), p_(n_), ws_(n_), tau_(n_), ub_(n_), lb_(n_),
-        tmp_(n_), cvode_(*this, config(opt)) {}
+        tmp_(n_), breaks_(problem.path().breakpoints()), cvode_(*this, config(opt)) {
+    std::sort(breaks_.begin(), breaks_.end());
+  }
   Shooter(const Shooter&) = delete;
   Shooter& operator=(const Shooter&) = delete;
 
@@ -176,6 +187,7 @@ class Shooter final : public OdeSystem {
     double* y = cvode_.state();
     y[kS] = 0.0; y[kV] = 0.0; y[kL1] = lambda1; y[kL2] = start_.lambda2; y[kJ] = 0.0;
     mode_ = start_.mode;
+    next_break_ = static_cast<size_t>(std::upper_bound(breaks_.begin(), breaks_.end(), 0.0) - breaks_.begin());
     stop_reason_.clear();
     if (!cvode_.reinit(0.0)) {
       r.reason = cvode_.message();
@@ -248,6 +260,16 @@ class Shooter final : public OdeSystem {
           const double floor = kDecelFloorRel * std::max({std::abs(hi_), std::abs(lo_), 1e-300});
           r.miss = y[kV] * y[kV] / (2.0 * std::max(-u_, floor));
           break;
+        }
+        if (roots[kRootBreak] != 0) ++next_break_;
+        if (roots[kRootBreak] != 0 && roots[kRootLeave] == 0 && roots[kRootJoint] == 0 && roots[kRootMvc] == 0) {
+          // A path breakpoint: the right-hand side's derivatives jump there (q''' does), so the
+          // multistep history is restarted instead of being carried across it.
+          if (!cvode_.reinit(t)) {
+            r.reason = "at a path breakpoint: " + cvode_.message();
+            return r;
+          }
+          continue;
         }
         if (roots[kRootMvc] != 0) {
           r.end = RunEnd::kMvc;
@@ -377,6 +399,7 @@ class Shooter final : public OdeSystem {
     }
     g[kRootStop] = y[kV];
     g[kRootEnd] = self->pb_.length() - y[kS];
+    g[kRootBreak] = self->next_break_ < self->breaks_.size() ? self->breaks_[self->next_break_] - y[kS] : 1.0;
     return 0;
   }
 
@@ -428,6 +451,8 @@ class Shooter final : public OdeSystem {
   std::string stop_reason_;
   int integrations_ = 0;
   std::vector<int> roots_;
+  std::vector<double> breaks_;  // the path's breakpoints, sorted
+  size_t next_break_ = 0;
   CvodeIntegrator cvode_;
 };
 
@@ -456,12 +481,20 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
   double any_x = kNaN, any_f = kInf;    // best run of any kind
   Run best_run, any_run, solved_run;
   double solved_x = kNaN;
+  // The run closest to the best stopped one in lambda1(0) that reached the maximum-velocity
+  // curve, and where: if the search ends between the two, the optimum touches the curve there.
+  double mvc_x = kNaN, mvc_s = kNaN;
   std::string last_reason;
   auto f = [&](double x, double& fx) -> bool {
     ++out.evals;
     Run r = sh.run(x);
     if (r.end == RunEnd::kTimeLimit) { last_reason = r.reason; return false; }
     if (!r.usable()) { last_reason = r.reason + " (lambda1(0) = " + num(x) + ")"; return false; }
+    if (r.end == RunEnd::kMvc && (std::isnan(mvc_x) || std::isnan(best_x) ||
+                                  std::abs(x - best_x) < std::abs(mvc_x - best_x))) {
+      mvc_x = x;
+      mvc_s = r.s_end;
+    }
     fx = r.miss + offset;
     if (r.end == RunEnd::kStopped && std::abs(r.miss) < std::abs(best_f)) { best_f = r.miss; best_x = x; best_run = r; }
     if (std::abs(r.miss) < std::abs(any_f)) { any_f = r.miss; any_x = x; any_run = r; }
@@ -481,6 +514,19 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
     return out;
   };
   auto acceptable = [&]() { return !std::isnan(best_x) && std::abs(best_f) <= opt.acceptable_miss_tol * sf; };
+  // The search ended with the best stopped run short of s_f and a run that touches the MVC next
+  // to it (within kMvcContactRel of lambda1(0)): the miss jumps from "stops short" to "touches
+  // the curve", so the optimum rides the curve, a state-constrained arc the shooting does not
+  // integrate. Not a numerical failure: the method does not apply to this eps2.
+  auto mvcContact = [&]() {
+    return !std::isnan(mvc_x) && !std::isnan(best_x) && best_f < 0.0 &&
+           std::abs(mvc_x - best_x) <= kMvcContactRel * std::max(std::abs(best_x), 1e-300);
+  };
+  auto mvcMessage = [&]() {
+    return "at eps2 = " + num(eps2) + " the optimum touches the maximum-velocity curve at s = " + num(mvc_s) +
+           " (lambda1(0) = " + num(mvc_x) + " reaches it, " + num(best_x) + " stops " + num(-best_f) +
+           " m short of s_f): a state-constrained arc, which the shooting does not treat; use ipopt";
+  };
   auto failure = [&](const std::string& what) {
     if (sh.pastDeadline())
       return finish(Status::kTimeLimit, "time limit of " + num(opt.time_limit_s) + " s reached at eps2 = " +
@@ -526,11 +572,13 @@ Shot shoot(Shooter& sh, double eps2, double guess, double step, const PmpOptions
       std::string msg = "lambda1(0) resolved to machine precision (" + num(b) + ") at eps2 = " + num(eps2) +
                         " but the best miss is " + num(std::isnan(best_x) ? any_f : best_f) + " m > " + num(ftol) +
                         " m: the shooting is too sensitive (the miss jumps between neighbouring doubles)";
+      if (!acceptable() && mvcContact()) return finish(Status::kNotApplicable, mvcMessage());
       return finish(acceptable() ? Status::kAcceptable : Status::kNumericalFailure, msg);
     }
     if (out.evals >= opt.max_iter) {
       const std::string msg = "max_iter = " + std::to_string(opt.max_iter) + " integrations at eps2 = " +
                               num(eps2) + ", best miss " + num(any_f) + " m";
+      if (!acceptable() && mvcContact()) return finish(Status::kNotApplicable, mvcMessage());
       return finish(acceptable() ? Status::kAcceptable : Status::kIterationLimit, msg);
     }
     if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb)) {
@@ -647,7 +695,11 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   const double scale = sf / r.s_end;
   for (size_t k = 0; k + 1 < rec.size(); ++k) {
     const double s = rec[k].y[kS] * scale;
-    if (s >= sf) break;
+    // The run stops at s_f (the last sample, added below); a sample within rounding of it, or one
+    // at rest before it (s' interpolated to <= 0 just before the stop root), would read as the
+    // profile stopping inside the path.
+    if (s >= sf * (1.0 - kEndSampleRel)) break;
+    if (k > 0 && !(rec[k].y[kV] > 0.0)) continue;
     if (!sol.s.empty() && !(s > sol.s.back())) {
       if (s == sol.s.back() && sol.s.size() > 1 && u[k] * scale != sol.sddot.back()) {
         if (sol.sddot_breaks.empty() || sol.sddot_breaks.back().index != sol.s.size() - 1)
@@ -699,12 +751,15 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
 }
 
 // eps2 > 0 only (at eps2 = 0 the Hamiltonian is linear in u: bang-bang, singular); torque limits
-// only (a velocity limit is a state constraint); no zero-inertia points.
+// only (a velocity limit is a state constraint). Zero-inertia points are handled where the
+// optimum passes them below the maximum-velocity curve (there joint i only makes the s'' bounds
+// one-sided, PathProblem::jointAccelBounds); an optimum that would touch the curve is answered
+// at run time with not_applicable naming the s of the contact (shoot()).
 Capabilities pmpCapabilities() {
   Capabilities c;
   c.eps2_zero = false;
   c.velocity_limits = false;
-  c.zero_inertia_points = false;
+  c.zero_inertia_points = true;
   c.time_limit_option = "time_limit_s";
   return c;
 }
@@ -721,7 +776,8 @@ std::string PmpOptions::validate() const {
   if (max_iter < 1) return bad("max_iter must be >= 1: max_iter", max_iter);
   if (max_steps < 10) return bad("max_steps must be >= 10: max_steps", static_cast<double>(max_steps));
   if (!(time_limit_s > 0.0)) return bad("time_limit_s must be positive: time_limit_s", time_limit_s);
-  if (!(continuation_start_eps2 > 0.0)) return bad("continuation_start_eps2 must be positive", continuation_start_eps2);
+  if (!std::isnan(continuation_start_eps2) && !(continuation_start_eps2 > 0.0 && std::isfinite(continuation_start_eps2)))
+    return bad("continuation_start_eps2 must be positive (or unset: automatic)", continuation_start_eps2);
   if (!(continuation_factor > 1.0)) return bad("continuation_factor must be > 1", continuation_factor);
   if (samples < 0) return bad("samples must be >= 0", samples);
   if (!std::isnan(lambda1_guess) && !std::isfinite(lambda1_guess)) return bad("lambda1_guess must be finite", lambda1_guess);
@@ -743,9 +799,8 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
   const ProblemAttributes attributes = attributesOf(pb);
   Shooter sh(pb, opt);
   const double sf = pb.length();
-  History hist;
-  std::string stopped;  // why the continuation stopped, once it has
-  Status stopped_status = Status::kNumericalFailure;
+  History hist;  // the solved chain so far (eps2 decreasing), warm start of the next value
+  auto isOk = [](Status s) { return s == Status::kSolved || s == Status::kAcceptable; };
 
   for (size_t idx : order) {
     const double target = eps2[idx];
@@ -754,23 +809,25 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
     const std::string na = explainNotApplicable("pmp", pmpCapabilities(), attributes, target);
     if (!na.empty()) {
       sol = failedSolution(Status::kNotApplicable, na);
-    } else if (!sh.ready()) {
+      sol.solve_time_s = clock.seconds();
+      continue;
+    }
+    if (!sh.ready()) {
       sol = failedSolution(Status::kError, "could not set up CVODE: " + sh.setupMessage());
-    } else if (!stopped.empty()) {
-      sol = failedSolution(stopped_status, "not attempted: " + stopped);
-    } else {
-      sh.setDeadline(&clock, opt.time_limit_s);
-      const int integrations0 = sh.integrations();
-      // The chain of eps2 values to solve on the way to the target.
-      double from = kNaN;
-      if (!hist.solved.empty()) from = hist.solved.back().first;
-      else if (std::isnan(opt.lambda1_guess) && target < opt.continuation_start_eps2) from = kInf;
-      double next = std::isnan(from) ? target
-                    : std::isinf(from) ? opt.continuation_start_eps2
-                                       : nextStep(from, target, opt.continuation_factor);
-      int steps = 0, refinements = 0;
-      std::vector<double> chain;
+      sol.solve_time_s = clock.seconds();
+      continue;
+    }
+    sh.setDeadline(&clock, opt.time_limit_s);
+    const int integrations0 = sh.integrations();
+    // One attempt: solve at `first` (warm from `h` when it has values, else from lambda1_guess
+    // or the cold guess), then continue down to the target, halving the log-step on failure.
+    // Returns the last shot; on success h ends with the target.
+    std::vector<double> chain;
+    auto attempt = [&](double first, History& h, std::string& where) {
       Shot shot;
+      chain.clear();
+      double next = first;
+      int refinements = 0;
       while (true) {
         const Start& st = sh.setEps2(next);
         if (!st.feasible) {
@@ -779,8 +836,8 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
           break;
         }
         double g, step;
-        if (!hist.solved.empty()) {
-          hist.guess(next, g, step);
+        if (!h.solved.empty()) {
+          h.guess(next, g, step);
         } else if (!std::isnan(opt.lambda1_guess)) {
           g = opt.lambda1_guess;
           step = std::max(kWarmStepRel * 1e-3 * std::abs(g), kMinStepRel * std::abs(g));
@@ -789,40 +846,73 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
           step = kColdStepRel * std::abs(g);
         }
         shot = shoot(sh, next, g, step, opt, sf);
-        ++steps;
-        const bool ok = shot.status == Status::kSolved || shot.status == Status::kAcceptable;
-        if (ok) {
+        if (isOk(shot.status)) {
           chain.push_back(next);
-          hist.solved.emplace_back(next, shot.lambda1);
+          h.solved.emplace_back(next, shot.lambda1);
           if (next == target) break;
           refinements = 0;
           next = nextStep(next, target, opt.continuation_factor);
           continue;
         }
-        if (shot.status == Status::kTimeLimit || hist.solved.empty() ||
+        if (shot.status == Status::kTimeLimit || shot.status == Status::kNotApplicable || h.solved.empty() ||
             ++refinements > kMaxContinuationRefinements)
           break;
-        next = std::sqrt(next * hist.solved.back().first);  // halve the step in log eps2
+        next = std::sqrt(next * h.solved.back().first);  // halve the step in log eps2
       }
-      const bool ok = (shot.status == Status::kSolved || shot.status == Status::kAcceptable) &&
-                      !hist.solved.empty() && hist.solved.back().first == target;
-      if (ok) {
-        sol = buildSolution(pb, sh, target, shot);
-      } else {
-        std::string msg = shot.message;
-        if (next != target) msg = "continuation stopped at eps2 = " + num(next) + " on the way to " + num(target) + ": " + msg;
-        sol = failedSolution(shot.status, msg);
-        stopped = "the continuation stopped at eps2 = " + num(next) + " (" + toString(shot.status) + ")";
-        stopped_status = shot.status;
-        sol.details.numbers["lambda1_0_best"] = shot.lambda1;
-        sol.details.numbers["miss_best"] = shot.miss;
-      }
-      sol.details.numbers["integrations"] = sh.integrations() - integrations0;
-      sol.details.numbers["continuation_steps"] = std::max(0, static_cast<int>(chain.size()) - 1);
-      sol.details.series["continuation_eps2"] = chain;
-      if (!hist.solved.empty()) sol.details.numbers["smallest_eps2_reached"] = hist.solved.back().first;
-      if (sol.iterations < 0) sol.iterations = shot.evals;
+      where = next == target ? "" : " at the continuation step eps2 = " + num(next);
+      return shot;
+    };
+    // The attempts, in order: continue from the last solved value; then cold starts at the
+    // target and at larger eps2 (continuing down), where the shooting may bracket more easily.
+    // continuation_start_eps2, when set, is the one cold start above the target.
+    std::vector<double> cold_starts = {target};
+    if (!std::isnan(opt.lambda1_guess)) {
+      // The guess belongs to the target (the benchmark's warm solve): no other start uses it.
+    } else if (!std::isnan(opt.continuation_start_eps2)) {
+      if (target < opt.continuation_start_eps2)
+        cold_starts = {opt.continuation_start_eps2};
+    } else {
+      for (int k = 1; k <= kColdStartDecades; ++k) cold_starts.push_back(target * std::pow(10.0, k));
     }
+    Shot shot;
+    std::string tried;  // each failed attempt, for the message
+    bool solved = false;
+    auto note = [&](const std::string& what, const std::string& where, const Shot& s) {
+      tried += (tried.empty() ? "" : "; ") + what + where + " (" + toString(s.status) + "): " + s.message;
+    };
+    if (!hist.solved.empty()) {
+      History h = hist;
+      std::string where;
+      shot = attempt(nextStep(h.solved.back().first, target, opt.continuation_factor), h, where);
+      solved = isOk(shot.status) && h.solved.back().first == target;
+      if (solved) hist = h;
+      else note("continuing from the solved eps2 = " + num(hist.solved.back().first), where, shot);
+    }
+    for (size_t k = 0; !solved && k < cold_starts.size(); ++k) {
+      if (shot.status == Status::kTimeLimit || shot.status == Status::kInfeasible ||
+          shot.status == Status::kNotApplicable)
+        break;  // out of time, or an answer that no other start changes
+      History h;
+      std::string where;
+      const double first = cold_starts[k];
+      shot = attempt(first, h, where);
+      solved = isOk(shot.status) && !h.solved.empty() && h.solved.back().first == target;
+      if (solved) hist = h;
+      else note(first == target ? "cold start" : "cold start at eps2 = " + num(first), where, shot);
+    }
+    if (solved) {
+      sol = buildSolution(pb, sh, target, shot);
+    } else {
+      const Status st = sh.pastDeadline() ? Status::kTimeLimit : shot.status;
+      sol = failedSolution(st, "eps2 = " + num(target) + " not solved: " + tried);
+      sol.details.numbers["lambda1_0_best"] = shot.lambda1;
+      sol.details.numbers["miss_best"] = shot.miss;
+    }
+    sol.details.numbers["integrations"] = sh.integrations() - integrations0;
+    sol.details.numbers["continuation_steps"] = std::max(0, static_cast<int>(chain.size()) - 1);
+    sol.details.series["continuation_eps2"] = solved ? chain : std::vector<double>{};
+    if (!hist.solved.empty()) sol.details.numbers["smallest_eps2_reached"] = hist.solved.back().first;
+    if (sol.iterations < 0) sol.iterations = shot.evals;
     sol.solve_time_s = clock.seconds();
   }
   return out;
@@ -867,7 +957,8 @@ MethodInfo pmpMethodInfo() {
       {"max_iter", std::to_string(d.max_iter), "shooting integrations per eps2"},
       {"max_steps", std::to_string(d.max_steps), "CVODE steps per integration"},
       {"time_limit_s", num(d.time_limit_s), "wall-clock limit per requested eps2 (continuation included)"},
-      {"continuation_start_eps2", num(d.continuation_start_eps2), "cold solves below this start here"},
+      {"continuation_start_eps2", "auto",
+       "cold solves below this start here; auto: at the target, then 10, 100, 1000 times it"},
       {"continuation_factor", num(d.continuation_factor), "eps2 ratio between continuation steps"},
       {"samples", std::to_string(d.samples), "uniform time samples of the output (plus CVODE steps)"},
       {"lambda1_guess", "none", "warm start for lambda1(0) at the largest eps2"},

@@ -27,9 +27,12 @@ struct PmpOptions {
   int max_iter = 200;          // shooting integrations per eps2 (bracketing + Brent)
   long max_steps = 500000;     // CVODE internal steps per integration
   double time_limit_s = 30.0;  // wall clock per requested eps2, continuation steps included
-  // Continuation: a cold solve below continuation_start_eps2 first solves at that value, then
-  // steps down by continuation_factor (halving the step in log eps2 on failure).
-  double continuation_start_eps2 = 0.1;
+  // Continuation: each eps2 continues from the last one solved, stepping down by
+  // continuation_factor (halving the step in log eps2 on failure). When that fails (or nothing is
+  // solved yet) it is solved cold: by default (NaN) at the target itself, then from 10, 100, 1000
+  // times the target downwards; when set, a cold solve below continuation_start_eps2 starts
+  // there instead.
+  double continuation_start_eps2 = std::numeric_limits<double>::quiet_NaN();
   double continuation_factor = 10.0;
   int samples = 2000;  // uniform time samples of the recorded trajectory (CVODE steps are added)
   // Starting guess for lambda1(0) at the first (largest) eps2; NaN: cold start / continuation.
