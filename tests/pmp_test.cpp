@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "harness/evaluator.h"
 #include "harness/registry.h"
@@ -357,6 +358,155 @@ TEST_F(PmpTwoLink, SweepOrderDoesNotMatter) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Ordinary user problems (issue 12): a joint spline with gravity, a tip line through zero-inertia
+// points, the PUMA 560. References: ipopt (the s-domain transcription, an independent method) at
+// N = 2000.
+
+// A two-link arm in a vertical plane on a natural cubic joint spline.
+PathProblem twoLinkJointSpline() {
+  return parseProblem(R"({"name": "two-link-joint-spline", "description": "issue 12",
+    "robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+              "masses": [1.0, 1.0], "inertias": [0.08, 0.08], "gravity": 9.81},
+    "path": {"type": "joint_spline", "waypoints": [[0, 0], [1, 0.5], [1.5, 2.0]]},
+    "limits": {"torque_max": [40.0, 20.0]}})",
+                      "two-link-joint-spline");
+}
+
+// The two-link-line arm on a tip line that crosses two zero-inertia points (m_i(s) = 0).
+PathProblem zeroInertiaTipLine() {
+  return parseProblem(R"({"name": "two-link-line-zero-inertia", "description": "issue 12",
+    "robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+              "masses": [1.0, 1.0], "inertias": [0.08, 0.08], "gravity": 0.0},
+    "path": {"type": "planar2r_line", "start": [1.8, -0.2], "end": [-0.6, 1.2], "elbow": "up"},
+    "limits": {"torque_max": [40.0, 20.0]}})",
+                      "two-link-line-zero-inertia");
+}
+
+std::vector<Solution> ipoptReference(const PathProblem& pb, const std::vector<double>& eps2) {
+  return findMethod("ipopt").make({{"N", "2000"}})->solveSweep(pb, eps2);
+}
+
+// ipopt at N = 2000 is first order in the grid on saturated arcs (docs/method-ipopt.md: 4.8e-4 at
+// N = 1000 on two-link-line at eps2 = 0) and ~1e-6 where no bound is active; pmp is exact to its
+// integration. 1e-3 relative covers the first-order error at N = 2000 with margin.
+constexpr double kIpoptRefRel = 1e-3;
+
+void expectMatchesIpopt(const PathProblem& pb, const std::vector<double>& eps2, const std::vector<Solution>& sols) {
+  const std::vector<Solution> ref = ipoptReference(pb, eps2);
+  for (size_t k = 0; k < eps2.size(); ++k) {
+    SCOPED_TRACE(pb.name() + " at eps2 = " + std::to_string(eps2[k]));
+    ASSERT_TRUE(ok(sols[k])) << toString(sols[k].status) << ": " << sols[k].message;
+    ASSERT_TRUE(ok(ref[k])) << ref[k].message;
+    const Metrics me = evaluate(pb, sols[k], eps2[k]), mr = evaluate(pb, ref[k], eps2[k]);
+    ASSERT_TRUE(me.valid) << me.error;
+    ASSERT_TRUE(mr.valid) << mr.error;
+    EXPECT_NEAR(me.cost, sols[k].cost, kEvalCostRel * sols[k].cost);
+    EXPECT_NEAR(me.cost, mr.cost, kIpoptRefRel * mr.cost);
+    // As on two-link-line: the samples' chords across curved saturated arcs (see above).
+    EXPECT_LT(me.max_torque_violation, 3e-3);
+    // H = 1 + eps2 tau.tau + ... : its terms are the running cost's size, O(20) here at eps2 = 0.1
+    // with gravity (the mean running cost J / T), and the drift follows their size.
+    EXPECT_LT(sols[k].details.numbers.at("H_drift"), kHDriftTol * sols[k].cost / sols[k].motion_time);
+    std::cout << pb.name() << " eps2 = " << eps2[k] << ": " << toString(sols[k].status) << ", cost "
+              << std::setprecision(10) << me.cost << " (ipopt N = 2000: " << mr.cost << ", rel. diff "
+              << std::setprecision(3) << (me.cost - mr.cost) / mr.cost << "), arcs "
+              << sols[k].details.text.at("arc_sequence") << ", solve " << sols[k].solve_time_s << " s\n";
+  }
+}
+
+TEST(PmpUserProblems, TwoLinkJointSplineAtDefaultsSolvesEveryEps2) {
+  const PathProblem pb = twoLinkJointSpline();
+  const std::vector<double> eps2 = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+  const std::vector<Solution> sols = solvePmpSweep(pb, eps2);
+  expectMatchesIpopt(pb, eps2, sols);
+  // The profile ends at (s_f, 0) and is moving everywhere inside the path (the evaluator's end
+  // check passed above; here the samples themselves).
+  for (const Solution& s : sols) {
+    ASSERT_GE(s.s.size(), 3u);
+    EXPECT_EQ(s.s.back(), pb.length());
+    for (size_t i = 1; i + 1 < s.s.size(); ++i) ASSERT_GT(s.sdot[i], 0.0) << "sample " << i << ", s = " << s.s[i];
+  }
+}
+
+TEST(PmpUserProblems, ZeroInertiaTipLineBelowTheMvcSolves) {
+  const PathProblem pb = zeroInertiaTipLine();
+  const std::vector<double> zi = pb.zeroInertiaPoints();
+  ASSERT_FALSE(zi.empty());
+  // Declared: pmp applies to zero-inertia points (checked at run time against the MVC).
+  EXPECT_EQ(explainNotApplicable(findMethod("pmp"), pb, 1e-2), "");
+  const std::vector<double> eps2 = {1.0, 1e-1, 1e-2, 1e-3};
+  const std::vector<Solution> sols = solvePmpSweep(pb, eps2);
+  expectMatchesIpopt(pb, eps2, sols);
+  // At eps2 = 1e-4 the optimum reaches the MVC where it dips to joint i's cap at a zero-inertia
+  // point (ipopt's profile touches it there): not_applicable, naming that s.
+  const Solution t = solvePmpSweep(pb, {1e-3, 1e-4}).back();
+  std::cout << "eps2 = 1e-4: " << toString(t.status) << ": " << t.message << "\n";
+  EXPECT_EQ(t.status, Status::kNotApplicable) << t.message;
+  const std::string key = "maximum-velocity curve at s = ";
+  const size_t at = t.message.find(key);
+  ASSERT_NE(at, std::string::npos) << t.message;
+  EXPECT_EQ(t.message.rfind("eps2 = 0.0001", 0), 0u) << t.message;
+  const double s_touch = std::stod(t.message.substr(at + key.size()));
+  double nearest = pb.length();
+  for (double z : zi) nearest = std::min(nearest, std::abs(z - s_touch));
+  EXPECT_LT(nearest, 1e-3 * pb.length()) << "touch at " << s_touch;
+}
+
+TEST(PmpUserProblems, Puma560JointSpline) {
+  const PathProblem pb = loadProblem("puma560-joint-spline");
+  ASSERT_FALSE(pb.zeroInertiaPoints().empty());
+  const std::vector<double> eps2 = {1e-2, 1e-3};
+  const std::vector<Solution> sols = solvePmpSweep(pb, eps2);
+  for (size_t k = 0; k < eps2.size(); ++k) {
+    SCOPED_TRACE("eps2 = " + std::to_string(eps2[k]));
+    ASSERT_TRUE(ok(sols[k])) << toString(sols[k].status) << ": " << sols[k].message;
+    const Metrics me = evaluate(pb, sols[k], eps2[k]);
+    ASSERT_TRUE(me.valid) << me.error;
+    EXPECT_NEAR(me.cost, sols[k].cost, kEvalCostRel * sols[k].cost);
+    EXPECT_LT(me.max_torque_violation, 3e-3);
+    // Warm solve (the issue-17 measure: one eps2 from the converged lambda1(0)); timing is
+    // reported, not asserted (shared machine).
+    PmpOptions o;
+    o.lambda1_guess = sols[k].details.numbers.at("lambda1_0");
+    const Solution w = solvePmp(pb, eps2[k], o);
+    ASSERT_TRUE(ok(w)) << w.message;
+    EXPECT_NEAR(w.cost, sols[k].cost, 1e-9 * w.cost);
+    std::cout << "puma560-joint-spline eps2 = " << eps2[k] << ": " << toString(sols[k].status) << ", cost "
+              << std::setprecision(10) << sols[k].cost << ", sweep solve " << std::setprecision(3)
+              << sols[k].solve_time_s << " s; warm solve " << w.solve_time_s * 1e3 << " ms, "
+              << w.details.numbers.at("integrations") << " integrations\n";
+  }
+}
+
+TEST(PmpContinuation, StartsAtTheRequestedEps2AndNamesIt) {
+  const PathProblem pb = loadProblem("two-link-line");
+  // A single small eps2 is solved cold where it was asked (no chain from an unrequested 0.1).
+  const Solution s = solvePmp(pb, 1e-3);
+  ASSERT_TRUE(ok(s)) << s.message;
+  EXPECT_EQ(series(s, "continuation_eps2"), std::vector<double>{1e-3});
+  // A sweep continues from the last solved value.
+  const std::vector<Solution> sw = solvePmpSweep(pb, {1e-2, 1e-4});
+  ASSERT_TRUE(ok(sw[1])) << sw[1].message;
+  EXPECT_EQ(series(sw[1], "continuation_eps2"), (std::vector<double>{1e-3, 1e-4}));
+  // Failing everywhere (two integrations cannot bracket): the message names the requested eps2
+  // first, then every start tried (the target, then 10, 100, 1000 times it).
+  PmpOptions o;
+  o.max_iter = 2;
+  const Solution f = solvePmp(pb, 1e-3, o);
+  EXPECT_EQ(f.status, Status::kIterationLimit) << f.message;
+  EXPECT_EQ(f.message.rfind("eps2 = 0.001 not solved: cold start (", 0), 0u) << f.message;
+  for (const char* start : {"cold start at eps2 = 0.01", "cold start at eps2 = 0.1", "cold start at eps2 = 1 "})
+    EXPECT_NE(f.message.find(start), std::string::npos) << start << " in " << f.message;
+  // An explicit start is kept.
+  PmpOptions e;
+  e.continuation_start_eps2 = 0.1;
+  const Solution c = solvePmp(pb, 1e-3, e);
+  ASSERT_TRUE(ok(c)) << c.message;
+  EXPECT_EQ(series(c, "continuation_eps2"), (std::vector<double>{0.1, 1e-2, 1e-3}));
+  EXPECT_NEAR(c.cost, s.cost, 1e-8 * s.cost);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Failures are statuses with reasons; caller mistakes throw.
 
 TEST(Pmp, TinyTimeLimitIsATimeLimitStatus) {
@@ -384,25 +534,26 @@ TEST(Pmp, TinyEpsEndsWithAReasonOrAValidTrajectory) {
   // Below eps2 ~ 1e-17 the interior arcs last about as long as the root location can resolve
   // (~1e-16 t): the miss then jumps between neighbouring doubles of lambda1(0) and the
   // continuation stops with that reason (observed at 1.6e-18). Far below, the interior arcs are
-  // below resolution and the shooting is a bang-bang shooting again. Either way each value ends
-  // with a valid trajectory or a status whose message names eps2; none hangs (time limit).
+  // below resolution and the shooting is a bang-bang shooting again. Each requested value is
+  // attempted on its own (continuation, then cold starts), so a smaller one may solve after a
+  // larger one failed. Either way each value ends with a valid trajectory or a status whose
+  // message names that eps2; none hangs (time limit).
   const PathProblem pb = loadProblem("two-link-line");
   PmpOptions o;
   o.time_limit_s = 20.0;
   const std::vector<double> eps2 = {1e-4, 1e-8, 1e-12, 1e-16, 1e-18, 1e-20};
   const std::vector<Solution> s = solvePmpSweep(pb, eps2, o);
-  bool stopped = false;
   for (size_t k = 0; k < eps2.size(); ++k) {
     SCOPED_TRACE("eps2 = " + std::to_string(eps2[k]));
     std::cout << "eps2 = " << eps2[k] << ": " << toString(s[k].status) << " " << s[k].message << "\n";
     if (ok(s[k])) {
-      EXPECT_FALSE(stopped) << "solved after the continuation stopped";
       const Metrics me = evaluate(pb, s[k], eps2[k]);
       EXPECT_TRUE(me.valid) << me.error;
       EXPECT_LT(std::abs(s[k].details.numbers.at("miss")), o.acceptable_miss_tol * pb.length());
     } else {
-      stopped = true;
-      EXPECT_NE(s[k].message.find("eps2"), std::string::npos) << s[k].message;
+      std::ostringstream named;
+      named << "eps2 = " << eps2[k] << " ";
+      EXPECT_EQ(s[k].message.rfind(named.str(), 0), 0u) << s[k].message;
     }
   }
   for (size_t k = 0; k < 4; ++k) EXPECT_TRUE(ok(s[k])) << eps2[k] << ": " << s[k].message;

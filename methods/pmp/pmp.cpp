@@ -946,7 +946,8 @@ MethodInfo pmpMethodInfo() {
   info.kind = MethodKind::kIndirectShooting;
   info.capabilities = pmpCapabilities();
   info.summary = "Pontryagin indirect shooting on lambda1(0) (Shiller 1996): CVODE forward integration of "
-                 "(s, s', lambda1, lambda2) with arc-switch roots, bracketed Brent search, continuation in eps2";
+                 "(s, s', lambda1, lambda2) with arc-switch roots, bracketed Brent search, continuation in eps2; "
+                 "zero-inertia points while the optimum stays below the MVC (touching it: not_applicable, naming s)";
   info.options = {
       {"rtol", num(d.rtol), "CVODE relative tolerance"},
       {"atol", num(d.atol), "CVODE absolute tolerance"},
