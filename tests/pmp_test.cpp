@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -468,12 +469,15 @@ TEST(PmpUserProblems, Puma560JointSpline) {
     // reported, not asserted (shared machine).
     PmpOptions o;
     o.lambda1_guess = sols[k].details.numbers.at("lambda1_0");
+    const std::clock_t cpu0 = std::clock();
     const Solution w = solvePmp(pb, eps2[k], o);
+    const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     ASSERT_TRUE(ok(w)) << w.message;
     EXPECT_NEAR(w.cost, sols[k].cost, 1e-9 * w.cost);
     std::cout << "puma560-joint-spline eps2 = " << eps2[k] << ": " << toString(sols[k].status) << ", cost "
               << std::setprecision(10) << sols[k].cost << ", sweep solve " << std::setprecision(3)
-              << sols[k].solve_time_s << " s; warm solve " << w.solve_time_s * 1e3 << " ms, "
+              << sols[k].solve_time_s << " s; warm solve " << w.solve_time_s * 1e3 << " ms wall, "
+              << cpu_ms << " ms CPU with the problem's attribute scan, "
               << w.details.numbers.at("integrations") << " integrations\n";
   }
 }
