@@ -5,10 +5,11 @@ target_link_libraries(tebench_method_api PUBLIC tebench_problems)
 # THE list of method families: adding one is its folder plus an entry here. Each folder's
 # CMakeLists defines the static library tebench_<m> and its header methods/<m>/<m>.h declares
 # `MethodInfo <m>MethodInfo();` (a folder with several methods lists its MethodInfo functions in
-# the target property TEBENCH_METHOD_INFOS). From this list the folders are added, their libraries
+# the target property TEBENCH_METHOD_INFOS; one whose header has another name sets
+# TEBENCH_METHOD_HEADER). From this list the folders are added, their libraries
 # linked into tebench_methods, and builtInMethods() (methods/registered_methods.h) generated.
 # A folder that defines no target (its solver is missing) is skipped with a message.
-set(TEBENCH_METHODS bangbang ipopt pmp dp)
+set(TEBENCH_METHODS bangbang ipopt pmp dp nlopt)
 
 set(TEBENCH_METHOD_INCLUDES "")
 set(TEBENCH_METHOD_REGISTRATIONS "")
@@ -24,7 +25,11 @@ foreach(m ${TEBENCH_METHODS})
   if(NOT infos)
     set(infos ${m}MethodInfo)
   endif()
-  string(APPEND TEBENCH_METHOD_INCLUDES "#include \"methods/${m}/${m}.h\"\n")
+  get_target_property(header tebench_${m} TEBENCH_METHOD_HEADER)
+  if(NOT header)
+    set(header ${m}.h)
+  endif()
+  string(APPEND TEBENCH_METHOD_INCLUDES "#include \"methods/${m}/${header}\"\n")
   foreach(fn ${infos})
     string(APPEND TEBENCH_METHOD_REGISTRATIONS "  r.push_back(${fn}());\n")
   endforeach()

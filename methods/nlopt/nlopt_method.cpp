@@ -1,0 +1,438 @@
+// The `nlopt` method: options, initial profile, NLopt runs with constraint exchange, statuses.
+#include "methods/nlopt/nlopt_method.h"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "methods/nlopt/transcription.h"
+
+namespace tebench {
+
+namespace {
+
+using nlopt_detail::LinearRows;
+using nlopt_detail::SplinePoint;
+using nlopt_detail::SplineTranscription;
+
+// Gauss-Legendre nodes per knot interval. The integrand is smooth on each interval (the end
+// singularities are removed by the substitution); 8 nodes change the cost by < 1e-13 relative
+// against 16 on two-link-line (docs/method-nlopt.md).
+constexpr int kQuadrature = 8;
+// The fine feasibility check: at least this many sub-intervals per sample interval (and at least
+// the option check_intervals in all). Its points are also the returned profile's samples.
+constexpr int kCheckSubdivision = 16;
+// A profile is feasible when no check point exceeds a limit by more than this, relative to the
+// limit (the evaluator's measure). Exchange rounds add the local maxima of the violation above
+// kExchangeFraction of it, so that the final profile keeps a margin below the tolerance.
+constexpr double kFeasibilityTol = 1e-6;
+constexpr double kExchangeFraction = 0.5;
+// The initial profile: this fraction of min(b_mvc, rest-acceleration ramp) at the Greville
+// abscissae, halved until every check point is feasible (at most kMaxHalvings times).
+constexpr double kInitialFraction = 0.5;
+constexpr int kMaxHalvings = 60;
+// Lower bound on the scaled coefficients: keeps b > 0 inside (positive B-spline coefficients
+// give a positive spline), far below any optimum's coefficients (O(1) after scaling).
+constexpr double kCoefficientFloor = 1e-10;
+// Restarts of NLopt from the point where it stopped, while a restart lowers the cost by more than
+// kRestartGain relative (docs/method-nlopt.md: an early ftol stop once left 45% on the table).
+constexpr int kMaxRestarts = 5;
+constexpr double kRestartGain = 1e-9;
+
+nlopt_algorithm algorithmOf(const std::string& name) {
+  if (name == "mma") return NLOPT_LD_MMA;
+  if (name == "cobyla") return NLOPT_LN_COBYLA;
+  return NLOPT_LD_SLSQP;
+}
+
+struct ObjectiveData {
+  const SplineTranscription* tr = nullptr;
+  int evaluations = 0;
+  std::string error;
+};
+
+double objectiveCallback(unsigned n, const double* y, double* grad, void* data) {
+  auto* d = static_cast<ObjectiveData*>(data);
+  (void)n;
+  ++d->evaluations;
+  try {
+    return d->tr->objective(y, grad);
+  } catch (const std::exception& e) {
+    d->error = e.what();
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+void rowsCallback(unsigned m, double* result, unsigned n, const double* y, double* grad, void* data) {
+  const auto* rows = static_cast<const LinearRows*>(data);
+  for (unsigned i = 0; i < m; ++i) {
+    const double* a = rows->A.data() + static_cast<size_t>(i) * n;
+    double v = rows->r[i] + rows->margin;
+    for (unsigned j = 0; j < n; ++j) v += a[j] * y[j];
+    result[i] = v;
+  }
+  if (grad) std::copy(rows->A.begin(), rows->A.end(), grad);
+}
+
+// max_i (A y + r)_i: the largest row value without the margin (> 0: a row is violated).
+double maxRow(const LinearRows& rows, const std::vector<double>& y) {
+  double worst = -std::numeric_limits<double>::infinity();
+  const size_t n = y.size();
+  for (int i = 0; i < rows.rows(); ++i) {
+    const double* a = rows.A.data() + static_cast<size_t>(i) * n;
+    double v = rows.r[static_cast<size_t>(i)];
+    for (size_t j = 0; j < n; ++j) v += a[j] * y[j];
+    worst = std::max(worst, v);
+  }
+  return worst;
+}
+
+struct RunResult {
+  nlopt_result code = NLOPT_FAILURE;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  int evaluations = 0;
+  std::string error;
+};
+
+// One NLopt run from y (updated in place).
+RunResult runNlopt(const SplineTranscription& tr, const LinearRows& rows, const NloptOptions& o, double time_left,
+                   std::vector<double>& y) {
+  RunResult res;
+  const unsigned K = static_cast<unsigned>(tr.numVariables());
+  nlopt_opt opt = nlopt_create(algorithmOf(o.algorithm), K);
+  if (!opt) {
+    res.code = NLOPT_OUT_OF_MEMORY;
+    return res;
+  }
+  ObjectiveData data;
+  data.tr = &tr;
+  const std::vector<double> lower(K, kCoefficientFloor), ctol(static_cast<size_t>(rows.rows()), 0.0);
+  nlopt_set_lower_bounds(opt, lower.data());
+  nlopt_set_min_objective(opt, objectiveCallback, &data);
+  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(rows.rows()), rowsCallback,
+                                   const_cast<LinearRows*>(&rows), ctol.data());
+  nlopt_set_ftol_rel(opt, o.tol);
+  nlopt_set_xtol_rel(opt, o.tol);
+  nlopt_set_maxeval(opt, o.max_eval);
+  nlopt_set_maxtime(opt, std::max(time_left, 1e-3));
+  double f = 0.0;
+  res.code = nlopt_optimize(opt, y.data(), &f);
+  nlopt_destroy(opt);
+  res.value = f;
+  res.evaluations = data.evaluations;
+  res.error = data.error;
+  return res;
+}
+
+std::string resultName(nlopt_result r) {
+  const char* s = nlopt_result_to_string(r);
+  return s ? s : std::to_string(static_cast<int>(r));
+}
+
+// Largest torque and velocity violation over the check points; the local maxima of the torque
+// or velocity violation above `threshold` go into `worst`.
+void check(const SplineTranscription& tr, const std::vector<SplinePoint>& pts, const double* y, double threshold,
+           double* torque, double* velocity, std::vector<int>* worst) {
+  *torque = 0.0;
+  *velocity = 0.0;
+  std::vector<double> v(pts.size());
+  for (size_t k = 0; k < pts.size(); ++k) {
+    double vt, vv;
+    tr.violation(pts[k], y, &vt, &vv);
+    *torque = std::max(*torque, vt);
+    *velocity = std::max(*velocity, vv);
+    v[k] = std::max(vt, vv);
+  }
+  if (!worst) return;
+  for (size_t k = 0; k < pts.size(); ++k) {
+    if (!(v[k] > threshold)) continue;
+    const bool left = k == 0 || v[k] >= v[k - 1];
+    const bool right = k + 1 == pts.size() || v[k] > v[k + 1];
+    if (left && right) worst->push_back(static_cast<int>(k));
+  }
+}
+
+class NloptSolver {
+ public:
+  NloptSolver(const PathProblem& problem, const NloptOptions& o)
+      : problem_(problem), o_(o), tr_(problem, o.coefficients, kQuadrature) {
+    const double sf = problem.length();
+    const int M = o.samples;
+    for (int r = 0; r < M; ++r) tr_.appendRows(tr_.pointAt(r == M - 1 ? sf : sf * r / (M - 1)), rows_);
+    const int F = std::max(kCheckSubdivision * (M - 1), o.check_intervals);
+    check_.reserve(static_cast<size_t>(F) + 1);
+    for (int k = 0; k <= F; ++k) check_.push_back(tr_.pointAt(k == F ? sf : sf * k / F));
+  }
+
+  // The feasible scaled start; false when no halving of it is feasible.
+  bool initialGuess(std::vector<double>& y) {
+    const int K = tr_.numVariables(), n = problem_.dof();
+    const double sf = problem_.length();
+    // Rest acceleration that every joint admits at b = 0 (accelBounds over the check points).
+    double a0 = std::numeric_limits<double>::infinity();
+    PathPoint p(n);
+    PathWorkspace ws(n);
+    std::vector<double> target(static_cast<size_t>(K));
+    for (const SplinePoint& c : check_) {
+      problem_.evaluate(c.s, p, ws);
+      const AccelBounds ab = problem_.accelBounds(p, 0.0);
+      a0 = std::min(a0, std::min(ab.hi, -ab.lo));
+    }
+    if (!(a0 > 0.0) || !std::isfinite(a0)) a0 = 1.0;  // gravity: the halving makes it feasible
+    double top = 0.0;
+    for (int j = 0; j < K; ++j) {
+      const double s = tr_.spline().greville(j);
+      problem_.evaluate(s, p, ws);
+      const double ramp = 2.0 * a0 * std::min(s, sf - s);
+      target[j] = kInitialFraction * std::min(ramp, problem_.mvcSquared(p));
+      top = std::max(top, target[j]);
+    }
+    if (!(top > 0.0)) return false;
+    tr_.setBRef(top);
+    y.resize(static_cast<size_t>(K));
+    for (int j = 0; j < K; ++j) y[j] = std::max(target[j] / top, kCoefficientFloor);
+    for (int h = 0; h <= kMaxHalvings; ++h) {
+      double vt, vv;
+      check(tr_, check_, y.data(), 0.0, &vt, &vv, nullptr);
+      if (vt == 0.0 && vv == 0.0) {
+        // Rescale so that the start's coefficients are O(1) (the NLP's variable scale).
+        const double peak = *std::max_element(y.begin(), y.end());
+        tr_.setBRef(tr_.bRef() * peak);
+        for (double& v : y) v = std::max(v / peak, kCoefficientFloor);
+        return true;
+      }
+      for (double& v : y) v = std::max(0.5 * v, kCoefficientFloor);
+    }
+    return false;
+  }
+
+  Solution solve(double eps2, std::vector<double>& y, double setup_s) {
+    Stopwatch w;
+    tr_.setEps2(eps2);
+    Solution sol;
+    RunResult run;
+    int rounds = 0, evaluations = 0, runs = 0;
+    double vt = 0.0, vv = 0.0;
+    std::vector<int> worst;
+    for (;;) {
+      const double left = o_.time_limit_s - w.seconds() - setup_s;
+      if (left <= 0.0) {
+        run.code = NLOPT_MAXTIME_REACHED;
+        break;
+      }
+      // SLSQP (and MMA) may stop on a small relative change of f or x far from the optimum (a
+      // short line-search step): restart from where it stopped while that still gains.
+      double previous = std::numeric_limits<double>::infinity();
+      bool stop = false;
+      for (int restart = 0; restart <= kMaxRestarts; ++restart) {
+        run = runNlopt(tr_, rows_, o_, o_.time_limit_s - w.seconds() - setup_s, y);
+        evaluations += run.evaluations;
+        ++runs;
+        stop = !run.error.empty() || (run.code < 0 && run.code != NLOPT_ROUNDOFF_LIMITED) ||
+               run.code == NLOPT_MAXEVAL_REACHED || run.code == NLOPT_MAXTIME_REACHED;
+        if (stop || !(previous - run.value > kRestartGain * std::abs(run.value))) break;
+        previous = run.value;
+      }
+      if (stop) break;
+      worst.clear();
+      check(tr_, check_, y.data(), kExchangeFraction * kFeasibilityTol, &vt, &vv, &worst);
+      if (worst.empty() || rounds >= o_.exchange_rounds) break;
+      // The solver's own feasibility tolerance: rows it left violated get a margin (twice the excess).
+      const double excess = maxRow(rows_, y);
+      if (excess > 0.0) rows_.margin += 2.0 * excess;
+      for (int k : worst) tr_.appendRows(check_[static_cast<size_t>(k)], rows_);
+      ++rounds;
+    }
+    check(tr_, check_, y.data(), 0.0, &vt, &vv, nullptr);
+
+    auto& d = sol.details;
+    d.numbers["coefficients"] = o_.coefficients;
+    d.numbers["samples"] = o_.samples;
+    d.numbers["constraint_rows"] = rows_.rows();
+    d.numbers["exchange_rounds"] = rounds;
+    d.numbers["objective_evaluations"] = evaluations;
+    d.numbers["nlopt_runs"] = runs;
+    d.numbers["row_margin"] = rows_.margin;
+    d.numbers["nlopt_result_code"] = static_cast<double>(run.code);
+    d.numbers["checked_torque_violation"] = vt;
+    d.numbers["checked_velocity_violation"] = vv;
+    d.numbers["check_points"] = static_cast<double>(check_.size());
+    d.text["nlopt_result"] = resultName(run.code);
+    d.text["algorithm"] = o_.algorithm;
+    sol.iterations = evaluations;
+
+    std::ostringstream msg;
+    msg << "nlopt: " << o_.algorithm << " " << resultName(run.code) << " after " << evaluations
+        << " evaluations, " << rounds << " exchange rounds, " << rows_.rows() << " rows (eps2 = " << eps2
+        << "); check: torque violation " << vt << ", velocity violation " << vv;
+    if (!run.error.empty()) msg << "; error in the cost: " << run.error;
+
+    const bool feasible = vt <= kFeasibilityTol && vv <= kFeasibilityTol;
+    const bool finite = std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); });
+    if (!run.error.empty()) {
+      sol.status = Status::kError;
+    } else if (run.code == NLOPT_MAXEVAL_REACHED) {
+      sol.status = Status::kIterationLimit;
+    } else if (run.code == NLOPT_MAXTIME_REACHED) {
+      sol.status = Status::kTimeLimit;
+    } else if (!finite || (run.code < 0 && run.code != NLOPT_ROUNDOFF_LIMITED)) {
+      sol.status = Status::kNumericalFailure;
+    } else if (!feasible) {
+      // Converged on the rows, but the check between them finds a violation: not a solution.
+      sol.status = Status::kInfeasible;
+      msg << " > " << kFeasibilityTol << " between the constraint samples";
+    } else {
+      sol.status = run.code == NLOPT_ROUNDOFF_LIMITED ? Status::kAcceptable : Status::kSolved;
+    }
+    sol.message = msg.str();
+    if (finite) {
+      sol.s.resize(check_.size());
+      sol.sdot.resize(check_.size());
+      for (size_t k = 0; k < check_.size(); ++k) {
+        sol.s[k] = check_[k].s;
+        const bool end = k == 0 || k + 1 == check_.size();
+        sol.sdot[k] = end ? 0.0 : std::sqrt(std::max(tr_.b(check_[k], y.data()), 0.0));
+      }
+      sol.motion_time = tr_.motionTime(y.data());
+      sol.cost = tr_.objective(y.data(), nullptr);
+    }
+    // An infeasible profile is kept for inspection (the harness measures only solved ones).
+    if (!hasProfile(sol.status) && sol.status != Status::kInfeasible) {
+      sol.s.clear();
+      sol.sdot.clear();
+    }
+    sol.solve_time_s = w.seconds() + setup_s;
+    return sol;
+  }
+
+  int rows() const { return rows_.rows(); }
+
+ private:
+  const PathProblem& problem_;
+  NloptOptions o_;
+  SplineTranscription tr_;
+  LinearRows rows_;
+  std::vector<SplinePoint> check_;
+};
+
+void checkEps2(double eps2) {
+  if (!(eps2 >= 0.0) || !std::isfinite(eps2)) {
+    std::ostringstream os;
+    os << "method 'nlopt': eps2 = " << eps2 << " must be finite and >= 0";
+    throw InputError(os.str());
+  }
+}
+
+class NloptMethod final : public Method {
+ public:
+  explicit NloptMethod(NloptOptions o) : o_(std::move(o)) {}
+  std::string name() const override { return "nlopt"; }
+  Solution solve(const PathProblem& problem, double eps2) override { return solveSweep(problem, {eps2}).front(); }
+  std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2) override {
+    return solveNloptSweep(problem, eps2, o_);
+  }
+
+ private:
+  NloptOptions o_;
+};
+
+}  // namespace
+
+std::string NloptOptions::validate() const {
+  std::ostringstream os;
+  if (coefficients < 3) os << "coefficients = " << coefficients << " must be >= 3";
+  else if (samples < 2) os << "samples = " << samples << " must be >= 2";
+  else if (algorithm != "slsqp" && algorithm != "mma" && algorithm != "cobyla")
+    os << "algorithm = '" << algorithm << "' must be slsqp, mma or cobyla";
+  else if (!(tol > 0.0)) os << "tol = " << tol << " must be > 0";
+  else if (max_eval < 1) os << "max_eval = " << max_eval << " must be >= 1";
+  else if (exchange_rounds < 0) os << "exchange_rounds = " << exchange_rounds << " must be >= 0";
+  else if (check_intervals < 2) os << "check_intervals = " << check_intervals << " must be >= 2";
+  else if (!(time_limit_s > 0.0)) os << "time_limit_s = " << time_limit_s << " must be > 0";
+  return os.str();
+}
+
+std::vector<Solution> solveNloptSweep(const PathProblem& problem, const std::vector<double>& eps2,
+                                      const NloptOptions& options) {
+  const std::string why = options.validate();
+  if (!why.empty()) throw InputError("method 'nlopt': " + why);
+  for (double e : eps2) checkEps2(e);
+  std::vector<Solution> out;
+  if (eps2.empty()) return out;
+  try {
+    Stopwatch setup;
+    NloptSolver solver(problem, options);
+    std::vector<double> start;
+    if (!solver.initialGuess(start)) {
+      for (size_t k = 0; k < eps2.size(); ++k)
+        out.push_back(failedSolution(Status::kInfeasible,
+                                     "nlopt: no feasible initial profile (no scaled-down profile meets the limits)"));
+      return out;
+    }
+    double setup_s = setup.seconds();
+    std::vector<double> y = start;
+    for (double e : eps2) {
+      if (!options.warm_start) y = start;
+      out.push_back(solver.solve(e, y, setup_s));
+      setup_s = 0.0;
+      if (!hasProfile(out.back().status)) y = start;
+      out.back().details.numbers["warm_started"] = (options.warm_start && out.size() > 1) ? 1.0 : 0.0;
+    }
+  } catch (const std::bad_alloc&) {
+    while (out.size() < eps2.size()) out.push_back(failedSolution(Status::kError, "nlopt: out of memory"));
+  } catch (const std::exception& e) {
+    while (out.size() < eps2.size()) out.push_back(failedSolution(Status::kError, std::string("nlopt: ") + e.what()));
+  }
+  return out;
+}
+
+MethodInfo nloptMethodInfo() {
+  MethodInfo info;
+  info.name = "nlopt";
+  info.kind = MethodKind::kDirectTranscription;
+  // A direct method on b = s'^2: velocity limits are rows on b, zero-inertia joints are rows like
+  // any other, gravity and varying inertia enter the rows; every eps2 >= 0.
+  info.capabilities.time_limit_option = "time_limit_s";
+  info.summary =
+      "Low-dimensional direct method: s'^2 as a cubic B-spline with K coefficients, limits at M "
+      "samples plus exchanged check points, NLopt SLSQP with exact gradients (MMA, COBYLA)";
+  const NloptOptions d;
+  info.options = {
+      {"coefficients", std::to_string(d.coefficients), "K: free B-spline coefficients of s'^2 (K - 1 knot intervals)"},
+      {"samples", std::to_string(d.samples), "M: initial constraint samples, uniform in s"},
+      {"algorithm", d.algorithm, "slsqp (NLOPT_LD_SLSQP), mma (NLOPT_LD_MMA) or cobyla (NLOPT_LN_COBYLA)"},
+      {"tol", "1e-10", "NLopt's ftol_rel and xtol_rel"},
+      {"max_eval", std::to_string(d.max_eval), "NLopt's maxeval per run (status iteration_limit)"},
+      {"exchange_rounds", std::to_string(d.exchange_rounds),
+       "rounds that add the violated points of the fine check as rows and re-solve; 0: the M samples only"},
+      {"check_intervals", std::to_string(d.check_intervals),
+       "intervals of the fine feasibility check (at least 16 per sample interval); also the returned profile's samples"},
+      {"time_limit_s", "600", "wall-clock limit of one solve (status time_limit)"},
+      {"warm_start", "true", "in an eps2 sweep, start from the previous optimum (and keep its rows)"},
+  };
+  info.make = [](const OptionMap& options) -> std::unique_ptr<Method> {
+    OptionReader r(options, "nlopt");
+    NloptOptions o;
+    o.coefficients = r.getInt("coefficients", o.coefficients, 3, 100000);
+    o.samples = r.getInt("samples", o.samples, 2, 10000000);
+    o.algorithm = r.getString("algorithm", o.algorithm, {"slsqp", "mma", "cobyla"});
+    o.tol = r.getDouble("tol", o.tol, 1e-16, 1.0);
+    o.max_eval = r.getInt("max_eval", o.max_eval, 1, 100000000);
+    o.exchange_rounds = r.getInt("exchange_rounds", o.exchange_rounds, 0, 1000);
+    o.check_intervals = r.getInt("check_intervals", o.check_intervals, 2, 10000000);
+    o.time_limit_s = r.getDouble("time_limit_s", o.time_limit_s, 1e-6, 1e9);
+    o.warm_start = r.getBool("warm_start", o.warm_start);
+    r.finish();
+    const std::string why = o.validate();
+    if (!why.empty()) throw InputError("method 'nlopt': " + why);
+    return std::make_unique<NloptMethod>(o);
+  };
+  return info;
+}
+
+}  // namespace tebench
