@@ -23,9 +23,8 @@ endif()
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-# NLopt: found (and its version recorded in provenance.json) but linked by no target yet; the
-# NLopt-based method of a later issue will link it. Kept REQUIRED so that a build environment
-# without it fails now rather than when that method lands.
+# NLopt: linked (privately) by the `nlopt` method (methods/nlopt); its version is recorded in
+# provenance.json.
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)

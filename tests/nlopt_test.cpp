@@ -112,7 +112,7 @@ TEST(NloptDerivatives, GradientMatchesFiniteDifferences) {
     const PathProblem problem = loadProblem(name);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> U(0.5, 1.5);
-    for (int K : {3, 12}) {
+    for (int K : {3, 12, 40}) {
       for (double eps2 : {0.0, 1e-3, 1.0}) {
         SplineTranscription tr(problem, K, 8);
         tr.setBRef(50.0);
@@ -220,7 +220,7 @@ TEST(NloptConvergence, ErrorShrinksAsKGrows) {
     const double ref = closed_form::pointMassTimeEnergy(2.0, 1.5, 10.0, eps2).cost;
     double previous = INFINITY;
     for (int K : {10, 20, 40}) {
-      const Solution sol = solveOne(problem, eps2, {{"coefficients", std::to_string(K)}, {"samples", std::to_string(5 * K)}});
+      const Solution sol = solveOne(problem, eps2, {{"coefficients", std::to_string(K)}});
       ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
       const double err = sol.cost - ref;
       EXPECT_GT(err, -1e-12 * ref);
@@ -238,7 +238,7 @@ TEST(NloptConvergence, ErrorShrinksAsKGrows) {
 // kept profile, must see the violation too.
 TEST(NloptFeasibility, ViolationBetweenSamplesIsNotSolved) {
   const PathProblem problem = loadProblem("two-link-line");
-  const Solution sol = solveOne(problem, 0.0, {{"samples", "8"}, {"coefficients", "20"}, {"exchange_rounds", "0"}});
+  const Solution sol = solveOne(problem, 0.0, {{"samples_per_interval", "3"}, {"coefficients", "10"}, {"exchange_rounds", "0"}});
   ASSERT_EQ(sol.status, Status::kInfeasible) << sol.message;
   const double v = sol.details.numbers.at("checked_torque_violation");
   EXPECT_GT(v, 1e-3);
@@ -249,7 +249,7 @@ TEST(NloptFeasibility, ViolationBetweenSamplesIsNotSolved) {
   EXPECT_GT(m.max_torque_violation, 0.5 * v);
 
   // The same with exchange rounds: the violated points become rows and the result is feasible.
-  const Solution ok = solveOne(problem, 0.0, {{"samples", "8"}, {"coefficients", "20"}});
+  const Solution ok = solveOne(problem, 0.0, {{"samples_per_interval", "3"}, {"coefficients", "10"}});
   ASSERT_TRUE(hasProfile(ok.status)) << ok.message;
   EXPECT_LE(ok.details.numbers.at("checked_torque_violation"), 1e-6);
   EXPECT_GT(ok.details.numbers.at("exchange_rounds"), 0.0);
@@ -290,7 +290,7 @@ TEST(NloptSweep, WarmStartedSweepMatchesColdSolves) {
 TEST(NloptAlgorithms, MmaAndCobylaAgreeWithSlsqpOnThePointMass) {
   const PathProblem problem = loadProblem("point-mass");
   const double eps2 = 0.1;
-  const OptionMap small = {{"coefficients", "10"}, {"samples", "40"}};
+  const OptionMap small = {{"coefficients", "10"}};
   const Solution ref = solveOne(problem, eps2, small);
   ASSERT_EQ(ref.status, Status::kSolved) << ref.message;
   for (const char* alg : {"mma", "cobyla"}) {
@@ -308,7 +308,7 @@ TEST(NloptAlgorithms, MmaAndCobylaAgreeWithSlsqpOnThePointMass) {
 TEST(NloptOptions, BadOptionsAndEps2AreInputErrors) {
   const MethodInfo& info = findMethod("nlopt");
   EXPECT_THROW(info.make({{"coefficients", "2"}}), InputError);
-  EXPECT_THROW(info.make({{"samples", "1"}}), InputError);
+  EXPECT_THROW(info.make({{"samples_per_interval", "0"}}), InputError);
   EXPECT_THROW(info.make({{"algorithm", "bfgs"}}), InputError);
   EXPECT_THROW(info.make({{"bogus", "1"}}), InputError);
   const PathProblem problem = loadProblem("point-mass");

@@ -32,6 +32,13 @@ constexpr int kCheckSubdivision = 16;
 // kExchangeFraction of it, so that the final profile keeps a margin below the tolerance.
 constexpr double kFeasibilityTol = 1e-6;
 constexpr double kExchangeFraction = 0.5;
+constexpr double kMaxMarginStep = 1e-3;
+// NLopt's tolerance on the rows (in row units, i.e. relative to tau_max - tau_min): NLopt returns
+// the best point it saw that satisfies the rows to this; with 0 an optimum with active rows at
+// +1e-16 never counts and NLopt hands back its start.
+constexpr double kRowTolerance = 1e-10;
+// Closest distance, in check intervals, between a new exchanged row and the existing ones.
+constexpr double kNearRow = 2.0;
 // The initial profile: this fraction of min(b_mvc, rest-acceleration ramp) at the Greville
 // abscissae, halved until every check point is feasible (at most kMaxHalvings times).
 constexpr double kInitialFraction = 0.5;
@@ -111,7 +118,7 @@ RunResult runNlopt(const SplineTranscription& tr, const LinearRows& rows, const 
   }
   ObjectiveData data;
   data.tr = &tr;
-  const std::vector<double> lower(K, kCoefficientFloor), ctol(static_cast<size_t>(rows.rows()), 0.0);
+  const std::vector<double> lower(K, kCoefficientFloor), ctol(static_cast<size_t>(rows.rows()), kRowTolerance);
   nlopt_set_lower_bounds(opt, lower.data());
   nlopt_set_min_objective(opt, objectiveCallback, &data);
   nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(rows.rows()), rowsCallback,
@@ -135,9 +142,9 @@ std::string resultName(nlopt_result r) {
 }
 
 // Largest torque and velocity violation over the check points; the local maxima of the torque
-// or velocity violation above `threshold` go into `worst`.
+// or velocity violation above `threshold` go into `worst` (index, violation).
 void check(const SplineTranscription& tr, const std::vector<SplinePoint>& pts, const double* y, double threshold,
-           double* torque, double* velocity, std::vector<int>* worst) {
+           double* torque, double* velocity, std::vector<std::pair<int, double>>* worst) {
   *torque = 0.0;
   *velocity = 0.0;
   std::vector<double> v(pts.size());
@@ -153,7 +160,7 @@ void check(const SplineTranscription& tr, const std::vector<SplinePoint>& pts, c
     if (!(v[k] > threshold)) continue;
     const bool left = k == 0 || v[k] >= v[k - 1];
     const bool right = k + 1 == pts.size() || v[k] > v[k + 1];
-    if (left && right) worst->push_back(static_cast<int>(k));
+    if (left && right) worst->push_back({static_cast<int>(k), v[k]});
   }
 }
 
@@ -162,9 +169,10 @@ class NloptSolver {
   NloptSolver(const PathProblem& problem, const NloptOptions& o)
       : problem_(problem), o_(o), tr_(problem, o.coefficients, kQuadrature) {
     const double sf = problem.length();
-    const int M = o.samples;
-    for (int r = 0; r < M; ++r) tr_.appendRows(tr_.pointAt(r == M - 1 ? sf : sf * r / (M - 1)), rows_);
+    const int M = o.sampleCount();
+    for (int r = 0; r < M; ++r) samples_.push_back(tr_.pointAt(r == M - 1 ? sf : sf * r / (M - 1)));
     const int F = std::max(kCheckSubdivision * (M - 1), o.check_intervals);
+    for (int r = 0; r < M; ++r) initial_row_at_.push_back(static_cast<double>(r) * F / (M - 1));
     check_.reserve(static_cast<size_t>(F) + 1);
     for (int k = 0; k <= F; ++k) check_.push_back(tr_.pointAt(k == F ? sf : sf * k / F));
   }
@@ -204,6 +212,9 @@ class NloptSolver {
         const double peak = *std::max_element(y.begin(), y.end());
         tr_.setBRef(tr_.bRef() * peak);
         for (double& v : y) v = std::max(v / peak, kCoefficientFloor);
+        // The rows hold b_ref: built once it is final.
+        for (const SplinePoint& sp : samples_) tr_.appendRows(sp, initial_rows_);
+        resetRows();
         return true;
       }
       for (double& v : y) v = std::max(0.5 * v, kCoefficientFloor);
@@ -218,7 +229,7 @@ class NloptSolver {
     RunResult run;
     int rounds = 0, evaluations = 0, runs = 0;
     double vt = 0.0, vv = 0.0;
-    std::vector<int> worst;
+    std::vector<std::pair<int, double>> worst;
     for (;;) {
       const double left = o_.time_limit_s - w.seconds() - setup_s;
       if (left <= 0.0) {
@@ -245,14 +256,30 @@ class NloptSolver {
       // The solver's own feasibility tolerance: rows it left violated get a margin (twice the excess).
       const double excess = maxRow(rows_, y);
       if (excess > 0.0) rows_.margin += 2.0 * excess;
-      for (int k : worst) tr_.appendRows(check_[static_cast<size_t>(k)], rows_);
+      // A violated check point becomes a row unless a row lies within kNearRow check intervals:
+      // near-parallel rows made SLSQP stop far from the optimum (docs/method-nlopt.md). There the
+      // bulge between the rows is closed by a margin on every row instead: + the violation
+      // (relative to |limit|) in row units (over the range tau_max - tau_min), i.e. the torque
+      // bounds tighten by about twice the violation for symmetric limits.
+      double near = 0.0;
+      for (const auto& [k, v] : worst) {
+        const bool close = std::any_of(row_at_.begin(), row_at_.end(), [k = k](double at) { return std::abs(at - k) <= kNearRow; });
+        if (close) {
+          near = std::max(near, v);
+        } else {
+          tr_.appendRows(check_[static_cast<size_t>(k)], rows_);
+          row_at_.push_back(k);
+        }
+      }
+      // (A violation beyond kMaxMarginStep is no bulge between rows but a solver failure: no margin.)
+      if (near <= kMaxMarginStep) rows_.margin += near;
       ++rounds;
     }
     check(tr_, check_, y.data(), 0.0, &vt, &vv, nullptr);
 
     auto& d = sol.details;
     d.numbers["coefficients"] = o_.coefficients;
-    d.numbers["samples"] = o_.samples;
+    d.numbers["samples"] = o_.sampleCount();
     d.numbers["constraint_rows"] = rows_.rows();
     d.numbers["exchange_rounds"] = rounds;
     d.numbers["objective_evaluations"] = evaluations;
@@ -310,13 +337,19 @@ class NloptSolver {
     return sol;
   }
 
-  int rows() const { return rows_.rows(); }
+  // Back to the initial rows (after a failed solve in a sweep).
+  void resetRows() {
+    rows_ = initial_rows_;
+    row_at_ = initial_row_at_;
+  }
 
  private:
   const PathProblem& problem_;
   NloptOptions o_;
   SplineTranscription tr_;
-  LinearRows rows_;
+  std::vector<SplinePoint> samples_;  // the M initial samples
+  LinearRows rows_, initial_rows_;
+  std::vector<double> row_at_, initial_row_at_;  // positions of the rows' points in check intervals
   std::vector<SplinePoint> check_;
 };
 
@@ -346,7 +379,7 @@ class NloptMethod final : public Method {
 std::string NloptOptions::validate() const {
   std::ostringstream os;
   if (coefficients < 3) os << "coefficients = " << coefficients << " must be >= 3";
-  else if (samples < 2) os << "samples = " << samples << " must be >= 2";
+  else if (samples_per_interval < 1) os << "samples_per_interval = " << samples_per_interval << " must be >= 1";
   else if (algorithm != "slsqp" && algorithm != "mma" && algorithm != "cobyla")
     os << "algorithm = '" << algorithm << "' must be slsqp, mma or cobyla";
   else if (!(tol > 0.0)) os << "tol = " << tol << " must be > 0";
@@ -380,7 +413,10 @@ std::vector<Solution> solveNloptSweep(const PathProblem& problem, const std::vec
       if (!options.warm_start) y = start;
       out.push_back(solver.solve(e, y, setup_s));
       setup_s = 0.0;
-      if (!hasProfile(out.back().status)) y = start;
+      if (!hasProfile(out.back().status)) {
+        y = start;
+        solver.resetRows();
+      }
       out.back().details.numbers["warm_started"] = (options.warm_start && out.size() > 1) ? 1.0 : 0.0;
     }
   } catch (const std::bad_alloc&) {
@@ -404,7 +440,8 @@ MethodInfo nloptMethodInfo() {
   const NloptOptions d;
   info.options = {
       {"coefficients", std::to_string(d.coefficients), "K: free B-spline coefficients of s'^2 (K - 1 knot intervals)"},
-      {"samples", std::to_string(d.samples), "M: initial constraint samples, uniform in s"},
+      {"samples_per_interval", std::to_string(d.samples_per_interval),
+       "r: constraint samples per knot interval, M = r (K - 1) + 1 uniform in s (ends included)"},
       {"algorithm", d.algorithm, "slsqp (NLOPT_LD_SLSQP), mma (NLOPT_LD_MMA) or cobyla (NLOPT_LN_COBYLA)"},
       {"tol", "1e-10", "NLopt's ftol_rel and xtol_rel"},
       {"max_eval", std::to_string(d.max_eval), "NLopt's maxeval per run (status iteration_limit)"},
@@ -419,7 +456,7 @@ MethodInfo nloptMethodInfo() {
     OptionReader r(options, "nlopt");
     NloptOptions o;
     o.coefficients = r.getInt("coefficients", o.coefficients, 3, 100000);
-    o.samples = r.getInt("samples", o.samples, 2, 10000000);
+    o.samples_per_interval = r.getInt("samples_per_interval", o.samples_per_interval, 1, 100000);
     o.algorithm = r.getString("algorithm", o.algorithm, {"slsqp", "mma", "cobyla"});
     o.tol = r.getDouble("tol", o.tol, 1e-16, 1.0);
     o.max_eval = r.getInt("max_eval", o.max_eval, 1, 100000000);

@@ -13,7 +13,11 @@ namespace tebench {
 
 struct NloptOptions {
   int coefficients = 40;       // K: free spline coefficients (K - 1 knot intervals)
-  int samples = 50;            // M: initial constraint samples, uniform in s, both ends included
+  // r: initial constraint samples per knot interval; M = r (K - 1) + 1 samples, uniform in s,
+  // both ends included. With r >= 3 the samples determine b' (a quadratic per interval): fewer
+  // samples than that leave directions the rows do not see, and the sampled problem is then
+  // unbounded at eps2 = 0 (docs/method-nlopt.md).
+  int samples_per_interval = 4;
   std::string algorithm = "slsqp";  // slsqp (NLOPT_LD_SLSQP), mma (NLOPT_LD_MMA), cobyla (NLOPT_LN_COBYLA)
   double tol = 1e-10;          // NLopt's ftol_rel and xtol_rel
   int max_eval = 20000;        // NLopt's maxeval, per NLopt run
@@ -23,6 +27,8 @@ struct NloptOptions {
   int check_intervals = 8000;
   double time_limit_s = 600;   // wall clock of one solve (status time_limit)
   bool warm_start = true;      // in an eps2 sweep, start from the previous optimum and its rows
+
+  int sampleCount() const { return samples_per_interval * (coefficients - 1) + 1; }
 
   // "" when the options are usable, else the reason (naming the offending value).
   std::string validate() const;
