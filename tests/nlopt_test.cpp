@@ -177,15 +177,15 @@ TEST(NloptDerivatives, RowsAreTheNormalisedTorquesAndVelocityBound) {
 
 // Point mass, closed forms of tests/testing/closed_forms.h. The time-optimal b is a triangle
 // (kink at s_f / 2) and the saturated eps2 > 0 optima have jumps in b'': a C^2 cubic spline
-// converges slowly there (measured at the defaults: 2.0e-4 at eps2 = 0, 1.9e-5 at 1e-3,
-// 4.5e-6 at 0.1 (unsaturated)). Bounds: 2.5x the measurement.
+// converges slowly there (measured at the defaults, K = 40: 1.4e-4 at eps2 = 0, 1.2e-6 at 1e-3,
+// 9.8e-6 at 0.1 and 1 (unsaturated; the sqrt(s) ends limit the order)). Bounds: 2.5x those.
 TEST(NloptClosedForms, PointMassCostWithinDocumentedAccuracy) {
   const PathProblem problem = loadProblem("point-mass");
   const double m = 2.0, D = 1.5, F = 10.0;
   struct Case {
     double eps2, tol;
   };
-  for (const Case& c : {Case{0.0, 5e-4}, Case{1e-3, 5e-5}, Case{0.1, 1.2e-5}, Case{1.0, 1.2e-5}}) {
+  for (const Case& c : {Case{0.0, 3.5e-4}, Case{1e-3, 3e-6}, Case{0.1, 2.5e-5}, Case{1.0, 2.5e-5}}) {
     const Solution sol = solveOne(problem, c.eps2);
     ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
     const double ref = closed_form::pointMassTimeEnergy(m, D, F, c.eps2).cost;
@@ -198,8 +198,8 @@ TEST(NloptClosedForms, PointMassCostWithinDocumentedAccuracy) {
 }
 
 // ipopt (N = 1000, within ~2e-5 of the fine-grid limit, docs/method-ipopt.md) against nlopt at
-// its defaults; nlopt's own error (measured against ipopt N = 8000) dominates: 4.7e-4 at eps2 = 0,
-// 2.7e-4 at 1e-4, 1e-5 at 1e-2 and 1.
+// its defaults; nlopt's own error (measured against ipopt N = 8000) dominates: 4.8e-4 at eps2 = 0,
+// 2.7e-4 at 1e-4, 1.0e-5 at 1e-2 and 1. Bounds: ~2x those.
 TEST(NloptAgreement, TwoLinkLineAgreesWithIpopt) {
   const PathProblem problem = loadProblem("two-link-line");
   const std::vector<double> eps2 = {0.0, 1e-4, 1e-2, 1.0};
@@ -216,7 +216,8 @@ TEST(NloptAgreement, TwoLinkLineAgreesWithIpopt) {
   }
 }
 
-// The error against the closed form shrinks as K grows (K = 10, 20, 40 on the point mass).
+// The error against the closed form shrinks as K grows (K = 10, 20, 40 on the point mass; measured
+// 3.0e-3, 6.2e-4, 1.4e-4 at eps2 = 0 and 9.2e-5, 2.9e-5, 9.8e-6 at 1e-2).
 TEST(NloptConvergence, ErrorShrinksAsKGrows) {
   const PathProblem problem = loadProblem("point-mass");
   for (double eps2 : {0.0, 1e-2}) {

@@ -21,8 +21,8 @@ using nlopt_detail::SplinePoint;
 using nlopt_detail::SplineTranscription;
 
 // Gauss-Legendre nodes per knot interval. The integrand is smooth on each interval (the end
-// singularities are removed by the substitution); 8 nodes change the cost by < 1e-13 relative
-// against 16 on two-link-line (docs/method-nlopt.md).
+// singularities are removed by the substitution); with 8 nodes a closed-form profile's cost is
+// exact to <= 2e-11 relative for K >= 4 (tests/nlopt_test.cpp, NloptQuadrature).
 constexpr int kQuadrature = 8;
 // The fine feasibility check: at least this many sub-intervals per sample interval (and at least
 // the option check_intervals in all). Its points are also the returned profile's samples.
@@ -47,7 +47,7 @@ constexpr int kMaxHalvings = 60;
 // give a positive spline), far below any optimum's coefficients (O(1) after scaling).
 constexpr double kCoefficientFloor = 1e-10;
 // Restarts of NLopt from the point where it stopped, while a restart lowers the cost by more than
-// kRestartGain relative (docs/method-nlopt.md: an early ftol stop once left 45% on the table).
+// kRestartGain relative: a relative-change stop (ftol, xtol) can end a run on a short step.
 constexpr int kMaxRestarts = 5;
 constexpr double kRestartGain = 1e-9;
 
@@ -256,8 +256,8 @@ class NloptSolver {
       // The solver's own feasibility tolerance: rows it left violated get a margin (twice the excess).
       const double excess = maxRow(rows_, y);
       if (excess > 0.0) rows_.margin += 2.0 * excess;
-      // A violated check point becomes a row unless a row lies within kNearRow check intervals:
-      // near-parallel rows made SLSQP stop far from the optimum (docs/method-nlopt.md). There the
+      // A violated check point becomes a row unless a row lies within kNearRow check intervals
+      // (nearly parallel rows make the QP subproblems ill-conditioned). There the
       // bulge between the rows is closed by a margin on every row instead: + the violation
       // (relative to |limit|) in row units (over the range tau_max - tau_min), i.e. the torque
       // bounds tighten by about twice the violation for symmetric limits.
