@@ -409,15 +409,21 @@ std::vector<Solution> solveNloptSweep(const PathProblem& problem, const std::vec
     }
     double setup_s = setup.seconds();
     std::vector<double> y = start;
+    bool warm = false;  // y is a previous optimum
     for (double e : eps2) {
-      if (!options.warm_start) y = start;
+      if (!options.warm_start) {
+        y = start;
+        solver.resetRows();
+        warm = false;
+      }
       out.push_back(solver.solve(e, y, setup_s));
       setup_s = 0.0;
-      if (!hasProfile(out.back().status)) {
+      out.back().details.numbers["warm_started"] = warm ? 1.0 : 0.0;
+      warm = hasProfile(out.back().status);
+      if (!warm) {
         y = start;
         solver.resetRows();
       }
-      out.back().details.numbers["warm_started"] = (options.warm_start && out.size() > 1) ? 1.0 : 0.0;
     }
   } catch (const std::bad_alloc&) {
     while (out.size() < eps2.size()) out.push_back(failedSolution(Status::kError, "nlopt: out of memory"));
