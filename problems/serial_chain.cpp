@@ -403,6 +403,16 @@ SerialChain::SerialChain(SerialChainSpec spec, std::string type_name)
   Eigen::LLT<MatrixXd> llt(M);
   if (llt.info() != Eigen::Success || M.diagonal().minCoeff() <= 1e-12 * std::max(1.0, M.diagonal().maxCoeff()))
     throw std::invalid_argument("the joint-space inertia matrix is singular at q = 0 (a joint moves no inertia)");
+  // Planar: every joint axis, in the base frame at q = 0, along z (revolute) or in the xy plane
+  // (prismatic). Tolerance: rounding of axes built from DH angles such as pi/2.
+  constexpr double kAxisTol = 1e-12;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  planar_ = true;
+  for (const SerialJoint& j : spec_.joints) {
+    R = R * j.pre_R;
+    const double az = std::abs((R * j.axis).normalized().z());
+    if (j.type == SerialJoint::Type::kRevolute ? az < 1.0 - kAxisTol : az > kAxisTol) planar_ = false;
+  }
 }
 
 void SerialChain::inverseDynamics(const VectorXd& q, const VectorXd& v, const VectorXd& a, VectorXd& tau) const {
@@ -514,6 +524,10 @@ void SerialChain::pathCoefficients(const PathDerivatives& d, PathCoefficients& o
     out.c[i] = ws.c.tau[k].c[0];
     out.dc[i] = ws.c.tau[k].c[1];
   }
+}
+
+std::string SerialChain::jointUnit(int i) const {
+  return spec_.joints.at(static_cast<size_t>(i)).type == SerialJoint::Type::kPrismatic ? "m" : "rad";
 }
 
 int SerialChain::taskDimension() const {
