@@ -86,9 +86,9 @@ const std::vector<Expectation> kExpect = {
     // motion uses only a small part of the b range (see DpConvergesToTheConvexOptimum).
     {"dp", 2e-2, 1e-3},
     // K = 40 spline coefficients: measured 4.8e-4 (two-link-line) and 1.4e-4 (point mass) at
-    // eps2 = 0, less beyond (docs/method-nlopt.md). The spline itself meets the limits to 1e-6; the
-    // evaluator's chord reading of its 8001 samples exceeds them by O(h), 3e-4 measured.
-    {"nlopt", 1e-3, 1e-3},
+    // eps2 = 0, less beyond (docs/method-nlopt.md). The spline meets the limits to 1e-6 (its own
+    // check) and goes out as smooth arcs the evaluator reads exactly: measured 0 and 3.2e-7.
+    {"nlopt", 1e-3, 1e-6},
 };
 
 class CatalogueAgreement : public ::testing::TestWithParam<std::tuple<Expectation, std::string>> {};

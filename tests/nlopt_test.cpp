@@ -259,17 +259,21 @@ TEST(NloptFeasibility, ViolationBetweenSamplesIsNotSolved) {
   EXPECT_GT(ok.details.numbers.at("exchange_rounds"), 0.0);
 }
 
-// The evaluator reads the returned samples with b linear in between (constant s'' per interval);
-// against the smooth spline that costs an O(h) torque excess, which shrinks with check_intervals.
-TEST(NloptFeasibility, EvaluatorExcessIsTheSamplingOfTheProfile) {
-  const PathProblem problem = loadProblem("two-link-line");
-  double previous = INFINITY;
-  for (int F : {2000, 8000}) {
-    const Solution sol = solveOne(problem, 0.0, {{"check_intervals", std::to_string(F)}});
-    ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
-    const Metrics m = evaluate(problem, sol, 0.0);
-    EXPECT_LT(m.max_torque_violation, 0.4 * previous) << "check_intervals = " << F;
-    previous = m.max_torque_violation;
+// The profile goes out as smooth arcs (b and s'' = b'/2 at the check points): the evaluator's cubic
+// Hermite reading reproduces the spline, so its independent measurement agrees with the method's
+// check (<= 1e-6; measured 0 on two-link-line, 3.2e-7 on the point mass at eps2 = 0).
+TEST(NloptFeasibility, EvaluatorConfirmsTheCheck) {
+  for (const char* name : {"two-link-line", "point-mass"}) {
+    const PathProblem problem = loadProblem(name);
+    for (double eps2 : {0.0, 1e-4}) {
+      const Solution sol = solveOne(problem, eps2);
+      ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+      EXPECT_EQ(sol.profile_kind, Solution::ProfileKind::kSmoothArcs);
+      const Metrics m = evaluate(problem, sol, eps2);
+      ASSERT_TRUE(m.valid) << m.error;
+      EXPECT_LE(m.max_torque_violation, 1e-6) << name << ", eps2 = " << eps2;
+      EXPECT_NEAR(m.cost, sol.cost, 1e-6 * sol.cost) << name << ", eps2 = " << eps2;
+    }
   }
 }
 

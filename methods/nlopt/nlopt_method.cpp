@@ -281,6 +281,8 @@ class NloptSolver {
     d.numbers["coefficients"] = o_.coefficients;
     d.numbers["samples"] = o_.sampleCount();
     d.numbers["constraint_rows"] = rows_.rows();
+    d.nlp.variables = tr_.numVariables();
+    d.nlp.constraints = rows_.rows();
     d.numbers["exchange_rounds"] = rounds;
     d.numbers["objective_evaluations"] = evaluations;
     d.numbers["nlopt_runs"] = runs;
@@ -318,12 +320,18 @@ class NloptSolver {
     }
     sol.message = msg.str();
     if (finite) {
+      // b and s'' = b'/2 at the check points, read by the evaluator as cubic Hermite arcs: exact
+      // on every interval inside a knot interval (the spline is a cubic there), O(h^4) across a
+      // knot; b' is continuous (C^2 spline), so there are no breaks.
       sol.s.resize(check_.size());
       sol.sdot.resize(check_.size());
+      sol.sddot.resize(check_.size());
+      sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
       for (size_t k = 0; k < check_.size(); ++k) {
         sol.s[k] = check_[k].s;
         const bool end = k == 0 || k + 1 == check_.size();
         sol.sdot[k] = end ? 0.0 : std::sqrt(std::max(tr_.b(check_[k], y.data()), 0.0));
+        sol.sddot[k] = 0.5 * tr_.db(check_[k], y.data());
       }
       sol.motion_time = tr_.motionTime(y.data());
       sol.cost = tr_.objective(y.data(), nullptr);
@@ -332,6 +340,7 @@ class NloptSolver {
     if (!hasProfile(sol.status) && sol.status != Status::kInfeasible) {
       sol.s.clear();
       sol.sdot.clear();
+      sol.sddot.clear();
     }
     sol.solve_time_s = w.seconds() + setup_s;
     return sol;
