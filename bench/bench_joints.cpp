@@ -123,7 +123,7 @@ void solveCase(benchmark::State& state, const tebench::MethodInfo* info, const t
   tebench::OptionMap options;
   for (const auto& o : info->options) {
     if (o.name == "stages" || o.name == "N") options[o.name] = std::to_string(kGrid);
-    if (o.name == "threads") options[o.name] = "1";
+    if (o.name == "threads") options[o.name] = std::to_string(1);  // a literal here trips GCC 12's -Wrestrict
   }
   std::unique_ptr<tebench::Method> method;
   try {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "problems/paths.h"
@@ -430,6 +431,31 @@ TEST_F(Cli, SolveRejectsUnknownMethodAndNegativeEps2) {
   r = runTebench("frobnicate");
   EXPECT_NE(r.code, 0) << r.out;
   EXPECT_LT(r.code, 128) << "crashed: " << r.out;
+}
+
+// Every catalogue problem loads and `tebench check` accepts its file, and docs/catalogue.md has a
+// paragraph for it (a heading "### `name`" followed by text).
+TEST(Catalogue, EveryProblemLoadsChecksAndIsDocumented) {
+  const std::vector<std::string> names = catalogueNames();
+  EXPECT_GE(names.size(), 16u);
+  std::ifstream doc(std::string(TEBENCH_TEST_DATA_DIR) + "/../../docs/catalogue.md");
+  ASSERT_TRUE(doc) << "docs/catalogue.md not found";
+  std::stringstream ss;
+  ss << doc.rdbuf();
+  const std::string text = ss.str();
+  for (const auto& name : names) {
+    const CliRun r = runTebench("check '" + std::string(TEBENCH_TEST_DATA_DIR) + "/../../problems/catalogue/" + name + ".json'");
+    EXPECT_EQ(r.code, 0) << name << ": " << r.out;
+    EXPECT_NE(r.out.find("ok: problem '" + name + "'"), std::string::npos) << r.out;
+    const std::string heading = "### `" + name + "`\n";
+    const auto at = text.find(heading);
+    ASSERT_NE(at, std::string::npos) << "docs/catalogue.md has no paragraph for " << name;
+    // The paragraph: non-blank text before the next heading.
+    const auto body = text.find_first_not_of("\n", at + heading.size());
+    ASSERT_NE(body, std::string::npos) << name;
+    EXPECT_NE(text[body], '#') << "docs/catalogue.md: empty paragraph for " << name;
+    EXPECT_GT(text.find("\n#", body) - body, 200u) << "docs/catalogue.md: paragraph for " << name << " too short";
+  }
 }
 
 }  // namespace
