@@ -27,6 +27,7 @@
 #include "harness/runner.h"
 #include "harness/sweep.h"
 #include "problems/input_error.h"
+#include "problems/problem_file.h"
 #include "tests/testing/test_methods.h"
 
 namespace fs = std::filesystem;
@@ -374,14 +375,22 @@ TEST(HarnessSweep, DefaultSweepCoversEveryRegisteredMethodAndThePaperEps2) {
   std::set<std::string> methods;
   for (const auto& m : s.methods) methods.insert(m.method);
   for (const auto& m : tebench::methodRegistry()) EXPECT_TRUE(methods.count(m.name)) << m.name;
+  // The paper's reproduction problems carry the paper's eps2 list; every catalogue problem is in
+  // the sweep, each with at least the time-optimal case and one smoothed case.
   std::set<std::string> problems;
   for (const auto& p : s.problems) {
     problems.insert(p.name);
-    for (double e : {0.0, 1e-6, 1e-5, 5.8e-5, 1e-4, 1e-3, 5e-3, 1e-2, 1e-1, 1.0})
+    const bool reference = p.name == "two-link-line" || p.name == "point-mass";
+    const std::vector<double> needed =
+        reference ? std::vector<double>{0.0, 1e-6, 1e-5, 5.8e-5, 1e-4, 1e-3, 5e-3, 1e-2, 1e-1, 1.0}
+                  : std::vector<double>{0.0, 1e-3};
+    for (double e : needed)
       EXPECT_NE(std::find(p.eps2.begin(), p.eps2.end(), e), p.eps2.end()) << p.name << " lacks eps2 " << e;
   }
   EXPECT_TRUE(problems.count("two-link-line"));
   EXPECT_TRUE(problems.count("point-mass"));
+  for (const auto& name : tebench::catalogueNames())
+    EXPECT_TRUE(problems.count(name)) << name << " not in the default sweep";
 }
 
 }  // namespace
