@@ -21,7 +21,8 @@
 
 namespace {
 
-constexpr int kGrid = 200;  // dp stages and ipopt N: fixed, so only n varies
+constexpr int kGrid = 200;        // dp stages and ipopt N: fixed, so only n varies
+constexpr int kTimeLimitS = 30;   // a solve over this is skipped (its status is time_limit), not timed
 
 // A revolute link of a standard DH chain, as a problem-file JSON object.
 std::string link(double a, double alpha, double d, double mass, const std::string& com, const std::string& inertia) {
@@ -124,6 +125,7 @@ void solveCase(benchmark::State& state, const tebench::MethodInfo* info, const t
   for (const auto& o : info->options) {
     if (o.name == "stages" || o.name == "N") options[o.name] = std::to_string(kGrid);
     if (o.name == "threads") options[o.name] = std::to_string(1);  // a literal here trips GCC 12's -Wrestrict
+    if (o.name == "time_limit_s") options[o.name] = std::to_string(kTimeLimitS);
   }
   std::unique_ptr<tebench::Method> method;
   try {
