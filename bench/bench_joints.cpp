@@ -5,8 +5,9 @@
 // PUMA 560 of the catalogue (puma560-joint-spline) and a 7-joint chain with the kinematic structure
 // of a KUKA LBR iiwa 14 R820 (DH lengths and torque limits from KUKA's data sheet; the masses are
 // indicative, not identified: the benchmark needs a sensible 7-joint arm, not a model of one).
-// After the runs it prints, per method, the exponent p of the least-squares fit time ~ n^p
-// (docs/benchmarks.md).
+// After the runs it prints, per method, the exponent p of the least-squares fit of the process
+// CPU time ~ n^p (CPU rather than wall clock: on the shared machine the wall clock mostly measures
+// the other users; docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -87,7 +88,7 @@ struct Case {
   int n;
 };
 
-// Collects the real time of every run next to the console output, to fit the exponents.
+// Collects the CPU time of every run next to the console output, to fit the exponents.
 class FitReporter : public benchmark::ConsoleReporter {
  public:
   explicit FitReporter(const std::map<std::string, Case>* cases) : cases_(cases) {}
@@ -95,13 +96,13 @@ class FitReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const auto& r : runs) {
       if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
-      const auto it = cases_->find(r.benchmark_name());
-      if (it != cases_->end()) times_[it->second.method].emplace_back(it->second.n, r.GetAdjustedRealTime());
+      const auto it = cases_->find(r.run_name.function_name);
+      if (it != cases_->end()) times_[it->second.method].emplace_back(it->second.n, r.GetAdjustedCPUTime());
     }
   }
   // Least-squares slope of log(time) against log(n), per method.
   void printExponents() const {
-    std::printf("\nGrowth exponents p of time ~ n^p (least squares on log-log, n = 1, 2, 3, 6, 7):\n");
+    std::printf("\nGrowth exponents p of CPU time ~ n^p (least squares on log-log over the sizes solved):\n");
     for (const auto& [method, pts] : times_) {
       if (pts.size() < 2) continue;
       double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -160,7 +161,7 @@ int main(int argc, char** argv) {
       cases[label] = {info.name, n};
       benchmark::RegisterBenchmark(label.c_str(), [&info, prob = p.get(), eps2](benchmark::State& s) {
         solveCase(s, &info, prob, eps2);
-      })->Unit(benchmark::kMillisecond)->UseRealTime();
+      })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
     }
   }
   benchmark::Initialize(&argc, argv);
