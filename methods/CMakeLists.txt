@@ -8,7 +8,7 @@ target_link_libraries(tebench_method_api PUBLIC tebench_problems)
 # the target property TEBENCH_METHOD_INFOS). From this list the folders are added, their libraries
 # linked into tebench_methods, and builtInMethods() (methods/registered_methods.h) generated.
 # A folder that defines no target (its solver is missing) is skipped with a message.
-set(TEBENCH_METHODS bangbang ipopt pmp dp)
+set(TEBENCH_METHODS bangbang ipopt pmp dp toppra)
 
 set(TEBENCH_METHOD_INCLUDES "")
 set(TEBENCH_METHOD_REGISTRATIONS "")

@@ -80,6 +80,10 @@ const std::vector<Expectation> kExpect = {
     // First order in the grid spacings: the measured error is ~1 % at eps2 = 0.1, where the
     // motion uses only a small part of the b range (see DpConvergesToTheConvexOptimum).
     {"dp", 2e-2, 1e-3},
+    // N = 4000, limits at both ends of every interval: first order, measured 1.2e-4 on
+    // two-link-line (exact on the point mass, whose switch is a grid point); inside the intervals
+    // the excess is O(1/N^2), measured 3e-9 (docs/method-toppra.md).
+    {"toppra", 3e-4, 1e-6},
 };
 
 class CatalogueAgreement : public ::testing::TestWithParam<std::tuple<Expectation, std::string>> {};

@@ -12,6 +12,7 @@ const char* toString(MethodKind k) {
     case MethodKind::kDirectTranscription: return "direct_transcription";
     case MethodKind::kIndirectShooting: return "indirect_shooting";
     case MethodKind::kDynamicProgramming: return "dynamic_programming";
+    case MethodKind::kReachabilityAnalysis: return "reachability_analysis";
     case MethodKind::kClosedForm: return "closed_form";
   }
   return "unknown";

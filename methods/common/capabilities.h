@@ -19,10 +19,11 @@ enum class MethodKind {
   kDirectTranscription,    // discretise, then solve a nonlinear program
   kIndirectShooting,       // Pontryagin's necessary conditions, shooting on the costates
   kDynamicProgramming,     // backward recursion over a phase-plane grid
+  kReachabilityAnalysis,   // time-optimal by controllable sets on an s grid (TOPP-RA)
   kClosedForm,             // an analytic solution (test methods)
 };
 // "time_optimal_integrator", "direct_transcription", "indirect_shooting", "dynamic_programming",
-// "closed_form".
+// "reachability_analysis", "closed_form".
 const char* toString(MethodKind k);
 
 // The attributes of one problem that decide which methods apply. Computed by sampling the

@@ -2,6 +2,7 @@
 // docs/closed-forms.md).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace tebench::closed_form {
@@ -18,6 +19,19 @@ struct PointMassOptimum {
 
 // eps2 = 0: bang-bang, T = 2 sqrt(m D / F).
 inline double pointMassTimeOptimal(double m, double D, double F) { return 2.0 * std::sqrt(m * D / F); }
+
+// eps2 = 0 with a speed limit |q'| <= v: accelerate at a = F/m, cruise at v, decelerate. The
+// triangle's peak speed is sqrt(a D); below v it is the bang-bang T, else a trapezoid with
+// T = D / v + v / a (docs/closed-forms.md). In the phase plane b = s'^2 = min(2 a s, v^2, 2 a (D - s)).
+inline double pointMassTimeOptimalVelocityLimited(double m, double D, double F, double v) {
+  const double a = F / m;
+  if (v * v >= a * D) return 2.0 * std::sqrt(D / a);
+  return D / v + v / a;
+}
+inline double pointMassVelocityLimitedB(double m, double D, double F, double v, double s) {
+  const double a = F / m;
+  return std::min({2.0 * a * s, v * v, 2.0 * a * (D - s)});
+}
 
 inline PointMassOptimum pointMassTimeEnergy(double m, double D, double F, double eps2) {
   PointMassOptimum r{};
