@@ -321,6 +321,10 @@ TEST(Toppra, StatusesOptionsAndRegistration) {
   EXPECT_TRUE(info.capabilities.velocity_limits);
   EXPECT_TRUE(info.capabilities.zero_inertia_points);
   EXPECT_EQ(info.capabilities.max_dof, 0);
+  // solveToppra skips the attribute scan at eps2 = 0 because the declaration handles every
+  // problem attribute: keep it so.
+  EXPECT_TRUE(info.capabilities.gravity && info.capabilities.velocity_products && info.capabilities.varying_inertia &&
+              info.capabilities.asymmetric_limits);
   EXPECT_THROW(info.make({{"no_such_option", "1"}}), InputError);
   EXPECT_THROW(info.make({{"grid", "random"}}), InputError);
   EXPECT_THROW(info.make({{"scheme", "midpoint"}}), InputError);

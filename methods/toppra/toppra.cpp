@@ -395,9 +395,13 @@ Solution solveToppra(const PathProblem& problem, double eps2, const ToppraOption
     os << "method 'toppra': eps2 = " << eps2 << " must be finite and >= 0";
     throw InputError(os.str());
   }
-  const MethodInfo info = toppraMethodInfo();
-  const std::string na = explainNotApplicable(info, problem, eps2);
-  if (!na.empty()) return failedSolution(Status::kNotApplicable, na);
+  // The declaration handles every problem attribute (any joints, velocity limits, zero-inertia
+  // points, gravity, ...) and eps2 = 0 only, so only eps2 > 0 can make it not applicable; at
+  // eps2 = 0 the problem's attributes (a 2000-point scan, longer than a solve) are not computed.
+  if (eps2 > 0.0) {
+    const std::string na = explainNotApplicable(toppraMethodInfo(), problem, eps2);
+    if (!na.empty()) return failedSolution(Status::kNotApplicable, na);
+  }
   try {
     return solveImpl(problem, options);
   } catch (const std::bad_alloc&) {
