@@ -231,6 +231,7 @@ TEST(Toppra, RandomSplinesAgreeWithBangBang) {
           o.scheme = scheme;
           const Solution sol = solveToppra(pb, 0.0, o);
           ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+          // the promise, 2 * tolerance (measured up to 1e-9 on the breakpoints grid with gravity)
           EXPECT_LE(sol.details.numbers.at("max_grid_torque_excess"), 2e-9) << sol.message;
           err.push_back(std::abs(sol.motion_time / T - 1.0));
           EXPECT_LT(err.back() * N, 5.0) << sol.message;
@@ -264,6 +265,10 @@ TEST(Toppra, ZeroInertiaTipLineNeverFails) {
         o.scheme = scheme;
         const Solution sol = solveToppra(pb, 0.0, o);
         ASSERT_EQ(sol.status, Status::kSolved) << "N = " << N << ": " << sol.message;
+        // The method allows 2 * tolerance = 2e-9. Where it needs the slack (relaxed steps, ~17 % of
+        // the steps here, riding the top of K) it takes the middle of the crossed exact bounds, so
+        // the excess is usually at rounding level (measured <= 3e-13 here); on some random splines
+        // (gravity, breakpoints grid) the crossing is larger and the slack is used, up to 1e-9.
         EXPECT_LE(sol.details.numbers.at("max_grid_torque_excess"), 2e-9) << sol.message;
         if (grid == ToppraOptions::Grid::kBreakpoints) {
           EXPECT_TRUE(std::find(sol.s.begin(), sol.s.end(), zi[0]) != sol.s.end()) << "N = " << N;
@@ -274,6 +279,14 @@ TEST(Toppra, ZeroInertiaTipLineNeverFails) {
         if (N >= 100) {
           EXPECT_LT(std::abs(sol.motion_time / T - 1.0), 5.0 / N) << sol.message;
         }
+        const auto& d = sol.details.numbers;
+        if (N == 1000 || N == 10000 || d.at("relaxed_sets") + d.at("relaxed_steps") + d.at("collapsed_sets") > 0)
+          std::printf("tip line %-13s %-11s N = %5d: (T - T_bb)/T_bb = %+.3e, relaxed sets %g, relaxed steps %g, "
+                      "collapsed %g, grid excess %.1e\n",
+                      scheme == ToppraOptions::Scheme::kCollocation ? "collocation" : "interpolation",
+                      grid == ToppraOptions::Grid::kUniform ? "uniform" : "breakpoints", N, sol.motion_time / T - 1.0,
+                      d.at("relaxed_sets"), d.at("relaxed_steps"), d.at("collapsed_sets"),
+                      d.at("max_grid_torque_excess"));
       }
     }
   }

@@ -129,8 +129,9 @@ std::string describeGrid(const ToppraOptions& o) {
 }
 
 // The s grid: N uniform intervals, plus (kBreakpoints) the path's breakpoints and zero-inertia
-// points, each snapping the nearest uniform point to itself when that one is closer than
-// kSnapFraction of the spacing.
+// points. An extra point within kSnapFraction h of an interior uniform point that has not moved yet
+// replaces it; one within 1e-6 of that distance of an end or of a moved point is that point up to
+// rounding and is dropped; any other is added.
 std::vector<double> makeGrid(const PathProblem& problem, const ToppraOptions& o, int* extra_points) {
   const double sf = problem.length(), h = sf / o.N;
   std::vector<double> s(static_cast<size_t>(o.N) + 1);
@@ -274,16 +275,26 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
     const double two_delta = 2.0 * (G.s[ui + 1] - G.s[ui]);
     const double shi = (khi[ui + 1] - x[ui]) / two_delta, slo = (klo[ui + 1] - x[ui]) / two_delta;
     double uhi = kInf, ulo = -kInf;
-    // The exact limits first; where rounding (or a relaxed set) leaves no u, the limits widened
-    // by the tolerance, then by twice it, which contains the u the backward pass relied on with a
-    // margin.
+    // The exact limits first. Where rounding (or a relaxed set) leaves no u, typically a step from
+    // the top of K_i whose only u is a vertex, the limits widened by the tolerance, then by twice
+    // it (which contains the u the backward pass relied on with a margin); the u taken is then the
+    // middle of the crossed exact bounds, clamped into the widened range, so that the step uses
+    // the slack only as far as the crossing needs, not the largest u the slack would allow.
+    double uhi0 = kInf, ulo0 = -kInf;
     for (const double slack : {0.0, opt.tolerance, 2.0 * opt.tolerance}) {
       assemble(G, lim, i, slack, interp, C);
       std::tie(uhi, ulo) = uRange(C, x[ui]);
       uhi = std::min(uhi, shi);
       ulo = std::max(ulo, slo);
+      if (slack == 0.0) {
+        uhi0 = uhi;
+        ulo0 = ulo;
+      }
       if (ulo <= uhi) {
-        if (slack > 0.0) ++relaxed_steps;
+        if (slack > 0.0) {
+          ++relaxed_steps;
+          uhi = std::clamp(0.5 * (uhi0 + ulo0), ulo, uhi);
+        }
         break;
       }
     }
@@ -418,7 +429,7 @@ MethodInfo toppraMethodInfo() {
   info.capabilities.eps2_positive = false;
   info.summary =
       "time-optimal parameterisation by reachability analysis (TOPP-RA, Pham & Pham 2018): controllable sets "
-      "backward, greedy forward pass, constant s'' per interval, constraints at the grid points";
+      "backward, greedy forward pass, constant s'' per interval, each step an exact 2-variable LP";
   const ToppraOptions d;
   std::ostringstream tol;
   tol << d.tolerance;
@@ -429,7 +440,8 @@ MethodInfo toppraMethodInfo() {
        "interpolation: torque limits at both ends of each interval with its s'' (feasible where the evaluator "
        "checks); collocation: at the start point only (the limits are exceeded by O(1/N) at the far end)"},
       {"tolerance", tol.str(),
-       "relative torque slack (of tau_max - tau_min): the largest violation allowed at the grid points"},
+       "relative torque slack (of tau_max - tau_min), used only where rounding leaves a step without s''; "
+       "twice it is the largest violation allowed at the grid points"},
   };
   info.make = [](const OptionMap& options) -> std::unique_ptr<Method> {
     OptionReader r(options, "toppra");
