@@ -94,6 +94,11 @@ class SerialChain final : public RobotModel, public Kinematics {
 
   const Kinematics* kinematics() const override { return this; }
   int taskDimension() const override;
+  // True when every revolute axis is parallel to the base z axis and every prismatic axis
+  // perpendicular to it (checked at q = 0; rotations about z keep it so for every q): the tool then
+  // moves in a plane z = const and its orientation turns about z only.
+  bool planar() const override { return planar_; }
+  std::string jointUnit(int i) const override;
   void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const override;
   void jacobian(const VectorXd& q, Jacobian& J) const override;
   void toolJet(const PathDerivatives& d, ToolJet& out) const override;
@@ -102,6 +107,7 @@ class SerialChain final : public RobotModel, public Kinematics {
   SerialChainSpec spec_;
   std::string type_name_;
   int n_;
+  bool planar_ = false;
 };
 
 }  // namespace tebench

@@ -2,9 +2,13 @@
 // and the path-coordinate reduction against finite differences, the MVC and zero-inertia points.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
+#include "problems/cartesian_paths.h"
+#include "problems/kinematics.h"
 #include "problems/path_problem.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
@@ -129,7 +133,410 @@ TEST(Planar2R, DirectionalDerivativesMatchFiniteDifferences) {
   }
 }
 
-// The three kinds of path, with gravity on so that g and g' are exercised.
+// ---- kinematics ----
+
+// The joint path q(t) = q0 + t a + t^2/2 b + t^3/6 c, exactly, with its derivatives at t.
+PathDerivatives cubicJointPath(const PathDerivatives& at0, double t) {
+  PathDerivatives d(static_cast<int>(at0.q.size()));
+  d.q = at0.q + t * at0.dq + t * t / 2 * at0.ddq + t * t * t / 6 * at0.dddq;
+  d.dq = at0.dq + t * at0.ddq + t * t / 2 * at0.dddq;
+  d.ddq = at0.ddq + t * at0.dddq;
+  d.dddq = at0.dddq;
+  return d;
+}
+
+Eigen::Vector3d vee(const Eigen::Matrix3d& S) { return Eigen::Vector3d(S(2, 1), S(0, 2), S(1, 0)); }
+
+// toolJet against central differences of toolPose (p, w) and of the jet's own lower orders
+// along random cubic joint paths; the Jacobian column by column against differences of toolPose.
+void checkKinematicsAgainstFiniteDifferences(const Kinematics& kin, unsigned seed) {
+  const int n = kin.dof();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  const double h = 1e-5;
+  Jacobian J(6, n);
+  for (int trial = 0; trial < 20; ++trial) {
+    PathDerivatives d0(n);
+    for (int i = 0; i < n; ++i) {
+      d0.q[i] = U(rng); d0.dq[i] = U(rng); d0.ddq[i] = U(rng); d0.dddq[i] = U(rng);
+    }
+    ToolJet jet, jp, jm;
+    kin.toolJet(d0, jet);
+    kin.toolJet(cubicJointPath(d0, h), jp);
+    kin.toolJet(cubicJointPath(d0, -h), jm);
+    Eigen::Vector3d p, pp, pm;
+    Eigen::Matrix3d R, Rp, Rm;
+    kin.toolPose(d0.q, p, R);
+    kin.toolPose(cubicJointPath(d0, h).q, pp, Rp);
+    kin.toolPose(cubicJointPath(d0, -h).q, pm, Rm);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    // central differences with h = 1e-5: truncation ~h^2 |f'''| ~ 1e-9, rounding ~1e-16/h ~ 1e-11
+    EXPECT_LT((jet.p - p).norm(), 1e-14);
+    EXPECT_LT((jet.R - R).norm(), 1e-14);
+    EXPECT_LT((jet.dp - (pp - pm) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.ddp - (jp.dp - jm.dp) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.dddp - (jp.ddp - jm.ddp) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.w - vee((Rp - Rm) / (2 * h) * R.transpose())).norm(), 1e-7);
+    EXPECT_LT((jet.dw - (jp.w - jm.w) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((jet.ddw - (jp.dw - jm.dw) / (2 * h)).norm(), 1e-7);
+    kin.jacobian(d0.q, J);
+    ASSERT_EQ(J.cols(), n);
+    for (int k = 0; k < n; ++k) {
+      VectorXd qp = d0.q, qm = d0.q;
+      qp[k] += h;
+      qm[k] -= h;
+      kin.toolPose(qp, pp, Rp);
+      kin.toolPose(qm, pm, Rm);
+      EXPECT_LT((J.col(k).head<3>() - (pp - pm) / (2 * h)).norm(), 1e-7) << "column " << k;
+      EXPECT_LT((J.col(k).tail<3>() - vee((Rp - Rm) / (2 * h) * R.transpose())).norm(), 1e-7) << "column " << k;
+    }
+    // x' = J q' (the identity the Cartesian paths rest on)
+    EXPECT_LT((J.topRows<3>() * d0.dq - jet.dp).norm(), 1e-12);
+    EXPECT_LT((J.bottomRows<3>() * d0.dq - jet.w).norm(), 1e-12);
+  }
+}
+
+TEST(Planar2R, KinematicsMatchFiniteDifferences) {
+  const Planar2R arm(someArm(0.0));
+  ASSERT_EQ(arm.kinematics(), &arm);
+  EXPECT_EQ(arm.taskDimension(), 2);
+  EXPECT_TRUE(arm.planar());
+  checkKinematicsAgainstFiniteDifferences(arm, 5);
+  // The tip in closed form.
+  VectorXd q(2);
+  q << 0.3, 1.1;
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  arm.toolPose(q, p, R);
+  EXPECT_NEAR(p.x(), 0.9 * std::cos(0.3) + 0.7 * std::cos(1.4), 1e-15);
+  EXPECT_NEAR(p.y(), 0.9 * std::sin(0.3) + 0.7 * std::sin(1.4), 1e-15);
+  EXPECT_EQ(p.z(), 0.0);
+}
+
+// Elbow-up inverse kinematics of the planar arm in closed form (for seeds and references).
+VectorXd elbowUp(const Planar2RParams& p, const Eigen::Vector2d& x) {
+  const double q2 = std::acos((x.squaredNorm() - p.l1 * p.l1 - p.l2 * p.l2) / (2 * p.l1 * p.l2));
+  VectorXd q(2);
+  q << std::atan2(x.y(), x.x()) - std::atan2(p.l2 * std::sin(q2), p.l1 + p.l2 * std::cos(q2)), q2;
+  return q;
+}
+
+TEST(CartesianPath, GenericToolLineReproducesTheClosedFormLine) {
+  const Planar2RParams p = someArm(0.0);
+  const Planar2R arm(p);
+  const Eigen::Vector2d a(1.2, 0.3), b(0.2, 1.1);
+  const Planar2RLinePath closed(p.l1, p.l2, a, b, 1);
+  // A seed 0.1 rad off the start: Newton must find the start itself.
+  const VectorXd seed = elbowUp(p, a) + Eigen::Vector2d(0.1, -0.1);
+  const CartesianPath tool(arm, std::make_unique<ToolLine>(Eigen::Vector3d(a.x(), a.y(), 0), Eigen::Vector3d(b.x(), b.y(), 0)),
+                           seed);
+  EXPECT_EQ(tool.type(), "tool_line");
+  EXPECT_EQ(tool.parameterUnit(), "m");
+  EXPECT_FALSE(tool.fixedOrientation());
+  EXPECT_NEAR(tool.length(), closed.length(), 1e-15);
+  PathDerivatives d(2), e(2);
+  double worst[4] = {0, 0, 0, 0};
+  for (int k = 0; k <= 200; ++k) {
+    const double s = closed.length() * k / 200.0 + (k % 3) * 1.234e-4 * (k < 200);  // off the nodes, too
+    closed.evaluate(s, d);
+    tool.evaluate(s, e);
+    worst[0] = std::max(worst[0], (d.q - e.q).norm());
+    worst[1] = std::max(worst[1], (d.dq - e.dq).norm());
+    worst[2] = std::max(worst[2], (d.ddq - e.ddq).norm());
+    worst[3] = std::max(worst[3], (d.dddq - e.dddq).norm());
+  }
+  EXPECT_LT(worst[0], 1e-12);
+  EXPECT_LT(worst[1], 1e-10);
+  EXPECT_LT(worst[2], 1e-10);
+  EXPECT_LT(worst[3], 1e-10);
+  // evaluate is deterministic: the same s gives the same bits.
+  tool.evaluate(0.377, d);
+  tool.evaluate(0.377, e);
+  EXPECT_EQ(d.q, e.q);
+  EXPECT_EQ(d.dddq, e.dddq);
+}
+
+TEST(CartesianPath, PlanarArcKeepsTheTipOnTheCircleAtUnitSpeed) {
+  const Planar2RParams p = someArm(0.0);
+  const Planar2R arm(p);
+  const Eigen::Vector3d c(0.6, 0.4, 0.0), a(1.1, 0.4, 0.0);
+  for (double angle : {2.0, -1.0}) {
+    const CartesianPath path(arm, std::make_unique<ToolArc>(c, a, Eigen::Vector3d::UnitZ(), angle),
+                             elbowUp(p, a.head<2>()));
+    EXPECT_NEAR(path.length(), 0.5 * std::abs(angle), 1e-15);
+    PathDerivatives d(2);
+    Eigen::Vector3d x;
+    Eigen::Matrix3d R;
+    Jacobian J(6, 2);
+    for (int k = 0; k <= 100; ++k) {
+      const double s = path.length() * k / 100.0;
+      path.evaluate(s, d);
+      arm.toolPose(d.q, x, R);
+      const double phi = (angle > 0 ? 1 : -1) * s / 0.5;
+      EXPECT_LT((x - (c + 0.5 * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0))).norm(), 1e-12) << "s = " << s;
+      arm.jacobian(d.q, J);
+      EXPECT_NEAR((J.topRows<3>() * d.dq).norm(), 1.0, 1e-12);
+      EXPECT_GT(d.q[1], 0.0);  // stays on the seed's branch
+    }
+  }
+}
+
+TEST(CartesianPath, RejectsSingularityMarginAndJointLimitsNamingS) {
+  const Planar2RParams p = someArm(0.0);
+  const Planar2R arm(p);
+  // Along y = 0 towards full reach (l1 + l2 = 1.6 m): sin q2 -> 0.
+  const Eigen::Vector3d a(1.0, 0.0, 0.0), b(1.599, 0.0, 0.0);
+  CartesianPathOptions opt;
+  opt.min_singular_value = 0.05;
+  try {
+    CartesianPath path(arm, std::make_unique<ToolLine>(a, b), elbowUp(p, a.head<2>()), opt);
+    FAIL() << "accepted a path into the singularity margin";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("singularity margin at s = "), std::string::npos) << msg;
+    const double s = std::stod(msg.substr(msg.find("s = ") + 4));
+    // The reported s is the first node where sigma_min < 0.05; just before it the path is fine.
+    EXPECT_GT(s, 0.0);
+    EXPECT_LT(s, 0.599);
+    const CartesianPath before(arm, std::make_unique<ToolLine>(a, a + (s - 2e-3) * Eigen::Vector3d::UnitX()),
+                               elbowUp(p, a.head<2>()), opt);
+    EXPECT_GE(before.smallestSingularValue(), 0.05);
+    EXPECT_LT(before.smallestSingularValue(), 0.06);
+  }
+  // Joint limits: q2 shrinks from about 1.6 rad at x = 1 towards 0; a lower bound of 1 rad on q2 is crossed.
+  opt.min_singular_value = 1e-3;
+  opt.joint_min = Eigen::Vector2d(-3.0, 1.0);
+  opt.joint_max = Eigen::Vector2d(3.0, 3.0);
+  try {
+    CartesianPath path(arm, std::make_unique<ToolLine>(a, b), elbowUp(p, a.head<2>()), opt);
+    FAIL() << "accepted a path outside the joint limits";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("joint limits at s = "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("q[1]"), std::string::npos) << msg;
+  }
+  // A 2-joint arm cannot hold an orientation too: the task must fit the robot.
+  EXPECT_THROW(CartesianPath(arm, std::make_unique<ToolLine>(a, b), VectorXd::Zero(3)), std::invalid_argument);
+}
+
+// A spatial revolute chain (standard DH rows) for the Cartesian path tests, written independently
+// of any production robot: toolJet by truncated Taylor arithmetic in t along the joint path
+// q(t) = q + t q' + t^2/2 q'' + t^3/6 q''' (coefficient k of a series is its k-th derivative / k!).
+struct Series {
+  double c[4] = {0, 0, 0, 0};
+};
+Series operator+(const Series& a, const Series& b) {
+  Series r;
+  for (int k = 0; k < 4; ++k) r.c[k] = a.c[k] + b.c[k];
+  return r;
+}
+Series operator*(const Series& a, const Series& b) {
+  Series r;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j <= k; ++j) r.c[k] += a.c[j] * b.c[k - j];
+  return r;
+}
+Series operator*(double s, const Series& a) {
+  Series r;
+  for (int k = 0; k < 4; ++k) r.c[k] = s * a.c[k];
+  return r;
+}
+// sin and cos of a series: k s_k = sum_j j u_j c_{k-j}, k c_k = -sum_j j u_j s_{k-j}.
+void sinCos(const Series& u, Series& s, Series& c) {
+  s.c[0] = std::sin(u.c[0]);
+  c.c[0] = std::cos(u.c[0]);
+  for (int k = 1; k < 4; ++k) {
+    s.c[k] = c.c[k] = 0.0;
+    for (int j = 1; j <= k; ++j) {
+      s.c[k] += j * u.c[j] * c.c[k - j] / k;
+      c.c[k] -= j * u.c[j] * s.c[k - j] / k;
+    }
+  }
+}
+using SMat = std::array<std::array<Series, 3>, 3>;
+using SVec = std::array<Series, 3>;
+
+class DhChain final : public Kinematics {
+ public:
+  struct Row {
+    double a, d, alpha;
+  };
+  explicit DhChain(std::vector<Row> rows) : rows_(std::move(rows)) {}
+  int dof() const override { return static_cast<int>(rows_.size()); }
+  int taskDimension() const override { return dof() >= 6 ? 6 : 3; }
+  void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const override {
+    PathDerivatives d(dof());
+    d.q = q;
+    ToolJet jet;
+    toolJet(d, jet);
+    p = jet.p;
+    R = jet.R;
+  }
+  void jacobian(const VectorXd& q, Jacobian& J) const override {
+    J.resize(6, dof());
+    PathDerivatives d(dof());
+    d.q = q;
+    ToolJet jet;
+    for (int k = 0; k < dof(); ++k) {
+      d.dq.setZero();
+      d.dq[k] = 1.0;
+      toolJet(d, jet);
+      J.col(k) << jet.dp, jet.w;
+    }
+  }
+  void toolJet(const PathDerivatives& d, ToolJet& out) const override {
+    SMat R;
+    SVec p;
+    for (int i = 0; i < 3; ++i) R[i][i].c[0] = 1.0;
+    for (size_t j = 0; j < rows_.size(); ++j) {
+      const auto i = static_cast<Eigen::Index>(j);
+      Series th, s, c;
+      th.c[0] = d.q[i]; th.c[1] = d.dq[i]; th.c[2] = d.ddq[i] / 2; th.c[3] = d.dddq[i] / 6;
+      sinCos(th, s, c);
+      const double ca = std::cos(rows_[j].alpha), sa = std::sin(rows_[j].alpha);
+      // A_j = Rz(th) Tz(d) Tx(a) Rx(alpha): rotation and origin in the previous frame.
+      SMat A;
+      A[0][0] = c; A[0][1] = -ca * s; A[0][2] = sa * s;
+      A[1][0] = s; A[1][1] = ca * c;  A[1][2] = -sa * c;
+      A[2][1].c[0] = sa; A[2][2].c[0] = ca;
+      SVec o = {rows_[j].a * c, rows_[j].a * s, Series()};
+      o[2].c[0] = rows_[j].d;
+      SVec pn = p;
+      SMat Rn;
+      for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) pn[r] = pn[r] + R[r][k] * o[k];
+        for (int col = 0; col < 3; ++col) {
+          Rn[r][col] = Series();
+          for (int k = 0; k < 3; ++k) Rn[r][col] = Rn[r][col] + R[r][k] * A[k][col];
+        }
+      }
+      p = pn;
+      R = Rn;
+    }
+    Eigen::Matrix3d Rk[4];
+    for (int k = 0; k < 4; ++k)
+      for (int r = 0; r < 3; ++r) {
+        out_p(out, k)[r] = p[r].c[k] * fact(k);
+        for (int col = 0; col < 3; ++col) Rk[k](r, col) = R[r][col].c[k] * fact(k);
+      }
+    out.R = Rk[0];
+    // Omega = R' R^T and its derivatives: w = vee(Omega), w' = vee(Omega'), w'' = vee(Omega'').
+    out.w = vee(Rk[1] * Rk[0].transpose());
+    out.dw = vee(Rk[2] * Rk[0].transpose() + Rk[1] * Rk[1].transpose());
+    out.ddw = vee(Rk[3] * Rk[0].transpose() + 2 * Rk[2] * Rk[1].transpose() + Rk[1] * Rk[2].transpose());
+  }
+
+ private:
+  static double fact(int k) { return k == 3 ? 6.0 : k == 2 ? 2.0 : 1.0; }
+  static Eigen::Vector3d& out_p(ToolJet& j, int k) { return k == 0 ? j.p : k == 1 ? j.dp : k == 2 ? j.ddp : j.dddp; }
+  std::vector<Row> rows_;
+};
+
+DhChain spatial3() { return DhChain({{0.0, 0.5, M_PI / 2}, {0.6, 0.0, 0.0}, {0.5, 0.0, 0.0}}); }
+DhChain puma6() {  // PUMA 560 geometry (Corke's standard DH rows)
+  return DhChain({{0.0, 0.0, M_PI / 2}, {0.4318, 0.0, 0.0}, {0.0203, 0.15005, -M_PI / 2},
+                  {0.0, 0.4318, M_PI / 2}, {0.0, 0.0, -M_PI / 2}, {0.0, 0.0, 0.0}});
+}
+
+// q', q'', q''' of a path against fourth-order central differences of the path itself,
+//   f'(s) ~ (8 (f(s+h) - f(s-h)) - (f(s+2h) - f(s-2h))) / (12 h),
+// whose truncation error h^4 |f^(5)| / 30 stays small on tight arcs where q''' is of order 1e3.
+void checkPathDerivatives(const Path& path) {
+  const int n = path.dof();
+  PathDerivatives d(n), p1(n), m1(n), p2(n), m2(n);
+  const double h = 1e-4;
+  for (int k = 0; k <= 20; ++k) {
+    const double s = path.length() * (k + 0.37) / 21.3;
+    path.evaluate(s, d);
+    path.evaluate(s + h, p1);
+    path.evaluate(s - h, m1);
+    path.evaluate(s + 2 * h, p2);
+    path.evaluate(s - 2 * h, m2);
+    auto D = [&](const VectorXd PathDerivatives::*f) -> VectorXd {
+      return (8.0 * (p1.*f - m1.*f) - (p2.*f - m2.*f)) / (12.0 * h);
+    };
+    SCOPED_TRACE(path.type() + " at s = " + std::to_string(s));
+    // relative to the size of the derivative: truncation ~1e-16 |f^(5)|, rounding ~1e-16 |f| / h
+    EXPECT_LT((d.dq - D(&PathDerivatives::q)).norm(), 1e-8 * (1 + d.dq.norm())) << d.dq.norm();
+    EXPECT_LT((d.ddq - D(&PathDerivatives::dq)).norm(), 1e-8 * (1 + d.ddq.norm())) << d.ddq.norm();
+    EXPECT_LT((d.dddq - D(&PathDerivatives::ddq)).norm(), 1e-8 * (1 + d.dddq.norm())) << d.dddq.norm();
+  }
+}
+
+TEST(CartesianPath, TestChainKinematicsMatchFiniteDifferences) {
+  checkKinematicsAgainstFiniteDifferences(spatial3(), 21);
+  checkKinematicsAgainstFiniteDifferences(puma6(), 22);
+}
+
+TEST(CartesianPath, SpatialPositionPathsOnAThreeJointArm) {
+  const DhChain arm = spatial3();
+  VectorXd seed(3);
+  seed << 0.3, 0.4, 1.2;
+  Eigen::Vector3d p0;
+  Eigen::Matrix3d R0;
+  arm.toolPose(seed, p0, R0);
+  const Eigen::Vector3d p1 = p0 + Eigen::Vector3d(-0.2, 0.15, 0.1);
+  const Eigen::Vector3d centre = p0 + Eigen::Vector3d(-0.1, 0.0, 0.0), normal(0.0, 0.6, 0.8);
+  const Eigen::Vector3d start = centre + 0.1 * normal.cross(Eigen::Vector3d::UnitZ()).normalized();
+  std::vector<std::unique_ptr<CartesianPath>> paths;
+  paths.push_back(std::make_unique<CartesianPath>(arm, std::make_unique<ToolLine>(p0, p1), seed));
+  paths.push_back(std::make_unique<CartesianPath>(arm, std::make_unique<ToolArc>(centre, start, normal, 4.0), seed));
+  for (const auto& path : paths) {
+    EXPECT_FALSE(path->fixedOrientation());
+    checkPathDerivatives(*path);
+    PathDerivatives d(3);
+    Eigen::Vector3d x;
+    Eigen::Matrix3d R;
+    CurvePoint ref;
+    const ToolLine line(p0, p1);
+    const ToolArc arc(centre, start, normal, 4.0);
+    for (int k = 0; k <= 50; ++k) {
+      const double s = path->length() * k / 50.0;
+      path->evaluate(s, d);
+      arm.toolPose(d.q, x, R);
+      (path->type() == "tool_line" ? static_cast<const ToolCurve&>(line) : arc).evaluate(s, ref);
+      EXPECT_LT((x - ref.x).norm(), 1e-12) << path->type() << " s = " << s;
+    }
+  }
+}
+
+TEST(CartesianPath, SixJointArmHoldsTheSeedOrientation) {
+  const DhChain arm = puma6();
+  VectorXd seed(6);
+  seed << 0.1, -0.6, 0.3, 0.2, 0.9, 0.1;
+  Eigen::Vector3d p0;
+  Eigen::Matrix3d R0;
+  arm.toolPose(seed, p0, R0);
+  const Eigen::Vector3d p1 = p0 + Eigen::Vector3d(0.1, 0.1, -0.05);
+  const CartesianPath line(arm, std::make_unique<ToolLine>(p0, p1), seed);
+  const CartesianPath arc(arm, std::make_unique<ToolArc>(p0 + Eigen::Vector3d(0.05, 0, 0), p0, Eigen::Vector3d::UnitZ(), 3.0),
+                          seed);
+  for (const CartesianPath* path : {&line, &arc}) {
+    EXPECT_TRUE(path->fixedOrientation());
+    EXPECT_GT(path->smallestSingularValue(), 1e-3);
+    checkPathDerivatives(*path);
+    PathDerivatives d(6);
+    Eigen::Vector3d x;
+    Eigen::Matrix3d R;
+    Jacobian J(6, 6);
+    for (int k = 0; k <= 40; ++k) {
+      const double s = path->length() * k / 40.0;
+      path->evaluate(s, d);
+      arm.toolPose(d.q, x, R);
+      EXPECT_LT((R - R0).norm(), 1e-12) << path->type() << " s = " << s;
+      arm.jacobian(d.q, J);
+      EXPECT_NEAR((J.topRows<3>() * d.dq).norm(), 1.0, 1e-12);
+      EXPECT_LT((J.bottomRows<3>() * d.dq).norm(), 1e-12);
+    }
+  }
+  // The wrist singularity (q5 = 0) is refused with its s: a seed at q5 = 0.02 rad.
+  seed[4] = 0.02;
+  CartesianPathOptions opt;
+  opt.min_singular_value = 0.05;
+  EXPECT_THROW(CartesianPath(arm, std::make_unique<ToolLine>(p0, p1), seed, opt), std::invalid_argument);
+}
+
+// The kinds of path, with gravity on so that g and g' are exercised.
 std::vector<std::unique_ptr<PathProblem>> samplePaths() {
   std::vector<std::unique_ptr<PathProblem>> out;
   const Planar2RParams p = someArm(9.81);
@@ -144,6 +551,14 @@ std::vector<std::unique_ptr<PathProblem>> samplePaths() {
                              Eigen::Vector2d(1.5, 1.6)};
   out.push_back(std::make_unique<PathProblem>("spline", std::make_unique<Planar2R>(p),
                                               std::make_unique<JointSplinePath>(w), lim));
+  SplineEnds clamped{Eigen::Vector2d(0.6, -0.8), Eigen::Vector2d(0.0, 1.0)};
+  out.push_back(std::make_unique<PathProblem>("clamped-spline", std::make_unique<Planar2R>(p),
+                                              std::make_unique<JointSplinePath>(w, clamped), lim));
+  auto arm = std::make_unique<Planar2R>(p);
+  auto arc = std::make_unique<CartesianPath>(
+      *arm, std::make_unique<ToolArc>(Eigen::Vector3d(0.6, 0.4, 0), Eigen::Vector3d(1.1, 0.4, 0), Eigen::Vector3d::UnitZ(), 2.0),
+      elbowUp(p, Eigen::Vector2d(1.1, 0.4)));
+  out.push_back(std::make_unique<PathProblem>("tool-arc", std::move(arm), std::move(arc), lim));
   return out;
 }
 
@@ -206,6 +621,51 @@ TEST(Paths, SplineInterpolatesWaypointsWithNaturalEnds) {
     EXPECT_LT((l.dq - r.dq).norm(), 1e-7);
     EXPECT_LT((l.ddq - r.ddq).norm(), 1e-6);
   }
+}
+
+TEST(Paths, ClampedSplineTakesTheGivenEndTangents) {
+  std::vector<VectorXd> w = {Eigen::Vector2d(0.0, 0.3), Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.3, 0.8),
+                             Eigen::Vector2d(1.5, 1.6)};
+  const Eigen::Vector2d t0(0.6, -0.8), t1(0.0, 1.0);
+  const JointSplinePath path(w, SplineEnds{t0, t1});
+  PathDerivatives d(2), l(2), r(2);
+  path.evaluate(0.0, d);
+  EXPECT_LT((d.dq - t0).norm(), 1e-12);
+  EXPECT_LT((d.q - w[0]).norm(), 1e-12);
+  path.evaluate(path.length(), d);
+  EXPECT_LT((d.dq - t1).norm(), 1e-12);
+  EXPECT_LT((d.q - w[3]).norm(), 1e-12);
+  ASSERT_EQ(path.breakpoints().size(), 2u);
+  for (double knot : path.breakpoints()) {  // C2 at the knots
+    path.evaluate(knot - 1e-9, l);
+    path.evaluate(knot + 1e-9, r);
+    EXPECT_LT((l.q - r.q).norm(), 1e-8);
+    EXPECT_LT((l.dq - r.dq).norm(), 1e-7);
+    EXPECT_LT((l.ddq - r.ddq).norm(), 1e-6);
+  }
+  // One end clamped, the other natural; two waypoints with both ends clamped is a Hermite cubic.
+  const JointSplinePath half(w, SplineEnds{t0, VectorXd()});
+  half.evaluate(half.length(), d);
+  EXPECT_LT(d.ddq.norm(), 1e-12);
+  half.evaluate(0.0, d);
+  EXPECT_LT((d.dq - t0).norm(), 1e-12);
+  const JointSplinePath hermite({w[0], w[1]}, SplineEnds{t0, t1});
+  hermite.evaluate(hermite.length(), d);
+  EXPECT_LT((d.dq - t1).norm(), 1e-12);
+  EXPECT_THROW(JointSplinePath(w, SplineEnds{Eigen::Vector3d(1, 2, 3), VectorXd()}), std::invalid_argument);
+}
+
+TEST(Paths, EveryPathStatesTheUnitOfS) {
+  for (const auto& prob : samplePaths()) {
+    EXPECT_FALSE(prob->path().parameterMeaning().empty()) << prob->name();
+    const std::string unit = prob->path().parameterUnit();
+    const bool tool = prob->name() == "line" || prob->name() == "tool-arc";
+    EXPECT_EQ(unit, tool ? "m" : "rad") << prob->name();
+  }
+  EXPECT_EQ(jointSpaceUnit({"rad", "rad"}), "rad");
+  EXPECT_EQ(jointSpaceUnit({"m"}), "m");
+  EXPECT_EQ(jointSpaceUnit({"rad", "m", "rad"}), "rad+m (mixed)");
+  EXPECT_EQ(loadProblem("point-mass").path().parameterUnit(), "m");
 }
 
 TEST(PathProblem, ReductionEqualsDirectInverseDynamics) {
@@ -289,6 +749,206 @@ TEST(PathProblem, FindsZeroInertiaPoints) {
   // There joint 2 bounds s'^2 directly: c_2 b <= 10.
   EXPECT_TRUE(std::isfinite(prob.mvcSquared(p)));
   EXPECT_TRUE(loadProblem("two-link-line").zeroInertiaPoints().empty());
+}
+
+// The problem on the joint-space line through q2 = pi/2 where m_2 changes sign (FindsZeroInertiaPoints).
+PathProblem zeroInertiaProblem(double gravity, Limits lim) {
+  const Planar2RParams par = someArm(gravity);
+  return PathProblem("zi", std::make_unique<Planar2R>(par),
+                     std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-1.0, 2.0)), lim);
+}
+
+PathProblem gravityProblem(bool velocity) {
+  const Planar2RParams par = someArm(9.81);
+  Limits lim{Eigen::Vector2d(-50.0, -15.0), Eigen::Vector2d(70.0, 25.0),
+             velocity ? VectorXd(Eigen::Vector2d(3.0, 2.5)) : VectorXd()};
+  return PathProblem("gravity", std::make_unique<Planar2R>(par),
+                     std::make_unique<Planar2RLinePath>(par.l1, par.l2, Eigen::Vector2d(1.2, 0.3),
+                                                        Eigen::Vector2d(0.2, 1.1), 1),
+                     lim);
+}
+
+// Brute force: the top vertex of the feasible (s'', b) polygon over every crossing of two of the
+// 2n torque lines m_i a + c_i b + g_i = limit, kept where every torque is within its limits.
+struct BruteVertex {
+  double b = -1.0, a = 0.0;
+};
+BruteVertex bruteForceVertex(const PathProblem& prob, const PathPoint& p) {
+  const int n = prob.dof();
+  std::vector<std::array<double, 3>> lines;  // (m, c, limit - g)
+  for (int i = 0; i < n; ++i) {
+    lines.push_back({p.m[i], p.c[i], prob.limits().tau_max[i] - p.g[i]});
+    lines.push_back({p.m[i], p.c[i], prob.limits().tau_min[i] - p.g[i]});
+  }
+  BruteVertex best;
+  for (size_t u = 0; u < lines.size(); ++u)
+    for (size_t v = u + 1; v < lines.size(); ++v) {
+      const double det = lines[u][0] * lines[v][1] - lines[u][1] * lines[v][0];
+      if (std::abs(det) < 1e-14) continue;
+      const double a = (lines[u][2] * lines[v][1] - lines[u][1] * lines[v][2]) / det;
+      const double b = (lines[u][0] * lines[v][2] - lines[u][2] * lines[v][0]) / det;
+      bool ok = b >= 0.0;
+      for (int i = 0; i < n && ok; ++i) {
+        const double tau = p.m[i] * a + p.c[i] * b + p.g[i];
+        const double tol = 1e-9 * prob.torqueLimitScale(i, true);
+        ok = tau <= prob.limits().tau_max[i] + tol && tau >= prob.limits().tau_min[i] - tol;
+      }
+      if (ok && b > best.b) best = BruteVertex{b, a};
+    }
+  return best;
+}
+
+TEST(PathProblem, MvcPointIsTheBruteForceVertexWithItsActivePairAndSlope) {
+  std::vector<PathProblem> problems;
+  problems.push_back(loadProblem("two-link-line"));
+  problems.push_back(gravityProblem(false));
+  for (const PathProblem& prob : problems) {
+    SCOPED_TRACE(prob.name());
+    const double h = 1e-6 * prob.length();
+    int slopes_checked = 0;
+    for (int k = 1; k < 60; ++k) {
+      const double s = prob.length() * (k + 0.31) / 61.0;
+      const PathPoint p = prob.evaluate(s);
+      const MvcPoint v = prob.mvcPoint(p);
+      const BruteVertex bf = bruteForceVertex(prob, p);
+      ASSERT_TRUE(v.finite()) << "s = " << s;
+      EXPECT_NEAR(v.b, bf.b, 1e-10 * bf.b) << "s = " << s;
+      EXPECT_NEAR(v.a, bf.a, 1e-8 * (1.0 + std::abs(bf.a))) << "s = " << s;
+      EXPECT_DOUBLE_EQ(prob.mvcSquared(p), std::max(v.b, 0.0));
+      // The active pair: both torques are at the stated limits at (a, b).
+      ASSERT_GE(v.up_joint, 0);
+      ASSERT_GE(v.lo_joint, 0);
+      const VectorXd tau = PathProblem::torque(p, v.a, v.b);
+      EXPECT_NEAR(tau[v.up_joint], v.up_limit, 1e-9 * std::abs(v.up_limit));
+      EXPECT_NEAR(tau[v.lo_joint], v.lo_limit, 1e-9 * std::abs(v.lo_limit));
+      // The slope against central differences of the vertex, where the pair does not change.
+      const MvcPoint vp = prob.mvcPoint(prob.evaluate(s + h)), vm = prob.mvcPoint(prob.evaluate(s - h));
+      if (vp.up_joint == v.up_joint && vm.up_joint == v.up_joint && vp.lo_joint == v.lo_joint &&
+          vm.lo_joint == v.lo_joint && vp.up_limit == v.up_limit && vm.up_limit == v.up_limit) {
+        ++slopes_checked;
+        // error h^2 |d3b/ds3| / 6 + rounding 1e-16 b / h: ~1e-9 relative here
+        EXPECT_NEAR(v.db, (vp.b - vm.b) / (2 * h), 1e-6 * (std::abs(v.db) + v.b / prob.length())) << "s = " << s;
+      }
+    }
+    EXPECT_GT(slopes_checked, 40);
+  }
+}
+
+TEST(PathProblem, VelocityCapIsTheFastestSpeedEveryJointAllows) {
+  const PathProblem prob = gravityProblem(true);
+  const PathProblem free = gravityProblem(false);
+  for (int k = 0; k <= 40; ++k) {
+    const PathPoint p = prob.evaluate(prob.length() * k / 40.0);
+    const double cap = prob.velocityCapSquared(p);
+    ASSERT_TRUE(std::isfinite(cap));
+    // At b = cap the binding joint runs exactly at its limit and none above.
+    double worst = 0.0;
+    for (int i = 0; i < 2; ++i)
+      worst = std::max(worst, std::abs(p.dq[i]) * std::sqrt(cap) / prob.limits().velocity_max[i]);
+    EXPECT_NEAR(worst, 1.0, 1e-12);
+    EXPECT_DOUBLE_EQ(prob.mvcSquared(p), std::min(prob.mvcPoint(p).b, cap));
+    EXPECT_TRUE(std::isinf(free.velocityCapSquared(p)));
+  }
+}
+
+TEST(PathProblem, JointAccelBoundsAreEachJointsLimits) {
+  const PathProblem prob = gravityProblem(false);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  VectorXd lo(2), hi(2), tau(2);
+  for (int k = 0; k < 200; ++k) {
+    const PathPoint p = prob.evaluate(prob.length() * unit(rng));
+    const double b = 1.2 * prob.mvcSquared(p) * unit(rng);
+    prob.jointAccelBounds(p, b, lo, hi);
+    const AccelBounds ab = prob.accelBounds(p, b);
+    EXPECT_EQ(ab.lo, lo.maxCoeff());
+    EXPECT_EQ(ab.hi, hi.minCoeff());
+    // The stated limits give the bounds.
+    PathProblem::torque(p, ab.hi, b, tau);
+    EXPECT_NEAR(tau[ab.hi_joint], ab.hi_limit, 1e-9 * std::abs(ab.hi_limit));
+    PathProblem::torque(p, ab.lo, b, tau);
+    EXPECT_NEAR(tau[ab.lo_joint], ab.lo_limit, 1e-9 * std::abs(ab.lo_limit));
+    // Joint by joint: a is admissible for joint i exactly when its torque is within its limits.
+    for (int t = 0; t < 10; ++t) {
+      const double a = (unit(rng) - 0.5) * 4.0 * (std::abs(hi.minCoeff()) + std::abs(lo.maxCoeff()) + 1.0);
+      PathProblem::torque(p, a, b, tau);
+      EXPECT_EQ(tau, PathProblem::torque(p, a, b));  // the two torque variants agree
+      for (int i = 0; i < 2; ++i) {
+        const bool inside = tau[i] <= prob.limits().tau_max[i] && tau[i] >= prob.limits().tau_min[i];
+        // a on a bound: the torque test may go either way by rounding
+        const double tol = 1e-12 * (1 + std::abs(a));
+        const bool tight = std::abs(a - lo[i]) < tol || std::abs(a - hi[i]) < tol;
+        if (!tight) {
+          EXPECT_EQ(inside, a >= lo[i] && a <= hi[i]) << "joint " << i << ", a = " << a;
+        }
+      }
+    }
+  }
+  // A zero-inertia joint bounds no s'' while c b + g is within its limits, and empties the set beyond.
+  const PathProblem zi =
+      zeroInertiaProblem(0.0, {VectorXd::Constant(2, -10.0), VectorXd::Constant(2, 10.0), VectorXd()});
+  const PathPoint p = zi.evaluate(zi.zeroInertiaPoints().at(0));
+  ASSERT_TRUE(PathProblem::isZeroInertia(p, 1));
+  const double b_star = 10.0 / p.c[1];
+  ASSERT_GT(b_star, 0.0);
+  zi.jointAccelBounds(p, 0.5 * b_star, lo, hi);
+  EXPECT_TRUE(std::isinf(hi[1]) && hi[1] > 0.0 && std::isinf(lo[1]) && lo[1] < 0.0);
+  zi.jointAccelBounds(p, 1.5 * b_star, lo, hi);
+  EXPECT_GT(lo[1], hi[1]);
+  EXPECT_FALSE(zi.accelBounds(p, 1.5 * b_star).feasible());
+}
+
+TEST(PathProblem, ZeroInertiaSingularSlopeKeepsTheLimitToFirstOrder) {
+  // On the joint line with direction (1, -1.5), m_2 = (I2 + m2 lc2^2)(1 - 1.5) + m2 l1 lc2 cos(q2)
+  // vanishes at cos(q2) = 0.061 / 0.216 (q2 = 1.2845); there c_2' and (with gravity) g_2' are not
+  // zero, so the singular acceleration is not zero either.
+  for (double gravity : {0.0, 9.81}) {
+    SCOPED_TRACE("gravity " + std::to_string(gravity));
+    const Planar2RParams par = someArm(gravity);
+    const PathProblem prob("zi2", std::make_unique<Planar2R>(par),
+                           std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 1.6), Eigen::Vector2d(0.4, 1.0)),
+                           Limits{VectorXd::Constant(2, -30.0), VectorXd::Constant(2, 30.0), VectorXd()});
+    const auto zs = prob.zeroInertiaSingularities();
+    ASSERT_EQ(zs.size(), 1u);
+    const ZeroInertiaPoint& z = zs[0];
+    EXPECT_EQ(z.joint, 1);
+    EXPECT_EQ(prob.zeroInertiaPoints(), std::vector<double>{z.s});
+    const PathPoint p = prob.evaluate(z.s);
+    EXPECT_NEAR(std::cos(p.q[1]), (0.5 * (par.I2 + par.m2 * par.lc2 * par.lc2)) / (par.m2 * par.l1 * par.lc2), 1e-9);
+    EXPECT_EQ(z.limit, p.c[1] > 0.0 ? 30.0 : -30.0);
+    EXPECT_NEAR(p.c[1] * z.b + p.g[1], z.limit, 1e-12 * 30.0);
+    ASSERT_TRUE(std::isfinite(z.a));
+    EXPECT_GT(std::abs(z.a), 1e-2);  // not trivially zero
+    // Along b(s) = b* + 2 a* (s - s*) with s'' = a*, joint i's torque stays at the limit to first
+    // order: its central difference (from m, c, g only, not their derivatives) vanishes, while it
+    // does not for a slightly different a.
+    auto tau_i = [&](double s, double a) {
+      const PathPoint q = prob.evaluate(s);
+      return q.m[1] * a + q.c[1] * (z.b + 2.0 * a * (s - z.s)) + q.g[1];
+    };
+    const double h = 1e-5, a_off = 1.01 * z.a + 0.01;
+    const double slope = (tau_i(z.s + h, z.a) - tau_i(z.s - h, z.a)) / (2 * h);
+    const double off = (tau_i(z.s + h, a_off) - tau_i(z.s - h, a_off)) / (2 * h);
+    // slope: O(h^2) truncation and 1e-16 * 30 / h rounding, ~1e-9
+    EXPECT_LT(std::abs(slope), 1e-7) << "a* = " << z.a;
+    EXPECT_GT(std::abs(off), 1e-4);
+  }
+}
+
+TEST(PathProblem, TorqueViolationIsRelativeToTheViolatedLimitAndSafeAtZero) {
+  const Planar2RParams par = someArm(0.0);
+  Limits lim{Eigen::Vector2d(-40.0, 0.0), Eigen::Vector2d(20.0, 10.0), VectorXd()};
+  const PathProblem prob("v", std::make_unique<Planar2R>(par),
+                         std::make_unique<JointLinePath>(Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(0.5, 0.5)), lim);
+  EXPECT_EQ(prob.torqueViolation(0, 0.0), 0.0);
+  EXPECT_EQ(prob.torqueViolation(0, 20.0), 0.0);
+  EXPECT_EQ(prob.torqueViolation(0, -40.0), 0.0);
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(0, 21.0), 1.0 / 20.0);
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(0, -42.0), 2.0 / 40.0);
+  // Joint 1's lower limit is 0: measured against 1e-3 of its largest limit magnitude (10).
+  EXPECT_DOUBLE_EQ(prob.torqueLimitScale(1, false), PathProblem::kTorqueScaleFloorRel * 10.0);
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(1, -0.005), 0.005 / (PathProblem::kTorqueScaleFloorRel * 10.0));
+  EXPECT_DOUBLE_EQ(prob.torqueViolation(1, 10.5), 0.05);
 }
 
 TEST(PathProblem, RejectsLimitsThatCannotHoldTheArm) {
