@@ -80,6 +80,8 @@ const std::map<std::string, MethodSetup>& setups() {
       // Coarse grid: 100 stages x 300 velocity points, first order in both (docs/method-dp.md):
       // a few per cent; 10 % is the documented coarse-grid envelope.
       {"dp", {{{"stages", "100"}, {"velocity_points", "300"}, {"threads", "1"}, {"time_limit_s", "5"}}, 0.1}},
+      // N = 1000: first order, |dT/T| <= 1.7 / N measured on random splines (docs/method-toppra.md).
+      {"toppra", {{{"N", "1000"}}, 5e-3}},
   };
   return s;
 }
@@ -134,6 +136,10 @@ const std::vector<KnownIssue>& knownIssues() {
       {"bangbang", kUnmeasurable, "any case (NaN in a solved profile, e.g. seed 896)",
        [](const CaseTags&) { return true; }, 12},
       {"dp", kViolation, "any case (torque checked only at stage ends)", [](const CaseTags&) { return true; }, 12},
+      // Issue 14: limits imposed at the grid points only (interval ends); inside an interval the
+      // torque exceeds them by O(1/N^2) (measured up to ~8e-5 at N = 1000 on random cases) and a
+      // velocity limit by as much, above the 1e-6 feasibility tolerance.
+      {"toppra", kViolation, "any case (limits at the grid points only)", [](const CaseTags&) { return true; }, 14},
   };
   return k;
 }
