@@ -13,7 +13,7 @@ target_link_libraries(tebench_cvode PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
 # TEBENCH_METHOD_HEADER). From this list the folders are added, their libraries
 # linked into tebench_methods, and builtInMethods() (methods/registered_methods.h) generated.
 # A folder that defines no target (its solver is missing) is skipped with a message.
-set(TEBENCH_METHODS bangbang ipopt pmp dp nlopt)
+set(TEBENCH_METHODS bangbang ipopt pmp dp nlopt toppra)
 
 set(TEBENCH_METHOD_INCLUDES "")
 set(TEBENCH_METHOD_REGISTRATIONS "")

@@ -89,6 +89,10 @@ const std::vector<Expectation> kExpect = {
     // eps2 = 0, less beyond (docs/method-nlopt.md). The spline meets the limits to 1e-6 (its own
     // check) and goes out as smooth arcs the evaluator reads exactly: measured 0 and 3.2e-7.
     {"nlopt", 1e-3, 1e-6},
+    // N = 4000, limits at both ends of every interval: first order, measured 1.2e-4 on
+    // two-link-line (exact on the point mass, whose switch is a grid point); inside the intervals
+    // the excess is O(1/N^2), measured 3e-9 (docs/method-toppra.md).
+    {"toppra", 3e-4, 1e-6},
 };
 
 class CatalogueAgreement : public ::testing::TestWithParam<std::tuple<Expectation, std::string>> {};
