@@ -8,6 +8,7 @@
 
 #include "harness/compare.h"
 #include "harness/metrics_table.h"
+#include "harness/reference.h"
 #include "harness/report.h"
 #include "harness/runner.h"
 #include "harness/solve_command.h"
@@ -55,6 +56,28 @@ int tebenchMain(int argc, char** argv) {
   std::string report_dir;
   report->add_option("RUN_DIR", report_dir, "run folder, e.g. results/default")->required();
 
+  auto* reference = app.add_subcommand(
+      "reference", "compute the stored references (T, J with error bars) of a problem, docs/references.md");
+  std::string ref_problem, ref_output;
+  std::vector<std::string> ref_eps2;
+  tebench::ReferenceOptions ref_opt;
+  reference->add_option("PROBLEM", ref_problem, "catalogue name or problem file")->required();
+  reference->add_option("--output", ref_output, "file to write (default: <problem>.reference.json beside the problem)");
+  reference->add_option("--eps2", ref_eps2, "eps^2 values, comma-separated (default: the problem's list)")
+      ->delimiter(',');
+  reference->add_option("--tight-rtol", ref_opt.tight_rtol, "bangbang/pmp tolerance of the reference")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-14, 1e-2));
+  reference->add_option("--check-rtol", ref_opt.check_rtol, "bangbang/pmp tolerance of the refinement check")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-14, 1e-2));
+  reference->add_option("--ipopt-grids", ref_opt.ipopt_grids, "ipopt grid sequence, each twice the previous")
+      ->delimiter(',')
+      ->check(CLI::Range(2, 1000000));
+  reference->add_option("--eval-intervals", ref_opt.eval_intervals, "evaluator grid size")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 10000000));
+
   auto* compare = app.add_subcommand("compare", "compare two runs case by case; exit 1 on a regression");
   std::string run_a, run_b;
   tebench::CompareOptions cmp;
@@ -97,6 +120,13 @@ int tebenchMain(int argc, char** argv) {
       const std::string note = tebench::writeFiguresAndReport(report_dir, std::cout);
       if (!note.empty()) std::cout << note << "\n";
       return 0;
+    }
+    if (app.got_subcommand("reference")) {
+      if (!ref_eps2.empty()) ref_opt.eps2 = tebench::parseEps2List(ref_eps2, "--eps2");
+      for (size_t k = 1; k < ref_opt.ipopt_grids.size(); ++k)
+        if (ref_opt.ipopt_grids[k] != 2 * ref_opt.ipopt_grids[k - 1])
+          throw tebench::InputError("--ipopt-grids: each grid must be twice the previous (Richardson at ratio 2)");
+      return tebench::runReference(ref_problem, ref_output, ref_opt, std::cout);
     }
     if (app.got_subcommand("compare")) return tebench::runCompare(run_a, run_b, cmp, std::cout);
   } catch (const tebench::InputError& e) {

@@ -12,6 +12,7 @@
 #include "harness/report_run.h"
 #include "harness/report_tables.h"
 #include "harness/results.h"
+#include "harness/work_precision.h"
 
 namespace tebench {
 
@@ -35,6 +36,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
   writeClaims(md, run, claims, ranked);
   writeMethodsSummary(md, run);
   writeProblemTables(md, run, figs, figdir);
+  writeReferences(md, run);
+  writeWorkPrecision(md, run, figs, figdir);
   writeFailures(md, run, figs);
   writeProvenance(md, run);
   writeFileAtomic((run.dir / "report.md").string(), md.str());

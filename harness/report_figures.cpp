@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "harness/results.h"
+#include "harness/work_precision.h"
 
 namespace tebench {
 
@@ -377,6 +378,38 @@ void figPerfProfile(const Run& run, Gnuplot& gp, std::vector<Figure>& figs, std:
                                "at the right is the share of cases the method solved."});
 }
 
+// (6) Work-precision: |ref_error| against solve time, log-log, one line per method family.
+void figWorkPrecision(const Run& run, const std::string& p, Gnuplot& gp, std::vector<Figure>& figs,
+                      std::vector<std::string>& notes) {
+  for (double e : workPrecisionEps2(run.eps2.at(p))) {
+    const std::string base = "work_precision_" + fileSafe(p) + "_" + fileSafe(eps2Label(e));
+    std::vector<std::string> parts;
+    int colour = 0;
+    for (const auto& f : families(run.recs)) {
+      std::vector<WorkPoint> pts = workPoints(run.recs, p, f, e);
+      ++colour;
+      if (pts.empty()) continue;
+      std::sort(pts.begin(), pts.end(), [](const WorkPoint& a, const WorkPoint& b) { return a.solve_time_s < b.solve_time_s; });
+      std::ostringstream d;
+      for (const auto& w : pts) d << w.solve_time_s << " " << std::max(w.error, kGapFloor) << "\n";
+      const std::string file = gp.data(base + "_" + fileSafe(f) + ".dat", d.str());
+      parts.push_back("'" + file + "' w lp lw 2 pt 7 lc rgb '" + kColours[static_cast<size_t>(colour - 1) % kColours.size()] +
+                      "' t " + quote(f));
+    }
+    if (parts.empty()) continue;
+    std::ostringstream plot;
+    plot << "set title " << quote(p + ": work-precision at ε²=" + eps2Label(e))
+         << "\nset logscale xy\nset format y '10^{%L}'\nset xlabel 'solve time [s]'\n"
+         << "set ylabel '|cost / J_{ref} − 1| (drawn at ≥ " << kGapFloor << ")' enhanced\nset key top right\nplot ";
+    for (size_t k = 0; k < parts.size(); ++k) plot << (k ? ", " : "") << parts[k];
+    const std::string err = gp.render(base, plot.str());
+    if (!err.empty()) notes.push_back(err);
+    figs.push_back({base + ".png", p + ", ε² = " + eps2Label(e) +
+                                       ": error against the stored reference versus solve time, feasible cases, one "
+                                       "point per resolution"});
+  }
+}
+
 }  // namespace
 
 FigureSet writeFigures(const Run& run, const std::map<std::string, std::vector<std::string>>& ranked,
@@ -394,6 +427,7 @@ FigureSet writeFigures(const Run& run, const std::map<std::string, std::vector<s
     }
     figTradeoff(run, p, gp, figs, out.notes);
     figSolver(run, p, gp, figs, out.notes);
+    if (hasResolutions(run.recs)) figWorkPrecision(run, p, gp, out.work_precision[p], out.notes);
   }
   figPerfProfile(run, gp, out.global, out.notes);
   out.gnuplot = gp.available();

@@ -15,6 +15,8 @@ namespace tebench {
 struct FigureSet {
   std::map<std::string, std::vector<Figure>> by_problem;
   std::vector<Figure> global;
+  // Per problem: the work-precision diagrams (runs with resolutions only; work_precision.h).
+  std::map<std::string, std::vector<Figure>> work_precision;
   std::vector<std::string> notes;  // gnuplot errors and warnings
   bool gnuplot = false;            // the PNGs were rendered
 };

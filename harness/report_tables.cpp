@@ -55,7 +55,9 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
   // Per problem: table and figures.
   for (const auto& p : run.problems) {
     md << "## " << p
-       << "\n\nEach cell: motion time T [s], gap to the best cost, solve time; or the status.\n\n| ε² | best cost |";
+       << "\n\nEach cell: motion time T [s], the signed error against the stored reference (cost / J_ref − 1, "
+          "marked r; see Stored references) or, without a reference, the gap to the best cost, solve time; or the "
+          "status.\n\n| ε² | best cost |";
     for (const auto& m : run.methods) md << " " << m << " |";
     md << "\n|---|---|";
     for (size_t k = 0; k < run.methods.size(); ++k) md << "---|";
@@ -70,7 +72,9 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
         if (!r) {
           md << " |";
         } else if (isSuccess(r->value("status", ""))) {
-          md << " " << fmt(num(*r, "motion_time"), 5) << ", " << fmt(num(*r, "gap"), 2) << ", "
+          const double ref = num(*r, "ref_error");
+          md << " " << fmt(num(*r, "motion_time"), 5) << ", "
+             << (std::isfinite(ref) ? fmt(ref, 2) + " r" : fmt(num(*r, "gap"), 2)) << ", "
              << fmt(num(*r, "solve_time_s"), 2) << " s"
              << (r->value("status", "") == "acceptable" ? " (acceptable)" : "") << " |";
         } else {

@@ -23,6 +23,7 @@
 
 #include "harness/metrics_table.h"
 #include "harness/provenance.h"
+#include "harness/reference.h"
 #include "harness/report.h"
 #include "harness/results.h"
 #include "problems/input_error.h"
@@ -107,6 +108,7 @@ class Runner {
     fs::create_directories(dir_);
     fs::create_directories(fs::path(dir_) / "profiles");
     loadPrevious();
+    loadStoredReferences();
     writeProvenance(false);
     writeProblemCurves();
     std::deque<Job> queue = pendingJobs();
@@ -174,6 +176,29 @@ class Runner {
         }
       }
     }
+  }
+
+  // The stored reference beside each problem file (harness/reference.h), when it was made from
+  // the same problem file content; the ones used go to references.json for the report.
+  void loadStoredReferences() {
+    json used = json::array();
+    for (const SweepProblem& p : sw_.problems) {
+      const std::string file = referenceFileFor(problemFileOf(p.spec));
+      if (!fs::exists(file)) continue;
+      try {
+        ReferenceSet r = loadReferences(file);
+        if (r.problem_hash != p.content_hash) {
+          out_ << "tebench run: ignoring " << file << ": made for another version of problem '" << p.name
+               << "' (regenerate: " << r.command << ")\n";
+          continue;
+        }
+        used.push_back(toJson(r));
+        references_[p.name] = std::move(r);
+      } catch (const InputError& e) {
+        out_ << "tebench run: ignoring the stored reference: " << e.what() << "\n";
+      }
+    }
+    writeFileAtomic((fs::path(dir_) / "references.json").string(), used.dump(1) + "\n");
   }
 
   void loadPrevious() {
@@ -380,6 +405,7 @@ class Runner {
     rec["problem"] = sw_.problems[c.problem].name;
     rec["method_name"] = meth.method;
     rec["method"] = meth.label;
+    rec["method_family"] = meth.family;
     rec["options"] = optionsText(c.options);
     OptionMap settings = meth.defaults;  // what the method ran with: its defaults, overridden
     for (const auto& [k, v] : c.options) settings[k] = v;
@@ -428,6 +454,7 @@ class Runner {
       if (it != records_.end()) recs.push_back(it->second);
     }
     computeGaps(recs);
+    computeReferenceErrors(recs, references_);
     writeResults(dir_, recs);
   }
 
@@ -510,6 +537,7 @@ class Runner {
   bool tty_ = false;
   std::vector<Case> plan_;
   std::map<std::string, json> previous_, records_;
+  std::map<std::string, ReferenceSet> references_;  // by problem name
   size_t total_ = 0, done_ = 0, failures_ = 0;
   double start_ = 0.0;
 };

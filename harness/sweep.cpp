@@ -229,10 +229,12 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
     std::string name, label;
     OptionMap options;
     bool optional = false;
+    std::string res_option;
+    std::vector<std::string> res_values;
     if (e.is_string()) {
       name = e.get<std::string>();
     } else if (e.is_object()) {
-      checkKeys(e, {"method", "label", "options", "optional"}, source, field);
+      checkKeys(e, {"method", "label", "options", "optional", "resolutions"}, source, field);
       if (!e.contains("method") || !e["method"].is_string()) fail(source, field + ".method", "required string");
       name = e["method"].get<std::string>();
       if (e.contains("label")) {
@@ -253,6 +255,22 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
             fail(source, field + ".options." + k, "names and values may not contain ',' (or '=' in a name)");
         }
       }
+      if (e.contains("resolutions")) {
+        const json& r = e["resolutions"];
+        const std::string rf = field + ".resolutions";
+        if (!r.is_object() || r.size() != 1 || !r.begin().value().is_array() || r.begin().value().empty())
+          fail(source, rf, "expected {\"OPTION\": [VALUE, ...]}: one option and a non-empty list of its values");
+        res_option = r.begin().key();
+        if (options.count(res_option)) fail(source, rf, "option '" + res_option + "' is also set in options");
+        std::set<std::string> seen;
+        for (size_t k = 0; k < r.begin().value().size(); ++k) {
+          const std::string vf = rf + "." + res_option + "[" + std::to_string(k) + "]";
+          const std::string v = optionValue(r.begin().value()[k], source, vf);
+          if (v.find(',') != std::string::npos) fail(source, vf, "values may not contain ','");
+          if (!seen.insert(v).second) fail(source, vf, "'" + v + "' is listed twice");
+          res_values.push_back(v);
+        }
+      }
     } else {
       fail(source, field, "expected a method name, \"all\" or {\"method\": ..., \"options\": {...}}");
     }
@@ -262,15 +280,33 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
         continue;
       }
     }
-    SweepMethod m = makeMethod(name, label, options, source, field);
-    if (!labels.insert(m.label).second) fail(source, field, "label '" + m.label + "' is used twice");
     named.insert(name);
-    sw.methods.push_back(std::move(m));
+    if (res_values.empty()) {
+      SweepMethod m = makeMethod(name, label, options, source, field);
+      m.family = m.label;
+      if (!labels.insert(m.label).second) fail(source, field, "label '" + m.label + "' is used twice");
+      sw.methods.push_back(std::move(m));
+      continue;
+    }
+    // A list of resolutions: one variant per value, labelled "<label> <option>=<value>", in the order given.
+    const std::string family = label.empty() ? name : label;
+    for (size_t k = 0; k < res_values.size(); ++k) {
+      OptionMap o = options;
+      o[res_option] = res_values[k];
+      const std::string res = res_option + "=" + res_values[k];
+      SweepMethod m = makeMethod(name, family + " " + res, o, source,
+                                 field + ".resolutions." + res_option + "[" + std::to_string(k) + "]");
+      m.family = family;
+      m.resolution = res;
+      if (!labels.insert(m.label).second) fail(source, field, "label '" + m.label + "' is used twice");
+      sw.methods.push_back(std::move(m));
+    }
   }
   if (want_all) {
     for (const auto& info : methodRegistry()) {
       if (named.count(info.name)) continue;  // listed explicitly, with its own options
       SweepMethod m = makeMethod(info.name, "", {}, source, "methods (all)");
+      m.family = m.label;
       if (!labels.insert(m.label).second) fail(source, "methods", "label '" + m.label + "' is used twice");
       sw.methods.push_back(std::move(m));
     }

@@ -18,6 +18,10 @@ struct SweepProblem {
 
 struct SweepMethod {
   std::string label;                   // unique in the sweep; the method's name unless given
+  // The entry's label before a `resolutions` list expanded it into variants (the label itself
+  // otherwise), and the variant's resolution ("N=200"; "" for an entry without resolutions).
+  std::string family;
+  std::string resolution;
   std::string method;                  // registry name
   OptionMap options;                   // as written
   OptionMap defaults;                  // the method's documented defaults (tebench list)

@@ -458,7 +458,9 @@ std::vector<std::string> catalogueNames() {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(catalogueDir(), ec))
-    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    // <name>.reference.json beside a problem holds its stored references (harness/reference.h).
+    if (e.path().extension() == ".json" && e.path().stem().extension() != ".reference")
+      names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
 }
