@@ -112,9 +112,16 @@ Extrapolation richardson(const std::vector<double>& v) {
     return x;
   }
   const double ratio = d1 / d2;
+  x.order = ratio > 0.0 ? std::log2(ratio) : NAN;
   // Same sign and shrinking by more than sqrt(2) (order > 0.5): in the asymptotic range.
   if (!(ratio > std::sqrt(2.0))) return x;
-  x.order = std::log2(ratio);
+  if (n >= 4) {
+    // The order measured one level coarser must agree: a drifting order means another error term
+    // still competes with the leading one, and the extrapolation would be unreliable.
+    const double d0 = v[n - 3] - v[n - 4];
+    x.previous_order = d0 / d1 > 0.0 ? std::log2(d0 / d1) : NAN;
+    if (!(std::abs(x.previous_order - x.order) <= kMaxOrderDrift)) return x;
+  }
   x.correction = d2 / (ratio - 1.0);  // (v3 - v2) / (2^p - 1)
   x.value = v[n - 1] + x.correction;
   x.ok = true;
@@ -180,6 +187,8 @@ ReferenceSet computeReferences(const PathProblem& problem, const std::string& pr
     }
     const bool rich = seq_ok && rt.ok && rj.ok;
     const std::string seq_name = "Richardson of ipopt (final_check=false, torque_at=midpoint) N=" + grids;
+    std::ostringstream orders;  // for the note when the sequence is not asymptotic
+    orders << std::setprecision(3) << "measured orders " << rj.previous_order << ", " << rj.order;
     if (rich) {
       ReferenceEstimate r;
       r.source = seq_name;
@@ -213,7 +222,7 @@ ReferenceSet computeReferences(const PathProblem& problem, const std::string& pr
              << sci(relDiff(rj.value, a.cost)) << " in J, " << sci(relDiff(rt.value, a.motion_time)) << " in T";
       } else {
         note << "; no independent extrapolation (the ipopt sequence "
-             << (seq.empty() ? "was not run" : seq_ok ? "is not asymptotic" : "failed") << ")";
+             << (seq.empty() ? "was not run" : seq_ok ? "is not asymptotic: " + orders.str() : "failed") << ")";
       }
     } else if (rich) {
       v.motion_time = rt.value;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -54,9 +55,13 @@ struct ReferenceOptions {
 // measured order p = log2((v1 - v2) / (v2 - v3)) and v3 + (v3 - v2) / (2^p - 1). ok = false when
 // the differences do not shrink with a common sign (not in the asymptotic range); then value is
 // the finest value and correction the last difference.
+// With four or more values the order is also measured one level coarser (previous_order) and the
+// two must agree within kMaxOrderDrift, else ok = false.
+inline constexpr double kMaxOrderDrift = 0.25;
 struct Extrapolation {
   bool ok = false;
   double value = 0.0, order = 0.0, correction = 0.0;
+  double previous_order = std::numeric_limits<double>::quiet_NaN();
 };
 Extrapolation richardson(const std::vector<double>& values);
 

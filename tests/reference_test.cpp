@@ -87,15 +87,23 @@ TEST(Richardson, RecoversTheLimitAndOrderOfASecondOrderSequence) {
   const tebench::Extrapolation x = tebench::richardson(v);
   ASSERT_TRUE(x.ok);
   EXPECT_NEAR(x.order, 2.0, 0.01);
-  // The leading term removed: the remainder is the third-order term's, ~40 / 2000^3 / 3.
-  EXPECT_LT(std::abs(x.value - 3.0), 2e-9);
-  EXPECT_GT(std::abs(v.back() - 3.0), 1e-6);
+  // The leading term removed: what remains (the third-order term, and the measured order being
+  // 1.99 rather than 2) is under 1% of the finest value's error, 1.75e-6.
+  EXPECT_GT(std::abs(v.back() - 3.0), 1.7e-6);
+  EXPECT_LT(std::abs(x.value - 3.0), 1e-2 * std::abs(v.back() - 3.0));
 }
 
 TEST(Richardson, RefusesASequenceOutsideItsAsymptoticRange) {
   EXPECT_FALSE(tebench::richardson({1.0, 1.1, 1.05}).ok);   // sign change
   EXPECT_FALSE(tebench::richardson({1.0, 1.1, 1.19}).ok);   // not shrinking
   EXPECT_FALSE(tebench::richardson({1.0, 1.1}).ok);         // too short
+  // ipopt's sequence on two-link-line at eps2 = 0 (N = 250 ... 2000): the order drifts from 1.92
+  // to 1.15 between the last levels, so no extrapolation is trusted.
+  const tebench::Extrapolation drift =
+      tebench::richardson({0.4395281800829106, 0.4395428209243195, 0.439546697979385, 0.439548447854774});
+  EXPECT_FALSE(drift.ok);
+  EXPECT_NEAR(drift.previous_order, 1.92, 0.01);
+  EXPECT_NEAR(drift.order, 1.15, 0.01);
   const tebench::Extrapolation same = tebench::richardson({1.0, 1.0, 1.0});
   EXPECT_TRUE(same.ok);
   EXPECT_EQ(same.value, 1.0);
