@@ -27,10 +27,6 @@ const std::vector<ResultColumn> kColumns = {
     {"problem", "", "problem name (catalogue name or the problem file's `name`)", O::kCase},
     {"method", "", "method label of the sweep (the registry name unless the sweep sets `label`)", O::kCase},
     {"method_name", "", "method name in the registry (`tebench list`)", O::kCase},
-    {"method_family", "",
-     "the sweep entry's label before its `resolutions` expanded it into variants (the label itself otherwise): one "
-     "line of the work-precision diagrams",
-     O::kCase},
     {"eps2", "1/(N·m)²", "ε², the weight of the energy term in J", O::kCase},
     {"status", "",
      "the method's status (solved, acceptable, not_applicable, iteration_limit, time_limit, infeasible, "
@@ -45,12 +41,6 @@ const std::vector<ResultColumn> kColumns = {
     {"best_cost", "s",
      "lowest cost among solved/acceptable cases of the same (problem, ε²) whose max_torque_violation is at most "
      "1% (kBestCostMaxViolation)",
-     O::kHarness},
-    {"ref_error", "",
-     "cost / J_ref − 1, signed, against the problem's stored reference for this ε² (docs/references.md; null "
-     "without one): negative only for an infeasible case or within the reference's error bar",
-     O::kHarness},
-    {"ref_time_error", "", "motion_time / T_ref − 1, signed, against the stored reference (null without one)",
      O::kHarness},
     {"energy", "(N·m)²·s", "∫ τᵀτ dt, measured", O::kEvaluator, Better::kLower, kEnergyRule, true, false,
      [](const Metrics& m, const Solution&) { return m.energy; }},
@@ -96,6 +86,18 @@ const std::vector<ResultColumn> kColumns = {
     {"message", "", "the method's message (always set on failure)", O::kMethod},
     {"key", "", "hash of the case's inputs (problem file content, method, options, ε², grids, binary): resume key",
      O::kCase},
+    // JSON-only for now: the committed reference run's CSV header is checked against this table
+    // (tests/harness_test.cpp); they can join the CSV when results/default is refreshed.
+    {"method_family", "",
+     "the sweep entry's label before its `resolutions` expanded it into variants (the label itself otherwise): one "
+     "line of the work-precision diagrams",
+     O::kCase, Better::kNeither, {}, false},
+    {"ref_error", "",
+     "cost / J_ref − 1, signed, against the problem's stored reference for this ε² (docs/references.md; null "
+     "without one): negative only for an infeasible case or within the reference's error bar",
+     O::kHarness, Better::kNeither, {}, false},
+    {"ref_time_error", "", "motion_time / T_ref − 1, signed, against the stored reference (null without one)",
+     O::kHarness, Better::kNeither, {}, false},
     {"details", "",
      "object: the method's own numbers and text (e.g. Ipopt's status, nlp_variables, λ₁(0)); series are in the "
      "profile file",
