@@ -131,6 +131,10 @@ void writeWorkPrecision(std::ostream& md, const Run& run, const FigureSet& figs,
       md << "No stored reference for this problem: no errors to draw.\n\n";
       continue;
     }
+    // The eps2 of this run that have a reference (the reference file may list more).
+    std::map<double, double> bar;
+    for (double e : run.eps2.at(p))
+      if (it->second.count(e)) bar[e] = it->second.at(e);
     md << "| method |";
     for (double t : kAccuracyTargets) md << " ≤ " << fmt(t, 1) << " |";
     md << "\n|---|";
@@ -142,7 +146,7 @@ void writeWorkPrecision(std::ostream& md, const Run& run, const FigureSet& figs,
       if (!any) continue;
       md << "| " << f << " |";
       for (double t : kAccuracyTargets) {
-        const TimeToAccuracy a = timeToAccuracy(run.recs, p, f, it->second, t);
+        const TimeToAccuracy a = timeToAccuracy(run.recs, p, f, bar, t);
         if (a.reached == 0)
           md << " – |";
         else
