@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "harness/reference.h"
@@ -94,6 +95,8 @@ std::map<std::string, std::map<double, double>> referenceBars(const Run& run) {
 }
 
 void writeReferences(std::ostream& md, const Run& run) {
+  // A double default: json::value returns the default's type (NAN is a float).
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   const json refs = readJson(run.dir / "references.json");
   if (!refs.is_array() || refs.empty()) return;
   md << "## Stored references\n\n"
@@ -108,8 +111,8 @@ void writeReferences(std::ostream& md, const Run& run) {
       std::string note = v.value("note", "");
       for (char& c : note)
         if (c == '|') c = '/';
-      md << "| " << eps2Label(v.value("eps2", NAN)) << " | " << fmt(v.value("motion_time", NAN), 12) << " | "
-         << fmt(v.value("cost", NAN), 12) << " | " << fmt(v.value("cost_error", NAN), 2) << " | " << note << " |\n";
+      md << "| " << eps2Label(v.value("eps2", kNone)) << " | " << fmt(v.value("motion_time", kNone), 12) << " | "
+         << fmt(v.value("cost", kNone), 12) << " | " << fmt(v.value("cost_error", kNone), 2) << " | " << note << " |\n";
     }
     md << "\n";
   }
