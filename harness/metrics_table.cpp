@@ -94,6 +94,18 @@ const std::vector<ResultColumn> kColumns = {
     {"message", "", "the method's message (always set on failure)", O::kMethod},
     {"key", "", "hash of the case's inputs (problem file content, method, options, ε², grids, binary): resume key",
      O::kCase},
+    // JSON-only for now: the committed reference run's CSV header is checked against this table
+    // (tests/harness_test.cpp); they can join the CSV when results/default is refreshed.
+    {"method_family", "",
+     "the sweep entry's label before its `resolutions` expanded it into variants (the label itself otherwise): one "
+     "line of the work-precision diagrams",
+     O::kCase, Better::kNeither, {}, false},
+    {"ref_error", "",
+     "cost / J_ref − 1, signed, against the problem's stored reference for this ε² (docs/references.md; null "
+     "without one): negative only for an infeasible case or within the reference's error bar",
+     O::kHarness, Better::kNeither, {}, false},
+    {"ref_time_error", "", "motion_time / T_ref − 1, signed, against the stored reference (null without one)",
+     O::kHarness, Better::kNeither, {}, false},
     {"details", "",
      "object: the method's own numbers and text (e.g. Ipopt's status, nlp_variables, λ₁(0)); series are in the "
      "profile file",

@@ -13,6 +13,7 @@
 #include "harness/report_tables.h"
 #include "harness/results.h"
 #include "harness/sweep.h"
+#include "harness/work_precision.h"
 
 namespace tebench {
 
@@ -41,6 +42,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
   writeMethodsSummary(md, run);
   writeProblemTables(md, run, figs, figdir);
   writeInfeasible(md, run);
+  writeReferences(md, run);
+  writeWorkPrecision(md, run, figs, figdir);
   writeFailures(md, run, figs);
   writeProvenance(md, run);
   writeFileAtomic((run.dir / "report.md").string(), md.str());

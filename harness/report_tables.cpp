@@ -78,8 +78,9 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
   // Per problem: table and figures.
   for (const auto& p : run.problems) {
     md << "## " << p
-       << "\n\nEach cell: motion time T [s], gap to the best feasible cost, solve time; or the status. An infeasible "
-          "case (violation above "
+       << "\n\nEach cell: motion time T [s], the signed error against the stored reference (cost / J_ref − 1, "
+          "marked r; see Stored references) or, without a reference, the gap to the best feasible cost, solve time; "
+          "or the status. An infeasible case (violation above "
        << exactNumber(run.feasibility_tolerance)
        << " relative to |limit|) is marked **infeasible** with its violation; its gap is not a ranking.\n\n"
           "| ε² | best feasible cost [s] |";
@@ -97,7 +98,9 @@ void writeProblemTables(std::ostream& md, const Run& run, const FigureSet& figs,
         if (!r) {
           md << " |";
         } else if (isSuccess(r->value("status", ""))) {
-          md << " " << fmt(num(*r, "motion_time"), 5) << ", " << fmt(num(*r, "gap"), 2) << ", "
+          const double ref = num(*r, "ref_error");
+          md << " " << fmt(num(*r, "motion_time"), 5) << ", "
+             << (std::isfinite(ref) ? fmt(ref, 2) + " r" : fmt(num(*r, "gap"), 2)) << ", "
              << fmt(num(*r, "solve_time_s"), 2) << " s"
              << (r->value("status", "") == "acceptable" ? " (acceptable)" : "")
              << (isFeasibleSuccess(*r) ? "" : ", **infeasible** (violation " + fmt(violationOf(*r), 2) + ")") << " |";
