@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "harness/evaluator.h"
+#include "methods/common/capabilities.h"
 #include "harness/registry.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
@@ -114,16 +115,6 @@ TEST(BangBang, EpsilonPositiveIsNotApplicable) {
 }
 
 TEST(BangBang, LimitsAndUnsupportedProblemsGiveStatuses) {
-  // Velocity limits: not handled, says so.
-  Limits lim;
-  lim.tau_max = VectorXd::Constant(1, 10.0);
-  lim.tau_min = -lim.tau_max;
-  lim.velocity_max = VectorXd::Constant(1, 1.0);
-  const PathProblem vel("velocity-limited", std::make_unique<PointMass>(2.0, 0.0),
-                        std::make_unique<JointLinePath>(VectorXd::Zero(1), VectorXd::Constant(1, 1.5)), lim);
-  const Solution sv = solveBangBang(vel, 0.0);
-  EXPECT_EQ(sv.status, Status::kNotApplicable);
-  EXPECT_NE(sv.message.find("velocity"), std::string::npos) << sv.message;
   // A problem that needs 4 arcs (two switching points) with room for 2: iteration_limit naming s.
   const PathProblem pb = twoLinkSpline({{0.0, 0.3}, {1.0, 0.3}, {1.0, 1.3}, {2.0, 1.3}});
   BangBangOptions few;
@@ -175,9 +166,10 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
     EXPECT_LT(std::abs(sol.motion_time / ref.motion_time - 1.0), 1e-8) << input.str();
     const Metrics m = evaluate(pb, sol, 0.0);
     ASSERT_TRUE(m.valid) << input.str() << ": " << m.error;
-    // O(h) evaluator resolution where s'' changes fast (next to zero-inertia points), see
-    // TwoLinkLineRespectsTorqueLimits; and the evaluator's O(h^1.5) time.
-    EXPECT_LT(m.max_torque_violation, 5e-2) << input.str();
+    // Feasible to the evaluator's tolerance, also through zero-inertia points.
+    // Measured up to 4.4e-4 on this set at the default tolerance (CVODE's local error in b, read as
+    // b' = 2 s'' over the sample spacing; see docs/method-bangbang.md); the bound was 5e-2.
+    EXPECT_LT(m.max_torque_violation, 1e-3) << input.str();
     EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5) << input.str();
     with_switches += sol.details.numbers.at("switching_points") > 0;
   }
@@ -320,5 +312,125 @@ INSTANTIATE_TEST_SUITE_P(
                       SwitchCase{"staircase_tangent", {{0.0, 0.3}, {1.0, 0.3}, {1.0, 1.3}, {2.0, 1.3}}, "tangent"}),
     [](const ::testing::TestParamInfo<SwitchCase>& p) { return std::string(p.param.name); });
 
+
+// A point mass on a joint spline that reverses (q = 0 -> 1 -> 0.5): q' = 0 at the turn, so m = M q'
+// vanishes there, a zero-inertia point of a one-joint problem (only c b + g bounds b there; the
+// maximum-acceleration arc diverges into it). In q the motion is two rest-to-rest moves,
+// 0 -> q_max (arriving with q-dot = 0, which the turn forces) and q_max -> 0.5, each at full force:
+// T = 2 sqrt(m q_max / F) + 2 sqrt(m (q_max - 0.5) / F), q_max the spline's maximum (it may
+// overshoot 1), located here by bisection on q'.
+TEST(BangBang, ReversingSplineIsTwoRestToRestMoves) {
+  const double mass = 2.0, F = 10.0;
+  Limits lim;
+  lim.tau_max = VectorXd::Constant(1, F);
+  lim.tau_min = -lim.tau_max;
+  std::vector<VectorXd> w = {VectorXd::Constant(1, 0.0), VectorXd::Constant(1, 1.0), VectorXd::Constant(1, 0.5)};
+  const PathProblem pb("reversing-spline", std::make_unique<PointMass>(mass, 0.0), std::make_unique<JointSplinePath>(w),
+                       lim);
+  double lo = 0.0, hi = pb.length();
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (pb.evaluate(mid).dq[0] > 0.0 ? lo : hi) = mid;
+  }
+  const double q_max = pb.evaluate(lo).q[0];
+  ASSERT_GT(q_max, 0.99);
+  const double T = 2.0 * std::sqrt(mass * q_max / F) + 2.0 * std::sqrt(mass * (q_max - 0.5) / F);
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  EXPECT_LT(sol.solve_time_s, 1.0);
+  EXPECT_NEAR(sol.motion_time / T - 1.0, 0.0, 1e-8);
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_NEAR(m.motion_time / T - 1.0, 0.0, 1e-6);
+  const auto& sw = sol.details.switches;
+  ASSERT_EQ(sw.size(), 1u) << sol.details.text.at("switching_points");
+  EXPECT_EQ(sw[0].kind, "zero-inertia");
+  EXPECT_NEAR(sw[0].s, lo, 1e-9);
+}
+
+// The tip line (1.8, -0.2) -> (-0.6, 1.2) of the catalogue arm passes zero-inertia points (the
+// profile switches there). Feasible to the evaluator's tolerance, and the motion time agrees with
+// the s-domain transcription at a fine grid (midpoint rows: second order, ~1e-6 at N = 4000,
+// its bound met only up to O(h) between rows, hence no final check and `acceptable`).
+TEST(BangBang, ZeroInertiaTipLineIsFeasibleAndMatchesTheTranscription) {
+  const PathProblem pb = parseProblem(R"({
+    "name": "two-link-zero-inertia-line",
+    "robot": {"type": "planar2r", "link_lengths": [1.0, 1.0], "com_distances": [0.5, 0.5],
+              "masses": [1.0, 1.0], "inertias": [0.08, 0.08], "gravity": 0.0},
+    "path": {"type": "planar2r_line", "start": [1.8, -0.2], "end": [-0.6, 1.2], "elbow": "up"},
+    "limits": {"torque_max": [40.0, 20.0]}})",
+                                      "zero-inertia-line");
+  ASSERT_FALSE(pb.zeroInertiaPoints().empty());
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-7);
+  const auto ipo = findMethod("ipopt")
+                       .make({{"N", "4000"}, {"torque_at", "midpoint"}, {"final_check", "false"}})
+                       ->solveSweep(pb, {0.0});
+  ASSERT_TRUE(hasProfile(ipo[0].status)) << ipo[0].message;
+  const Metrics mi = evaluate(pb, ipo[0], 0.0);
+  EXPECT_NEAR(mi.motion_time / sol.motion_time - 1.0, 0.0, 1e-4);
+}
+
+// Velocity limits: the point mass accelerates at F/m to v_max, cruises, decelerates (trapezoid):
+// T = 2 v / a + (D - v^2 / a) / v with a = F / m, when D > v^2 / a.
+TEST(BangBang, VelocityLimitedPointMassIsATrapezoid) {
+  const double mass = 2.0, F = 10.0, D = 1.5, v = 1.0, a = F / mass;
+  Limits lim;
+  lim.tau_max = VectorXd::Constant(1, F);
+  lim.tau_min = -lim.tau_max;
+  lim.velocity_max = VectorXd::Constant(1, v);
+  const PathProblem pb("velocity-limited", std::make_unique<PointMass>(mass, 0.0),
+                       std::make_unique<JointLinePath>(VectorXd::Zero(1), VectorXd::Constant(1, D)), lim);
+  EXPECT_EQ(explainNotApplicable("bangbang", bangbangMethodInfo().capabilities, attributesOf(pb), 0.0), "");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const double T = 2.0 * v / a + (D - v * v / a) / v;
+  EXPECT_NEAR(sol.motion_time / T - 1.0, 0.0, 1e-9);
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_NEAR(m.motion_time / T - 1.0, 0.0, 1e-6);
+  EXPECT_LT(m.max_torque_violation, 1e-9);
+  EXPECT_LT(m.max_velocity_violation, 1e-9);
+  // Too short to reach v_max: the bang-bang answer 2 sqrt(m D / F) of the unlimited problem.
+  Limits high = lim;
+  high.velocity_max[0] = 10.0;
+  const PathProblem pb2("velocity-not-reached", std::make_unique<PointMass>(mass, 0.0),
+                        std::make_unique<JointLinePath>(VectorXd::Zero(1), VectorXd::Constant(1, D)), high);
+  const Solution s2 = solveBangBang(pb2, 0.0);
+  ASSERT_EQ(s2.status, Status::kSolved) << s2.message;
+  EXPECT_NEAR(s2.motion_time / (2.0 * std::sqrt(mass * D / F)) - 1.0, 0.0, 1e-9);
+}
+
+// A velocity limit on the catalogue two-link line: the profile rides the cap of one joint in the
+// middle. Feasible, and the motion time agrees with the s-domain transcription, which imposes the
+// velocity bound on b directly (bound on its variables: no O(h) excess).
+TEST(BangBang, VelocityLimitedTwoLinkLineMatchesTheTranscription) {
+  const PathProblem base = loadProblem("two-link-line");
+  Limits lim = base.limits();
+  lim.velocity_max = Eigen::Vector2d(1.5, 2.0);
+  const PathProblem pb("two-link-line-velocity", std::make_unique<Planar2R>(Planar2RParams{}),
+                       std::make_unique<Planar2RLinePath>(1.0, 1.0, Eigen::Vector2d(1.6, 0.4),
+                                                          Eigen::Vector2d(0.4, 1.6), 1),
+                       lim);
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_LT(m.max_velocity_violation, 1e-6);
+  const Solution nolim = solveBangBang(base, 0.0);
+  EXPECT_GT(sol.motion_time, nolim.motion_time * 1.01);  // the limit is active
+  const auto ipo = findMethod("ipopt")
+                       .make({{"N", "4000"}, {"torque_at", "midpoint"}, {"final_check", "false"}})
+                       ->solveSweep(pb, {0.0});
+  ASSERT_TRUE(hasProfile(ipo[0].status)) << ipo[0].message;
+  const Metrics mi = evaluate(pb, ipo[0], 0.0);
+  EXPECT_NEAR(mi.motion_time / sol.motion_time - 1.0, 0.0, 1e-4);
+}
 }  // namespace
 }  // namespace tebench

@@ -34,10 +34,26 @@ constexpr double kZipRelStep = 1e-6;
 constexpr double kZipCatchRelS = 1e-3;
 constexpr double kZipCatchRelB = 1e-2;
 // ... provided the bridge's torques stay within the limits up to this (relative to
-// PathProblem::torqueLimitScale),
-// checked at kBridgeChecks points per straight piece. (The line has the singular slope only at
-// s*; at a distance d from it the torque error is O(d), so arcs that end too far are not bridged.)
-constexpr double kBridgeTorqueTol = 1e-3;
+// PathProblem::torqueLimitScale), checked at kBridgeChecks points per straight piece. The line
+// has the singular slope only at s*; at a distance d from it the torque error is O(d), so only
+// arcs that end next to the singular line are bridged (those stopped kZipRelStep s_f before s*
+// give errors ~1e-12); the others go through the ordinary switching-point search, whose arcs
+// start on the line. The tolerance is below the evaluator's feasibility tolerance 1e-6.
+constexpr double kBridgeTorqueTol = 1e-8;
+// An arc that arrives kZipRelStep s_f before a zero-inertia point (in its direction) above the
+// singular line, or on the zero-inertia joint's own limit, is stopped there: it cannot pass s*
+// (the point caps b at b*, and on that joint's limit s'' = 0/0 at s*, the arcs diverging like
+// |s - s*|^(-2 c / m') next to it when 2 c / m' > 0, as on a reversing path).
+constexpr double kZipLineRelTol = 1e-9;
+// An arc whose b exceeds this multiple of the MVC (or of kBlowUpCeiling times the largest finite
+// b the problem knows of, where the MVC is unbounded) is diverging: numerical_failure.
+constexpr double kBlowUpFactor = 4.0;
+constexpr double kBlowUpCeiling = 1e6;
+// ... unless a zero-inertia point lies this close ahead (relative to s_f): then the arc diverges
+// into it (like |s - s*|^(-k)) and is stopped as if it had met the MVC.
+constexpr double kZipDivergeRelS = 1e-2;
+// Relative slack of the test whether s'' on a velocity cap is admissible (riding it).
+constexpr double kRideRelTol = 1e-9;
 constexpr int kBridgeChecks = 8;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
 constexpr double kSameRelS = 1e-9;
@@ -46,9 +62,10 @@ constexpr long kMaxStepsPerArc = 2000000;
 // Constraint switches within one arc before it is declared a failure (chattering).
 constexpr int kMaxSwitchesPerArc = 10000;
 
-enum class SwitchType { kTangent = 0, kDiscontinuous = 1, kZeroInertia = 2 };
+enum class SwitchType { kTangent = 0, kVelocity = 1, kDiscontinuous = 2, kZeroInertia = 3 };
 const char* toString(SwitchType t) {
   switch (t) {
+    case SwitchType::kVelocity: return "velocity";
     case SwitchType::kTangent: return "tangent";
     case SwitchType::kDiscontinuous: return "discontinuous";
     case SwitchType::kZeroInertia: return "zero-inertia";
@@ -56,10 +73,13 @@ const char* toString(SwitchType t) {
   return "?";
 }
 
-// The active torque constraint of an arc: s'' = (tau_lim - c_j b - g_j) / m_j.
+// The active constraint of an arc: s'' = (tau_lim - c_j b - g_j) / m_j (a torque limit), or,
+// with velocity = true, the velocity cap of joint j ridden as a boundary arc:
+// b = (v_j / q'_j)^2, s'' = b'/2 = -v_j^2 q''_j / q'_j^3.
 struct Constraint {
   int joint = -1;
   double tau_lim = 0.0;
+  bool velocity = false;
 };
 
 // A sample of a phase-plane curve, s increasing along a Curve. al, ar: s'' just left and right of
@@ -148,11 +168,26 @@ class ArcIntegrator final : public OdeSystem {
     std::string message;
   };
 
+  // Root functions: 2 per joint (torque limits), s' = 0, the target, the crossing, one per joint
+  // with a velocity limit (b reaches its cap) and one per zero-inertia point (the arc comes within
+  // kZipRelStep s_f of it).
   ArcIntegrator(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock)
-      : pb_(pb), opt_(opt), clock_(clock), n_(pb.dof()), p_(pb.dof()), ws_(pb.dof()), nroots_(2 * n_ + 3),
-        cvode_(*this, config(nroots_, opt)) {
+      : pb_(pb), opt_(opt), clock_(clock), n_(pb.dof()), p_(pb.dof()), ws_(pb.dof()),
+        nv_(pb.limits().velocity_max.size() != 0 ? n_ : 0), zips_(usableZips(pb, opt)),
+        nroots_(2 * n_ + 3 + nv_ + static_cast<int>(zips_.size())), cvode_(*this, config(nroots_, opt)) {
     root_dir_.assign(static_cast<size_t>(nroots_), -1);
     root_dir_[static_cast<size_t>(2 * n_ + 2)] = +1;  // crossing: b - b_curve rises through 0
+  }
+  // The zero-inertia points with a finite singular point (b* > 0, a* finite), sorted by s.
+  const std::vector<ZeroInertiaPoint>& zips() const { return zips_; }
+  // Above this b an arc on which the MVC is unbounded counts as diverging.
+  void setCeiling(double b) { b_ceiling_ = b; }
+  // b = the velocity cap of joint j (c.velocity) at s and s'' = b'/2 on it.
+  void velocityCap(int j, double s, double* b, double* a) {
+    evalAt(s);
+    const double v = pb_.limits().velocity_max[j], dq = ws_.path.dq[j], ddq = ws_.path.ddq[j];
+    *b = v * v / (dq * dq);
+    *a = -v * v * ddq / (dq * dq * dq);
   }
   ArcIntegrator(const ArcIntegrator&) = delete;
   ArcIntegrator& operator=(const ArcIntegrator&) = delete;
@@ -188,7 +223,31 @@ class ArcIntegrator final : public OdeSystem {
     int switches = 0;
     for (;;) {
       double t = 0.0;
-      const CvodeIntegrator::Step step = cvode_.step(sigma + 1e10, &t);
+      CvodeIntegrator::Step step = cvode_.step(sigma + 1e10, &t);
+      bool synthetic = false;
+      if (step == CvodeIntegrator::Step::kStep && !fixed_) {
+        const double t_prev = sigma, t_end = t;
+        const int i = missedRoot(sigma, t, &t);
+        if (i == -2) return fail(r, cvode_.message());
+        if (i == -1) {
+          // Interior samples of the step from CVODE's interpolant: Adams' steps are long, and the
+          // profile's b between samples (ProfileSampler, quintic) is then off by ~1e-9, enough
+          // for a torque error of ~1e-5 of a limit. At a quarter of the step it is ~1e-13.
+          double ym[2];
+          for (double fr : {0.25, 0.5, 0.75}) {
+            const double tm = t_prev + fr * (t_end - t_prev);
+            if (!cvode_.interpolate(tm, ym)) return fail(r, cvode_.message());
+            const double sm = s_origin_ + ym[0], am = accel(sm, ym[1]);
+            out.push_back(Node{sm, ym[1] * ym[1], am, am, tm, active_, false});
+          }
+        }
+        if (i >= 0) {
+          roots_found_.assign(static_cast<size_t>(nroots_), 0);
+          roots_found_[static_cast<size_t>(i)] = 1;
+          step = CvodeIntegrator::Step::kRoot;
+          synthetic = true;
+        }
+      }
       const double s = s_origin_ + y[0], sd = y[1];
       if (step == CvodeIntegrator::Step::kFailure) {
         r.s = out.back().s;  // the last accepted step
@@ -203,9 +262,28 @@ class ArcIntegrator final : public OdeSystem {
       sigma = t;
       if (step == CvodeIntegrator::Step::kStep) {
         const double a = accel(s, sd);
+        if (!fixed_ && diverging(s, sd)) {
+          std::ostringstream os;
+          const ZeroInertiaPoint* z = zipAhead(s);
+          if (z) {
+            // Diverging into a zero-inertia point (which caps b at b* only there): the arc cannot
+            // pass it, as if it had met the MVC.
+            out.push_back(Node{s, sd * sd, a, a, t, active_, true});
+            r.stop = Stop::kMvc;
+            r.joint = z->joint;
+            os << "the arc diverges (s' = " << sd << " at s = " << s << ") into the zero-inertia point of joint "
+               << z->joint << " at s = " << z->s;
+            r.message = os.str();
+            return r;
+          }
+          os << "the arc diverges at s = " << s << ": s' = " << sd << " is above " << kBlowUpFactor
+             << " x the maximum-velocity curve s'_max = " << std::sqrt(pb_.mvcSquared(p_)) << " on the "
+             << limitName(active_) << " of joint " << active_.joint;
+          return fail(r, os.str());
+        }
         out.push_back(Node{s, sd * sd, a, a, t, active_, false});
       } else {
-        if (!cvode_.rootsFound(roots_found_)) return fail(r, cvode_.message());
+        if (!synthetic && !cvode_.rootsFound(roots_found_)) return fail(r, cvode_.message());
         const double a = accel(s, sd);
         r.s = s;
         r.sd = sd;
@@ -227,6 +305,56 @@ class ArcIntegrator final : public OdeSystem {
           r.stop = Stop::kZeroSpeed;
           return r;
         }
+        if (!fixed_) {
+          // A zero-inertia point ahead (kZipRelStep s_f before it).
+          for (size_t z = 0; z < zips_.size(); ++z) {
+            if (!found(2 * n_ + 3 + nv_ + static_cast<int>(z))) continue;
+            const ZeroInertiaPoint& zp = zips_[z];
+            const double b_line = zp.b + 2.0 * zp.a * (s - zp.s);
+            const bool on_joint = !active_.velocity && active_.joint == zp.joint;
+            if (sd * sd >= b_line * (1.0 - kZipLineRelTol) || on_joint) {
+              out.push_back(Node{s, sd * sd, a, a, t, active_, true});
+              r.stop = Stop::kMvc;
+              r.joint = zp.joint;
+              std::ostringstream os;
+              os << "the arc reaches the zero-inertia point of joint " << zp.joint << " at s = " << zp.s
+                 << " with s' = " << sd << " at s = " << s << " (the singular arc has s' = "
+                 << std::sqrt(std::max(b_line, 0.0)) << " there)";
+              r.message = os.str();
+              return r;
+            }
+          }
+          // A velocity cap reached: ride it when its s'' is admissible there.
+          int vhit = -1;
+          for (int j = 0; j < nv_ && vhit < 0; ++j)
+            if (found(2 * n_ + 3 + j) && !(active_.velocity && active_.joint == j)) vhit = j;
+          if (vhit >= 0) {
+            double bc = 0.0, ac = 0.0;
+            velocityCap(vhit, s, &bc, &ac);
+            evalAt(s);
+            lo_.resize(n_);
+            hi_.resize(n_);
+            pb_.jointAccelBounds(p_, bc, lo_, hi_);
+            const double lo = lo_.maxCoeff(), hi = hi_.minCoeff();
+            const double slack = kRideRelTol * std::max({std::abs(lo), std::abs(hi), std::abs(ac), 1e-300});
+            if (ac >= lo - slack && ac <= hi + slack) {
+              active_ = Constraint{vhit, 0.0, true};
+              out.push_back(Node{s, sd * sd, a, ac, t, active_, true});
+              y[1] = std::sqrt(bc);  // exactly on the cap
+              if (!cvode_.reinit(t)) return fail(r, cvode_.message());
+              ++segments_;
+              continue;
+            }
+            out.push_back(Node{s, sd * sd, a, a, t, active_, true});
+            r.stop = Stop::kMvc;
+            r.joint = vhit;
+            std::ostringstream os;
+            os << "the velocity limit of joint " << vhit << " is reached at s = " << s << ", s' = " << sd
+               << " where it cannot be followed (s'' on it " << ac << ", admissible [" << lo << ", " << hi << "])";
+            r.message = os.str();
+            return r;
+          }
+        }
         int hit = -1;
         double hit_lim = 0.0;
         for (int j = 0; j < n_ && hit < 0; ++j) {
@@ -234,7 +362,8 @@ class ArcIntegrator final : public OdeSystem {
           else if (found(2 * j + 1)) { hit = j; hit_lim = pb_.limits().tau_min[j]; }
         }
         if (hit < 0 || fixed_) {
-          // A crossing outside the other curve's range: keep going (restarting, so that CVODE
+          // A zero-inertia point passed below its singular line, or
+          // a crossing outside the other curve's range: keep going (restarting, so that CVODE
           // does not refuse a root function that stays at zero next to the root).
           out.push_back(Node{s, sd * sd, a, a, t, active_, false});
           if (!cvode_.reinit(t)) return fail(r, cvode_.message());
@@ -264,7 +393,7 @@ class ArcIntegrator final : public OdeSystem {
         }
         active_ = Constraint{hit, hit_lim};
         const double a_new = accel(s, sd);
-        out.push_back(Node{s, sd * sd, a, a_new, t, active_, false});
+        out.push_back(Node{s, sd * sd, a, a_new, t, active_, true});
         if (!cvode_.reinit(t)) return fail(r, cvode_.message());
         ++segments_;
       }
@@ -306,7 +435,74 @@ class ArcIntegrator final : public OdeSystem {
 
  private:
   const char* limitName(Constraint c) const {
+    if (c.velocity) return "velocity limit";
     return c.tau_lim == pb_.limits().tau_max[c.joint] ? "upper torque limit" : "lower torque limit";
+  }
+  static std::vector<ZeroInertiaPoint> usableZips(const PathProblem& pb, const BangBangOptions& opt) {
+    std::vector<ZeroInertiaPoint> out;
+    for (const ZeroInertiaPoint& z : pb.zeroInertiaSingularities(opt.scan_points, kBisectRelTol))
+      if (z.b > 0.0 && std::isfinite(z.b) && std::isfinite(z.a)) out.push_back(z);
+    return out;
+  }
+  // CVODE reports a root only where a root function has opposite signs at the ends of a step; a
+  // joint's torque that grazes its limit inside one of Adams' long steps goes over it and back
+  // unseen (measured: 2.5e-5 of a limit). The root functions are checked at three interior points
+  // of the step [t0, t1] on CVODE's interpolant; the first one found below zero (positive at both
+  // ends) is located by bisection and the state set there. Returns its index, -1 when none, -2
+  // when the interpolation fails.
+  int missedRoot(double t0, double t1, double* te) {
+    g0_.resize(static_cast<size_t>(nroots_));
+    g1_.resize(static_cast<size_t>(nroots_));
+    gm_.resize(static_cast<size_t>(nroots_));
+    double y0[2], y1[2], ym[2];
+    double* y = cvode_.state();
+    y1[0] = y[0];
+    y1[1] = y[1];
+    if (!cvode_.interpolate(t0, y0)) return -2;
+    roots(t0, y0, g0_.data());
+    roots(t1, y1, g1_.data());
+    const int skip = 2 * n_ + 2;  // the crossing rises through 0: not a dip
+    for (double f : {0.25, 0.5, 0.75}) {
+      const double tm = t0 + f * (t1 - t0);
+      if (!cvode_.interpolate(tm, ym)) return -2;
+      roots(tm, ym, gm_.data());
+      for (int i = 0; i < nroots_; ++i) {
+        const size_t u = static_cast<size_t>(i);
+        if (i == skip || !(g0_[u] > 0.0 && g1_[u] > 0.0 && gm_[u] < 0.0)) continue;
+        double lo = t0, hi = tm;
+        for (int it = 0; it < 100 && hi - lo > 1e-15 * std::max(std::abs(lo), std::abs(hi)); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          if (!cvode_.interpolate(mid, ym)) return -2;
+          roots(mid, ym, gm_.data());
+          (gm_[u] < 0.0 ? hi : lo) = mid;
+        }
+        if (!cvode_.interpolate(hi, ym)) return -2;
+        y[0] = ym[0];
+        y[1] = ym[1];
+        *te = hi;
+        return i;
+      }
+    }
+    return -1;
+  }
+  // The nearest zero-inertia point ahead of s in the arc's direction within kZipDivergeRelS s_f.
+  const ZeroInertiaPoint* zipAhead(double s) const {
+    const ZeroInertiaPoint* best = nullptr;
+    for (const ZeroInertiaPoint& z : zips_) {
+      const double ahead = dir_ > 0 ? z.s - s : s - z.s;
+      if (ahead >= 0.0 && ahead <= kZipDivergeRelS * pb_.length() &&
+          (!best || ahead < (dir_ > 0 ? best->s - s : s - best->s)))
+        best = &z;
+    }
+    return best;
+  }
+  // Whether b = sd^2 at s is beyond kBlowUpFactor x the MVC (or the ceiling where it is unbounded).
+  bool diverging(double s, double sd) {
+    if (!std::isfinite(sd)) return true;
+    evalAt(s);
+    const double cap = pb_.mvcSquared(p_);
+    const double lim = std::isfinite(cap) ? kBlowUpFactor * cap : b_ceiling_;
+    return sd * sd > lim && sd * sd > 1e-300;
   }
   Result& fail(Result& r, const std::string& msg) {
     r.stop = Stop::kFailure;
@@ -322,6 +518,10 @@ class ArcIntegrator final : public OdeSystem {
   double accel(double s, double sd) {
     evalAt(s);
     const int j = active_.joint;
+    if (active_.velocity) {
+      const double v = pb_.limits().velocity_max[j], dq = ws_.path.dq[j];
+      return -v * v * ws_.path.ddq[j] / (dq * dq * dq);
+    }
     return (active_.tau_lim - p_.c[j] * sd * sd - p_.g[j]) / p_.m[j];
   }
 
@@ -352,7 +552,7 @@ class ArcIntegrator final : public OdeSystem {
     const Limits& L = pb_.limits();
     const int n = n_;
     for (int j = 0; j < n; ++j) {
-      if (j == active_.joint || fixed_) {
+      if ((j == active_.joint && !active_.velocity) || fixed_) {
         g[2 * j] = g[2 * j + 1] = 1.0;
         continue;
       }
@@ -363,6 +563,13 @@ class ArcIntegrator final : public OdeSystem {
     g[2 * n] = sd;
     g[2 * n + 1] = dir_ > 0 ? s_target_ - s : s - s_target_;
     g[2 * n + 2] = cross_ ? b - curveB(*cross_, s) : -1.0;
+    for (int j = 0; j < nv_; ++j) {
+      const double v = L.velocity_max[j], dq = ws_.path.dq[j];
+      g[2 * n + 3 + j] = (fixed_ || (active_.velocity && active_.joint == j)) ? 1.0 : 1.0 - dq * dq * b / (v * v);
+    }
+    const double d = kZipRelStep * pb_.length();
+    for (size_t z = 0; z < zips_.size(); ++z)
+      g[static_cast<size_t>(2 * n + 3 + nv_) + z] = fixed_ ? 1.0 : dir_ > 0 ? zips_[z].s - d - s : s - zips_[z].s - d;
     return 0;
   }
 
@@ -373,7 +580,12 @@ class ArcIntegrator final : public OdeSystem {
   PathPoint p_;
   PathWorkspace ws_;
   double cached_s_ = std::numeric_limits<double>::quiet_NaN();
+  int nv_ = 0;
+  std::vector<ZeroInertiaPoint> zips_;
   int nroots_ = 0;
+  double b_ceiling_ = kInf;
+  VectorXd lo_, hi_;
+  std::vector<double> g0_, g1_, gm_;
   CvodeIntegrator cvode_;
   std::vector<int> roots_found_, root_dir_;
   int dir_ = 1;
@@ -481,6 +693,8 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
     else c.back = integ.bound(s, c.b * (1.0 - 1e-9), -1);
     if (R.up_joint >= 0 && R.lo_joint >= 0) c.fwd = Constraint{R.up_joint, R.up_limit};
     else c.fwd = integ.bound(s, c.b * (1.0 - 1e-9), +1);
+    pb.evaluate(s, p, ws);
+    if (pb.velocityCapSquared(p) < c.b) return;  // under a velocity cap: not on the MVC
     if (std::isfinite(c.b) && c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
   };
   // Zero-inertia point at s* with joint i's cap b* and singular acceleration a*: arcs start on the
@@ -506,7 +720,62 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
     c.fwd = integ.bound(c.fwd_s, c.fwd_b, +1);
     if (c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
   };
-  for (const ZeroInertiaPoint& z : pb.zeroInertiaSingularities(N, kBisectRelTol)) zeroInertia(z);
+  for (const ZeroInertiaPoint& z : integ.zips()) zeroInertia(z);
+  // Velocity caps: where the cap is the MVC, riding it needs s''_min <= s''_cap <= s''_max. A
+  // switching point is where s''_cap - s''_min changes sign from - to + (left of it the cap falls
+  // faster than the arm can decelerate, so the profile stays below it; from there on it can be
+  // followed): maximum deceleration backward from it, the cap (or s''_max) forward.
+  if (pb.limits().velocity_max.size() != 0) {
+    VectorXd lo(n), hi(n);
+    struct VelocityCap {
+      bool on = false;  // the velocity cap is the MVC here
+      int joint = -1;
+      double b = 0, a = 0, f = 0;  // cap, s'' on it, s''_cap - s''_min
+    };
+    auto vcap = [&](double s) {
+      VelocityCap v;
+      pb.evaluate(s, p, ws);
+      const double bc = pb.velocityCapSquared(p);
+      if (!std::isfinite(bc) || !(bc < mvc.at(p).b)) return v;
+      for (int j = 0; j < n; ++j) {
+        const double vm = pb.limits().velocity_max[j], dq = ws.path.dq[j];
+        if (dq != 0.0 && vm * vm / (dq * dq) == bc) v.joint = j;
+      }
+      if (v.joint < 0) return v;
+      const double vm = pb.limits().velocity_max[v.joint], dq = ws.path.dq[v.joint];
+      v.on = true;
+      v.b = bc;
+      v.a = -vm * vm * ws.path.ddq[v.joint] / (dq * dq * dq);
+      pb.jointAccelBounds(p, bc, lo, hi);
+      v.f = v.a - lo.maxCoeff();
+      return v;
+    };
+    VelocityCap v0 = vcap(0.0);
+    for (int k = 0; k < N; ++k) {
+      const VelocityCap v1 = vcap(sf * (k + 1) / N);
+      if (v0.on && v1.on && v0.f < 0.0 && v1.f >= 0.0) {
+        double lo_s = sf * k / N, hi_s = sf * (k + 1) / N;
+        for (int it = 0; it < 200 && hi_s - lo_s > kBisectRelTol * sf; ++it) {
+          const double mid = 0.5 * (lo_s + hi_s);
+          const VelocityCap vm = vcap(mid);
+          if (!vm.on) break;
+          if (vm.f < 0.0) lo_s = mid; else hi_s = mid;
+        }
+        const VelocityCap vs = vcap(hi_s);
+        if (vs.on) {
+          Candidate c;
+          c.s = c.back_s = c.fwd_s = hi_s;
+          c.b = c.back_b = c.fwd_b = vs.b;
+          c.type = SwitchType::kVelocity;
+          c.back = integ.bound(hi_s, vs.b * (1.0 - 1e-12), -1);
+          pb.jointAccelBounds(p, vs.b, lo, hi);
+          c.fwd = vs.a <= hi.minCoeff() ? Constraint{vs.joint, 0.0, true} : integ.bound(hi_s, vs.b * (1.0 - 1e-12), +1);
+          if (c.back.joint >= 0 && c.fwd.joint >= 0) out.push_back(c);
+        }
+      }
+      v0 = v1;
+    }
+  }
   for (int k = 0; k < N; ++k) {
     const MvcPoint& m0 = scan[static_cast<size_t>(k)];
     const MvcPoint& m1 = scan[static_cast<size_t>(k) + 1];
@@ -615,6 +884,12 @@ class ProfileSampler {
       *a = n0.ar;
       return n0.seg;
     }
+    if (n0.seg.velocity) {  // on a velocity cap: b and s'' = b'/2 of the cap, exactly
+      const double v = pb_.limits().velocity_max[j], dq = ws_.path.dq[j];
+      *b = v * v / (dq * dq);
+      *a = -v * v * ws_.path.ddq[j] / (dq * dq * dq);
+      return n0.seg;
+    }
     if (loaded_ != k) {
       end(n0, j, n0.seg.tau_lim, &d0_, &dd0_);
       end(n1, j, n0.seg.tau_lim, &d1_, &dd1_);
@@ -676,25 +951,60 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
     }
     base.push_back(x);
   };
-  // Integration steps are left out when closer than step_gap to another sample, and inside the
-  // first and last uniform intervals: next to the rest points b carries CVODE's absolute error in
-  // s relative to a tiny s, ~1e-8 of b at s = 1e-6, which the reading's b' = 2 s'' would show as
-  // a torque error of that order.
-  const double step_gap = 1e-3 * sf / M, rest_gap = sf / M;
-  size_t j = 0;
-  for (int i = 0; i <= M; ++i) {
-    const double s = (i == M) ? sf : sf * i / M;
-    while (j < P.size() && P[j].s < s - 1e-12 * sf) {
-      const bool keep = P[j].junction || (P[j].s - base.back().s >= step_gap && s - P[j].s >= step_gap &&
-                                          P[j].s >= rest_gap && sf - P[j].s >= rest_gap);
-      if (P[j].s > 0.0 && keep) {
-        if (P[j].s - base.back().s <= 1e-12 * sf) base.pop_back();
-        push(P[j].s, &P[j]);
-      }
-      ++j;
+  // Samples closer than `gap` (a quarter of the uniform spacing) are not both kept: each carries
+  // its own rounding and integration error in b (~1e-12 relative), which the reading's
+  // b' = 2 s'' would turn into an s'' error of that over the distance (measured up to 2e-4 of a
+  // torque limit with samples 1e-6 apart). Junctions (switching points, crossings, constraint
+  // switches, where s'' or its slope jumps) are always kept; integration steps are kept before
+  // uniform samples. Steps inside the first and last uniform intervals are left out: next to the
+  // rest points b carries CVODE's absolute error in s relative to a tiny s.
+  const double gap = 0.25 * sf / M, rest_gap = sf / M;
+  struct Event {
+    double s;
+    const Node* node;  // nullptr: a uniform sample
+    bool junction;
+  };
+  std::vector<Event> ev;
+  ev.reserve(static_cast<size_t>(M) + P.size());
+  {
+    size_t j = 0;
+    for (int i = 1; i < M; ++i) {
+      const double s = sf * i / M;
+      for (; j < P.size() && P[j].s <= s; ++j)
+        if (P[j].s > 0.0 && P[j].s < sf && (P[j].junction || (P[j].s >= rest_gap && sf - P[j].s >= rest_gap)))
+          ev.push_back(Event{P[j].s, &P[j], P[j].junction});
+      ev.push_back(Event{s, nullptr, false});
     }
-    push(s, i == 0 ? &P.front() : i == M ? &P.back() : nullptr);
+    for (; j < P.size(); ++j)
+      if (P[j].s > 0.0 && P[j].s < sf && P[j].junction) ev.push_back(Event{P[j].s, &P[j], true});
+    // The path's breakpoints (spline knots: q''' jumps, so does ds''/ds): a cubic read across one
+    // would be off by O(h) in s''.
+    for (double bp : pb.path().breakpoints())
+      if (bp > 0.0 && bp < sf) ev.push_back(Event{bp, nullptr, true});
+    std::stable_sort(ev.begin(), ev.end(), [](const Event& x, const Event& y) { return x.s < y.s; });
   }
+  std::vector<double> next_junction(ev.size() + 1, sf);
+  for (size_t k = ev.size(); k-- > 0;) next_junction[k] = ev[k].junction ? ev[k].s : next_junction[k + 1];
+  push(0.0, &P.front());
+  std::vector<bool> kept_junction = {true};
+  for (size_t k = 0; k < ev.size(); ++k) {
+    const Event& e = ev[k];
+    if (e.junction) {
+      if (base.size() > 1 && !kept_junction.back() && e.s - base.back().s < gap) {
+        base.pop_back();
+        kept_junction.pop_back();
+      }
+      const size_t before = base.size();
+      push(e.s, e.node);
+      if (base.size() > before) kept_junction.push_back(true);
+      continue;
+    }
+    if (e.s - base.back().s < gap || next_junction[k + 1] - e.s < gap || sf - e.s < gap) continue;
+    push(e.s, e.node);
+    kept_junction.push_back(false);
+  }
+  if (base.size() > 1 && !kept_junction.back() && sf - base.back().s < gap) base.pop_back();
+  push(sf, &P.back());
   base.front().s = 0.0;
   base.front().b = 0.0;
   base.back().s = sf;
@@ -727,6 +1037,20 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   int arcs = 0;
   std::vector<Node> raw;
   std::string why;
+  // The largest finite b the problem knows of (MVC samples, zero-inertia caps): arcs beyond
+  // kBlowUpCeiling times it, where the MVC gives no bound, are diverging.
+  double b_known = 0.0;
+  {
+    PathPoint p(pb.dof());
+    PathWorkspace ws(pb.dof());
+    for (int k = 0; k <= 200; ++k) {
+      pb.evaluate(sf * k / 200, p, ws);
+      const double b = pb.mvcSquared(p);
+      if (std::isfinite(b)) b_known = std::max(b_known, b);
+    }
+    for (const ZeroInertiaPoint& z : integ.zips()) b_known = std::max(b_known, z.b);
+    if (b_known > 0.0) integ.setCeiling(kBlowUpCeiling * b_known);
+  }
 
   // A zero-inertia point the arc (direction dir) that ended at (s_end, b_end) is passing through.
   auto zipAhead = [&](double s_end, double b_end, int dir) -> const Candidate* {
@@ -782,6 +1106,9 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
       cb = z->back;
     }
   }
+  for (const Curve& c : pieces)
+    for (const Node& x : c) b_known = std::max(b_known, x.b);
+  if (b_known > 0.0) integ.setCeiling(kBlowUpCeiling * b_known);
   Curve B = pieces.back();
   for (size_t i = pieces.size() - 1; i-- > 0;) {
     const Curve& right = pieces[i];
@@ -969,12 +1296,11 @@ class BangBangMethod final : public Method {
   BangBangOptions opt_;
 };
 
-// The time-optimal problem only; zero-inertia points are handled (singular arcs), velocity
-// limits are not.
+// The time-optimal problem only; zero-inertia points (singular arcs) and velocity limits (boundary
+// arcs on the velocity cap) are handled.
 Capabilities bangbangCapabilities() {
   Capabilities c;
   c.eps2_positive = false;
-  c.velocity_limits = false;
   c.time_limit_option = "time_limit_s";
   return c;
 }
