@@ -166,9 +166,9 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
     EXPECT_LT(std::abs(sol.motion_time / ref.motion_time - 1.0), 1e-8) << input.str();
     const Metrics m = evaluate(pb, sol, 0.0);
     ASSERT_TRUE(m.valid) << input.str() << ": " << m.error;
-    // Feasible to the evaluator's tolerance, also through zero-inertia points.
-    // Measured up to 4.4e-4 on this set at the default tolerance (CVODE's local error in b, read as
-    // b' = 2 s'' over the sample spacing; see docs/method-bangbang.md); the bound was 5e-2.
+    // Measured up to 1.9e-4 on this set (3.2e-4 before this change; the bound was 5e-2). Not at
+    // the zero-inertia points, knots or switches: inside smooth arcs, between samples, and it does
+    // not shrink with profile_points (an open item of docs/method-bangbang.md).
     EXPECT_LT(m.max_torque_violation, 1e-3) << input.str();
     EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5) << input.str();
     with_switches += sol.details.numbers.at("switching_points") > 0;
@@ -406,9 +406,9 @@ TEST(BangBang, VelocityLimitedPointMassIsATrapezoid) {
   EXPECT_NEAR(s2.motion_time / (2.0 * std::sqrt(mass * D / F)) - 1.0, 0.0, 1e-9);
 }
 
-// A velocity limit on the catalogue two-link line: the profile rides the cap of one joint in the
-// middle. Feasible, and the motion time agrees with the s-domain transcription, which imposes the
-// velocity bound on b directly (bound on its variables: no O(h) excess).
+// A velocity limit on the catalogue two-link line, active (it lengthens the motion by more than
+// 1 %). Feasible in torque and velocity, and the motion time agrees with the s-domain
+// transcription at a fine grid (first order on saturated arcs: within 1e-4 at N = 4000).
 TEST(BangBang, VelocityLimitedTwoLinkLineMatchesTheTranscription) {
   const PathProblem base = loadProblem("two-link-line");
   Limits lim = base.limits();

@@ -226,21 +226,8 @@ class ArcIntegrator final : public OdeSystem {
       CvodeIntegrator::Step step = cvode_.step(sigma + 1e10, &t);
       bool synthetic = false;
       if (step == CvodeIntegrator::Step::kStep && !fixed_) {
-        const double t_prev = sigma, t_end = t;
         const int i = missedRoot(sigma, t, &t);
         if (i == -2) return fail(r, cvode_.message());
-        if (i == -1) {
-          // Interior samples of the step from CVODE's interpolant: Adams' steps are long, and the
-          // profile's b between samples (ProfileSampler, quintic) is then off by ~1e-9, enough
-          // for a torque error of ~1e-5 of a limit. At a quarter of the step it is ~1e-13.
-          double ym[2];
-          for (double fr : {0.25, 0.5, 0.75}) {
-            const double tm = t_prev + fr * (t_end - t_prev);
-            if (!cvode_.interpolate(tm, ym)) return fail(r, cvode_.message());
-            const double sm = s_origin_ + ym[0], am = accel(sm, ym[1]);
-            out.push_back(Node{sm, ym[1] * ym[1], am, am, tm, active_, false});
-          }
-        }
         if (i >= 0) {
           roots_found_.assign(static_cast<size_t>(nroots_), 0);
           roots_found_[static_cast<size_t>(i)] = 1;
