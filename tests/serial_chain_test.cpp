@@ -217,6 +217,8 @@ class SinePath final : public Path {
   int dof() const override { return static_cast<int>(A_.size()); }
   std::string type() const override { return "sine"; }
   double length() const override { return 2.0; }
+  std::string parameterUnit() const override { return "rad"; }
+  std::string parameterMeaning() const override { return "s = the sine path's parameter"; }
   void evaluate(double s, PathDerivatives& o) const override {
     for (int i = 0; i < dof(); ++i) {
       const double x = w_[i] * s + p_[i], sn = std::sin(x), cs = std::cos(x), w = w_[i];
