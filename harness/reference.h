@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "harness/sweep.h"
+
 namespace tebench {
 
 class PathProblem;
@@ -88,8 +90,8 @@ int runReference(const std::string& problem, const std::string& output, const Re
 void computeReferenceErrors(std::vector<nlohmann::json>& records, const std::map<std::string, ReferenceSet>& refs);
 
 // Feasible as the report reads it: the record's "feasible" when present, else both violations
-// at most kDefaultFeasibilityTolerance (relative to the limits); false without a value.
-inline constexpr double kDefaultFeasibilityTolerance = 1e-6;
+// at most kDefaultFeasibilityTolerance (harness/sweep.h, relative to the limits); false without
+// a value.
 bool recordFeasible(const nlohmann::json& record);
 
 }  // namespace tebench

@@ -215,8 +215,6 @@ class SinePath final : public Path {
     }
   }
   int dof() const override { return static_cast<int>(A_.size()); }
-  std::string parameterUnit() const override { return "1"; }
-  std::string parameterMeaning() const override { return "a test parameter (sine path)"; }
   std::string type() const override { return "sine"; }
   double length() const override { return 2.0; }
   std::string parameterUnit() const override { return "rad"; }

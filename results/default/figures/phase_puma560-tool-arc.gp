@@ -1,0 +1,14 @@
+set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,10'
+set output 'phase_puma560-tool-arc.png'
+set datafile missing 'NaN'
+set grid lc rgb '#dddddd'
+set key box opaque
+set title 'puma560-tool-arc: phase plane, method ipopt' noenhanced
+set xlabel 's'
+set ylabel 'ds/dt'
+set yrange [0:3.20987]
+set key top right
+plot 'data/phase_puma560-tool-arc_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
+  'data/phase_puma560-tool-arc_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \
+  'data/phase_puma560-tool-arc_0.001.dat' w l lw 1.5 lc rgb '#1f77b4' t 'ε²=0.001'
+unset output

@@ -1,0 +1,21 @@
+set terminal pngcairo size 900,900 enhanced font 'DejaVu Sans,10'
+set output 'torques_two-link-asymmetric.png'
+set datafile missing 'NaN'
+set grid lc rgb '#dddddd'
+set key box opaque
+set multiplot layout 3,1 title 'two-link-asymmetric: torques' noenhanced
+set xlabel 't [s]'
+set ylabel 'τ'
+set key outside right
+set yrange [-38:58]
+set title 'ε² = 0 (time-optimal), bangbang' noenhanced
+plot 'data/torques_two-link-asymmetric_0.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_two-link-asymmetric_0.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 50 w l dt 2 lc 1 notitle, -30 w l dt 2 lc 1 notitle, 25 w l dt 2 lc 2 notitle, -10 w l dt 2 lc 2 notitle
+set title 'ε² = 0.001, pmp' noenhanced
+plot 'data/torques_two-link-asymmetric_0.001.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_two-link-asymmetric_0.001.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 50 w l dt 2 lc 1 notitle, -30 w l dt 2 lc 1 notitle, 25 w l dt 2 lc 2 notitle, -10 w l dt 2 lc 2 notitle
+set title 'bound multiplier μ, ε² = 0.001, pmp' noenhanced
+set ylabel 'μ'
+set yrange [*:*]
+plot 'data/torques_two-link-asymmetric_mu.dat' w l lw 2 t 'mu' noenhanced
+unset multiplot
+
+unset output
