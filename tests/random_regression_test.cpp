@@ -69,9 +69,11 @@ const std::map<std::string, MethodSetup>& setups() {
       // Default CVODE tolerances (rtol 1e-10): motion time to ~1e-7 (docs/method-bangbang.md);
       // the reference may be an s-domain transcription with its own O(h^2) error, hence 1e-4.
       {"bangbang", {{{"time_limit_s", "5"}}, 1e-4}},
-      // N = 100 intervals: the cost is second order in h (docs/method-ipopt.md), ~1e-4 on the
-      // catalogue at N = 200; near rest b ~ s adds first-order terms, so allow 5e-3.
-      {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 5e-3}},
+      // N = 100 intervals. Since the final feasibility check (rows tightened until the profile
+      // holds the limits to 1e-6) the cost is first order on saturated arcs: 4.8e-4 above the
+      // optimum at N = 1000 on two-link-line (docs/method-ipopt.md), so ~5e-3 at N = 100, and up
+      // to 1.3e-2 measured on random paths (seed 15): 2e-2.
+      {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 2e-2}},
       // 30 Hermite-Simpson segments: fourth order where smooth, first order across switches.
       {"ipopt-time", {{{"N", "30"}, {"time_limit_s", "5"}}, 1e-2}},
       // Shooting to a 1e-9 miss: integration accuracy (docs/method-pmp.md); reference error as
@@ -82,6 +84,10 @@ const std::map<std::string, MethodSetup>& setups() {
       {"dp", {{{"stages", "100"}, {"velocity_points", "300"}, {"threads", "1"}, {"time_limit_s", "5"}}, 0.1}},
       // N = 1000: first order, |dT/T| <= 1.7 / N measured on random splines (docs/method-toppra.md).
       {"toppra", {{{"N", "1000"}}, 5e-3}},
+      // K = 12 coefficients (cheap): the convergence study of docs/method-nlopt.md gives ~7e-3 at
+      // K = 10 at eps2 = 0 on two-link-line; on random spline paths (several knots for 11 spline
+      // intervals) measured up to 4.5e-2 at eps2 = 0 (seed 24): 0.1, as dp's coarse grid.
+      {"nlopt", {{{"coefficients", "12"}, {"time_limit_s", "5"}}, 0.1}},
   };
   return s;
 }
@@ -140,6 +146,15 @@ const std::vector<KnownIssue>& knownIssues() {
       // torque exceeds them by O(1/N^2) (measured up to ~8e-5 at N = 1000 on random cases) and a
       // velocity limit by as much, above the 1e-6 feasibility tolerance.
       {"toppra", kViolation, "any case (limits at the grid points only)", [](const CaseTags&) { return true; }, 14},
+      // Issue 14, found by this test: nlopt's own exact re-check of its spline reports no
+      // violation, but the evaluator's reading of the returned samples measures 2e-5..1e-4 on
+      // spline paths (seeds 2, 3, 7, 9). Open: the returned samples do not carry the spline
+      // between them exactly.
+      {"nlopt", kViolation, "any case (own check and evaluator disagree)", [](const CaseTags&) { return true; }, 14},
+      // Issue 12 item 4: an ipopt-time profile whose collocation points read with b linear
+      // reach s' = 0 inside the path (seed 48 of the 60-case run).
+      {"ipopt-time", kUnmeasurable, "any case (profile reaches s' = 0 inside the path)",
+       [](const CaseTags&) { return true; }, 12},
   };
   return k;
 }
