@@ -49,12 +49,12 @@ std::string familyOf(const std::string& method_name) {
 // torque step between neighbouring profile samples relative to the joint's torque range.
 std::pair<double, double> saturationAndStep(const json& prof, const std::vector<double>& tmin,
                                             const std::vector<double>& tmax, double rel_tol) {
-  const auto t = numbers(prof["t"]);
-  if (t.size() < 2 || !prof["tau"].is_array()) return {NAN, NAN};
+  const auto t = numbers(field(prof, "t"));
+  if (t.size() < 2 || !field(prof, "tau").is_array()) return {NAN, NAN};
   double sat = 0.0, step = 0.0;
-  const size_t n = std::min(prof["tau"].size(), tmax.size());
+  const size_t n = std::min(field(prof, "tau").size(), tmax.size());
   std::vector<std::vector<double>> tau;
-  for (size_t i = 0; i < n; ++i) tau.push_back(numbers(prof["tau"][i]));
+  for (size_t i = 0; i < n; ++i) tau.push_back(numbers(field(prof, "tau")[i]));
   auto saturated = [&](size_t k) {
     for (size_t i = 0; i < n; ++i) {
       const double range = tmax[i] - tmin[i];
@@ -73,7 +73,7 @@ void smoothTorques(std::ostream& md, const Run& run, const Claim& c, const std::
   const double e1 = nearestPositiveEps2(run.eps2.at(p), param(c, "eps2"));
   if (!run.solved(p, m, 0.0) || !std::isfinite(e1) || !run.solved(p, m, e1)) return;
   const json mvc = run.mvc(p);
-  const auto tmin = numbers(mvc["tau_min"]), tmax = numbers(mvc["tau_max"]);
+  const auto tmin = numbers(field(mvc, "tau_min")), tmax = numbers(field(mvc, "tau_max"));
   const double tol = param(c, "saturation_rel_tol");
   const json &r0 = *run.find(p, m, 0.0), &r1 = *run.find(p, m, e1);
   const auto [sat0, step0] = saturationAndStep(run.profile(r0), tmin, tmax, tol);

@@ -86,8 +86,8 @@ std::string eps2Tics(const std::vector<double>& e) {
 // bound (joint -1, the paper's mu), not the per-joint torque multipliers.
 std::vector<const json*> pathBoundMultipliers(const json& prof) {
   std::vector<const json*> out;
-  if (!prof.contains("multipliers") || !prof["multipliers"].is_array()) return out;
-  for (const auto& m : prof["multipliers"])
+  if (!prof.contains("multipliers") || !field(prof, "multipliers").is_array()) return out;
+  for (const auto& m : field(prof, "multipliers"))
     if (m.value("joint", 0) < 0 && m.contains("x") && m.contains("value")) out.push_back(&m);
   return out;
 }
@@ -110,7 +110,7 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
     if (!run.solved(p, m, e)) continue;
     const json prof = run.profile(*run.find(p, m, e));
     if (!prof.is_object()) continue;  // no profile stored (profile_points 0)
-    const auto s = numbers(prof["s"]), v = numbers(prof["sdot"]);
+    const auto s = numbers(field(prof, "s")), v = numbers(field(prof, "sdot"));
     if (s.empty()) continue;
     std::ostringstream d;
     for (size_t k = 0; k < s.size() && k < v.size(); ++k) {
@@ -126,7 +126,7 @@ void figPhase(const Run& run, const std::string& p, const std::string& m, Gnuplo
   }
   if (parts.empty()) return;
   const json mvc = run.mvc(p);
-  const auto ms = numbers(mvc["s"]), mv = numbers(mvc["sdot_max"]);
+  const auto ms = numbers(field(mvc, "s")), mv = numbers(field(mvc, "sdot_max"));
   bool has_mvc = false;
   double mvc_min = INFINITY;
   std::ostringstream d;
@@ -191,7 +191,7 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   if (m.empty() || m0.empty()) return;
   if (!run.profile(*run.find(p, m0, 0.0)).is_object() || !run.profile(*run.find(p, m, e1)).is_object()) return;
   const json mvc = run.mvc(p);
-  const auto tmin = numbers(mvc["tau_min"]), tmax = numbers(mvc["tau_max"]);
+  const auto tmin = numbers(field(mvc, "tau_min")), tmax = numbers(field(mvc, "tau_max"));
   const std::string base = "torques_" + fileSafe(p);
   std::ostringstream g;
   const int rows = m_has_mu ? 3 : 2;
@@ -206,12 +206,12 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   for (double e : {0.0, e1}) {
     const std::string& me = e == 0.0 ? m0 : m;
     const json prof = run.profile(*run.find(p, me, e));
-    const auto t = numbers(prof["t"]);
+    const auto t = numbers(field(prof, "t"));
     std::ostringstream d;
-    const size_t n = prof["tau"].size();
+    const size_t n = field(prof, "tau").size();
     for (size_t k = 0; k < t.size(); ++k) {
       d << t[k];
-      for (size_t i = 0; i < n; ++i) d << " " << numbers(prof["tau"][i])[k];
+      for (size_t i = 0; i < n; ++i) d << " " << numbers(field(prof, "tau")[i])[k];
       d << "\n";
     }
     const std::string f = gp.data(base + "_" + fileSafe(eps2Label(e)) + ".dat", d.str());
@@ -225,7 +225,7 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
   }
   if (m_has_mu) {
     const json prof = run.profile(*run.find(p, m, e1));
-    const auto ps = numbers(prof["s"]), pt = numbers(prof["t"]);
+    const auto ps = numbers(field(prof, "s")), pt = numbers(field(prof, "t"));
     // Time of a path position, from the profile's own (s, t) samples.
     auto timeAt = [&](double s) {
       auto it = std::lower_bound(ps.begin(), ps.end(), s);
@@ -240,7 +240,7 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
     int k = 0;
     for (const json* mj : pathBoundMultipliers(prof)) {
       const std::string name = mj->value("name", "mu");
-      const auto x = numbers((*mj)["x"]), mu = numbers((*mj)["value"]);
+      const auto x = numbers(field(*mj, "x")), mu = numbers(field(*mj, "value"));
       const bool in_time = mj->value("axis", "") == "t";
       std::ostringstream d;
       for (size_t j = 0; j < mu.size() && j < x.size(); ++j) d << (in_time ? x[j] : timeAt(x[j])) << " " << mu[j] << "\n";

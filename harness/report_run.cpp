@@ -42,10 +42,8 @@ Run loadRun(const std::string& dir) {
   run.dir = dir;
   run.recs = readResults(dir);
   run.prov = readJson(run.dir / "provenance.json");
-  run.feasibility_tolerance = run.prov.is_object() && run.prov.contains("feasibility_tolerance") &&
-                                      run.prov["feasibility_tolerance"].is_number()
-                                  ? run.prov["feasibility_tolerance"].get<double>()
-                                  : kDefaultFeasibilityTolerance;
+  const json& tol = field(run.prov, "feasibility_tolerance");
+  run.feasibility_tolerance = tol.is_number() ? tol.get<double>() : kDefaultFeasibilityTolerance;
   markFeasible(run.recs, run.feasibility_tolerance);
   computeGaps(run.recs);  // as `tebench run` does (the same records give the same gaps)
   for (const auto& r : run.recs) {
@@ -86,6 +84,13 @@ std::vector<std::string> rankMethods(const Run& run, const std::string& p) {
 double num(const json& r, const std::string& k) {
   column(k);  // a key no record has is a programming error
   return r.contains(k) && r[k].is_number() ? r[k].get<double>() : NAN;
+}
+
+const json& field(const json& j, const std::string& key) {
+  static const json null_json;
+  if (!j.is_object()) return null_json;
+  const auto it = j.find(key);
+  return it == j.end() ? null_json : *it;
 }
 
 std::string fmt(double x, int prec) {

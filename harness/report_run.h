@@ -53,6 +53,9 @@ double num(const nlohmann::json& record, const std::string& column);
 std::string fmt(double x, int prec = 4);  // "–" when not finite
 std::string eps2Label(double e);
 std::vector<double> numbers(const nlohmann::json& array);  // non-numbers become NaN
+// j[key] for a json that may not be an object or may lack the key (then a null json). Reading
+// files written by other runs, never use const operator[]: a missing key is undefined behaviour.
+const nlohmann::json& field(const nlohmann::json& j, const std::string& key);
 nlohmann::json readJson(const std::filesystem::path& file);  // null when missing or invalid
 double median(std::vector<double> v);
 // The eps2 > 0 of the list nearest `target` in log scale; NaN when there is none.

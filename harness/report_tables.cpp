@@ -178,29 +178,29 @@ void writeProvenance(std::ostream& md, const Run& run) {
   // Provenance.
   md << "## Provenance\n\n";
   if (pv.is_object()) {
-    md << "- commit `" << (pv["git_commit"].is_string() ? pv["git_commit"].get<std::string>() : "unknown") << "`"
-       << (pv["git_dirty"].is_boolean() && pv["git_dirty"].get<bool>() ? " (tree dirty)" : "") << ", tebench "
+    md << "- commit `" << (field(pv, "git_commit").is_string() ? field(pv, "git_commit").get<std::string>() : "unknown") << "`"
+       << (field(pv, "git_dirty").is_boolean() && field(pv, "git_dirty").get<bool>() ? " (tree dirty)" : "") << ", tebench "
        << pv.value("tebench_version", "?") << ", " << pv.value("build_type", "?") << " build, "
        << pv.value("compiler", "?") << ", flags `" << pv.value("cxx_flags", "?") << "`\n";
     if (pv.contains("versions")) {
       md << "- ";
       bool first = true;
-      for (const auto& [k, v] : pv["versions"].items()) {
+      for (const auto& [k, v] : field(pv, "versions").items()) {
         md << (first ? "" : ", ") << k << " " << (v.is_string() ? v.get<std::string>() : v.dump());
         first = false;
       }
       md << "\n";
     }
-    md << "- " << (pv["cpu"].is_string() ? pv["cpu"].get<std::string>() : "unknown CPU") << ", "
+    md << "- " << (field(pv, "cpu").is_string() ? field(pv, "cpu").get<std::string>() : "unknown CPU") << ", "
        << pv.value("cores", json(0)).dump() << " cores, " << pv.value("os", "") << "; "
        << pv.value("workers", json(0)).dump() << " worker process(es); " << pv.value("cases_run_this_time", json(0)).dump()
        << " case(s) run in " << fmt(pv.value("elapsed_s", NAN), 3) << " s, " << pv.value("cases_reused", json(0)).dump()
        << " reused from an earlier run\n";
     md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `"
        << pv.value("sweep_file", "") << "` (its content is in provenance.json)\n";
-    if (pv.contains("skipped_methods") && !pv["skipped_methods"].empty()) {
+    if (pv.contains("skipped_methods") && !field(pv, "skipped_methods").empty()) {
       md << "- methods of the sweep not in this build:";
-      for (const auto& s : pv["skipped_methods"]) md << " " << s.get<std::string>() << ";";
+      for (const auto& s : field(pv, "skipped_methods")) md << " " << s.get<std::string>() << ";";
       md << "\n";
     }
   } else {

@@ -29,8 +29,10 @@ add_library(tebench_random_problems STATIC testing/random_problems.cpp)
 target_link_libraries(tebench_random_problems PUBLIC tebench_problems PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET random_regression_test)
   target_link_libraries(random_regression_test PRIVATE tebench_random_problems)
-  # The sanitizer build runs ~10x slower: 100 cases by default there (TEBENCH_RANDOM_CASES overrides).
+  # The sanitizer build runs ~12x slower (~14 CPU-s per case): 30 cases there, enough to run every
+  # method on every kind of case under ASan/UBSan inside CI's time budget; the 1000-case run is the
+  # Release pass (TEBENCH_RANDOM_CASES overrides both, docs/testing.md).
   if(TEBENCH_SANITIZE)
-    target_compile_definitions(random_regression_test PRIVATE TEBENCH_RANDOM_DEFAULT_CASES=100)
+    target_compile_definitions(random_regression_test PRIVATE TEBENCH_RANDOM_DEFAULT_CASES=30)
   endif()
 endif()

@@ -178,6 +178,7 @@ struct MethodStats {
   long known = 0, unknown = 0;
   std::map<std::string, long> statuses;
   std::vector<double> rel_error, solve_time;
+  double total_time_s = 0.0;  // wall time of every solveSweep call (what the method costs this test)
 };
 
 struct Stats {
@@ -197,7 +198,7 @@ struct Stats {
     os << std::left << std::setw(11) << "method" << std::right << std::setw(8) << "answers" << std::setw(10) << "feasible"
        << std::setw(9) << "honest" << std::setw(12) << "infeas.claim" << std::setw(11) << "inaccurate"
        << std::setw(8) << "other" << std::setw(8) << "known" << std::setw(9) << "unknown" << std::setw(13)
-       << "med.rel.err" << std::setw(12) << "med.time_s" << "\n";
+       << "med.rel.err" << std::setw(12) << "med.time_s" << std::setw(12) << "total_s" << "\n";
     for (auto& [name, m] : methods) {
       const double n = std::max<double>(1.0, static_cast<double>(m.answers));
       auto pct = [&](long x) {
@@ -209,7 +210,8 @@ struct Stats {
          << pct(m.feasible) << std::setw(9) << pct(m.honest) << std::setw(12) << pct(m.claimed_infeasible)
          << std::setw(11) << pct(m.inaccurate) << std::setw(8) << pct(m.other_failures) << std::setw(8) << m.known
          << std::setw(9) << m.unknown << std::setw(13) << std::scientific << std::setprecision(2) << median(m.rel_error)
-         << std::setw(12) << median(m.solve_time) << std::fixed << "\n";
+         << std::setw(12) << median(m.solve_time) << std::fixed << std::setprecision(1) << std::setw(12)
+         << m.total_time_s << "\n";
       os << "    statuses:";
       for (const auto& [st, count] : m.statuses) os << " " << st << "=" << count;
       os << "\n";
@@ -253,6 +255,7 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
   const bool zero_inertia = !problem.zeroInertiaPoints(400).empty();
 
   std::map<std::string, std::vector<Solution>> sols;
+  std::map<std::string, double> wall_s;
   for (const auto& info : methodRegistry()) {
     const auto it = setups().find(info.name);
     if (it == setups().end()) {
@@ -260,12 +263,14 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       continue;
     }
     std::vector<Solution> out;
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       out = info.make(it->second.options)->solveSweep(problem, c.eps2);
     } catch (const std::exception& e) {
       out.assign(c.eps2.size(), failedSolution(Status::kError, std::string("exception: ") + e.what()));
       out[0].details.text["threw"] = "1";
     }
+    wall_s[info.name] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(out.size(), c.eps2.size()) << info.name;
     out.resize(c.eps2.size(), failedSolution(Status::kError, "missing from the sweep"));
     sols[info.name] = std::move(out);
@@ -282,7 +287,11 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
         a.failure = kThrew;
         a.detail = a.sol.message;
       } else if (hasProfile(a.sol.status)) {
-        a.metrics = evaluate(problem, a.sol, eps2);
+        // The evaluator's error estimate (a second reading at twice the resolution) is not used
+        // here and would cost two thirds of the evaluation time.
+        EvalOptions eval;
+        eval.estimate_error = false;
+        a.metrics = evaluate(problem, a.sol, eps2, eval);
         if (!a.metrics.valid) {
           a.failure = kUnmeasurable;
           a.detail = a.metrics.error;
@@ -361,6 +370,8 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       }
     }
   }
+  std::lock_guard<std::mutex> lock(stats.mu);
+  for (const auto& [name, w] : wall_s) stats.methods[name].total_time_s += w;
   ++stats.cases;
   ++stats.case_tags[testing::toString(c.kind)];
   if (c.gravity) ++stats.case_tags["gravity"];
@@ -406,6 +417,7 @@ TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
     t.claimed_infeasible += m.claimed_infeasible;
     t.inaccurate += m.inaccurate;
     t.other_failures += m.other_failures;
+    t.total_time_s += m.total_time_s;
     t.known += m.known;
     t.unknown += m.unknown;
     for (const auto& [st, n] : m.statuses) t.statuses[st] += n;
