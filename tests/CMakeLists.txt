@@ -8,7 +8,8 @@ foreach(src ${TEBENCH_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE tebench_testing GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TEBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              TEBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}"
-                                             TEBENCH_TESTING_BINARY="$<TARGET_FILE:tebench-testing>")
+                                             TEBENCH_TESTING_BINARY="$<TARGET_FILE:tebench-testing>"
+                                             $<$<BOOL:${TEBENCH_SANITIZE}>:TEBENCH_SANITIZER_BUILD>)
   # A hung test fails after 10 minutes instead of stalling CI (the slowest takes ~20 s).
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   # Tests that run the command line need it built first.
@@ -29,10 +30,4 @@ add_library(tebench_random_problems STATIC testing/random_problems.cpp)
 target_link_libraries(tebench_random_problems PUBLIC tebench_problems PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET random_regression_test)
   target_link_libraries(random_regression_test PRIVATE tebench_random_problems)
-  # The sanitizer build runs ~12x slower (~14 CPU-s per case): 30 cases there, enough to run every
-  # method on every kind of case under ASan/UBSan inside CI's time budget; the 1000-case run is the
-  # Release pass (TEBENCH_RANDOM_CASES overrides both, docs/testing.md).
-  if(TEBENCH_SANITIZE)
-    target_compile_definitions(random_regression_test PRIVATE TEBENCH_RANDOM_DEFAULT_CASES=30)
-  endif()
 endif()

@@ -309,7 +309,11 @@ TEST(DpCatalogue, EveryProblemAndEps2GivesAMeasurableProfile) {
     for (size_t i = 0; i < eps2.size(); ++i) {
       const Solution& sol = sols[i];
       ASSERT_EQ(sol.status, Status::kSolved) << name << " eps2 = " << eps2[i] << ": " << sol.message;
-      const Metrics m = evaluate(problem, sol, eps2[i]);
+      // 60 stages: 1000 evaluator intervals resolve them; the error estimate is not needed here.
+      EvalOptions eval;
+      eval.intervals = 1000;
+      eval.estimate_error = false;
+      const Metrics m = evaluate(problem, sol, eps2[i], eval);
       ASSERT_TRUE(m.valid) << name << ": " << m.error;
       EXPECT_TRUE(std::isfinite(m.cost) && std::isfinite(sol.cost));
       EXPECT_NEAR(m.start_speed, 0.0, 0.0);

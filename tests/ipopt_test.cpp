@@ -15,6 +15,7 @@
 #include "methods/ipopt/nlp.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -603,9 +604,10 @@ TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
   const unsigned seed0 = 12000;
   const std::vector<double> eps2 = {0.0, 1e-3};
   int solved = 0, cases = 0;
+  // One case per family and gravity under the sanitizers (the N = 2000 references are slow there).
   for (int family = 0; family < 3; ++family)
     for (int gravity = 0; gravity < 2; ++gravity)
-      for (unsigned c = 0; c < 2; ++c) {
+      for (unsigned c = 0; c < testing::bySize(2u, 1u); ++c) {
         const unsigned seed = seed0 + 100 * family + 10 * gravity + c;
         std::mt19937 rng(seed);
         auto p = randomProblem(family, gravity != 0, rng);
@@ -643,8 +645,9 @@ TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
 TEST(IpoptRandom, TimeDomainSolvedAnswersAreFeasible) {
   const unsigned seed0 = 12500;
   int solved = 0, cases = 0;
+  // Without gravity only under the sanitizers (the N = 4000 references are slow there).
   for (int family = 0; family < 3; ++family)
-    for (int gravity = 0; gravity < 2; ++gravity) {
+    for (int gravity = 0; gravity < testing::bySize(2, 1); ++gravity) {
       const unsigned seed = seed0 + 10 * family + gravity;
       std::mt19937 rng(seed);
       auto p = randomProblem(family, gravity != 0, rng);

@@ -9,7 +9,7 @@
 // `tebench solve --problem FILE --method M --eps2 E`), unless it matches kKnownIssues: then it is
 // printed and counted as a known failure. Per-method statistics are printed at the end.
 //
-// Size: TEBENCH_RANDOM_CASES (default 1000, 100 in the sanitizer build) cases, seeds from
+// Size: TEBENCH_RANDOM_CASES (default 1000, 30 in the sanitizer build) cases, seeds from
 // TEBENCH_RANDOM_FIRST_SEED (default 0), split over kBlocks value-parameterised tests so that
 // ctest runs the blocks in parallel. TEBENCH_RANDOM_SEED=N runs only seed N (in block 0).
 // See docs/testing.md.
@@ -28,10 +28,11 @@
 #include "harness/evaluator.h"
 #include "harness/registry.h"
 #include "tests/testing/random_problems.h"
+#include "tests/testing/test_size.h"
 
-#ifndef TEBENCH_RANDOM_DEFAULT_CASES
-#define TEBENCH_RANDOM_DEFAULT_CASES 1000
-#endif
+// The sanitizer build runs ~12x slower (~14 CPU-s per case): 30 cases there, enough to run every
+// method on every kind of case under ASan/UBSan inside CI's time budget.
+constexpr long kDefaultCases = tebench::testing::bySize(1000L, 30L);
 
 namespace tebench {
 namespace {
@@ -116,6 +117,9 @@ struct KnownIssue {
   std::string when;     // human-readable condition
   std::function<bool(const CaseTags&)> applies;
   int issue;
+  // For kViolation: the largest violation (relative to the limit) this known issue covers, from
+  // the measured envelope; anything larger is a new failure. Infinity: not yet bounded.
+  double max_violation = INFINITY;
 };
 
 const std::vector<KnownIssue>& knownIssues() {
@@ -160,9 +164,12 @@ const std::vector<KnownIssue>& knownIssues() {
   return k;
 }
 
-const KnownIssue* findKnown(const std::string& method, const std::string& failure, const CaseTags& t) {
+const KnownIssue* findKnown(const std::string& method, const std::string& failure, const CaseTags& t,
+                            double violation) {
   for (const auto& k : knownIssues())
-    if (k.method == method && k.failure == failure && k.applies(t)) return &k;
+    if (k.method == method && k.failure == failure && k.applies(t) &&
+        !(failure == kViolation && violation > k.max_violation))
+      return &k;
   return nullptr;
 }
 
@@ -178,6 +185,7 @@ struct MethodStats {
   long known = 0, unknown = 0;
   std::map<std::string, long> statuses;
   std::vector<double> rel_error, solve_time;
+  double max_violation = 0.0;  // largest evaluator violation of a claimed solution
   double total_time_s = 0.0;  // wall time of every solveSweep call (what the method costs this test)
 };
 
@@ -188,6 +196,7 @@ struct Stats {
   std::map<std::string, long> case_tags;  // how many cases of each kind and property
   std::map<std::string, MethodStats> methods;
   std::map<const KnownIssue*, long> known_hits;
+  std::map<const KnownIssue*, double> known_max_violation;  // largest violation each one covered
 
   void print(std::ostream& os, const std::string& title) {
     std::lock_guard<std::mutex> lock(mu);
@@ -198,7 +207,7 @@ struct Stats {
     os << std::left << std::setw(11) << "method" << std::right << std::setw(8) << "answers" << std::setw(10) << "feasible"
        << std::setw(9) << "honest" << std::setw(12) << "infeas.claim" << std::setw(11) << "inaccurate"
        << std::setw(8) << "other" << std::setw(8) << "known" << std::setw(9) << "unknown" << std::setw(13)
-       << "med.rel.err" << std::setw(12) << "med.time_s" << std::setw(12) << "total_s" << "\n";
+       << "med.rel.err" << std::setw(12) << "med.time_s" << std::setw(12) << "total_s" << std::setw(11) << "max.viol" << "\n";
     for (auto& [name, m] : methods) {
       const double n = std::max<double>(1.0, static_cast<double>(m.answers));
       auto pct = [&](long x) {
@@ -211,16 +220,22 @@ struct Stats {
          << std::setw(11) << pct(m.inaccurate) << std::setw(8) << pct(m.other_failures) << std::setw(8) << m.known
          << std::setw(9) << m.unknown << std::setw(13) << std::scientific << std::setprecision(2) << median(m.rel_error)
          << std::setw(12) << median(m.solve_time) << std::fixed << std::setprecision(1) << std::setw(12)
-         << m.total_time_s << "\n";
+         << m.total_time_s << std::setw(11) << std::scientific << std::setprecision(1) << m.max_violation
+         << std::fixed << "\n";
       os << "    statuses:";
       for (const auto& [st, count] : m.statuses) os << " " << st << "=" << count;
       os << "\n";
     }
     if (!known_hits.empty()) {
       os << "known failures (kKnownIssues):\n";
-      for (const auto& [k, count] : known_hits)
+      for (const auto& [k, count] : known_hits) {
         os << "  " << count << "x " << k->method << ": " << k->failure << " - " << k->when << " (issue " << k->issue
-           << ")\n";
+           << ")";
+        if (known_max_violation.count(k))
+          os << std::scientific << std::setprecision(2) << ", largest violation " << known_max_violation[k] << " (cap "
+             << k->max_violation << ")" << std::fixed;
+        os << "\n";
+      }
     }
   }
 };
@@ -235,6 +250,7 @@ struct Answer {
   Solution sol;
   Metrics metrics;
   bool feasible = false;
+  double violation = NAN;  // the evaluator's max torque/velocity violation
   std::string failure;  // empty: fine
   std::string detail;
 };
@@ -297,6 +313,7 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
           a.detail = a.metrics.error;
         } else {
           const double viol = std::max(a.metrics.max_torque_violation, a.metrics.max_velocity_violation);
+          a.violation = viol;
           if (!(viol <= kFeasibilityTol)) {
             a.failure = kViolation;
             std::ostringstream os;
@@ -325,6 +342,7 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       MethodStats& ms = stats.methods[a.method];
       ++ms.answers;
       ++ms.statuses[toString(a.sol.status)];
+      if (std::isfinite(a.violation)) ms.max_violation = std::max(ms.max_violation, a.violation);
       // Time of the answers that carry a profile (a not_applicable answer takes microseconds).
       if (hasProfile(a.sol.status) && std::isfinite(a.sol.solve_time_s)) ms.solve_time.push_back(a.sol.solve_time_s);
       // Error statistics against the best feasible answer of another method (also for the
@@ -357,9 +375,11 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       std::ostringstream what;
       what << a.method << " at eps2 = " << eps2 << ": " << a.failure << ": " << a.detail << " [status "
            << toString(a.sol.status) << ": " << a.sol.message << "]";
-      if (const KnownIssue* known = findKnown(a.method, a.failure, tags)) {
+      if (const KnownIssue* known = findKnown(a.method, a.failure, tags, a.violation)) {
         ++ms.known;
         ++stats.known_hits[known];
+        if (std::isfinite(a.violation) && a.failure == kViolation)
+          stats.known_max_violation[known] = std::max(stats.known_max_violation[known], a.violation);
         if (printed_known < 5) {
           ++printed_known;
           std::cout << "known failure (issue " << known->issue << "), seed " << seed << ": " << what.str() << "\n";
@@ -383,7 +403,7 @@ class RandomRegression : public ::testing::TestWithParam<int> {};
 
 TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
   const int block = GetParam();
-  const long total = envInt("TEBENCH_RANDOM_CASES", TEBENCH_RANDOM_DEFAULT_CASES);
+  const long total = envInt("TEBENCH_RANDOM_CASES", kDefaultCases);
   const long first = envInt("TEBENCH_RANDOM_FIRST_SEED", 0);
   const long only = envInt("TEBENCH_RANDOM_SEED", -1);
   std::vector<std::uint64_t> seeds;
@@ -418,6 +438,7 @@ TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
     t.inaccurate += m.inaccurate;
     t.other_failures += m.other_failures;
     t.total_time_s += m.total_time_s;
+    t.max_violation = std::max(t.max_violation, m.max_violation);
     t.known += m.known;
     t.unknown += m.unknown;
     for (const auto& [st, n] : m.statuses) t.statuses[st] += n;
@@ -425,6 +446,7 @@ TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
     t.solve_time.insert(t.solve_time.end(), m.solve_time.begin(), m.solve_time.end());
   }
   for (const auto& [k, n] : local.known_hits) g.known_hits[k] += n;
+  for (const auto& [k, v] : local.known_max_violation) g.known_max_violation[k] = std::max(g.known_max_violation[k], v);
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedBlocks, RandomRegression, ::testing::Range(0, kBlocks));
