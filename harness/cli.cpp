@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "harness/compare.h"
+#include "harness/merge.h"
 #include "harness/metrics_table.h"
 #include "harness/reference.h"
 #include "harness/report.h"
@@ -56,6 +57,14 @@ int tebenchMain(int argc, char** argv) {
   run->add_flag("--force", run_opt.force, "re-run every case, even those done with the same inputs");
   bool no_figures = false;
   run->add_flag("--no-figures", no_figures, "skip figures and report.md");
+  run->add_option("--shard", run_opt.shard, "run only shard K of N (K/N) into OUTPUT/<name>.shard-K-of-N/");
+
+  auto* merge = app.add_subcommand("merge", "merge the shard folders of a sweep into OUTPUT/<name>/");
+  std::vector<std::string> merge_runs;
+  tebench::MergeOptions merge_opt;
+  merge->add_option("RUN", merge_runs, "shard folders (tebench run --shard K/N)")->required();
+  merge->add_option("--output", merge_opt.output_root, "folder holding the run folders")->capture_default_str();
+  merge->add_flag("--no-figures", no_figures, "skip figures and report.md");
 
   auto* report = app.add_subcommand("report", "re-make figures/ and report.md of a run folder");
   std::string report_dir;
@@ -121,6 +130,11 @@ int tebenchMain(int argc, char** argv) {
       run_opt.figures = !no_figures;
       run_opt.sweep_file = sweep_file;
       return tebench::runSweep(sweep, run_opt, std::cout);
+    }
+    if (app.got_subcommand("merge")) {
+      for (int i = 0; i < argc; ++i) merge_opt.command_line += (i ? " " : "") + std::string(argv[i]);
+      merge_opt.figures = !no_figures;
+      return tebench::runMerge(merge_runs, merge_opt, std::cout);
     }
     if (app.got_subcommand("report")) {
       const std::string note = tebench::writeFiguresAndReport(report_dir, std::cout);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -147,14 +148,45 @@ std::string caseName(const json& r) {
          " / eps2=" + exactNumber(r.value("eps2", std::nan("")));
 }
 
-std::string caseSlug(const json& r) {
-  return fileSafe(r.value("problem", "") + "__" + r.value("method", "") + "__" + exactNumber(r.value("eps2", 0.0)));
+namespace {
+
+// A safe name is left as it is unless it looks like a hashed one (below).
+bool plainName(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') return false;
+  // "<text>-h<8 hex>" is the form of a hashed name: such a name is hashed too, so that a plain
+  // name can never equal another name's hashed form.
+  const size_t n = s.size();
+  if (n >= 10 && s[n - 10] == '-' && s[n - 9] == 'h' &&
+      s.find_first_not_of("0123456789abcdef", n - 8) == std::string::npos)
+    return false;
+  return true;
 }
 
-std::string fileSafe(std::string s) {
+std::string sanitised(std::string s) {
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
   return s;
+}
+
+std::string hashSuffix(const std::string& original) { return "-h" + fnv1aHex(original).substr(0, 8); }
+
+}  // namespace
+
+std::string caseSlug(const json& r) {
+  const std::string p = r.value("problem", ""), m = r.value("method", ""), e = exactNumber(r.value("eps2", 0.0));
+  const std::string slug = sanitised(p + "__" + m + "__" + e);
+  // Plain names without the separator split back uniquely; anything else gets the hash of the
+  // exact triple, so that two cases never share a profile file.
+  if (plainName(p) && plainName(m) && p.find("__") == std::string::npos && m.find("__") == std::string::npos)
+    return slug;
+  return slug + hashSuffix(json::array({p, m, e}).dump());
+}
+
+std::string fileSafe(std::string s) {
+  if (plainName(s)) return s;
+  return sanitised(s) + hashSuffix(s);
 }
 
 }  // namespace tebench

@@ -31,10 +31,15 @@ void writeResults(const std::string& dir, const std::vector<nlohmann::json>& rec
 // The records of dir/results.json (or of a results.json file). Throws InputError.
 std::vector<nlohmann::json> readResults(const std::string& dir_or_file);
 
-// "problem / method / eps2" for messages, and a file-name-safe form of it.
+// "problem / method / eps2" for messages, and a file-name-safe form of it, distinct for distinct
+// cases (the sanitised text, with a hash of the exact triple appended unless problem and method
+// are plain names without "__").
 std::string caseName(const nlohmann::json& record);
 std::string caseSlug(const nlohmann::json& record);
-std::string fileSafe(std::string text);     // characters other than [A-Za-z0-9._-] become '_'
+// A file-name-safe form of a name, distinct for distinct names: a name of [A-Za-z0-9._-] stays as
+// it is; any other (and one ending like "-h<8 hex digits>") has the other characters replaced by
+// '_' and "-h" plus 8 hex digits of its hash appended ("pm x" -> "pm_x-h1c0a...", "pm_x" stays).
+std::string fileSafe(std::string text);
 bool isSuccess(const std::string& status);  // solved or acceptable
 
 }  // namespace tebench

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,8 +15,10 @@
 #include <deque>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -48,6 +51,7 @@ struct Case {
   double eps2;
   std::string key;
   OptionMap options;  // effective (threads=1 added when several workers run)
+  int shard = 0;      // 1..N when the run is sharded
 };
 
 struct Job {
@@ -64,6 +68,12 @@ struct Worker {
   double deadline = 0.0;
   bool killed_for_time = false;
 };
+
+std::string hostName() {
+  char host[256] = "";
+  if (::gethostname(host, sizeof host - 1) != 0) return "";
+  return host;
+}
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
@@ -96,9 +106,10 @@ std::string tail(const std::string& s) {
 
 class Runner {
  public:
-  Runner(const Sweep& sw, const RunOptions& opt, std::ostream& out) : sw_(sw), opt_(opt), out_(out) {
+  Runner(const Sweep& sw, const RunOptions& opt, const ShardSpec& shard, std::ostream& out)
+      : sw_(sw), opt_(opt), shard_(shard), out_(out) {
     jobs_ = opt.jobs > 0 ? opt.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    dir_ = (fs::path(opt.output_root) / sw.name).string();
+    dir_ = (fs::path(opt.output_root) / runFolderName(sw.name, shard)).string();
     tty_ = ::isatty(STDOUT_FILENO) == 1;
     exe_ = selfExecutable();
   }
@@ -106,6 +117,8 @@ class Runner {
   int run() {
     plan();
     fs::create_directories(dir_);
+    // Two runs on one folder would both run every case and overwrite each other's results.
+    const RunFolderLock lock(dir_, opt_.command_line);
     fs::create_directories(fs::path(dir_) / "profiles");
     loadPrevious();
     loadStoredReferences();
@@ -114,11 +127,15 @@ class Runner {
     std::deque<Job> queue = pendingJobs();
     size_t pending = 0;
     for (const auto& j : queue) pending += j.cases.size();
-    out_ << "tebench run: sweep '" << sw_.name << "': " << plan_.size() << " cases (" << sw_.problems.size()
-         << " problems x " << sw_.methods.size() << " methods x eps2), " << plan_.size() - pending
+    out_ << "tebench run: sweep '" << sw_.name << "'";
+    if (shard_.count > 0)
+      out_ << ", shard " << shard_.index << " of " << shard_.count << " (" << sweep_cases_.size() << " cases in all)";
+    out_ << ": " << plan_.size() << " cases (" << sw_.problems.size() << " problems x " << sw_.methods.size()
+         << " methods x eps2), " << plan_.size() - pending
          << " already done with the same inputs, " << pending << " to run on " << jobs_ << " worker(s); results in "
          << dir_ << "\n";
     for (const auto& s : sw_.skipped) out_ << "  skipped method " << s << "\n";
+    for (const auto& n : notes_) out_ << "  note: " << n << "\n";
     out_.flush();
     total_ = pending;
     start_ = now();
@@ -150,7 +167,19 @@ class Runner {
 
  private:
   void plan() {
+    std::vector<std::string> job_names;
+    std::vector<size_t> job_cases;
+    std::vector<Case> all;
     for (size_t p = 0; p < sw_.problems.size(); ++p) {
+      // A value listed twice (in the problem file's own list) is one case: two would share a key.
+      std::vector<double> eps2;
+      for (double e : sw_.problems[p].eps2) {
+        if (std::find(eps2.begin(), eps2.end(), e) == eps2.end())
+          eps2.push_back(e);
+        else
+          notes_.push_back("problem '" + sw_.problems[p].name + "': eps2 " + exactNumber(e) +
+                           " is listed more than once; it is run once");
+      }
       for (size_t m = 0; m < sw_.methods.size(); ++m) {
         const SweepMethod& meth = sw_.methods[m];
         OptionMap eff = meth.options;
@@ -161,20 +190,33 @@ class Runner {
         // and report status time_limit with their message.
         if (!meth.time_limit_option.empty() && !eff.count(meth.time_limit_option))
           eff[meth.time_limit_option] = exactNumber(kOwnTimeLimitShare * sw_.time_limit_s);
-        for (double e : sw_.problems[p].eps2) {
-          Case c{p, m, e, "", eff};
+        job_names.push_back(sw_.problems[p].name + "\n" + meth.label);
+        job_cases.push_back(eps2.size());
+        for (double e : eps2) {
+          Case c{p, m, e, "", eff, static_cast<int>(job_names.size())};  // the job's number for now
+          // The label is part of the key: two entries whose effective options coincide are two cases.
           json in = {{"problem_hash", sw_.problems[p].content_hash},
                      {"problem", sw_.problems[p].spec},
                      {"method", meth.method},
+                     {"label", meth.label},
                      {"options", eff},
                      {"eps2", exactNumber(e)},
                      {"eval_intervals", sw_.eval_intervals},
                      {"profile_points", sw_.profile_points},
                      {"binary", binaryHash()}};
           c.key = fnv1aHex(in.dump());
-          plan_.push_back(std::move(c));
+          all.push_back(std::move(c));
         }
       }
+    }
+    std::set<std::string> keys;
+    for (const Case& c : all)
+      if (!keys.insert(c.key).second) throw std::logic_error("two cases of the plan share the key " + c.key);
+    const std::vector<int> shard_of = shardAssignment(job_names, job_cases, std::max(1, shard_.count));
+    for (Case& c : all) {
+      c.shard = shard_of[static_cast<size_t>(c.shard - 1)];
+      sweep_cases_.push_back({sw_.problems[c.problem].name, sw_.methods[c.method].label, c.eps2, c.shard});
+      if (shard_.count == 0 || c.shard == shard_.index) plan_.push_back(std::move(c));
     }
   }
 
@@ -247,7 +289,10 @@ class Runner {
       args.push_back(std::to_string(sw_.profile_points));
     }
     std::string eps;
-    for (size_t i : job.cases) eps += (eps.empty() ? "" : ",") + exactNumber(plan_[i].eps2);
+    for (size_t i : job.cases) {
+      if (!eps.empty()) eps += ',';
+      eps += exactNumber(plan_[i].eps2);
+    }
     args.push_back("--eps2");
     args.push_back(eps);
     for (const auto& [k, v] : c0.options) {
@@ -524,6 +569,18 @@ class Runner {
     p["cases_run_this_time"] = done_;
     p["cases_reused"] = complete ? plan_.size() - done_ : 0;
     p["skipped_methods"] = sw_.skipped;
+    p["notes"] = notes_;
+    p["host"] = hostName();
+    if (shard_.count > 0) {
+      // What `tebench merge` checks the shards against: every case of the sweep with its shard,
+      // and the problem files' content.
+      json hashes = json::object();
+      for (const auto& sp : sw_.problems) hashes[sp.name] = sp.content_hash;
+      p["shard"] = {{"index", shard_.index},
+                    {"count", shard_.count},
+                    {"problem_hashes", hashes},
+                    {"sweep_cases", sweep_cases_}};
+    }
     json methods = json::array();
     for (const auto& m : sw_.methods)
       methods.push_back({{"label", m.label}, {"method", m.method}, {"options", m.options}});
@@ -533,11 +590,14 @@ class Runner {
 
   const Sweep& sw_;
   const RunOptions& opt_;
+  const ShardSpec shard_;
   std::ostream& out_;
   int jobs_ = 1;
   std::string dir_, exe_;
   bool tty_ = false;
-  std::vector<Case> plan_;
+  std::vector<Case> plan_;  // this run's cases (a shard's only)
+  json sweep_cases_ = json::array();  // every case of the sweep: [problem, label, eps2, shard]
+  std::vector<std::string> notes_;
   std::map<std::string, json> previous_, records_;
   std::map<std::string, ReferenceSet> references_;  // by problem name
   size_t total_ = 0, done_ = 0, failures_ = 0;
@@ -564,9 +624,83 @@ void checkOutputWritable(const std::string& output_root, const std::string& name
     throw InputError("--output " + output_root + ": " + res.string() + " is not writable");
 }
 
+ShardSpec parseShard(const std::string& text) {
+  const auto bad = [&] {
+    return InputError("--shard '" + text + "': expected K/N with integers 1 <= K <= N <= 100000 (e.g. 2/8)");
+  };
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) throw bad();
+  const std::string k = text.substr(0, slash), n = text.substr(slash + 1);
+  for (const std::string* part : {&k, &n})
+    if (part->empty() || part->size() > 6 || part->find_first_not_of("0123456789") != std::string::npos) throw bad();
+  ShardSpec s{std::stoi(k), std::stoi(n)};
+  if (s.index < 1 || s.count < 1 || s.index > s.count || s.count > 100000) throw bad();
+  return s;
+}
+
+std::string runFolderName(const std::string& sweep_name, const ShardSpec& shard) {
+  if (shard.count == 0) return sweep_name;
+  return sweep_name + ".shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
+}
+
+std::vector<int> shardAssignment(const std::vector<std::string>& names, const std::vector<size_t>& cases, int count) {
+  if (count < 1 || names.size() != cases.size()) throw std::invalid_argument("shardAssignment: bad arguments");
+  // The hash order mixes problems and methods, so that no shard gets all the jobs of one method
+  // (their costs differ by orders of magnitude) when the shard count divides the method count.
+  std::vector<std::string> hash(names.size());
+  for (size_t i = 0; i < names.size(); ++i) hash[i] = fnv1aHex(names[i]);
+  std::vector<size_t> order(names.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return hash[a] < hash[b]; });
+  std::vector<size_t> load(static_cast<size_t>(count), 0);
+  std::vector<int> shard(names.size(), 0);
+  for (size_t i : order) {
+    const size_t k = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    shard[i] = static_cast<int>(k) + 1;
+    load[k] += cases[i];
+  }
+  return shard;
+}
+
+RunFolderLock::RunFolderLock(const std::string& dir, const std::string& command_line) {
+  const std::string file = (fs::path(dir) / ".tebench.lock").string();
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(dir + ": cannot create the lock file " + file + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    if (err == ENOLCK || err == EOPNOTSUPP || err == ENOSYS) {
+      // A file system without locks (some network mounts): run as before, unprotected.
+      std::cerr << "tebench: warning: " << file << ": cannot lock (" << std::strerror(err)
+                << "); not protected against a second run on this folder\n";
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    char buf[1024];
+    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+    std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string();
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\r')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK) throw InputError(dir + ": cannot lock " + file + ": " + std::strerror(err));
+    throw InputError(dir + ": in use by another tebench process (" + (holder.empty() ? "holder unknown" : holder) +
+                     "); a second run on the same folder would overwrite its results: wait for it to end, "
+                     "or use another --output");
+  }
+  const std::string text = "pid " + std::to_string(::getpid()) + " on host " + hostName() + ": " + command_line + "\n";
+  if (::ftruncate(fd_, 0) == 0) {
+    [[maybe_unused]] const ssize_t w = ::pwrite(fd_, text.data(), text.size(), 0);
+  }
+}
+
+RunFolderLock::~RunFolderLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
 int runSweep(const Sweep& sweep, const RunOptions& options, std::ostream& out) {
-  checkOutputWritable(options.output_root, sweep.name);
-  Runner r(sweep, options, out);
+  const ShardSpec shard = options.shard.empty() ? ShardSpec{} : parseShard(options.shard);
+  checkOutputWritable(options.output_root, runFolderName(sweep.name, shard));
+  Runner r(sweep, options, shard, out);
   return r.run();
 }
 
