@@ -92,7 +92,8 @@ const std::vector<ResultColumn> kColumns = {
      O::kCase},
     {"eval_intervals", "", "uniform intervals of the evaluator's grid", O::kCase, Better::kNeither, {}, true, true},
     {"message", "", "the method's message (always set on failure)", O::kMethod},
-    {"key", "", "hash of the case's inputs (problem file content, method, options, ε², grids, binary): resume key",
+    {"key", "",
+     "hash of the case's inputs (problem file content, method, label, options, ε², grids, binary): resume key",
      O::kCase},
     // JSON-only for now: the committed reference run's CSV header is checked against this table
     // (tests/harness_test.cpp); they can join the CSV when results/default is refreshed.

@@ -198,6 +198,14 @@ void writeProvenance(std::ostream& md, const Run& run) {
        << " reused from an earlier run\n";
     md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `"
        << pv.value("sweep_file", "") << "` (its content is in provenance.json)\n";
+    if (pv.contains("merged_from") && field(pv, "merged_from").is_array()) {
+      md << "- merged from " << field(pv, "merged_from").size() << " shard(s) (`tebench merge`; hosts and times in "
+         << "provenance.json):";
+      for (const auto& s : field(pv, "merged_from"))
+        md << " " << s.value("index", json(0)).dump() << "/" << s.value("count", json(0)).dump() << " on "
+           << (s.contains("host") && s["host"].is_string() ? s["host"].get<std::string>() : std::string("?")) << ";";
+      md << "\n";
+    }
     if (pv.contains("skipped_methods") && !field(pv, "skipped_methods").empty()) {
       md << "- methods of the sweep not in this build:";
       for (const auto& s : field(pv, "skipped_methods")) md << " " << s.get<std::string>() << ";";

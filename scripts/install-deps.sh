@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libsundials-dev
   libbenchmark-dev libgtest-dev nlohmann-json3-dev libcli11-dev gnuplot-nox
   liburdfdom-dev liborocos-kdl-dev
+  parallel
 )
 
 missing=()
