@@ -72,8 +72,9 @@ Shard readShard(const std::string& folder) {
   const json& count = member(sh, "count", s.prov_file, "shard.count");
   if (!index.is_number_integer() || !count.is_number_integer() || index.get<long long>() < 1 ||
       index.get<long long>() > count.get<long long>() || count.get<long long>() > 100000)
-    fail(s.prov_file, "shard", sh.value("index", json()).dump() + "/" + sh.value("count", json()).dump() +
-                                   ": expected integers 1 <= index <= count");
+    fail(s.prov_file, "shard",
+         sh.value("index", json()).dump() + "/" + sh.value("count", json()).dump() +
+             ": expected integers 1 <= index <= count");
   s.index = index.get<int>();
   s.count = count.get<int>();
   const json& cases = member(sh, "sweep_cases", s.prov_file, "shard.sweep_cases");
@@ -160,8 +161,8 @@ int runMerge(const std::vector<std::string>& runs, const MergeOptions& options, 
   // Same sweep, same problem files, same build, same partition.
   for (const Shard& s : shards) {
     expectSame(first, s, orNull(first.prov, "sweep"), orNull(s.prov, "sweep"), "sweep",
-               "the shards were made from different sweep file content (sweep_file " +
-                   s.prov.value("sweep_file", "?") + " here, " + first.prov.value("sweep_file", "?") + " there)");
+               "the shards were made from different sweep file content (sweep_file " + s.prov.value("sweep_file", "?") +
+                   " here, " + first.prov.value("sweep_file", "?") + " there)");
     expectSame(first, s, orNull(first.prov, "binary_hash"), orNull(s.prov, "binary_hash"), "binary_hash",
                "the shards were run by different builds of tebench; run every shard with the same binary");
     expectSame(first, s, first.prov["shard"]["count"], s.prov["shard"]["count"], "shard.count",
@@ -202,8 +203,7 @@ int runMerge(const std::vector<std::string>& runs, const MergeOptions& options, 
     for (const json& r : s.recs) {
       const CaseId id{r["problem"].get<std::string>(), r["method"].get<std::string>(), r["eps2"].get<double>()};
       const auto it = plan_index.find(id);
-      if (it == plan_index.end())
-        fail((s.dir / "results.json").string(), caseText(id), "is not a case of the sweep");
+      if (it == plan_index.end()) fail((s.dir / "results.json").string(), caseText(id), "is not a case of the sweep");
       if (record[it->second] != nullptr) {
         duplicated.push_back(caseText(id) + " (in " + owner[it->second]->dir.string() + " and " + s.dir.string() + ")");
         continue;
@@ -219,8 +219,8 @@ int runMerge(const std::vector<std::string>& runs, const MergeOptions& options, 
                       (given.count(k) ? ", in " + given[k] + ")" : ", not given)"));
   }
   if (!duplicated.empty() || !missing.empty()) {
-    std::string msg = "merge: the shards do not hold every case of sweep '" + first.prov.value("sweep_name", "?") +
-                      "' exactly once";
+    std::string msg =
+        "merge: the shards do not hold every case of sweep '" + first.prov.value("sweep_name", "?") + "' exactly once";
     if (!missing.empty()) msg += "; " + std::to_string(missing.size()) + " case(s) missing:" + listCases(missing);
     if (!duplicated.empty())
       msg += (missing.empty() ? "; " : "\n") + std::to_string(duplicated.size()) +
@@ -261,8 +261,9 @@ int runMerge(const std::vector<std::string>& runs, const MergeOptions& options, 
       copied = true;
       break;
     }
-    if (!copied) out << "tebench merge: no shard has profiles/" << mvc << " (the phase figure of '" << problem
-                     << "' will lack its maximum-velocity curve)\n";
+    if (!copied)
+      out << "tebench merge: no shard has profiles/" << mvc << " (the phase figure of '" << problem
+          << "' will lack its maximum-velocity curve)\n";
   }
   const json refs = readReferences(first);
   std::map<std::string, ReferenceSet> references;

@@ -74,7 +74,8 @@ class ShardTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(fs::exists(kTebench)) << kTebench << " missing: build the tebench-testing target first";
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tebench_shard_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("tebench_shard_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -92,8 +93,8 @@ class ShardTest : public ::testing::Test {
       methods.push_back({{"method", "test-pointmass"},
                          {"label", "pm" + std::to_string(samples)},
                          {"options", {{"samples", samples}}}});
-    return json{{"name", "pm"},    {"problems", {"point-mass"}},          {"methods", methods},
-                {"eps2", {0, 1e-3, 0.1}}, {"time_limit_s", 20}, {"evaluator", {{"intervals", 400}}},
+    return json{{"name", "pm"},           {"problems", {"point-mass"}}, {"methods", methods},
+                {"eps2", {0, 1e-3, 0.1}}, {"time_limit_s", 20},         {"evaluator", {{"intervals", 400}}},
                 {"profile_points", 20}};
   }
   // Runs a sweep's shards 1..n one after another into out/; returns the shard folders, quoted.
@@ -458,8 +459,8 @@ TEST_F(ShardTest, SecondRunOnTheSameFolderIsRefused) {
 class QuickSweepShardTest : public ShardTest {
  protected:
   void compareWithUnsharded(const fs::path& merged) {
-    const Output whole = tebench("run '" + kQuickSweep + "' --output '" + (dir_ / "whole").string() +
-                                 "' --no-figures -j 2");
+    const Output whole =
+        tebench("run '" + kQuickSweep + "' --output '" + (dir_ / "whole").string() + "' --no-figures -j 2");
     ASSERT_EQ(whole.code, 0) << whole.text;
     const std::string a = (dir_ / "whole" / "quick").string(), b = merged.string();
     for (const auto& [x, y] : {std::make_pair(a, b), std::make_pair(b, a)}) {
