@@ -422,7 +422,7 @@ TEST_F(ShardTest, SecondRunOnTheSameFolderIsRefused) {
   json s = pointMassSweep();
   s["methods"] = {{{"method", "test-pointmass"}, {"options", {{"hang_at", 0.1}}}}};
   s["eps2"] = {0.1};
-  s["time_limit_s"] = 1.5;
+  s["time_limit_s"] = 2.5;  // the window, with a margin for a loaded machine
   const std::string sweep = write("pm.json", s);
   const fs::path out = dir_ / "out", lock = out / "pm" / ".tebench.lock";
   const pid_t first = ::fork();
