@@ -13,6 +13,7 @@
 #include "harness/runner.h"
 #include "harness/solve_command.h"
 #include "harness/sweep.h"
+#include "harness/track_command.h"
 #include "problems/input_error.h"
 
 namespace tebench {
@@ -103,6 +104,35 @@ int tebenchMain(int argc, char** argv) {
   compare->add_flag("--allow-missing-methods", cmp.allow_missing_methods,
                     "skip cases of methods RUN_B does not have at all");
 
+  auto* track = app.add_subcommand("track", "solve one case and simulate a controller tracking it (docs/tracking.md)");
+  tebench::TrackRequest trq;
+  std::vector<std::string> track_opts;
+  track->add_option("--problem", trq.problem, "catalogue name or problem file")->required();
+  track->add_option("--method", trq.method, "method name (see `tebench list`)")->required();
+  track->add_option("--eps2", trq.eps2, "eps^2")->required();
+  track->add_option("--option,-o", track_opts, "method option NAME=VALUE (repeatable)");
+  track->add_option("--controller", trq.controller, "pd, pd-ct (computed torque) or pd-ff (reference torque)")
+      ->capture_default_str();
+  track->add_option("--rate", trq.tracking.rate_hz, "control rate [Hz] (0: continuous)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  track->add_option("--omega", trq.tracking.natural_frequency, "gains rule: natural frequency [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  track->add_option("--zeta", trq.tracking.damping, "gains rule: damping ratio")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  track->add_option("--mass-scale", trq.tracking.mass_scale, "plant masses and inertias x this (model error)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  track->add_option("--tail", trq.tracking.tail_s, "time simulated after the motion [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  track->add_flag("--motors", trq.motors, "drive every joint through the default DC motor");
+  bool track_no_sat = false;
+  track->add_flag("--no-saturation", track_no_sat, "do not clamp the commanded torque at the limits");
+  track->add_option("--csv", trq.csv, "write the simulated trajectory (CSV) to this file");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -135,6 +165,14 @@ int tebenchMain(int argc, char** argv) {
       return tebench::runReference(ref_problem, ref_output, ref_opt, std::cout);
     }
     if (app.got_subcommand("compare")) return tebench::runCompare(run_a, run_b, cmp, std::cout);
+    if (app.got_subcommand("track")) {
+      for (const auto& o : track_opts) {
+        const auto m = tebench::parseOptionList(o);
+        trq.options.insert(m.begin(), m.end());
+      }
+      trq.tracking.saturate = !track_no_sat;
+      return tebench::runTrack(trq, std::cout);
+    }
   } catch (const tebench::InputError& e) {
     std::cerr << "tebench: error: " << e.what() << "\n";
     return 2;

@@ -25,6 +25,23 @@ struct EvalOptions {
   bool estimate_error = true;
 };
 
+// Closed-loop tracking of the profile by a simulated controller (harness/tracking.h,
+// docs/tracking.md): all NaN unless tracking was requested. Errors are sampled at the control
+// instants, over the motion and the tail after it.
+struct TrackingMetrics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double peak_joint_error = kNaN;  // max over samples and i of |q_r,i - q_i| (joint units)
+  double rms_joint_error = kNaN;   // sqrt(mean over samples of |q_r - q|^2)
+  double peak_tip_error_mm = kNaN;  // max |p(q_r) - p(q)| of the tool point [mm] (robots with kinematics)
+  double rms_tip_error_mm = kNaN;
+  double final_joint_error = kNaN;  // max_i |e_i| at the reference's end T
+  double final_tip_error_mm = kNaN;
+  double settling_time = kNaN;  // time after T until max_i |e_i| stays below the tolerance (NaN: never)
+  double peak_command_torque = kNaN;  // max |commanded torque| (after saturation)
+  double saturated_time = kNaN;       // time during which some command was clamped
+  double peak_current = kNaN, peak_voltage = kNaN, copper_loss = kNaN;  // with motors
+};
+
 struct Metrics {
   bool valid = false;
   std::string error;  // why the profile could not be measured
@@ -48,6 +65,7 @@ struct Metrics {
   // quadrature converging at high order). It does not cover how well the method's samples
   // describe its trajectory, which is the method's accuracy.
   double eval_error_estimate = kNaN;
+  TrackingMetrics tracking;
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -112,6 +112,30 @@ const std::vector<ResultColumn> kColumns = {
      O::kMethod, Better::kNeither, {}, false},
     {"profile_file", "", "the case's profile, relative to the run folder (null without a profile)", O::kHarness,
      Better::kNeither, {}, false},
+    {"tracking_peak_joint_error", "joint units", "closed-loop tracking (docs/tracking.md): max over the control samples and joints of |q_r,i − q_i|, over the motion and its tail", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.peak_joint_error; }},
+    {"tracking_rms_joint_error", "joint units", "√(mean over the control samples of |q_r − q|²)", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.rms_joint_error; }},
+    {"tracking_peak_tip_error", "mm", "max over the control samples of the tool point's distance from its reference (robots with kinematics)", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.peak_tip_error_mm; }},
+    {"tracking_rms_tip_error", "mm", "RMS over the control samples of the tool point's distance from its reference", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.rms_tip_error_mm; }},
+    {"tracking_final_joint_error", "joint units", "max over joints of |q_r,i − q_i| at the reference's end T", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.final_joint_error; }},
+    {"tracking_final_tip_error", "mm", "the tool point's distance from its reference at T", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.final_tip_error_mm; }},
+    {"tracking_settling_time", "s", "time after T until every joint error stays within the settling tolerance (null: not within the tail)", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.settling_time; }},
+    {"tracking_peak_command_torque", "N·m", "max over samples and joints of the commanded torque (after saturation)", O::kTracking, Better::kNeither, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.peak_command_torque; }},
+    {"tracking_saturated_time", "s", "time during which some commanded torque or motor voltage was clamped at its limit", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.saturated_time; }},
+    {"tracking_peak_current", "A", "with motors: max armature current over samples and joints", O::kTracking, Better::kNeither, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.peak_current; }},
+    {"tracking_peak_voltage", "V", "with motors: max commanded armature voltage", O::kTracking, Better::kNeither, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.peak_voltage; }},
+    {"tracking_copper_loss", "J", "with motors: Σᵢ ∫ R iᵢ² dt over the simulation (the paper's motor heating)", O::kTracking, Better::kLower, {}, false, false,
+     [](const Metrics& m, const Solution&) { return m.tracking.copper_loss; }},
 };
 
 }  // namespace
@@ -152,7 +176,7 @@ std::string describe(const CompareRule& r) {
 }
 
 std::string columnReferenceMarkdown() {
-  static const char* origins[] = {"case", "evaluator", "method", "harness"};
+  static const char* origins[] = {"case", "evaluator", "method", "harness", "tracking"};
   std::ostringstream md;
   md << "| column | in CSV | unit | set by | better | `compare` | meaning |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : kColumns) {

@@ -21,6 +21,7 @@ enum class ColumnOrigin {
   kEvaluator,  // measured by the shared evaluator on the method's profile (harness/evaluator.h)
   kMethod,     // reported by the method itself (its claims, iterations, solve time, details)
   kHarness,    // computed by the harness (feasible; over all records of a run: gap, best_cost)
+  kTracking,   // the closed-loop simulation of the profile (harness/tracking.h); null unless requested
 };
 
 enum class Better { kLower, kHigher, kNeither };
