@@ -323,8 +323,10 @@ TrackingResult simulateTracking(const PathProblem& problem, const Solution& solu
   cfg.rtol = o.rtol;
   cfg.atol = o.atol;
   cfg.silence_hnil = true;
-  // The armature circuits can be stiff (L/R far below the control period): BDF with Newton.
-  if (!motors.empty()) cfg.method = CvodeConfig::Method::kBdf;
+  // An armature circuit with L/R below 0.1 ms is stiff against the motion's time scales: BDF with
+  // Newton then; Adams otherwise (the default motor's 1 ms is not).
+  for (const MotorParams& mp : motors)
+    if (mp.inductance / mp.resistance < 1e-4) cfg.method = CvodeConfig::Method::kBdf;
   CvodeIntegrator cv(sys, cfg);
   if (!cv.ok()) {
     res.error = cv.message();
