@@ -46,6 +46,8 @@ int tebenchMain(int argc, char** argv) {
       ->add_option("--profile-points", req.profile_points,
                    "with --json: add the profile (s, s', t, tau) and detail series, decimated to N intervals")
       ->check(CLI::Range(0, 100000));
+  solve->add_option("--track", req.track,
+                    "also simulate this controller (pd, pd-ct, pd-ff) tracking every solved, feasible case");
 
   auto* run = app.add_subcommand("run", "run a sweep file in worker processes; results under OUTPUT/<name>/");
   std::string sweep_file;

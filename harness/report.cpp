@@ -11,6 +11,7 @@
 #include "harness/report_figures.h"
 #include "harness/report_run.h"
 #include "harness/report_tables.h"
+#include "harness/report_tracking.h"
 #include "harness/results.h"
 #include "harness/sweep.h"
 #include "harness/work_precision.h"
@@ -41,6 +42,8 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
   writeClaims(md, run, claims, ranked);
   writeMethodsSummary(md, run);
   writeProblemTables(md, run, figs, figdir);
+  std::vector<std::string> tracking_notes;
+  writeTracking(md, run, ranked, figdir, tracking_notes);
   writeInfeasible(md, run);
   writeReferences(md, run);
   writeWorkPrecision(md, run, figs, figdir);
@@ -51,6 +54,7 @@ std::string writeFiguresAndReport(const std::string& dir, std::ostream& log) {
       << (figs.gnuplot ? " and figures/*.png" : " (no figures: gnuplot not found)") << "\n";
   std::string note;
   for (const auto& n : figs.notes) note += (note.empty() ? "" : "\n") + n;
+  for (const auto& n : tracking_notes) note += (note.empty() ? "" : "\n") + n;
   return note;
 }
 

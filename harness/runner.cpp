@@ -171,6 +171,8 @@ class Runner {
                      {"eval_intervals", sw_.eval_intervals},
                      {"profile_points", sw_.profile_points},
                      {"binary", binaryHash()}};
+          // Only a tracking sweep has the key: the keys of runs without it are unchanged.
+          if (!sw_.tracking.empty()) in["tracking"] = sw_.tracking;
           c.key = fnv1aHex(in.dump());
           plan_.push_back(std::move(c));
         }
@@ -245,6 +247,10 @@ class Runner {
     if (sw_.profile_points > 0) {
       args.push_back("--profile-points");
       args.push_back(std::to_string(sw_.profile_points));
+    }
+    if (!sw_.tracking.empty()) {
+      args.push_back("--track");
+      args.push_back(sw_.tracking);
     }
     std::string eps;
     for (size_t i : job.cases) eps += (eps.empty() ? "" : ",") + exactNumber(plan_[i].eps2);

@@ -9,6 +9,7 @@
 #include "harness/evaluator.h"
 #include "harness/record.h"
 #include "harness/registry.h"
+#include "harness/tracking.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -63,15 +64,30 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
         << "viol" << std::setw(10) << "feasible" << std::setw(11) << "solve [s]"
         << "\n";
   }
+  TrackingOptions track_options;
+  if (!req.track.empty()) track_options.controller = parseController(req.track, "--track");
   for (size_t k = 0; k < eps2.size(); ++k) {
     const Solution& sol = sols[k];
-    const Metrics m = hasProfile(sol.status) ? evaluate(problem, sol, eps2[k], eo) : Metrics{};
-    const nlohmann::json rec = caseRecord(problem.name(), info.name, eps2[k], sol, m, req.feasibility_tolerance);
+    Metrics m = hasProfile(sol.status) ? evaluate(problem, sol, eps2[k], eo) : Metrics{};
+    nlohmann::json rec = caseRecord(problem.name(), info.name, eps2[k], sol, m, req.feasibility_tolerance);
+    TrackingResult tracked;
+    if (!req.track.empty() && m.valid && rec["feasible"].is_boolean() && rec["feasible"].get<bool>()) {
+      tracked = simulateTracking(problem, sol, track_options);
+      if (tracked.valid) {
+        m.tracking = tracked.metrics;
+        rec = caseRecord(problem.name(), info.name, eps2[k], sol, m, req.feasibility_tolerance);
+      } else {
+        rec["details"]["tracking_error"] = tracked.error;
+      }
+    }
     const std::string status = rec["status"];
     if (status != "solved" && status != "acceptable" && status != "not_applicable") code = 3;
     if (req.json) {
       nlohmann::json full = rec;
-      if (req.profile_points > 0 && m.valid) full["profile"] = profileRecord(problem, sol, req.profile_points);
+      if (req.profile_points > 0 && m.valid) {
+        full["profile"] = profileRecord(problem, sol, req.profile_points);
+        if (tracked.valid) full["profile"]["tracking"] = trackingRecord(tracked, track_options, req.profile_points);
+      }
       out << full.dump() << std::endl;  // flushed: the sweep runner reads records as they come
     } else {
       out << std::left << std::setw(16) << info.name << std::setw(10) << fmt(eps2[k], 3) << std::setw(18) << status

@@ -23,6 +23,10 @@ struct SolveRequest {
   bool json = false;
   // > 0: each JSON record also carries "profile" (see profileRecord) on this many intervals.
   int profile_points = 0;
+  // A controller name (pd, pd-ct, pd-ff; harness/tracking.h): every solved, feasible case is also
+  // tracked in simulation with the default tracking options, filling the tracking_* columns; the
+  // profile (profile_points > 0) then carries the tracked series under "tracking". "" none.
+  std::string track;
 };
 
 // Parses eps2 values; throws InputError naming the bad value.

@@ -127,7 +127,7 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
   }
   if (!j.is_object()) fail(source, "(document)", "expected a JSON object");
   checkKeys(j, {"name", "description", "problems", "methods", "eps2", "time_limit_s", "evaluator", "profile_points",
-                "feasibility_tolerance"},
+                "feasibility_tolerance", "tracking"},
             source, "");
   Sweep sw;
   sw.file = source;
@@ -172,6 +172,12 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
     if (!t.is_number() || !(t.get<double>() >= 0.0) || !(t.get<double>() < 1.0))
       fail(source, "feasibility_tolerance", t.dump() + ": expected a number in [0, 1) (relative to |limit|)");
     sw.feasibility_tolerance = t.get<double>();
+  }
+  if (j.contains("tracking")) {
+    const json& t = j["tracking"];
+    if (!t.is_string() || (t != "pd" && t != "pd-ct" && t != "pd-ff"))
+      fail(source, "tracking", t.dump() + ": expected \"pd\", \"pd-ct\" or \"pd-ff\"");
+    sw.tracking = t.get<std::string>();
   }
   std::vector<double> sweep_eps2;
   if (j.contains("eps2")) sweep_eps2 = parseEps2(j["eps2"], source, "eps2");

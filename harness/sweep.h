@@ -47,6 +47,9 @@ struct Sweep {
   // A case whose max torque or joint velocity violation (relative to |limit|) exceeds this is
   // infeasible for every ranking (record key "feasible"; docs/sweep-format.md).
   double feasibility_tolerance = kDefaultFeasibilityTolerance;
+  // A controller (pd, pd-ct, pd-ff): every solved, feasible case is also tracked in simulation
+  // (harness/tracking.h, docs/tracking.md; `tebench solve --track`). "" none.
+  std::string tracking;
   std::vector<std::string> skipped;  // optional methods that are not registered, with reason
 };
 

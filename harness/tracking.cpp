@@ -511,3 +511,48 @@ void writeTrackingCsv(const TrackingResult& r, std::ostream& out) {
 }
 
 }  // namespace tebench
+
+namespace tebench {
+
+nlohmann::json trackingRecord(const TrackingResult& r, const TrackingOptions& o, int points) {
+  nlohmann::json j = nlohmann::json::object();
+  j["controller"] = toString(o.controller);
+  j["rate_hz"] = o.rate_hz;
+  j["reference_time"] = r.reference_time;
+  const size_t n = r.t.size();
+  if (n == 0) return j;
+  std::vector<size_t> idx;
+  const size_t max_n = static_cast<size_t>(std::max(points, 1)) + 1;
+  if (n <= max_n) {
+    for (size_t k = 0; k < n; ++k) idx.push_back(k);
+  } else {
+    for (size_t k = 0; k < max_n; ++k)
+      idx.push_back(static_cast<size_t>(std::lround(static_cast<double>(k) * static_cast<double>(n - 1) /
+                                                    static_cast<double>(max_n - 1))));
+  }
+  auto series = [&](const std::vector<double>& v, double scale) {
+    nlohmann::json a = nlohmann::json::array();
+    for (size_t k : idx) a.push_back(static_cast<float>(scale * v[k]));
+    return a;
+  };
+  auto joints = [&](const std::vector<VectorXd>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < v.front().size(); ++i) {
+      nlohmann::json b = nlohmann::json::array();
+      for (size_t k : idx) b.push_back(static_cast<float>(v[k][i]));
+      a.push_back(b);
+    }
+    return a;
+  };
+  j["t"] = series(r.t, 1.0);
+  j["tau_cmd"] = joints(r.tau_cmd);
+  j["tau_ref"] = joints(r.tau_ref);
+  if (!r.tip_error.empty()) {
+    j["tip_error_mm"] = series(r.tip_error, 1e3);
+    j["tip_speed"] = series(r.tip_speed, 1.0);
+    j["tip_speed_ref"] = series(r.tip_speed_ref, 1.0);
+  }
+  return j;
+}
+
+}  // namespace tebench

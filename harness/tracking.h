@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -87,5 +88,10 @@ TrackingResult simulateTracking(const PathProblem& problem, const Solution& solu
 // tau_applied, tau_ref (and current, voltage with motors), then tip_error_mm, tip_speed,
 // tip_speed_ref with kinematics.
 void writeTrackingCsv(const TrackingResult& result, std::ostream& out);
+
+// The series the report draws, decimated to at most points + 1 samples: controller, t, and per
+// joint tau_cmd and tau_ref (arrays of arrays), with kinematics tip_error_mm, tip_speed and
+// tip_speed_ref.
+nlohmann::json trackingRecord(const TrackingResult& result, const TrackingOptions& options, int points);
 
 }  // namespace tebench
