@@ -6,9 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <sys/wait.h>
 
+#include "harness/sweep.h"
 #include "problems/input_error.h"
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
@@ -316,6 +322,68 @@ TEST(Tracking, BadInputIsAnInputError) {
   size_t lines = 0;
   for (char ch : csv.str()) lines += ch == '\n';
   EXPECT_EQ(lines, ok.t.size() + 1);
+}
+
+// The command line: `tebench track` prints the metrics and writes the CSV; a sweep with
+// "tracking" fills the tracking columns of solved, feasible cases and the report's section with
+// the claim row; a bad controller name is an error naming the field.
+struct Output {
+  int code;
+  std::string text;
+};
+Output runTebench(const std::string& args) {
+  const std::string cmd = std::string("'") + TEBENCH_TESTING_BINARY + "' " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  Output o{-1, ""};
+  if (p == nullptr) return o;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
+  const int st = ::pclose(p);
+  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return o;
+}
+
+TEST(TrackingCli, TrackCommandAndTrackingSweep) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("tebench_tracking_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path csv = dir / "track.csv";
+  Output o = runTebench("track --problem two-link-line --method bangbang --eps2 0 --csv '" + csv.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("tracking_peak_tip_error"), std::string::npos) << o.text;
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,q1,qdot1,q_ref1", 0), 0u) << header;
+  o = runTebench("track --problem two-link-line --method bangbang --eps2 0 --controller pid");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.text.find("--controller"), std::string::npos) << o.text;
+  EXPECT_THROW(tebench::parseSweep(R"({"name": "x", "problems": ["point-mass"], "tracking": "pid"})", "s.json"),
+               tebench::InputError);
+
+  const fs::path sweep = dir / "sweep.json";
+  std::ofstream(sweep) << R"({"name": "trk", "problems": ["two-link-line"], "methods": ["ipopt"],
+                             "eps2": [0, 0.005], "tracking": "pd", "profile_points": 50})";
+  o = runTebench("run '" + sweep.string() + "' --output '" + dir.string() + "' --jobs 1");
+  ASSERT_EQ(o.code, 0) << o.text;
+  std::ifstream rj(dir / "trk" / "results.json");
+  const nlohmann::json results = nlohmann::json::parse(rj);
+  const auto& recs = results.is_array() ? results : results["records"];
+  ASSERT_EQ(recs.size(), 2u);
+  double peak0 = NAN, peak1 = NAN;
+  for (const auto& r : recs) {
+    ASSERT_TRUE(r["tracking_peak_tip_error"].is_number()) << r.dump();
+    (r["eps2"].get<double>() == 0.0 ? peak0 : peak1) = r["tracking_peak_tip_error"].get<double>();
+  }
+  std::ifstream rep(dir / "trk" / "report.md");
+  std::stringstream report;
+  report << rep.rdbuf();
+  EXPECT_NE(report.str().find("## Closed-loop tracking"), std::string::npos);
+  EXPECT_NE(report.str().find("Claim: time-energy tracks better"), std::string::npos);
+  EXPECT_NE(report.str().find(peak1 < peak0 ? "| reproduces" : "does NOT reproduce"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 }  // namespace
