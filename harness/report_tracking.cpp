@@ -1,6 +1,7 @@
 #include "harness/report_tracking.h"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <fstream>
 #include <ostream>
@@ -38,6 +39,8 @@ double peakError(const json& r, bool* tip) {
   return *tip ? t : num(r, "tracking_peak_joint_error");
 }
 
+const std::vector<std::string> kTrackingColours = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+
 // Tip error over time and tip speed (nominal and actual) for the time-optimal and a time-energy
 // case, from their profile files. Returns the figure's file name ("" when not drawn).
 std::string figure(const Run& run, const std::string& p, const json& to, const json& te, double e,
@@ -52,9 +55,26 @@ std::string figure(const Run& run, const std::string& p, const json& to, const j
     for (size_t k = 0; k < t.size() && k < err.size() && k < v.size() && k < vr.size(); ++k)
       f << t[k] << " " << err[k] << " " << v[k] << " " << vr[k] << "\n";
   };
+  // Torques: per sample t, then per joint the commanded and the reference torque.
+  auto torques = [&](const json& tr, const std::string& name) {
+    std::ofstream f(figdir / (base + "__" + name + "_tau.dat"));
+    const std::vector<double> t = numbers(field(tr, "t"));
+    std::vector<std::vector<double>> c, r;
+    for (const auto& a : field(tr, "tau_cmd")) c.push_back(numbers(a));
+    for (const auto& a : field(tr, "tau_ref")) r.push_back(numbers(a));
+    for (size_t k = 0; k < t.size(); ++k) {
+      f << t[k];
+      for (size_t i = 0; i < c.size() && i < r.size(); ++i)
+        f << " " << (k < c[i].size() ? c[i][k] : NAN) << " " << (k < r[i].size() ? r[i][k] : NAN);
+      f << "\n";
+    }
+    return c.size();
+  };
   fs::create_directories(figdir);
   data(pt, "to");
   data(pe, "te");
+  const size_t joints = torques(pt, "to");
+  torques(pe, "te");
   std::ofstream gp(figdir / (base + ".gp"));
   gp << "set terminal pngcairo size 1100,420 font ',10'\nset output '" << base << ".png'\n"
      << "set multiplot layout 1,2\nset grid\nset xlabel 't [s]'\nset ylabel 'tip speed [m/s]'\n"
@@ -66,6 +86,20 @@ std::string figure(const Run& run, const std::string& p, const json& to, const j
      << "set ylabel 'tip error [mm]'\nset title 'tip tracking error'\n"
      << "plot '" << base << "__to.dat' u 1:2 w l lc rgb 'black' t 'ε² = 0', '" << base
      << "__te.dat' u 1:2 w l lc rgb '#d62728' t 'ε² = " << eps2Label(e) << "'\nunset multiplot\n";
+  // Second image: commanded (solid) and reference (dashed) torques, time-optimal and time-energy.
+  gp << "set output '" << base << "_torques.png'\nset multiplot layout 1,2\nset ylabel 'τ [N·m]'\n";
+  for (const char* which : {"to", "te"}) {
+    gp << "set title '" << (std::string(which) == "to" ? std::string("ε² = 0") : "ε² = " + eps2Label(e))
+       << ": commanded (solid) and reference (dashed) torques'\nplot ";
+    for (size_t i = 0; i < joints; ++i) {
+      const std::string col = kTrackingColours[i % kTrackingColours.size()];
+      gp << (i ? ", " : "") << "'" << base << "__" << which << "_tau.dat' u 1:" << 2 + 2 * i << " w l lc rgb '" << col
+         << "' t 'joint " << i + 1 << "', '" << base << "__" << which << "_tau.dat' u 1:" << 3 + 2 * i
+         << " w l dt 2 lc rgb '" << col << "' notitle";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
   gp.close();
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return "";
   const std::string cmd = "cd '" + figdir.string() + "' && gnuplot '" + base + ".gp' > '" + base + ".log' 2>&1";
@@ -139,10 +173,14 @@ void writeTracking(std::ostream& md, const Run& run, const std::map<std::string,
                         : std::string("does NOT reproduce"))
             << " |\n";
       const std::string fig = figure(run, p, *r0, *re, ep, figdir, notes);
-      if (!fig.empty())
+      if (!fig.empty()) {
         md << "![tracking " << p << "](figures/" << fig << ")\n\n*Tracking on " << p << " (" << m
            << "): tip speed, reference and tracked, and tip error over time, time-optimal (black) and ε² = "
            << eps2Label(ep) << " (red).*\n\n";
+        const std::string tau_fig = fig.substr(0, fig.size() - 4) + "_torques.png";
+        md << "![tracking torques " << p << "](figures/" << tau_fig << ")\n\n*The same cases: commanded torque "
+           << "(after saturation) and the trajectory's reference torque per joint.*\n\n";
+      }
       claim_rows = true;
       break;
     }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ostream>
 #include <sstream>
 
@@ -530,16 +532,22 @@ nlohmann::json trackingRecord(const TrackingResult& r, const TrackingOptions& o,
       idx.push_back(static_cast<size_t>(std::lround(static_cast<double>(k) * static_cast<double>(n - 1) /
                                                     static_cast<double>(max_n - 1))));
   }
+  // 7 significant digits, as the profile files (record.cpp): far below what a figure shows.
+  auto round7 = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.7g", x);
+    return std::strtod(buf, nullptr);
+  };
   auto series = [&](const std::vector<double>& v, double scale) {
     nlohmann::json a = nlohmann::json::array();
-    for (size_t k : idx) a.push_back(static_cast<float>(scale * v[k]));
+    for (size_t k : idx) a.push_back(round7(scale * v[k]));
     return a;
   };
   auto joints = [&](const std::vector<VectorXd>& v) {
     nlohmann::json a = nlohmann::json::array();
     for (Eigen::Index i = 0; i < v.front().size(); ++i) {
       nlohmann::json b = nlohmann::json::array();
-      for (size_t k : idx) b.push_back(static_cast<float>(v[k][i]));
+      for (size_t k : idx) b.push_back(round7(v[k][i]));
       a.push_back(b);
     }
     return a;
