@@ -39,11 +39,13 @@ void validate(const PathProblem& problem, const TrackingOptions& o) {
     os << "tracking option " << field << " = " << v << ": " << want;
     throw InputError(os.str());
   };
-  if (!(o.rate_hz >= 0.0) || !std::isfinite(o.rate_hz)) bad("rate_hz", o.rate_hz, "expected a finite rate >= 0 (0: continuous)");
+  if (!(o.rate_hz >= 0.0) || !std::isfinite(o.rate_hz))
+    bad("rate_hz", o.rate_hz, "expected a finite rate >= 0 (0: continuous)");
   if (!(o.natural_frequency > 0.0) || !std::isfinite(o.natural_frequency))
     bad("natural_frequency", o.natural_frequency, "expected a finite value > 0");
   if (!(o.damping >= 0.0) || !std::isfinite(o.damping)) bad("damping", o.damping, "expected a finite value >= 0");
-  if (!(o.mass_scale > 0.0) || !std::isfinite(o.mass_scale)) bad("mass_scale", o.mass_scale, "expected a finite value > 0");
+  if (!(o.mass_scale > 0.0) || !std::isfinite(o.mass_scale))
+    bad("mass_scale", o.mass_scale, "expected a finite value > 0");
   if (!(o.tail_s >= 0.0) || !std::isfinite(o.tail_s)) bad("tail_s", o.tail_s, "expected a finite value >= 0");
   if (!(o.settling_tolerance > 0.0)) bad("settling_tolerance", o.settling_tolerance, "expected a value > 0");
   if (!(o.continuous_sample_hz > 0.0)) bad("continuous_sample_hz", o.continuous_sample_hz, "expected a rate > 0");
