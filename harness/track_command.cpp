@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
 
 #include "harness/metrics_table.h"
 #include "harness/record.h"
@@ -46,8 +47,12 @@ int runTrack(const TrackRequest& req, std::ostream& out) {
     return 3;
   }
   m.tracking = tr.metrics;
-  out << "controller " << toString(to.controller) << ", rate "
-      << (to.rate_hz > 0.0 ? std::to_string(to.rate_hz) + " Hz" : std::string("continuous")) << ", w = "
+  std::ostringstream rate;
+  if (to.rate_hz > 0.0)
+    rate << to.rate_hz << " Hz";
+  else
+    rate << "continuous";
+  out << "controller " << toString(to.controller) << ", rate " << rate.str() << ", w = "
       << to.natural_frequency << " rad/s, zeta = " << to.damping << ", mass scale " << to.mass_scale
       << (to.saturate ? ", saturated at the limits" : ", no saturation") << (to.motors.empty() ? "" : ", DC motors")
       << "\n  Kp =";
