@@ -21,6 +21,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -134,6 +135,7 @@ TEST(BangBang, LimitsAndUnsupportedProblemsGiveStatuses) {
 // joint splines with and without gravity, most of which reach the MVC. Every solve must succeed,
 // converge (default vs tight tolerance) and pass the evaluator.
 TEST(BangBang, RandomSplinesSolveAndConverge) {
+  TEBENCH_RELEASE_PASS_ONLY();
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> coord(-2.5, 2.5);
   int with_switches = 0, cases = 0;

@@ -15,6 +15,7 @@
 #include "harness/registry.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -145,6 +146,7 @@ TEST(CrossMethod, EveryRegisteredMethodIsCovered) {
 
 // Issue 4: the paper's method against the convex transcription at a fine grid, to 1e-4.
 TEST(CrossMethod, PmpMatchesConvexTranscriptionOnTwoLinkLine) {
+  TEBENCH_RELEASE_PASS_ONLY();
   const std::vector<double> eps2 = {1e-1, 1e-2, 1e-3, 1e-4, 5.8e-5, 1e-5};
   const PathProblem& p = problem("two-link-line");
   const auto pmp = run("pmp", {}, p, eps2);

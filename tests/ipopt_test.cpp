@@ -317,6 +317,7 @@ constexpr double kTimeKinkedOrderMin = 1.0;
 constexpr double kAgreementTol = 3e-5;
 
 TEST(IpoptTwoLink, VariantsConvergeToEachOtherAtTheClaimedOrders) {
+  TEBENCH_RELEASE_PASS_ONLY();
   const PathProblem problem = loadProblem("two-link-line");
   const std::vector<double> eps2 = {1e-3, 1e-2, 1e-1};
   const auto ref = make("ipopt-time", {{"N", "400"}, {"tol", "1e-10"}})->solveSweep(problem, eps2);
@@ -361,6 +362,7 @@ constexpr double kSweepEnergyTol = 1e-6;
 class Sweep : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Sweep, TimeRisesAndEnergyFallsWithEps2) {
+  TEBENCH_RELEASE_PASS_ONLY();
   const PathProblem problem = loadProblem("two-link-line");
   const std::vector<double>& eps2 = problem.defaultEps2();
   ASSERT_GE(eps2.size(), 5u);
@@ -601,13 +603,13 @@ std::unique_ptr<PathProblem> randomProblem(int family, bool gravity, std::mt1993
 // feasible answers are first order in cost on saturated arcs (docs/method-ipopt.md: 4.8e-4 at
 // N = 1000 on two-link-line), so N = 1000 and N = 2000 differ by about half that.
 TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
+  TEBENCH_RELEASE_PASS_ONLY();
   const unsigned seed0 = 12000;
   const std::vector<double> eps2 = {0.0, 1e-3};
   int solved = 0, cases = 0;
-  // One case per family and gravity under the sanitizers (the N = 2000 references are slow there).
   for (int family = 0; family < 3; ++family)
     for (int gravity = 0; gravity < 2; ++gravity)
-      for (unsigned c = 0; c < testing::bySize(2u, 1u); ++c) {
+      for (unsigned c = 0; c < 2; ++c) {
         const unsigned seed = seed0 + 100 * family + 10 * gravity + c;
         std::mt19937 rng(seed);
         auto p = randomProblem(family, gravity != 0, rng);
@@ -643,11 +645,11 @@ TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
 // robot model and within 1e-3 of the `ipopt` cost at N = 4000 (both transcriptions converge to
 // the same optimum; 1e-3 covers the first-order loss of the tightened rows).
 TEST(IpoptRandom, TimeDomainSolvedAnswersAreFeasible) {
+  TEBENCH_RELEASE_PASS_ONLY();
   const unsigned seed0 = 12500;
   int solved = 0, cases = 0;
-  // Without gravity only under the sanitizers (the N = 4000 references are slow there).
   for (int family = 0; family < 3; ++family)
-    for (int gravity = 0; gravity < testing::bySize(2, 1); ++gravity) {
+    for (int gravity = 0; gravity < 2; ++gravity) {
       const unsigned seed = seed0 + 10 * family + gravity;
       std::mt19937 rng(seed);
       auto p = randomProblem(family, gravity != 0, rng);

@@ -9,7 +9,7 @@
 // `tebench solve --problem FILE --method M --eps2 E`), unless it matches kKnownIssues: then it is
 // printed and counted as a known failure. Per-method statistics are printed at the end.
 //
-// Size: TEBENCH_RANDOM_CASES (default 1000, 30 in the sanitizer build) cases, seeds from
+// Size: TEBENCH_RANDOM_CASES (default 1000, 10 in the sanitizer build) cases, seeds from
 // TEBENCH_RANDOM_FIRST_SEED (default 0), split over kBlocks value-parameterised tests so that
 // ctest runs the blocks in parallel. TEBENCH_RANDOM_SEED=N runs only seed N (in block 0).
 // See docs/testing.md.
@@ -30,9 +30,9 @@
 #include "tests/testing/random_problems.h"
 #include "tests/testing/test_size.h"
 
-// The sanitizer build runs ~12x slower (~14 CPU-s per case): 30 cases there, enough to run every
+// The sanitizer build runs ~12x slower (~14 CPU-s per case): 10 cases there (each kind twice), enough to run every
 // method on every kind of case under ASan/UBSan inside CI's time budget.
-constexpr long kDefaultCases = tebench::testing::bySize(1000L, 30L);
+constexpr long kDefaultCases = tebench::testing::bySize(1000L, 10L);
 
 namespace tebench {
 namespace {

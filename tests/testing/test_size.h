@@ -19,3 +19,10 @@ constexpr T bySize(T release, T sanitizer) {
 }
 
 }  // namespace tebench::testing
+
+// First statement of an accuracy study (convergence orders, agreement between methods at tight
+// tolerances, many random instances of one method): its code paths are run by smaller tests and by
+// the random regression, so the sanitizer build skips it and the Release pass runs it.
+#define TEBENCH_RELEASE_PASS_ONLY()                                                          \
+  if (::tebench::testing::kSanitizerBuild)                                                   \
+  GTEST_SKIP() << "accuracy study: run in the Release pass only (tests/testing/test_size.h)"
