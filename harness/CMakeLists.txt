@@ -1,6 +1,6 @@
 add_library(tebench_harness STATIC evaluator.cpp metrics_table.cpp record.cpp registry.cpp solve_command.cpp
             sweep.cpp results.cpp runner.cpp provenance.cpp report.cpp report_run.cpp report_figures.cpp
-            report_tables.cpp claims.cpp compare.cpp reference.cpp
+            report_tables.cpp claims.cpp compare.cpp reference.cpp trajectory.cpp
             work_precision.cpp)
 # Every method family of the build (the list TEBENCH_METHODS in methods/CMakeLists.txt).
 target_link_libraries(tebench_harness PUBLIC tebench_methods nlohmann_json::nlohmann_json)

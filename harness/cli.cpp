@@ -45,6 +45,12 @@ int tebenchMain(int argc, char** argv) {
       ->add_option("--profile-points", req.profile_points,
                    "with --json: add the profile (s, s', t, tau) and detail series, decimated to N intervals")
       ->check(CLI::Range(0, 100000));
+  auto* traj = solve->add_option("--trajectory", req.trajectory,
+                                 "write each solved case's uniform-time trajectory to FILE.csv or FILE.json");
+  solve->add_option("--rate", req.trajectory_rate, "with --trajectory: samples per second [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->needs(traj)
+      ->capture_default_str();
 
   auto* run = app.add_subcommand("run", "run a sweep file in worker processes; results under OUTPUT/<name>/");
   std::string sweep_file;

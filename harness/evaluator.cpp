@@ -143,6 +143,11 @@ class Walker {
   struct Piece {
     Node left, right;  // s'' from inside the piece
     double dt;
+    // Where the piece lies in its reading, for inverting its time law (stateAt): x in [xa, xa + L]
+    // of reading *q, its variable u in [0, 1] mapped as in piece() (rest: 0 none, 1 left, 2 right).
+    const Reading* q;
+    double xa, xb, L;
+    int rest;
     int nodes;
     Node node[kTorqueNodes];
     double wt[kTorqueNodes];  // time weight of each node
@@ -175,6 +180,11 @@ class Walker {
       return os.str();
     };
     Piece p;
+    p.q = &q;
+    p.xa = xa;
+    p.xb = xb;
+    p.L = L;
+    p.rest = zero_a ? 1 : (zero_b ? 2 : 0);
     p.left = Node{q.sAt(xa), std::max(ba, 0.0), 0.5 * q.db(xa)};
     p.right = Node{q.sAt(xb), std::max(bb, 0.0), 0.5 * q.db(xb)};
     if (q.linear) {
@@ -213,6 +223,50 @@ class Walker {
   int N_;
   std::vector<Reading> read_;
 };
+
+// The state at time tau in [0, dt] after the start of a piece, by the piece's own time law: for a
+// linear reading s'' is constant and s(t) a parabola (exact); for a Hermite reading t(u) is the
+// same 10-point Gauss-Legendre rule as the piece's dt, applied on [0, u] in the piece's variable u
+// (smooth there, also at a rest end), inverted by safeguarded Newton (dt/du is the integrand).
+PhaseState stateAt(const Walker::Piece& pc, double t0, double tau) {
+  const Reading& q = *pc.q;
+  if (tau >= pc.dt) return PhaseState{t0 + pc.dt, pc.right.s, std::sqrt(pc.right.b), pc.right.a};
+  if (tau <= 0.0) return PhaseState{t0, pc.left.s, std::sqrt(pc.left.b), pc.left.a};
+  if (q.linear) {
+    const double a = pc.left.a, v0 = std::sqrt(pc.left.b);
+    const double x = std::min(pc.xa + v0 * tau + 0.5 * a * tau * tau, pc.xb);
+    return PhaseState{t0 + tau, q.sAt(x), std::max(v0 + a * tau, 0.0), a};
+  }
+  auto map = [&](double u, double* jac) {
+    if (pc.rest == 1) { *jac = 2.0 * pc.L * u; return pc.xa + pc.L * u * u; }
+    if (pc.rest == 2) { const double v = 1.0 - u; *jac = 2.0 * pc.L * v; return pc.xb - pc.L * v * v; }
+    *jac = pc.L;
+    return pc.xa + pc.L * u;
+  };
+  auto rate = [&](double u) {  // dt/du
+    double jac;
+    const double b = q.b(map(u, &jac));
+    return b > 0.0 ? jac / std::sqrt(b) : std::numeric_limits<double>::quiet_NaN();
+  };
+  const auto& R = timeRule();
+  auto timeTo = [&](double u) {
+    if (u <= 0.0) return 0.0;
+    double t = 0.0;
+    for (int i = 0; i < kTimeNodes; ++i) t += R.w[i] * rate(u * R.x[i]);
+    return u * t;
+  };
+  double lo = 0.0, hi = 1.0, u = pc.dt > 0.0 ? tau / pc.dt : 0.0;
+  for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
+    const double f = timeTo(u) - tau;
+    if (std::abs(f) <= 1e-15 * pc.dt) break;
+    (f > 0.0 ? hi : lo) = u;
+    const double next = u - f / rate(u);
+    u = (std::isfinite(next) && next > lo && next < hi) ? next : 0.5 * (lo + hi);
+  }
+  double jac;
+  const double x = u >= 1.0 ? pc.xb : std::min(map(u, &jac), pc.xb);
+  return PhaseState{t0 + tau, q.sAt(x), std::sqrt(std::max(q.b(x), 0.0)), 0.5 * q.db(x)};
+}
 
 // tau = m s'' + c s'^2 + g into preallocated storage.
 void torqueInto(const PathPoint& p, double a, double b, VectorXd& tau) { PathProblem::torque(p, a, b, tau); }
@@ -394,6 +448,38 @@ Trajectory sampleTrajectory(const PathProblem& problem, const Solution& sol, con
   if (!err.empty()) return Trajectory{};
   push(last, last.a);
   return tr;
+}
+
+std::vector<PhaseState> sampleAtTimes(const PathProblem& problem, const Solution& sol, const std::vector<double>& times,
+                                      const EvalOptions& opt) {
+  std::vector<PhaseState> out;
+  if (!checkProfile(problem, sol).empty()) return out;
+  out.reserve(times.size());
+  double t0 = 0.0;
+  Walker::Piece last{};
+  Walker walker(problem, sol, std::max(opt.intervals, 2));
+  const std::string err = walker.walk([&](const Walker::Piece& pc) {
+    while (out.size() < times.size() && times[out.size()] <= t0 + pc.dt) {
+      const size_t k = out.size();
+      out.push_back(stateAt(pc, t0, times[k] - t0));
+      out.back().t = times[k];
+    }
+    t0 += pc.dt;
+    last = pc;
+  });
+  if (!err.empty()) return {};
+  while (out.size() < times.size()) {
+    out.push_back(PhaseState{times[out.size()], last.right.s, std::sqrt(last.right.b), last.right.a});
+  }
+  return out;
+}
+
+double readMotionTime(const PathProblem& problem, const Solution& sol, const EvalOptions& opt) {
+  if (!checkProfile(problem, sol).empty()) return Metrics::kNaN;
+  double T = 0.0;
+  Walker walker(problem, sol, std::max(opt.intervals, 2));
+  const std::string err = walker.walk([&](const Walker::Piece& pc) { T += pc.dt; });
+  return err.empty() ? T : Metrics::kNaN;
 }
 
 }  // namespace tebench

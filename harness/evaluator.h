@@ -67,4 +67,18 @@ std::string checkProfile(const PathProblem& problem, const Solution& solution);
 Trajectory sampleTrajectory(const PathProblem& problem, const Solution& solution,
                             const EvalOptions& options = {});
 
+// The read profile at given times: the same pieces and the same time law as evaluate() (so the
+// last time is Metrics::motion_time of the same intervals), inverted within each piece.
+struct PhaseState {
+  double t, s, sdot, sddot;
+};
+// times must be increasing and in [0, T] (T: the profile's motion time; a time beyond T gives
+// the end state). s'' is the reading's b'/2 at s; at a piece boundary, that of the piece on the
+// left (the first piece at t = 0). Returns the empty vector when the profile cannot be read
+// (checkProfile or evaluate says why).
+std::vector<PhaseState> sampleAtTimes(const PathProblem& problem, const Solution& solution,
+                                      const std::vector<double>& times, const EvalOptions& options = {});
+// The motion time of the read profile on the evaluator's grid (NaN when it cannot be read).
+double readMotionTime(const PathProblem& problem, const Solution& solution, const EvalOptions& options = {});
+
 }  // namespace tebench

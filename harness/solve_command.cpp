@@ -9,6 +9,7 @@
 #include "harness/evaluator.h"
 #include "harness/record.h"
 #include "harness/registry.h"
+#include "harness/trajectory.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -38,11 +39,26 @@ std::string fmt(double x, int prec = 6) {
 
 }  // namespace
 
+std::string trajectoryFileFor(const std::string& file, double eps2, bool several) {
+  if (!several) return file;
+  const size_t dot = file.find_last_of('.');
+  const size_t slash = file.find_last_of('/');
+  const size_t cut = (dot == std::string::npos || (slash != std::string::npos && dot < slash)) ? file.size() : dot;
+  return file.substr(0, cut) + "_eps2_" + fmt(eps2, 6) + file.substr(cut);
+}
+
 int runSolve(const SolveRequest& req, std::ostream& out) {
   const PathProblem problem = loadProblem(req.problem);
   const MethodInfo& info = findMethod(req.method);
   const std::vector<double> eps2 = req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
   if (eps2.empty()) throw InputError(req.problem + ": no --eps2 given and the problem lists none");
+  if (!req.trajectory.empty()) {
+    const bool csv = req.trajectory.size() > 4 && req.trajectory.ends_with(".csv");
+    const bool json = req.trajectory.size() > 5 && req.trajectory.ends_with(".json");
+    if (!csv && !json) throw InputError("--trajectory = '" + req.trajectory + "': the file name must end in .csv or .json");
+    if (!(req.trajectory_rate > 0.0) || !std::isfinite(req.trajectory_rate))
+      throw InputError("--rate = " + fmt(req.trajectory_rate) + ": expected a positive number of Hz");
+  }
   std::unique_ptr<Method> method = info.make(req.options);
   EvalOptions eo;
   eo.intervals = req.eval_intervals;
@@ -69,9 +85,21 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
     const nlohmann::json rec = caseRecord(problem.name(), info.name, eps2[k], sol, m, req.feasibility_tolerance);
     const std::string status = rec["status"];
     if (status != "solved" && status != "acceptable" && status != "not_applicable") code = 3;
+    std::string trajectory_note;
+    if (!req.trajectory.empty()) {
+      const std::string file = trajectoryFileFor(req.trajectory, eps2[k], eps2.size() > 1);
+      if (m.valid) {
+        writeTrajectory(file, sampleJointTrajectory(problem, sol, req.trajectory_rate, eo),
+                        TrajectorySource{problem.name(), info.name, eps2[k]});
+        trajectory_note = "trajectory written to " + file;
+      } else {
+        trajectory_note = "no trajectory written to " + file + ": the case has no measurable profile";
+      }
+    }
     if (req.json) {
       nlohmann::json full = rec;
       if (req.profile_points > 0 && m.valid) full["profile"] = profileRecord(problem, sol, req.profile_points);
+      if (!trajectory_note.empty()) full["trajectory_note"] = trajectory_note;
       out << full.dump() << std::endl;  // flushed: the sweep runner reads records as they come
     } else {
       out << std::left << std::setw(16) << info.name << std::setw(10) << fmt(eps2[k], 3) << std::setw(18) << status
@@ -81,6 +109,7 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
           << fmt(sol.solve_time_s, 3) << "\n";
       if (status != "solved" && status != "acceptable" && !rec["message"].get<std::string>().empty())
         out << "    " << rec["message"].get<std::string>() << "\n";
+      if (!trajectory_note.empty()) out << "    " << trajectory_note << "\n";
     }
   }
   return code;

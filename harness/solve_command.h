@@ -23,7 +23,15 @@ struct SolveRequest {
   bool json = false;
   // > 0: each JSON record also carries "profile" (see profileRecord) on this many intervals.
   int profile_points = 0;
+  // Non-empty: write each solved case's trajectory there (harness/trajectory.h; .csv or .json),
+  // sampled at trajectory_rate Hz. With several eps2, the file of each gets "_eps2_<value>"
+  // before its extension.
+  std::string trajectory;
+  double trajectory_rate = 1000.0;
 };
+
+// The trajectory file of one eps2 of the request (req.trajectory itself when there is one eps2).
+std::string trajectoryFileFor(const std::string& file, double eps2, bool several);
 
 // Parses eps2 values; throws InputError naming the bad value.
 std::vector<double> parseEps2List(const std::vector<std::string>& values, const std::string& field);

@@ -1,0 +1,172 @@
+#include "harness/trajectory.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "problems/input_error.h"
+#include "problems/kinematics.h"
+
+namespace tebench {
+namespace {
+
+// "u/s" for a plain unit, "(u)/s" for one with spaces or signs in it (e.g. "rad+m (mixed)").
+std::string per(const std::string& unit, const std::string& denominator) {
+  const bool plain = unit.find_first_of(" +") == std::string::npos;
+  return (plain ? unit : "(" + unit + ")") + "/" + denominator;
+}
+
+// The generalised force of a joint whose coordinate has this unit.
+std::string forceUnit(const std::string& joint_unit) {
+  if (joint_unit == "rad") return "N m";
+  if (joint_unit == "m") return "N";
+  return "?";
+}
+
+}  // namespace
+
+const TrajectoryColumn* JointTrajectory::column(const std::string& name) const {
+  for (const auto& c : columns)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+JointTrajectory sampleJointTrajectory(const PathProblem& problem, const Solution& sol, double rate_hz,
+                                      const EvalOptions& options) {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
+    std::ostringstream os;
+    os << "trajectory rate = " << rate_hz << " Hz: expected a positive finite number";
+    throw InputError(os.str());
+  }
+  const std::string why = checkProfile(problem, sol);
+  if (!why.empty()) throw InputError("cannot sample the trajectory: " + why);
+  const double T = readMotionTime(problem, sol, options);
+  if (!std::isfinite(T)) {
+    const Metrics m = evaluate(problem, sol, 0.0, EvalOptions{options.intervals, false});
+    throw InputError("cannot sample the trajectory: " + m.error);
+  }
+  if (T * rate_hz + 1.0 > kMaxTrajectoryRows) {
+    std::ostringstream os;
+    os << "trajectory at " << rate_hz << " Hz over T = " << T << " s would have " << T * rate_hz + 1.0
+       << " rows, more than " << kMaxTrajectoryRows;
+    throw InputError(os.str());
+  }
+  std::vector<double> times;
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) / rate_hz;
+    // A grid time within rounding of T is T itself (no near-duplicate last row).
+    if (t >= T * (1.0 - 1e-12)) break;
+    times.push_back(t);
+  }
+  times.push_back(T);
+  const std::vector<PhaseState> states = sampleAtTimes(problem, sol, times, options);
+  if (states.size() != times.size()) throw InputError("cannot sample the trajectory: the profile cannot be read");
+
+  const int n = problem.dof();
+  const RobotModel& robot = problem.robot();
+  const Kinematics* kin = robot.kinematics();
+  const std::string su = problem.path().parameterUnit();
+  JointTrajectory tr;
+  tr.rate_hz = rate_hz;
+  tr.motion_time = T;
+  tr.s_meaning = problem.path().parameterMeaning();
+  auto add = [&](std::string name, std::string unit) {
+    tr.columns.push_back(TrajectoryColumn{std::move(name), std::move(unit), {}});
+    tr.columns.back().values.reserve(times.size());
+  };
+  add("t", "s");
+  add("s", su);
+  add("sdot", per(su, "s"));
+  add("sddot", per(su, "s^2"));
+  const char* kinds[] = {"q", "qdot", "qddot", "tau"};
+  for (const char* kind : kinds) {
+    for (int i = 0; i < n; ++i) {
+      const std::string ju = robot.jointUnit(i);
+      const std::string name = std::string(kind) + std::to_string(i + 1);  // joints 1..n
+      const std::string k = kind;
+      add(name, k == "q" ? ju : k == "qdot" ? per(ju, "s") : k == "qddot" ? per(ju, "s^2") : forceUnit(ju));
+    }
+  }
+  const bool planar = kin && kin->planar();
+  if (kin) {
+    add("tool_x", "m");
+    add("tool_y", "m");
+    if (!planar) add("tool_z", "m");
+  }
+
+  PathDerivatives d(n);
+  PathPoint p(n);
+  PathWorkspace ws(n);
+  VectorXd tau(n);
+  Eigen::Vector3d tool;
+  Eigen::Matrix3d R;
+  for (const PhaseState& st : states) {
+    problem.path().evaluate(st.s, d);
+    problem.evaluate(st.s, p, ws);
+    const double b = st.sdot * st.sdot;
+    PathProblem::torque(p, st.sddot, b, tau);
+    size_t c = 0;
+    tr.columns[c++].values.push_back(st.t);
+    tr.columns[c++].values.push_back(st.s);
+    tr.columns[c++].values.push_back(st.sdot);
+    tr.columns[c++].values.push_back(st.sddot);
+    for (int i = 0; i < n; ++i) tr.columns[c++].values.push_back(d.q[i]);
+    for (int i = 0; i < n; ++i) tr.columns[c++].values.push_back(d.dq[i] * st.sdot);
+    for (int i = 0; i < n; ++i) tr.columns[c++].values.push_back(d.dq[i] * st.sddot + d.ddq[i] * b);
+    for (int i = 0; i < n; ++i) tr.columns[c++].values.push_back(tau[i]);
+    if (kin) {
+      kin->toolPose(d.q, tool, R);
+      tr.columns[c++].values.push_back(tool.x());
+      tr.columns[c++].values.push_back(tool.y());
+      if (!planar) tr.columns[c++].values.push_back(tool.z());
+    }
+  }
+  return tr;
+}
+
+void writeTrajectory(const std::string& file, const JointTrajectory& tr, const TrajectorySource& src) {
+  auto endsWith = [&](const std::string& ext) {
+    return file.size() >= ext.size() && file.compare(file.size() - ext.size(), ext.size(), ext) == 0;
+  };
+  const bool csv = endsWith(".csv"), json = endsWith(".json");
+  if (!csv && !json) throw InputError("--trajectory = '" + file + "': the file name must end in .csv or .json");
+  std::ofstream out(file);
+  if (!out) throw InputError("--trajectory = '" + file + "': cannot open the file for writing");
+  out.precision(std::numeric_limits<double>::max_digits10);
+  if (csv) {
+    out << "# tebench trajectory: problem " << src.problem << ", method " << src.method << ", eps2 " << src.eps2
+        << "\n# uniform time samples at " << tr.rate_hz << " Hz from t = 0 to T = " << tr.motion_time
+        << " s (the last row is at T)\n# " << tr.s_meaning << "; joints numbered from 1; tau: joint torque (N m) or "
+        << "force (N); tool: the tool point in the base frame (docs/trajectories.md)\n";
+    for (size_t c = 0; c < tr.columns.size(); ++c)
+      out << (c ? "," : "") << tr.columns[c].name << " [" << tr.columns[c].unit << "]";
+    out << "\n";
+    for (size_t r = 0; r < tr.rows(); ++r) {
+      for (size_t c = 0; c < tr.columns.size(); ++c) out << (c ? "," : "") << tr.columns[c].values[r];
+      out << "\n";
+    }
+  } else {
+    nlohmann::json j;
+    j["format"] = "tebench-trajectory";
+    j["problem"] = src.problem;
+    j["method"] = src.method;
+    j["eps2"] = src.eps2;
+    j["rate_hz"] = tr.rate_hz;
+    j["motion_time"] = tr.motion_time;
+    j["s_meaning"] = tr.s_meaning;
+    j["columns"] = nlohmann::json::array();
+    j["units"] = nlohmann::json::object();
+    j["data"] = nlohmann::json::object();
+    for (const auto& c : tr.columns) {
+      j["columns"].push_back(c.name);
+      j["units"][c.name] = c.unit;
+      j["data"][c.name] = c.values;
+    }
+    out << j.dump() << "\n";
+  }
+  if (!out) throw InputError("--trajectory = '" + file + "': writing the file failed");
+}
+
+}  // namespace tebench
