@@ -20,6 +20,7 @@ namespace tebench {
 int tebenchMain(int argc, char** argv) {
   CLI::App app{"tebench: time-energy optimal motion along specified paths, every method family"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] { return tebench::versionString(); }, "print the version and git commit");
 
   app.add_subcommand("list", "list the catalogue problems and the methods with their options");
 
@@ -31,7 +32,8 @@ int tebenchMain(int argc, char** argv) {
   tebench::SolveRequest req;
   std::vector<std::string> opts;
   solve->add_option("--problem", req.problem, "catalogue name or problem file")->required();
-  solve->add_option("--method", req.method, "method name (see `tebench list`)")->required();
+  solve->add_option("--method", req.method, "method name (see `tebench list`), a comma-separated list, or all")
+      ->required();
   solve->add_option("--eps2", req.eps2, "eps^2 values, comma-separated (default: the problem's list)")->delimiter(',');
   solve->add_option("--option,-o", opts, "method option NAME=VALUE (repeatable)");
   solve->add_option("--eval-intervals", req.eval_intervals, "evaluator grid size")->check(CLI::Range(2, 10000000));
@@ -40,11 +42,12 @@ int tebenchMain(int argc, char** argv) {
                    "largest torque / joint velocity violation, relative to |limit|, of a feasible case")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  solve->add_flag("--json", req.json, "one JSON object per line per (method, eps^2)");
+  auto* json_flag = solve->add_flag("--json", req.json, "one JSON object per line per (method, eps^2)");
   solve
       ->add_option("--profile-points", req.profile_points,
                    "with --json: add the profile (s, s', t, tau) and detail series, decimated to N intervals")
-      ->check(CLI::Range(0, 100000));
+      ->check(CLI::Range(0, 100000))
+      ->needs(json_flag);
   auto* traj = solve->add_option("--trajectory", req.trajectory,
                                  "write each solved case's uniform-time trajectory to FILE.csv or FILE.json");
   solve->add_option("--rate", req.trajectory_rate, "with --trajectory: samples per second [Hz]")
@@ -108,6 +111,7 @@ int tebenchMain(int argc, char** argv) {
   compare->add_flag("--strict", cmp.strict, "fail on any change beyond tolerance, improvements too");
   compare->add_flag("--allow-missing-methods", cmp.allow_missing_methods,
                     "skip cases of methods RUN_B does not have at all");
+  compare->add_flag("--verbose,-v", cmp.verbose, "list every case that changed, not only the summary");
 
   CLI11_PARSE(app, argc, argv);
 

@@ -38,6 +38,43 @@ int rank(const std::string& s) {
   return 2;
 }
 
+struct MethodSummary {
+  int compared = 0, regressions = 0, changes = 0;
+  std::set<std::string> settings_a, settings_b;  // the effective settings of its cases, per run
+  std::vector<double> ratios;                    // solve time B/A
+};
+
+// A case's effective method settings and evaluator grid, as one string.
+std::string settingsOf(const json& r) {
+  std::string s = r.contains("settings") && r["settings"].is_string() ? r["settings"].get<std::string>() : "";
+  if (r.contains("eval_intervals") && r["eval_intervals"].is_number()) {
+    if (!s.empty()) s += ';';
+    s += "eval_intervals=";
+    s += std::to_string(r["eval_intervals"].get<long>());
+  }
+  return s;
+}
+
+std::string joinSet(const std::set<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) {
+    if (!out.empty()) out += " | ";
+    out += '{';
+    out += x;
+    out += '}';
+  }
+  return out;
+}
+
+// Linear-interpolation quantile (q in [0, 1]) of a non-empty sample.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double x = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(x);
+  if (i + 1 >= v.size()) return v.back();
+  return v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]);
+}
+
 }  // namespace
 
 int runCompare(const std::string& run_a, const std::string& run_b, const CompareOptions& o, std::ostream& out) {
@@ -49,13 +86,21 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
     b_methods.insert(r["method"].get<std::string>());
   }
   int regressions = 0, changes = 0, compared = 0, skipped = 0;
-  std::vector<double> log_ratios;
-  std::map<std::string, std::vector<double>> method_log_ratios;
+  std::vector<double> ratios;
+  std::map<std::string, MethodSummary> per_method;
+  std::vector<std::string> regression_lines, detail_lines;  // detail: every line, in case order
   auto report = [&](const std::string& what, const json& r, const std::string& detail, bool fail) {
-    out << (fail ? "REGRESSION " : "changed    ") << caseName(r) << ": " << what << " " << detail << "\n";
+    const std::string line =
+        std::string(fail ? "REGRESSION " : "changed    ") + caseName(r) + ": " + what + " " + detail;
+    detail_lines.push_back(line);
+    if (fail) regression_lines.push_back(line);
+    MethodSummary& ms = per_method[r["method"].get<std::string>()];
+    (fail ? ms.regressions : ms.changes)++;
     (fail ? regressions : changes)++;
   };
   for (const auto& ra : a) {
+    MethodSummary& msa = per_method[ra["method"].get<std::string>()];
+    msa.settings_a.insert(settingsOf(ra));
     auto it = bmap.find(keyOf(ra));
     if (it == bmap.end()) {
       if (o.allow_missing_methods && !b_methods.count(ra["method"].get<std::string>())) {
@@ -67,6 +112,8 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
     }
     const json& rb = it->second;
     ++compared;
+    ++msa.compared;
+    msa.settings_b.insert(settingsOf(rb));
     const std::string sa = ra["status"].get<std::string>(), sb = rb["status"].get<std::string>();
     if (sa != sb) {
       const bool worse = rank(sb) > rank(sa);
@@ -109,8 +156,8 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
     }
     const double ta = num(ra, "solve_time_s"), tb = num(rb, "solve_time_s");
     if (ta > 0 && tb > 0 && isSuccess(sa) && isSuccess(sb)) {
-      log_ratios.push_back(std::log(tb / ta));
-      method_log_ratios[ra["method"].get<std::string>()].push_back(std::log(tb / ta));
+      ratios.push_back(tb / ta);
+      msa.ratios.push_back(tb / ta);
     }
   }
   size_t extra = 0;
@@ -122,17 +169,48 @@ int runCompare(const std::string& run_a, const std::string& run_b, const Compare
       << " other change(s) beyond tolerance";
   if (skipped) out << ", " << skipped << " case(s) of methods absent from " << run_b << " skipped";
   if (extra) out << ", " << extra << " case(s) only in " << run_b;
-  out << "\n";
-  auto geo = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return std::exp(s / static_cast<double>(v.size()));
+  out << "\n\n";
+  // One row per method of A: counts, whether its settings differ, solve-time ratios.
+  out << std::left << std::setw(18) << "method" << std::right << std::setw(7) << "cases" << std::setw(13)
+      << "regressions" << std::setw(9) << "changes" << std::setw(10) << "settings"
+      << "   solve time B/A: median [25%, 75%]\n";
+  auto ratioText = [](std::vector<double> v) {
+    if (v.empty()) return std::string("-");
+    std::ostringstream os;
+    os << std::setprecision(3) << quantile(v, 0.5) << " [" << quantile(v, 0.25) << ", " << quantile(v, 0.75) << "] ("
+       << v.size() << ")";
+    return os.str();
   };
-  if (!log_ratios.empty()) {
-    out << "solve time ratio B/A (geometric mean; reported, never failing): " << std::setprecision(3) << geo(log_ratios)
-        << " over " << log_ratios.size() << " case(s)\n";
-    for (const auto& [m, v] : method_log_ratios)
-      out << "  " << std::left << std::setw(16) << m << std::setprecision(3) << geo(v) << " (" << v.size() << ")\n";
+  std::vector<std::string> settings_lines;
+  for (const auto& [m, ms] : per_method) {
+    const bool differ = ms.compared > 0 && ms.settings_a != ms.settings_b;
+    out << std::left << std::setw(18) << m << std::right << std::setw(7) << ms.compared << std::setw(13)
+        << ms.regressions << std::setw(9) << ms.changes << std::setw(10)
+        << (ms.compared ? (differ ? "DIFFER" : "same") : "-") << "   " << ratioText(ms.ratios) << "\n";
+    if (differ) {
+      std::string line = "settings of ";
+      line += m;
+      line += ": A ";
+      line += joinSet(ms.settings_a);
+      line += "; B ";
+      line += joinSet(ms.settings_b);
+      settings_lines.push_back(line);
+    }
+  }
+  out << std::left << std::setw(18) << "all" << std::right << std::setw(7) << compared << std::setw(13) << regressions
+      << std::setw(9) << changes << std::setw(10) << (settings_lines.empty() ? "same" : "DIFFER") << "   "
+      << ratioText(ratios) << "\n";
+  out << "(solve time ratios over the cases solved in both runs: reported, never failing)\n";
+  for (const auto& l : settings_lines) out << l << "\n";
+  if (o.verbose) {
+    if (!detail_lines.empty()) out << "\n";
+    for (const auto& l : detail_lines) out << l << "\n";
+  } else if (!regression_lines.empty() || changes > 0) {
+    out << "\n";
+    constexpr size_t kShown = 20;
+    for (size_t k = 0; k < regression_lines.size() && k < kShown; ++k) out << regression_lines[k] << "\n";
+    if (regression_lines.size() > kShown) out << "... " << regression_lines.size() - kShown << " more regression(s)\n";
+    out << "(--verbose lists every case that changed)\n";
   }
   return regressions > 0 ? 1 : 0;
 }

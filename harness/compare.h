@@ -16,6 +16,9 @@ struct CompareOptions {
   // Cases of RUN_A whose method does not appear in RUN_B at all are reported, not failed (a
   // build without that method).
   bool allow_missing_methods = false;
+  // Every case line (regressions and changes); otherwise the summary table, the settings that
+  // differ and at most 20 regressions.
+  bool verbose = false;
 };
 
 // Returns 0 when RUN_B has every case of RUN_A with no regression, 1 otherwise. RUN_A/RUN_B are

@@ -14,7 +14,9 @@ namespace tebench {
 
 struct SolveRequest {
   std::string problem;            // catalogue name or file
-  std::string method;             // registry name
+  // Registry name, a comma-separated list of them, or "all" (every listed method). With several
+  // methods, each option goes to the methods that declare it; one that none declares is refused.
+  std::string method;
   std::vector<std::string> eps2;  // as typed; each must parse to a finite number >= 0
   OptionMap options;              // method options
   int eval_intervals = 4000;
@@ -24,14 +26,15 @@ struct SolveRequest {
   // > 0: each JSON record also carries "profile" (see profileRecord) on this many intervals.
   int profile_points = 0;
   // Non-empty: write each solved case's trajectory there (harness/trajectory.h; .csv or .json),
-  // sampled at trajectory_rate Hz. With several eps2, the file of each gets "_eps2_<value>"
-  // before its extension.
+  // sampled at trajectory_rate Hz. With several methods or eps2, the file of each case gets
+  // "_<method>" and "_eps2_<value>" before its extension.
   std::string trajectory;
   double trajectory_rate = 1000.0;
 };
 
-// The trajectory file of one eps2 of the request (req.trajectory itself when there is one eps2).
-std::string trajectoryFileFor(const std::string& file, double eps2, bool several);
+// The trajectory file of one case (file itself when neither suffix applies).
+std::string trajectoryFileFor(const std::string& file, const std::string& method, double eps2, bool with_method,
+                              bool with_eps2);
 
 // Parses eps2 values; throws InputError naming the bad value.
 std::vector<double> parseEps2List(const std::vector<std::string>& values, const std::string& field);
@@ -41,6 +44,11 @@ std::vector<double> parseEps2List(const std::vector<std::string>& values, const 
 // Throws InputError on bad input (before any output).
 int runSolve(const SolveRequest& req, std::ostream& out);
 int runList(std::ostream& out);
+// The method names of SolveRequest::method, in order; throws InputError for an unknown or
+// repeated name or an empty list.
+std::vector<std::string> expandMethodList(const std::string& list);
+// "tebench <version> (git <commit>[, with local changes]), <build type> build, <compiler>".
+std::string versionString();
 // Validates a problem file and prints a summary of it; throws InputError.
 int runCheck(const std::string& file, std::ostream& out);
 

@@ -27,7 +27,7 @@ PathProblem::PathProblem(std::string name, std::unique_ptr<RobotModel> robot,
   for (int i = 0; i < n_; ++i) {
     if (!(limits_.tau_min[i] < limits_.tau_max[i])) {
       std::ostringstream os;
-      os << "joint " << i << ": torque_min " << limits_.tau_min[i] << " is not below torque_max "
+      os << "joint " << i + 1 << ": torque_min " << limits_.tau_min[i] << " is not below torque_max "
          << limits_.tau_max[i];
       throw std::invalid_argument(os.str());
     }
@@ -37,7 +37,7 @@ PathProblem::PathProblem(std::string name, std::unique_ptr<RobotModel> robot,
       throw std::invalid_argument("velocity limits must have one entry per joint");
     for (int i = 0; i < n_; ++i)
       if (!(limits_.velocity_max[i] > 0.0))
-        throw std::invalid_argument("joint " + std::to_string(i) + ": velocity limit must be positive");
+        throw std::invalid_argument("joint " + std::to_string(i + 1) + ": velocity limit must be positive");
   }
   if (!(path_->length() > 0.0)) throw std::invalid_argument("path length must be positive");
 }
@@ -250,7 +250,7 @@ void PathProblem::checkHoldable(int samples) const {
     if (!ab.feasible()) {
       std::ostringstream os;
       const int j = ab.lo_joint;
-      os << "the torque limits cannot hold the arm at rest at s = " << s << " (joint " << j
+      os << "the torque limits cannot hold the arm at rest at s = " << s << " (joint " << j + 1
          << ": static torque g = " << p.g[j] << ", limits [" << limits_.tau_min[j] << ", "
          << limits_.tau_max[j] << "])";
       throw std::invalid_argument(os.str());
@@ -273,7 +273,7 @@ void PathProblem::checkRestToRest() const {
     os << (sign > 0 ? "the arm cannot leave s = 0 forward from rest" : "the arm cannot stop at s_f from rest")
        << ": at s = " << s << " the torque limits allow s'' in [" << ab.lo << ", " << ab.hi << "] at s' = 0";
     if (j >= 0)
-      os << " (joint " << j << ": static torque g = " << p.g[j] << ", limits [" << limits_.tau_min[j] << ", "
+      os << " (joint " << j + 1 << ": static torque g = " << p.g[j] << ", limits [" << limits_.tau_min[j] << ", "
          << limits_.tau_max[j] << "], m = " << p.m[j] << ")";
     os << ", so no rest-to-rest motion exists";
     throw std::invalid_argument(os.str());

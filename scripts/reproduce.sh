@@ -19,7 +19,7 @@ TEBENCH=build/harness/tebench
 run="$OUT/default"
 log="$run/compare.txt"
 set +e
-"$TEBENCH" compare results/default "$run" >"$log" 2>&1
+"$TEBENCH" compare --verbose results/default "$run" >"$log" 2>&1
 rc=$?
 set -e
 total=$(grep -c '^{' results/default/results.json || true)

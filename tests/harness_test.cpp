@@ -451,10 +451,46 @@ TEST_F(HarnessTest, CompareFailsOnRegressionAndMissingCase) {
   EXPECT_NE(o.text.find("1 regression(s)"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("REGRESSION " + tebench::caseName(recs[0]) + ": feasible true -> false"), std::string::npos)
       << o.text;
-  // And back: an improvement, reported, not failing.
+  // And back: an improvement, counted in the summary, not failing, its line behind --verbose.
   o = runTebench("compare '" + (dir_ / "infeasible").string() + "' '" + a.string() + "'");
   EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("0 regression(s), 1 other change(s)"), std::string::npos) << o.text;
+  EXPECT_EQ(o.text.find("feasible false -> true"), std::string::npos) << o.text;
+  o = runTebench("compare --verbose '" + (dir_ / "infeasible").string() + "' '" + a.string() + "'");
+  EXPECT_EQ(o.code, 0) << o.text;
   EXPECT_NE(o.text.find("feasible false -> true"), std::string::npos) << o.text;
+}
+
+// The summary table: one row per method with its counts, whether its settings differ between the
+// runs (and how), and the solve-time ratio's median and quartiles.
+TEST_F(HarnessTest, CompareSummarisesPerMethodWithSettingsAndTimeRatios) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(
+      runTebench("run '" + writeSweep("small", smallSweep()) + "' --output '" + out.string() + "' --no-figures").code,
+      0);
+  const fs::path a = out / "small";
+  auto recs = tebench::readResults(a.string());
+  ASSERT_GE(recs.size(), 2u);
+  const std::string method = recs[0]["method"].get<std::string>();
+  auto other = recs;
+  for (auto& r : other)
+    if (r["method"] == method) {
+      r["settings"] = r["settings"].get<std::string>() + ";N=123";
+      r["solve_time_s"] = r["solve_time_s"].get<double>() * 4.0;
+    }
+  fs::create_directories(dir_ / "other");
+  tebench::writeResults((dir_ / "other").string(), other);
+  const Output o = runTebench("compare '" + a.string() + "' '" + (dir_ / "other").string() + "'");
+  EXPECT_EQ(o.code, 0) << o.text;  // settings and times are reported, never failing
+  EXPECT_NE(o.text.find("settings of " + method + ": A {"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find(";N=123"), std::string::npos) << o.text;
+  // The method's row: DIFFER and a median ratio of 4 (every case 4x slower).
+  const size_t row = o.text.find("\n" + method + " ");
+  ASSERT_NE(row, std::string::npos) << o.text;
+  const std::string line = o.text.substr(row + 1, o.text.find('\n', row + 1) - row - 1);
+  EXPECT_NE(line.find("DIFFER"), std::string::npos) << line;
+  EXPECT_NE(line.find(" 4 [4, 4]"), std::string::npos) << line;
+  EXPECT_NE(o.text.find("\nall "), std::string::npos) << o.text;
 }
 
 // The reduced sweep (tests/data/harness_reduced_sweep.json: the hidden closed-form method and the

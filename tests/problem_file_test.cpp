@@ -253,7 +253,7 @@ TEST(ProblemFile, HoldableEverywhereButUnableToStartOrStopIsRejected) {
   EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot leave s = 0 forward"), std::string::npos) << msg;
   EXPECT_NE(msg.find("at s = 0 "), std::string::npos) << msg;
-  EXPECT_NE(msg.find("joint 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("joint 1"), std::string::npos) << msg;
   {
     Limits lim{VectorXd::Constant(1, -10.0), VectorXd::Constant(1, 5.0), VectorXd()};
     const PathProblem p("pushed", std::make_unique<PointMass>(2.0, 5.0),

@@ -241,7 +241,7 @@ class ArcIntegrator final : public OdeSystem {
         r.sd = std::sqrt(out.back().b);
         std::ostringstream os;
         os << "CVODE failed (" << cvode_.message() << ") at s = " << s << ", s' = " << sd << " on the "
-           << limitName(active_) << " of joint " << active_.joint;
+           << limitName(active_) << " of joint " << active_.joint + 1;
         return fail(r, os.str());
       }
       ++steps;
@@ -259,13 +259,13 @@ class ArcIntegrator final : public OdeSystem {
             r.stop = Stop::kMvc;
             r.joint = z->joint;
             os << "the arc diverges (s' = " << sd << " at s = " << s << ") into the zero-inertia point of joint "
-               << z->joint << " at s = " << z->s;
+               << z->joint + 1 << " at s = " << z->s;
             r.message = os.str();
             return r;
           }
           os << "the arc diverges at s = " << s << ": s' = " << sd << " is above " << kBlowUpFactor
              << " x the maximum-velocity curve s'_max = " << std::sqrt(pb_.mvcSquared(p_)) << " on the "
-             << limitName(active_) << " of joint " << active_.joint;
+             << limitName(active_) << " of joint " << active_.joint + 1;
           return fail(r, os.str());
         }
         out.push_back(Node{s, sd * sd, a, a, t, active_, false});
@@ -304,7 +304,7 @@ class ArcIntegrator final : public OdeSystem {
               r.stop = Stop::kMvc;
               r.joint = zp.joint;
               std::ostringstream os;
-              os << "the arc reaches the zero-inertia point of joint " << zp.joint << " at s = " << zp.s
+              os << "the arc reaches the zero-inertia point of joint " << zp.joint + 1 << " at s = " << zp.s
                  << " with s' = " << sd << " at s = " << s << " (the singular arc has s' = "
                  << std::sqrt(std::max(b_line, 0.0)) << " there)";
               r.message = os.str();
@@ -336,7 +336,7 @@ class ArcIntegrator final : public OdeSystem {
             r.stop = Stop::kMvc;
             r.joint = vhit;
             std::ostringstream os;
-            os << "the velocity limit of joint " << vhit << " is reached at s = " << s << ", s' = " << sd
+            os << "the velocity limit of joint " << vhit + 1 << " is reached at s = " << s << ", s' = " << sd
                << " where it cannot be followed (s'' on it " << ac << ", admissible [" << lo << ", " << hi << "])";
             r.message = os.str();
             return r;
@@ -366,9 +366,9 @@ class ArcIntegrator final : public OdeSystem {
           r.stop = Stop::kMvc;
           r.joint = hit;
           std::ostringstream os;
-          os << "the maximum-velocity curve is reached at s = " << s << ", s' = " << sd << " (joint " << hit
+          os << "the maximum-velocity curve is reached at s = " << s << ", s' = " << sd << " (joint " << hit + 1
              << " at its " << (hit_lim == pb_.limits().tau_max[hit] ? "upper" : "lower") << " torque limit "
-             << hit_lim << " while joint " << active_.joint << " is at its " << limitName(active_) << ")";
+             << hit_lim << " while joint " << active_.joint + 1 << " is at its " << limitName(active_) << ")";
           r.message = os.str();
           return r;
         }

@@ -140,7 +140,7 @@ void flagViolation(const std::string& method, const PathProblem& problem, Soluti
       ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions);
   std::ostringstream os;
   os << method << ": the optimum of the transcription exceeds the limits by " << c.worst()
-     << " (relative; torque " << c.torque << " on joint " << c.torque_joint << " at s = " << c.torque_s
+     << " (relative; torque " << c.torque << " on joint " << c.torque_joint + 1 << " at s = " << c.torque_s
      << ", velocity " << c.velocity << ") " << why << "; tolerance " << ipopt_detail::kFeasibilityTol
      << " (" << sol.message << ")";
   sol.status = Status::kNumericalFailure;
