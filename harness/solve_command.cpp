@@ -1,7 +1,9 @@
 #include "harness/solve_command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -15,10 +17,10 @@
 
 namespace tebench {
 
-std::vector<double> parseEps2List(const std::vector<std::string> &values, const std::string &field) {
+std::vector<double> parseEps2List(const std::vector<std::string>& values, const std::string& field) {
   std::vector<double> out;
-  for (const std::string &v : values) {
-    char *end = nullptr;
+  for (const std::string& v : values) {
+    char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !std::isfinite(x))
       throw InputError(field + " = '" + v + "': expected a finite number");
@@ -40,7 +42,7 @@ std::string fmt(double x, int prec = 6) {
 
 }  // namespace
 
-std::string trajectoryFileFor(const std::string &file, const std::string &method, double eps2, bool with_method,
+std::string trajectoryFileFor(const std::string& file, const std::string& method, double eps2, bool with_method,
                               bool with_eps2) {
   const size_t dot = file.find_last_of('.');
   const size_t slash = file.find_last_of('/');
@@ -49,12 +51,12 @@ std::string trajectoryFileFor(const std::string &file, const std::string &method
          file.substr(cut);
 }
 
-std::vector<std::string> expandMethodList(const std::string &list) {
+std::vector<std::string> expandMethodList(const std::string& list) {
   std::vector<std::string> names;
   std::stringstream ss(list);
   for (std::string name; std::getline(ss, name, ',');) {
     if (name == "all") {
-      for (const auto &m : methodRegistry()) names.push_back(m.name);
+      for (const auto& m : methodRegistry()) names.push_back(m.name);
       continue;
     }
     findMethod(name);  // throws for an unknown name, listing the known ones
@@ -77,7 +79,7 @@ std::string versionString() {
   return os.str();
 }
 
-int runSolve(const SolveRequest &req, std::ostream &out) {
+int runSolve(const SolveRequest& req, std::ostream& out) {
   const PathProblem problem = loadProblem(req.problem);
   const std::vector<std::string> names = expandMethodList(req.method);
   const std::vector<double> eps2 = req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
@@ -86,12 +88,12 @@ int runSolve(const SolveRequest &req, std::ostream &out) {
   // unknown ones), else those it declares; an option no listed method declares
   // has no effect and is refused.
   std::vector<OptionMap> method_options(names.size());
-  for (const auto &[key, value] : req.options) {
+  for (const auto& [key, value] : req.options) {
     bool used = false;
     for (size_t k = 0; k < names.size(); ++k) {
-      const MethodInfo &info = findMethod(names[k]);
+      const MethodInfo& info = findMethod(names[k]);
       bool declared = names.size() == 1;
-      for (const auto &o : info.options) declared = declared || o.name == key;
+      for (const auto& o : info.options) declared = declared || o.name == key;
       if (declared) {
         method_options[k][key] = value;
         used = true;
@@ -120,17 +122,13 @@ int runSolve(const SolveRequest &req, std::ostream &out) {
         << "\n";
   }
   for (size_t mi = 0; mi < names.size(); ++mi) {
-    const MethodInfo &info = findMethod(names[mi]);
-    std::vector<Solution> sols;
-    try {
-      sols = methods[mi]->solveSweep(problem, eps2);
-    } catch (const InputError &) {
-      throw;
-    } catch (const std::exception &e) {
-      sols.assign(eps2.size(), failedSolution(Status::kError, std::string("method threw: ") + e.what()));
-    }
-    for (size_t k = 0; k < eps2.size(); ++k) {
-      const Solution &sol = sols[k];
+    const MethodInfo& info = findMethod(names[mi]);
+    // One case: measure, record, print, export. Runs from the method's observer as each eps2's
+    // solution is final (a table row at once; JSON records in eps2 order, so only while no
+    // earlier one is missing) and after the sweep for the cases not printed yet.
+    std::vector<bool> printed(eps2.size(), false);
+    auto emit = [&](size_t k, const Solution& sol) {
+      printed[k] = true;
       const Metrics m = hasProfile(sol.status) ? evaluate(problem, sol, eps2[k], eo) : Metrics{};
       const nlohmann::json rec = caseRecord(problem.name(), info.name, eps2[k], sol, m, req.feasibility_tolerance);
       const std::string status = rec["status"];
@@ -161,35 +159,61 @@ int runSolve(const SolveRequest &req, std::ostream &out) {
         if (status != "solved" && status != "acceptable" && !rec["message"].get<std::string>().empty())
           out << "    " << rec["message"].get<std::string>() << "\n";
         if (!trajectory_note.empty()) out << "    " << trajectory_note << "\n";
-        out.flush();  // each method's rows as soon as its sweep is done
+        out.flush();
       }
+    };
+    // An error while printing (a trajectory file that cannot be written) must not unwind through
+    // the method: it is kept and rethrown after the sweep.
+    std::exception_ptr print_error;
+    methods[mi]->setObserver([&](size_t k, const Solution& sol) {
+      if (print_error || k >= eps2.size() || printed[k]) return;
+      if (req.json && std::find(printed.begin(), printed.begin() + static_cast<long>(k), false) !=
+                          printed.begin() + static_cast<long>(k))
+        return;
+      try {
+        emit(k, sol);
+      } catch (...) {
+        print_error = std::current_exception();
+      }
+    });
+    std::vector<Solution> sols;
+    try {
+      sols = methods[mi]->solveSweep(problem, eps2);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      sols.assign(eps2.size(), failedSolution(Status::kError, std::string("method threw: ") + e.what()));
     }
+    methods[mi]->setObserver({});
+    if (print_error) std::rethrow_exception(print_error);
+    for (size_t k = 0; k < eps2.size(); ++k)
+      if (!printed[k]) emit(k, sols[k]);
   }
   return code;
 }
 
-int runList(std::ostream &out) {
+int runList(std::ostream& out) {
   out << "Problems (catalogue " << catalogueDir() << "):\n";
-  for (const auto &n : catalogueNames()) {
+  for (const auto& n : catalogueNames()) {
     try {
       const PathProblem p = loadProblem(n);
       out << "  " << std::left << std::setw(18) << n << p.robot().type() << ", " << p.dof() << " joint(s), path "
           << p.path().type() << ", s_f = " << p.length() << "\n";
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
       out << "  " << std::left << std::setw(18) << n << "INVALID: " << e.what() << "\n";
     }
   }
   out << "Methods:\n";
-  for (const auto &m : methodRegistry()) {
+  for (const auto& m : methodRegistry()) {
     out << "  " << std::left << std::setw(18) << m.name << m.summary << "\n";
     out << "      " << toString(m.kind) << "; " << describe(m.capabilities) << "\n";
-    for (const auto &o : m.options)
+    for (const auto& o : m.options)
       out << "      " << std::left << std::setw(20) << (o.name + "=" + o.default_value + " ") << o.help << "\n";
   }
   return 0;
 }
 
-int runCheck(const std::string &file, std::ostream &out) {
+int runCheck(const std::string& file, std::ostream& out) {
   const PathProblem p = loadProblemFile(file);
   out << file << ": ok: problem '" << p.name() << "', robot " << p.robot().type() << " (" << p.dof()
       << " joints), path " << p.path().type() << " with s_f = " << p.length() << " " << p.path().parameterUnit() << " ("
@@ -200,7 +224,7 @@ int runCheck(const std::string &file, std::ostream &out) {
   // Which methods apply (their declared capabilities), at eps2 = 0 and at eps2
   // > 0.
   const ProblemAttributes a = attributesOf(p);
-  for (const auto &m : methodRegistry()) {
+  for (const auto& m : methodRegistry()) {
     for (double e : {0.0, 1.0}) {
       const std::string why = explainNotApplicable(m, a, e);
       if (!why.empty()) out << "  " << why << "\n";

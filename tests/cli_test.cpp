@@ -12,6 +12,8 @@
 #include <string>
 
 #include "harness/registry.h"
+#include "harness/solve_command.h"
+#include "methods/common/method.h"
 
 namespace fs = std::filesystem;
 
@@ -112,6 +114,68 @@ TEST(Cli, JointsAreNumberedFromOne) {
   fs::remove(file);
   EXPECT_EQ(o.code, 2) << o.text;
   EXPECT_NE(o.text.find("(joint 2: static torque"), std::string::npos) << o.text;
+}
+
+// `solve` prints each eps2's result as soon as its solution is final, not when the sweep ends:
+// a hidden method records, when it starts each eps2 after the first, whether the previous one's
+// row is already in the output.
+std::ostringstream* g_out = nullptr;
+std::vector<bool> g_previous_printed;
+
+class ProgressProbe final : public tebench::Method {
+ public:
+  explicit ProgressProbe(bool override_sweep) : override_(override_sweep) {}
+  std::string name() const override { return "test-progress"; }
+  tebench::Solution solve(const tebench::PathProblem&, double eps2) override {
+    if (started_++ > 0) {
+      std::ostringstream prev;
+      prev << last_eps2_;
+      g_previous_printed.push_back(g_out->str().find(prev.str()) != std::string::npos);
+    }
+    last_eps2_ = eps2;
+    return tebench::failedSolution(tebench::Status::kNotApplicable, "probe");
+  }
+  std::vector<tebench::Solution> solveSweep(const tebench::PathProblem& p, const std::vector<double>& eps2) override {
+    if (!override_) return Method::solveSweep(p, eps2);
+    std::vector<tebench::Solution> out;
+    for (double e : eps2) {  // a warm-starting method's own loop: it notifies itself
+      out.push_back(solve(p, e));
+      notify(out.size() - 1, out.back());
+    }
+    return out;
+  }
+
+ private:
+  bool override_;
+  int started_ = 0;
+  double last_eps2_ = 0.0;
+};
+
+TEST(Cli, SolvePrintsEachEps2AsItFinishes) {
+  for (const bool override_sweep : {false, true}) {
+    const std::string name = override_sweep ? "test-progress-own-sweep" : "test-progress";
+    tebench::MethodInfo info;
+    info.name = name;
+    info.summary = "hidden test method: progress probe";
+    info.make = [override_sweep](const tebench::OptionMap&) -> std::unique_ptr<tebench::Method> {
+      return std::make_unique<ProgressProbe>(override_sweep);
+    };
+    tebench::registerExtraMethod(info);
+    for (const bool json : {false, true}) {
+      std::ostringstream out;
+      g_out = &out;
+      g_previous_printed.clear();
+      tebench::SolveRequest req;
+      req.problem = "point-mass";
+      req.method = name;
+      req.eps2 = {"0.125", "0.25", "0.5"};
+      req.json = json;
+      EXPECT_EQ(tebench::runSolve(req, out), 0) << out.str();
+      EXPECT_EQ(g_previous_printed, std::vector<bool>({true, true})) << name << (json ? " --json" : "") << "\n"
+                                                                       << out.str();
+      g_out = nullptr;
+    }
+  }
 }
 
 }  // namespace

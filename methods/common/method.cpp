@@ -26,6 +26,7 @@ std::vector<Solution> Method::solveSweep(const PathProblem& problem, const std::
     Stopwatch w;
     out.push_back(solve(problem, e));
     if (std::isnan(out.back().solve_time_s)) out.back().solve_time_s = w.seconds();
+    notify(out.size() - 1, out.back());
   }
   return out;
 }

@@ -13,6 +13,10 @@
 
 namespace tebench {
 
+// Told each solution of a sweep as soon as it is final (index: its position in the eps2 list),
+// before the sweep returns them all; lets a caller show progress. Never timed with the solve.
+using SolutionObserver = std::function<void(size_t index, const Solution& solution)>;
+
 class Method {
  public:
   virtual ~Method() = default;
@@ -26,7 +30,18 @@ class Method {
   // Solves for each eps2 in the order given. The default solves each independently and times
   // each call; methods with warm starts (Ipopt, shooting continuation) override it and must set
   // solve_time_s of every solution themselves.
+  // Every override calls notify(k, solution) once per eps2 as each solution becomes final.
   virtual std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2);
+
+  // The observer solveSweep notifies (empty: none).
+  void setObserver(SolutionObserver observer) { observer_ = std::move(observer); }
+  void notify(size_t index, const Solution& solution) const {
+    if (observer_) observer_(index, solution);
+  }
+  const SolutionObserver& observer() const { return observer_; }
+
+ private:
+  SolutionObserver observer_;
 };
 
 struct MethodInfo {

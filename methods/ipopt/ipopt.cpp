@@ -158,7 +158,8 @@ void flagViolation(const std::string& method, const PathProblem& problem, Soluti
 template <class NlpT, class Tighten>
 std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathProblem& problem, double setup_s,
                                const Settings& st, const char* grid_key, const std::vector<double>& eps2,
-                               Tighten tighten, PrimalDual warm = {}, PrimalDual* last = nullptr) {
+                               Tighten tighten, PrimalDual warm = {}, PrimalDual* last = nullptr,
+                               const SolutionObserver& done = {}) {
   std::vector<Solution> out;
   for (double e : eps2) {
     Stopwatch w;
@@ -204,6 +205,7 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     sol.solve_time_s = w.seconds() + setup_s;
     setup_s = 0.0;
     out.push_back(std::move(sol));
+    if (done) done(out.size() - 1, out.back());
   }
   return out;
 }
@@ -226,7 +228,8 @@ class IpoptPathMethod final : public Method {
       ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions, &hi, &lo);
       n.tighten(hi, lo);
     };
-    return sweepNlp(name(), nlp, problem, setup.seconds(), s_, "grid_intervals", eps2, tighten);
+    return sweepNlp(name(), nlp, problem, setup.seconds(), s_, "grid_intervals", eps2, tighten, {}, nullptr,
+                    observer());
   }
 
  private:
@@ -344,6 +347,7 @@ class IpoptTimeMethod final : public Method {
       sol.details.numbers["started_from_path_solution"] = (!warm && !start.empty()) ? 1.0 : 0.0;
       setup_s = 0.0;
       out[k] = std::move(sol);
+      notify(k, out[k]);
     }
     return out;
   }

@@ -376,7 +376,7 @@ class NloptMethod final : public Method {
   std::string name() const override { return "nlopt"; }
   Solution solve(const PathProblem& problem, double eps2) override { return solveSweep(problem, {eps2}).front(); }
   std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2) override {
-    return solveNloptSweep(problem, eps2, o_);
+    return solveNloptSweep(problem, eps2, o_, observer());
   }
 
  private:
@@ -400,7 +400,7 @@ std::string NloptOptions::validate() const {
 }
 
 std::vector<Solution> solveNloptSweep(const PathProblem& problem, const std::vector<double>& eps2,
-                                      const NloptOptions& options) {
+                                      const NloptOptions& options, const SolutionObserver& done) {
   const std::string why = options.validate();
   if (!why.empty()) throw InputError("method 'nlopt': " + why);
   for (double e : eps2) checkEps2(e);
@@ -429,6 +429,7 @@ std::vector<Solution> solveNloptSweep(const PathProblem& problem, const std::vec
       setup_s = 0.0;
       out.back().details.numbers["warm_started"] = warm ? 1.0 : 0.0;
       warm = hasProfile(out.back().status);
+      if (done) done(out.size() - 1, out.back());
       if (!warm) {
         y = start;
         solver.resetRows();

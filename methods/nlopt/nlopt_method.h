@@ -35,8 +35,9 @@ struct NloptOptions {
 };
 
 // Solves for each eps2 (>= 0, else InputError) in order; algorithmic outcomes are statuses.
+// `done` is told each solution as it becomes final.
 std::vector<Solution> solveNloptSweep(const PathProblem& problem, const std::vector<double>& eps2,
-                                      const NloptOptions& options);
+                                      const NloptOptions& options, const SolutionObserver& done = {});
 
 MethodInfo nloptMethodInfo();
 

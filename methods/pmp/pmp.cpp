@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <iomanip>
 #include <numeric>
 #include <sstream>
@@ -785,7 +786,7 @@ std::string PmpOptions::validate() const {
 }
 
 std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<double>& eps2,
-                                    const PmpOptions& opt) {
+                                    const PmpOptions& opt, const SolutionObserver& done) {
   const std::string why = opt.validate();
   if (!why.empty()) throw InputError("method 'pmp': " + why);
   for (double e : eps2)
@@ -806,6 +807,15 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
     const double target = eps2[idx];
     Stopwatch clock;
     Solution& sol = out[idx];
+    // Tells `done` at the end of this iteration, whichever way it ends (not while unwinding).
+    struct Notify {
+      const SolutionObserver& f;
+      size_t k;
+      const Solution& s;
+      ~Notify() {
+        if (f && std::uncaught_exceptions() == 0) f(k, s);
+      }
+    } notify_done{done, idx, sol};
     const std::string na = explainNotApplicable("pmp", pmpCapabilities(), attributes, target);
     if (!na.empty()) {
       sol = failedSolution(Status::kNotApplicable, na);
@@ -930,7 +940,7 @@ class PmpMethod final : public Method {
   std::string name() const override { return "pmp"; }
   Solution solve(const PathProblem& problem, double eps2) override { return solvePmp(problem, eps2, opt_); }
   std::vector<Solution> solveSweep(const PathProblem& problem, const std::vector<double>& eps2) override {
-    return solvePmpSweep(problem, eps2, opt_);
+    return solvePmpSweep(problem, eps2, opt_, observer());
   }
 
  private:

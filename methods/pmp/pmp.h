@@ -49,8 +49,9 @@ Solution solvePmp(const PathProblem& problem, double eps2, const PmpOptions& opt
 // Solves every eps2 (results in the order given), processing them from the largest down and
 // warm-starting each lambda1(0) from the previous ones. When a step fails, the smaller values
 // are returned with a status that names the eps2 where the continuation stopped and why.
+// `done` is told each solution as it becomes final (in the order solved: eps2 decreasing).
 std::vector<Solution> solvePmpSweep(const PathProblem& problem, const std::vector<double>& eps2,
-                                    const PmpOptions& options = {});
+                                    const PmpOptions& options = {}, const SolutionObserver& done = {});
 
 MethodInfo pmpMethodInfo();
 
