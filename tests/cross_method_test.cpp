@@ -64,6 +64,8 @@ struct Expectation {
   double cost_rtol;       // |evaluated cost - reference| / reference
   double violation_tol;   // evaluator's max relative torque-limit violation
 };
+// How ctest/gtest print a parameter (instead of its bytes).
+void PrintTo(const Expectation& e, std::ostream* os) { *os << e.method; }
 // Which (problem, eps2) a method addresses is its declared capability set (MethodInfo::
 // capabilities); CatalogueAgreement checks that the method keeps to it.
 
