@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "harness/compare.h"
 #include "harness/metrics_table.h"
@@ -103,15 +104,33 @@ int tebenchMain(int argc, char** argv) {
   compare->add_flag("--allow-missing-methods", cmp.allow_missing_methods,
                     "skip cases of methods RUN_B does not have at all");
 
-  CLI11_PARSE(app, argc, argv);
+  // Every argument ends up in JSON (provenance, records), which holds UTF-8 only.
+  for (int i = 1; i < argc; ++i) {
+    try {
+      (void)nlohmann::json(std::string(argv[i])).dump();
+    } catch (const nlohmann::json::exception&) {
+      std::cerr << "tebench: error: argument " << i << " ('"
+                << nlohmann::json(std::string(argv[i])).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+                << "') is not valid UTF-8 (file names and values are written to JSON files, which are UTF-8)\n";
+      return 2;
+    }
+  }
+  // A command-line mistake is bad input like any other: CLI11's message, exit code 2 (help: 0).
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   try {
     if (app.got_subcommand("list")) return tebench::runList(std::cout);
     if (app.got_subcommand("check")) return tebench::runCheck(check_file, std::cout);
     if (app.got_subcommand("solve")) {
       for (const auto& o : opts) {
-        const auto m = tebench::parseOptionList(o);
-        req.options.insert(m.begin(), m.end());
+        for (const auto& [k, v] : tebench::parseOptionList(o))
+          if (!req.options.emplace(k, v).second)
+            throw tebench::InputError("option " + k + " is given twice (" + k + "=" + req.options[k] + " and " + k +
+                                      "=" + v + ")");
       }
       return tebench::runSolve(req, std::cout);
     }

@@ -11,6 +11,7 @@
 #include "harness/registry.h"
 #include "harness/results.h"
 #include "harness/sweep.h"
+#include "problems/input_file.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -325,13 +326,7 @@ ReferenceSet parseReferences(const json& j, const std::string& source) {
 }
 
 ReferenceSet loadReferences(const std::string& file) {
-  json j;
-  try {
-    j = json::parse(readFile(file));
-  } catch (const json::parse_error& e) {
-    throw InputError(file + ": not valid JSON: " + e.what());
-  }
-  return parseReferences(j, file);
+  return parseReferences(parseJsonInput(readInputFile(file, "the reference file"), file), file);
 }
 
 std::string problemFileOf(const std::string& spec) {

@@ -13,6 +13,7 @@
 #include "harness/record.h"
 #include "harness/sweep.h"
 #include "problems/input_error.h"
+#include "problems/input_file.h"
 
 namespace tebench {
 
@@ -121,15 +122,9 @@ void writeResults(const std::string& dir, const std::vector<json>& records) {
 
 std::vector<json> readResults(const std::string& dir_or_file) {
   fs::path f(dir_or_file);
-  if (fs::is_directory(f)) f /= "results.json";
-  std::ifstream in(f);
-  if (!in) throw InputError(f.string() + ": cannot be read");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(f.string() + ": not valid JSON: " + e.what());
-  }
+  std::error_code ec;
+  if (fs::is_directory(f, ec)) f /= "results.json";
+  const json j = parseJsonInput(readInputFile(f.string(), "the results file", kMaxResultFileBytes), f.string());
   if (!j.is_array()) throw InputError(f.string() + ": expected an array of case records");
   std::vector<json> out;
   for (size_t i = 0; i < j.size(); ++i) {

@@ -9,6 +9,7 @@
 #include "harness/evaluator.h"
 #include "harness/record.h"
 #include "harness/registry.h"
+#include "problems/input_file.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -16,10 +17,10 @@ namespace tebench {
 std::vector<double> parseEps2List(const std::vector<std::string>& values, const std::string& field) {
   std::vector<double> out;
   for (const std::string& v : values) {
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !std::isfinite(x))
-      throw InputError(field + " = '" + v + "': expected a finite number");
+    double x = 0.0;
+    if (!parseStrictNumber(v, &x))
+      throw InputError(field + " = '" + shortText(v) +
+                       "': expected a finite number in JSON's notation within double's normal range");
     if (x < 0.0) throw InputError(field + " = '" + v + "': eps^2 must be >= 0");
     out.push_back(x);
   }

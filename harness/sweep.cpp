@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "harness/registry.h"
+#include "problems/input_file.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -49,6 +50,9 @@ std::string exactNumber(double x) {
 
 namespace {
 
+// The accepted range of a sweep's time_limit_s (docs/sweep-format.md).
+constexpr double kMinSweepTimeLimit = 0.01, kMaxSweepTimeLimit = 1e6;
+
 [[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& why) {
   throw InputError(source + ": " + field + ": " + why);
 }
@@ -74,11 +78,10 @@ std::vector<double> parseEps2(const json& j, const std::string& source, const st
       x = j[i].get<double>();
     } else if (j[i].is_string()) {
       const std::string t = j[i].get<std::string>();
-      char* end = nullptr;
-      x = std::strtod(t.c_str(), &end);
-      if (t.empty() || *end != '\0') fail(source, f, "'" + t + "' is not a number");
+      if (!parseStrictNumber(t, &x))
+        fail(source, f, "'" + shortText(t) + "' is not a number in JSON's notation within double's normal range");
     } else {
-      fail(source, f, j[i].dump() + " is not a number");
+      fail(source, f, shortJson(j[i]) + " is not a number");
     }
     if (!std::isfinite(x)) fail(source, f, "must be finite");
     if (x < 0.0) fail(source, f, exactNumber(x) + ": eps^2 must be >= 0");
@@ -95,7 +98,7 @@ std::string optionValue(const json& v, const std::string& source, const std::str
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
   if (v.is_number()) return exactNumber(v.get<double>());
-  fail(source, field, v.dump() + ": expected a string, number or boolean");
+  fail(source, field, shortJson(v) + ": expected a string, number or boolean");
 }
 
 SweepMethod makeMethod(const std::string& name, const std::string& label, OptionMap options, const std::string& source,
@@ -119,12 +122,7 @@ SweepMethod makeMethod(const std::string& name, const std::string& label, Option
 }  // namespace
 
 Sweep parseSweep(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    fail(source, "(document)", std::string("not valid JSON: ") + e.what());
-  }
+  const json j = parseJsonInput(text, source);
   if (!j.is_object()) fail(source, "(document)", "expected a JSON object");
   checkKeys(j, {"name", "description", "problems", "methods", "eps2", "time_limit_s", "evaluator", "profile_points",
                 "feasibility_tolerance"},
@@ -135,18 +133,23 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
 
   if (!j.contains("name") || !j["name"].is_string()) fail(source, "name", "required string");
   sw.name = j["name"].get<std::string>();
-  if (sw.name.empty() ||
+  if (sw.name.empty() || sw.name.size() > kMaxNameChars ||
       sw.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") !=
           std::string::npos ||
       sw.name[0] == '.')
-    fail(source, "name", "'" + sw.name + "': use letters, digits, '-', '_' and '.' (it names a folder)");
+    fail(source, "name", "'" + shortText(sw.name) + "': use 1 to " + std::to_string(kMaxNameChars) +
+                             " letters, digits, '-', '_' and '.' (it names a folder)");
   if (j.contains("description")) {
     if (!j["description"].is_string()) fail(source, "description", "expected a string");
     sw.description = j["description"].get<std::string>();
   }
   if (j.contains("time_limit_s")) {
-    if (!j["time_limit_s"].is_number() || !(j["time_limit_s"].get<double>() > 0.0))
-      fail(source, "time_limit_s", j["time_limit_s"].dump() + ": expected a number > 0");
+    // Bounded so that the methods' own time-limit options (a share of it) stay in their ranges.
+    if (!j["time_limit_s"].is_number() || !(j["time_limit_s"].get<double>() >= kMinSweepTimeLimit) ||
+        !(j["time_limit_s"].get<double>() <= kMaxSweepTimeLimit))
+      fail(source, "time_limit_s",
+           shortJson(j["time_limit_s"]) + ": expected a number in [" + exactNumber(kMinSweepTimeLimit) + ", " +
+               exactNumber(kMaxSweepTimeLimit) + "] s");
     sw.time_limit_s = j["time_limit_s"].get<double>();
   }
   if (j.contains("evaluator")) {
@@ -156,21 +159,21 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
     if (e.contains("intervals")) {
       if (!e["intervals"].is_number_integer() || e["intervals"].get<long long>() < 2 ||
           e["intervals"].get<long long>() > 10000000)
-        fail(source, "evaluator.intervals", e["intervals"].dump() + ": expected an integer in [2, 10000000]");
+        fail(source, "evaluator.intervals", shortJson(e["intervals"]) + ": expected an integer in [2, 10000000]");
       sw.eval_intervals = e["intervals"].get<int>();
     }
   }
   if (j.contains("profile_points")) {
     if (!j["profile_points"].is_number_integer() || j["profile_points"].get<long long>() < 0 ||
         j["profile_points"].get<long long>() > 100000)
-      fail(source, "profile_points", j["profile_points"].dump() + ": expected an integer in [0, 100000]");
+      fail(source, "profile_points", shortJson(j["profile_points"]) + ": expected an integer in [0, 100000]");
     sw.profile_points = j["profile_points"].get<int>();
   }
   if (j.contains("feasibility_tolerance")) {
     const json& t = j["feasibility_tolerance"];
     // 0 is allowed (any violation is infeasible); 1 would accept a torque twice its limit.
     if (!t.is_number() || !(t.get<double>() >= 0.0) || !(t.get<double>() < 1.0))
-      fail(source, "feasibility_tolerance", t.dump() + ": expected a number in [0, 1) (relative to |limit|)");
+      fail(source, "feasibility_tolerance", shortJson(t) + ": expected a number in [0, 1) (relative to |limit|)");
     sw.feasibility_tolerance = t.get<double>();
   }
   std::vector<double> sweep_eps2;
@@ -209,7 +212,7 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
     try {
       const PathProblem prob = loadProblem(p.spec);
       p.name = prob.name();
-      p.content_hash = fnv1aHex(readFile(file));
+      p.content_hash = fnv1aHex(readInputFile(file, "the problem file"));
       p.eps2 = !own_eps2.empty() ? own_eps2 : !sweep_eps2.empty() ? sweep_eps2 : prob.defaultEps2();
     } catch (const InputError& ex) {
       fail(source, field, ex.what());
@@ -248,6 +251,9 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
       if (e.contains("label")) {
         if (!e["label"].is_string() || e["label"].get<std::string>().empty())
           fail(source, field + ".label", "expected a non-empty string");
+        if (e["label"].get<std::string>().size() > kMaxNameChars)
+          fail(source, field + ".label", "'" + shortText(e["label"].get<std::string>()) + "': longer than " +
+                                             std::to_string(kMaxNameChars) + " characters");
         label = e["label"].get<std::string>();
       }
       if (e.contains("optional")) {
@@ -323,12 +329,6 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
   return sw;
 }
 
-Sweep loadSweep(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot be read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return parseSweep(os.str(), file);
-}
+Sweep loadSweep(const std::string& file) { return parseSweep(readInputFile(file, "the sweep file"), file); }
 
 }  // namespace tebench

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "problems/cartesian_paths.h"
+#include "problems/input_file.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
@@ -32,7 +32,7 @@ class Reader {
   [[noreturn]] void fail(const std::string& field, const json& value, const std::string& why) const {
     std::ostringstream os;
     os << source_ << ": field '" << field << "'";
-    if (!value.is_null()) os << " = " << value.dump();
+    if (!value.is_null()) os << " = " << shortJson(value);
     os << ": " << why;
     throw InputError(os.str());
   }
@@ -188,6 +188,11 @@ std::unique_ptr<RobotModel> readSerialChain(Reader& robot, const std::string& ty
     if (full.is_relative()) full = fs::path(robot.source()).parent_path() / full;
     const std::string base = robot.str("base"), tip = robot.str("tip");
     try {
+      checkInputFile(full.string(), "the URDF file");
+    } catch (const InputError& e) {
+      robot.fail(robot.path("file"), file, e.what());
+    }
+    try {
       spec = chainFromUrdf(full.string(), base, tip);
     } catch (const std::invalid_argument& e) {
       robot.fail(robot.path("file"), file, e.what());
@@ -246,8 +251,13 @@ std::vector<VectorXd> readWaypointsCsv(Reader& path, const std::string& field, c
   namespace fs = std::filesystem;
   fs::path file(name);
   if (file.is_relative()) file = fs::path(path.source()).parent_path() / file;
-  std::ifstream in(file);
-  if (!in) path.fail(field, name, "cannot open " + file.string());
+  std::string text;
+  try {
+    text = readInputFile(file.string(), "the waypoints file");
+  } catch (const InputError& e) {
+    path.fail(field, name, e.what());
+  }
+  std::istringstream in(text);
   std::vector<VectorXd> pts;
   std::string line;
   bool first = true;
@@ -269,7 +279,7 @@ std::vector<VectorXd> readWaypointsCsv(Reader& path, const std::string& field, c
       const bool rest_blank = endp != c.c_str() && std::string(endp).find_first_not_of(" \t") == std::string::npos;
       if (!rest_blank || !std::isfinite(v)) {
         numeric = false;
-        bad = "column " + std::to_string(i + 1) + " = '" + c + "' is not a finite number";
+        bad = "column " + std::to_string(i + 1) + " = '" + shortText(c) + "' is not a finite number";
         break;
       }
       q[static_cast<Eigen::Index>(i)] = v;
@@ -395,14 +405,12 @@ std::unique_ptr<Path> readPath(Reader& path, int n, const RobotModel& robot) {
 }  // namespace
 
 PathProblem parseProblem(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": not valid JSON: " + e.what());
-  }
+  const json j = parseJsonInput(text, source);
   Reader top(j, source, "");
   const std::string name = top.str("name");
+  // The name becomes part of file names in run folders (profiles, figures).
+  if (name.empty() || name.size() > kMaxNameChars)
+    top.fail("name", name, "expected 1 to " + std::to_string(kMaxNameChars) + " characters");
   if (top.has("description")) top.str("description");
 
   Reader robot_r(top.get("robot"), source, "robot");
@@ -443,11 +451,7 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
 }
 
 PathProblem loadProblemFile(const std::string& filename) {
-  std::ifstream in(filename);
-  if (!in) throw InputError(filename + ": cannot open the problem file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseProblem(ss.str(), filename);
+  return parseProblem(readInputFile(filename, "the problem file"), filename);
 }
 
 std::string catalogueDir() {
@@ -470,7 +474,9 @@ PathProblem loadProblem(const std::string& name_or_file) {
   namespace fs = std::filesystem;
   const fs::path cat = fs::path(catalogueDir()) / (name_or_file + ".json");
   if (name_or_file.find('/') == std::string::npos && name_or_file.find(".json") == std::string::npos) {
-    if (fs::exists(cat)) return loadProblemFile(cat.string());
+    std::error_code ec;
+    // symlink_status: an entry that is a dangling link or a link loop is reported by loadProblemFile.
+    if (fs::exists(fs::symlink_status(cat, ec))) return loadProblemFile(cat.string());
     std::string known;
     for (const auto& n : catalogueNames()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("unknown problem '" + name_or_file + "' (catalogue: " + known + "; or give a .json file)");

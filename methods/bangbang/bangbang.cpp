@@ -177,6 +177,7 @@ class ArcIntegrator final : public OdeSystem {
         nroots_(2 * n_ + 3 + nv_ + static_cast<int>(zips_.size())), cvode_(*this, config(nroots_, opt)) {
     root_dir_.assign(static_cast<size_t>(nroots_), -1);
     root_dir_[static_cast<size_t>(2 * n_ + 2)] = +1;  // crossing: b - b_curve rises through 0
+    cvode_.setDeadline([this] { return clock_.seconds() > opt_.time_limit_s; });
   }
   // The zero-inertia points with a finite singular point (b* > 0, a* finite), sorted by s.
   const std::vector<ZeroInertiaPoint>& zips() const { return zips_; }
@@ -240,6 +241,13 @@ class ArcIntegrator final : public OdeSystem {
         r.s = out.back().s;  // the last accepted step
         r.sd = std::sqrt(out.back().b);
         std::ostringstream os;
+        if (cvode_.timedOut()) {
+          r.stop = Stop::kTimeLimit;
+          os << "time limit " << opt_.time_limit_s << " s reached inside an integration step at s = " << r.s
+             << ", s' = " << r.sd;
+          r.message = os.str();
+          return r;
+        }
         os << "CVODE failed (" << cvode_.message() << ") at s = " << s << ", s' = " << sd << " on the "
            << limitName(active_) << " of joint " << active_.joint;
         return fail(r, os.str());

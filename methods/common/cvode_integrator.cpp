@@ -31,10 +31,12 @@ struct CvodeIntegrator::Impl {
 struct CvodeCallbacks {
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<CvodeIntegrator*>(data);
+    if (self->pastDeadline()) return -1;
     return self->system_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   }
   static int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
     auto* self = static_cast<CvodeIntegrator*>(data);
+    if (self->pastDeadline()) return -1;
     return self->system_.roots(t, N_VGetArrayPointer(y), g);
   }
   // Keeps CVODE's message for the failure report instead of printing it.
@@ -50,6 +52,11 @@ bool CvodeIntegrator::check(int flag, const char* call) {
   message_ = std::string(call) + " failed (flag " + std::to_string(flag) + ")";
   if (!cvode_text_.empty()) message_ += ": " + cvode_text_;
   return false;
+}
+
+bool CvodeIntegrator::pastDeadline() {
+  if (!timed_out_ && expired_ && expired_()) timed_out_ = true;
+  return timed_out_;
 }
 
 CvodeIntegrator::CvodeIntegrator(OdeSystem& system, const CvodeConfig& config)
@@ -104,6 +111,7 @@ double* CvodeIntegrator::state() { return N_VGetArrayPointer(impl_->y); }
 
 bool CvodeIntegrator::reinit(double t0) {
   cvode_text_.clear();
+  timed_out_ = false;
   return check(CVodeReInit(impl_->mem, t0, impl_->y), "CVodeReInit");
 }
 
@@ -129,6 +137,7 @@ CvodeIntegrator::Step CvodeIntegrator::step(double t_out, double* t) {
     return Step::kFailure;
   }
   check(flag, "CVode");
+  if (timed_out_) message_ = "time limit reached inside CVODE (" + message_ + ")";
   return Step::kFailure;
 }
 

@@ -5,6 +5,7 @@
 // CVODE's own text. SUNDIALS headers stay in cvode_integrator.cpp.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +61,13 @@ class CvodeIntegrator {
   bool reinit(double t0);
   // Sets the root directions (one per root: +1 rising, -1 falling, 0 both). False on failure.
   bool setRootDirections(const std::vector<int>& directions);
+  // A wall-clock limit that holds inside CVODE: every right-hand-side and root-function call
+  // first asks `expired`, and once it returns true the call stops the integration (step() returns
+  // Step::kFailure and timedOut() is true until the next reinit). A check between steps cannot
+  // reach CVODE's own loops (root location, step retries), which can run for minutes on extreme
+  // inputs; empty: no limit.
+  void setDeadline(std::function<bool()> expired) { expired_ = std::move(expired); }
+  bool timedOut() const { return timed_out_; }
 
   enum class Step { kStep, kRoot, kFailure };
   // One internal step towards t_out (CV_ONE_STEP); *t is the time reached, state() the solution.
@@ -73,12 +81,15 @@ class CvodeIntegrator {
  private:
   struct Impl;
   bool check(int flag, const char* call);
+  bool pastDeadline();
 
   std::unique_ptr<Impl> impl_;
   OdeSystem& system_;
   int states_ = 0, roots_ = 0;
   bool ok_ = false;
   int last_flag_ = 0;
+  std::function<bool()> expired_;
+  bool timed_out_ = false;
   std::string message_, cvode_text_;
   friend struct CvodeCallbacks;
 };

@@ -8,15 +8,18 @@ namespace tebench {
 
 OptionMap parseOptionList(const std::string& text) {
   OptionMap out;
+  if (text.empty()) throw InputError("option '': expected NAME=VALUE");
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw InputError("option '" + item + "': expected NAME=VALUE");
-    out[item.substr(0, eq)] = item.substr(eq + 1);
+      throw InputError("option '" + item + "' (in '" + text + "'): expected NAME=VALUE");
+    const std::string key = item.substr(0, eq);
+    if (!out.emplace(key, item.substr(eq + 1)).second)
+      throw InputError("option " + key + " is given twice in '" + text + "'");
   }
+  if (text.back() == ',') throw InputError("option list '" + text + "': ends with ','");
   return out;
 }
 

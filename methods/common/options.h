@@ -18,7 +18,8 @@ struct OptionDoc {
   std::string name, default_value, help;
 };
 
-// "k=v,k2=v2" -> map; throws InputError on an entry without '='.
+// "k=v,k2=v2" -> map; throws InputError on an empty list or entry, an entry without NAME=, or a
+// name given twice.
 OptionMap parseOptionList(const std::string& text);
 
 class OptionReader {

@@ -131,7 +131,11 @@ class Shooter final : public OdeSystem {
   const std::string& setupMessage() const { return cvode_.message(); }
   int optSamples() const { return opt_.samples; }
   int integrations() const { return integrations_; }
-  void setDeadline(const Stopwatch* clock, double limit_s) { clock_ = clock; limit_s_ = limit_s; }
+  void setDeadline(const Stopwatch* clock, double limit_s) {
+    clock_ = clock;
+    limit_s_ = limit_s;
+    cvode_.setDeadline([this] { return pastDeadline(); });
+  }
   bool pastDeadline() const { return clock_ && clock_->seconds() > limit_s_; }
 
   // Fixes eps2 and the start (u(0), lambda2(0), first arc).
@@ -201,7 +205,7 @@ class Shooter final : public OdeSystem {
     while (true) {
       const CvodeIntegrator::Step step = cvode_.step(horizon_, &t);
       if (step == CvodeIntegrator::Step::kFailure) {
-        if (!stop_reason_.empty() && stop_reason_ == "time") {
+        if (stop_reason_ == "time" || cvode_.timedOut()) {
           r.end = RunEnd::kTimeLimit;
           r.reason = "time limit of " + num(limit_s_) + " s reached during an integration";
         } else {
