@@ -44,6 +44,7 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
   const MethodInfo& info = findMethod(req.method);
   const std::vector<double> eps2 = req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
   if (eps2.empty()) throw InputError(req.problem + ": no --eps2 given and the problem lists none");
+  for (double e : eps2) checkEps2Range(problem, e, "--eps2");
   std::unique_ptr<Method> method = info.make(req.options);
   EvalOptions eo;
   eo.intervals = req.eval_intervals;

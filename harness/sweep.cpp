@@ -214,6 +214,7 @@ Sweep parseSweep(const std::string& text, const std::string& source) {
       p.name = prob.name();
       p.content_hash = fnv1aHex(readInputFile(file, "the problem file"));
       p.eps2 = !own_eps2.empty() ? own_eps2 : !sweep_eps2.empty() ? sweep_eps2 : prob.defaultEps2();
+      for (double x : p.eps2) checkEps2Range(prob, x, "eps2");
     } catch (const InputError& ex) {
       fail(source, field, ex.what());
     } catch (const std::exception& ex) {

@@ -17,6 +17,8 @@ using nlohmann::json;
 void checkInputFile(const std::string& file, const std::string& what, std::size_t max_bytes) {
   std::error_code ec;
   const fs::file_status st = fs::status(file, ec);
+  if (ec == std::errc::no_such_file_or_directory || st.type() == fs::file_type::not_found)
+    throw InputError(shortText(file) + ": cannot open " + what + " (no such file)");
   if (ec) throw InputError(shortText(file) + ": cannot open " + what + " (" + ec.message() + ")");
   if (st.type() == fs::file_type::directory) throw InputError(shortText(file) + ": " + what + " is a folder");
   if (st.type() != fs::file_type::regular)
@@ -24,8 +26,8 @@ void checkInputFile(const std::string& file, const std::string& what, std::size_
   const std::uintmax_t size = fs::file_size(file, ec);
   if (ec) throw InputError(shortText(file) + ": cannot open " + what + " (" + ec.message() + ")");
   if (size > max_bytes)
-    throw InputError(shortText(file) + ": " + what + " has " + std::to_string(size) + " bytes, more than the limit of " +
-                     std::to_string(max_bytes) + " bytes");
+    throw InputError(shortText(file) + ": " + what + " has " + std::to_string(size) +
+                     " bytes, more than the limit of " + std::to_string(max_bytes) + " bytes");
 }
 
 std::string readInputFile(const std::string& file, const std::string& what, std::size_t max_bytes) {
@@ -51,7 +53,7 @@ namespace {
 // the keys seen in each object.
 struct Frame {
   bool object = false;
-  std::string key;      // the current key (objects)
+  std::string key;        // the current key (objects)
   std::size_t index = 0;  // the current element (arrays)
   std::set<std::string> keys;
 };

@@ -30,8 +30,7 @@ inline constexpr std::size_t kMaxEchoChars = 200;
 // file's role in the message ("the problem file").
 void checkInputFile(const std::string& file, const std::string& what, std::size_t max_bytes = kMaxInputFileBytes);
 // checkInputFile, then the whole content (read errors are InputErrors too).
-std::string readInputFile(const std::string& file, const std::string& what,
-                          std::size_t max_bytes = kMaxInputFileBytes);
+std::string readInputFile(const std::string& file, const std::string& what, std::size_t max_bytes = kMaxInputFileBytes);
 
 // Parses JSON text strictly: InputError("<source>: ...") on a syntax error, a number outside
 // double range (naming the field), nesting deeper than kMaxJsonDepth, or a key given twice in one

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -20,6 +21,12 @@ namespace tebench {
 namespace {
 
 using nlohmann::json;
+
+std::string fmtNum(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
 
 // Reads one JSON object, remembering its field path for messages and refusing unknown keys.
 class Reader {
@@ -84,7 +91,13 @@ class Reader {
     if (!v.is_number()) fail(field, v, "expected a finite number");
     const double x = v.get<double>();
     if (!std::isfinite(x)) fail(field, v, "expected a finite number");
+    if (!(std::abs(x) <= kMaxInputMagnitude))
+      fail(field, v,
+           "outside the accepted range: |value| <= " + fmtNum(kMaxInputMagnitude) + " (docs/problem-format.md)");
     if (positive && !(x > 0.0)) fail(field, v, "must be positive");
+    if (positive && !(x >= kMinPositiveInput))
+      fail(field, v, "below the accepted range: positive values are >= " + fmtNum(kMinPositiveInput) +
+                         " (docs/problem-format.md)");
     if (nonneg && !(x >= 0.0)) fail(field, v, "must be non-negative");
     return x;
   }
@@ -419,15 +432,25 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
 
   Reader path_r(top.get("path"), source, "path");
   std::unique_ptr<Path> path = readPath(path_r, n, *robot);
+  const double sf = path->length();
+  if (!std::isfinite(sf)) top.fail("path", json(), "the path length s_f = " + fmtNum(sf) + " is not finite");
+  if (!(sf >= kMinPathLength))
+    top.fail("path", json(), "the path length s_f = " + fmtNum(sf) + " " + path->parameterUnit() +
+                                 " is below the accepted " + fmtNum(kMinPathLength) + " (a degenerate path)");
 
   Reader lim(top.get("limits"), source, "limits");
   Limits limits;
   limits.tau_max = lim.vec("torque_max", n);
   limits.tau_min = lim.has("torque_min") ? lim.vec("torque_min", n) : VectorXd(-limits.tau_max);
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     if (!(limits.tau_min[i] < limits.tau_max[i]))
       lim.fail("limits.torque_min[" + std::to_string(i) + "]", limits.tau_min[i],
                "must be below torque_max[" + std::to_string(i) + "] = " + std::to_string(limits.tau_max[i]));
+    if (!(limits.tau_max[i] - limits.tau_min[i] >= kMinPositiveInput))
+      lim.fail("limits.torque_min[" + std::to_string(i) + "]", limits.tau_min[i],
+               "the torque range torque_max - torque_min = " + fmtNum(limits.tau_max[i] - limits.tau_min[i]) +
+                   " of joint " + std::to_string(i) + " is below the accepted " + fmtNum(kMinPositiveInput));
+  }
   if (lim.has("velocity_max")) limits.velocity_max = lim.vec("velocity_max", n, true);
   lim.finish();
 
@@ -440,14 +463,33 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
   }
   top.finish();
 
+  std::optional<PathProblem> problem;
   try {
-    PathProblem problem(name, std::move(robot), std::move(path), std::move(limits), std::move(eps2));
-    problem.checkHoldable();
-    problem.checkRestToRest();
-    return problem;
+    problem.emplace(name, std::move(robot), std::move(path), std::move(limits), std::move(eps2));
+    problem->checkHoldable();
+    problem->checkRestToRest();
   } catch (const std::invalid_argument& e) {
     throw InputError(source + ": field 'limits': " + e.what());
   }
+  for (size_t k = 0; k < problem->defaultEps2().size(); ++k)
+    checkEps2Range(*problem, problem->defaultEps2()[k], source + ": field 'eps2[" + std::to_string(k) + "]'");
+  return std::move(*problem);
+}
+
+double maxEps2(const PathProblem& problem) {
+  const Limits& L = problem.limits();
+  const double tau = std::max(L.tau_max.cwiseAbs().maxCoeff(), L.tau_min.cwiseAbs().maxCoeff());
+  return kMaxEps2Weight / (tau * tau);
+}
+
+void checkEps2Range(const PathProblem& problem, double eps2, const std::string& where) {
+  if (!(eps2 >= 0.0) || !std::isfinite(eps2))
+    throw InputError(where + " = " + fmtNum(eps2) + ": eps2 must be finite and >= 0");
+  if (eps2 > maxEps2(problem))
+    throw InputError(where + " = " + fmtNum(eps2) + ": above the accepted " + fmtNum(maxEps2(problem)) +
+                     " for problem '" + problem.name() +
+                     "' (eps2 times the largest |torque limit| squared may be at most " + fmtNum(kMaxEps2Weight) +
+                     "; docs/problem-format.md)");
 }
 
 PathProblem loadProblemFile(const std::string& filename) {

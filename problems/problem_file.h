@@ -14,6 +14,21 @@ namespace tebench {
 // Throws InputError("<source>: <field>: <value>: <reason>") on any problem.
 PathProblem parseProblem(const std::string& json_text, const std::string& source);
 
+// The accepted ranges of problem-file numbers (docs/problem-format.md): every number has
+// |x| <= kMaxInputMagnitude; positive physical quantities (masses, lengths, inertias of planar2r,
+// velocity limits) and each joint's torque range torque_max - torque_min are >= kMinPositiveInput;
+// the path length is >= kMinPathLength (m or rad); eps2 is at most kMaxEps2Weight / tau^2 with tau
+// the largest |torque limit| (the dimensionless weight of energy against time).
+inline constexpr double kMaxInputMagnitude = 1e9;
+inline constexpr double kMinPositiveInput = 1e-9;
+inline constexpr double kMinPathLength = 1e-6;
+inline constexpr double kMaxEps2Weight = 1e8;
+
+// The largest eps2 accepted for `problem`: kMaxEps2Weight / (largest |torque limit|)^2.
+double maxEps2(const PathProblem& problem);
+// Throws InputError("<where> = <eps2>: ...") unless 0 <= eps2 <= maxEps2(problem).
+void checkEps2Range(const PathProblem& problem, double eps2, const std::string& where);
+
 // Reads and parses a file.
 PathProblem loadProblemFile(const std::string& filename);
 

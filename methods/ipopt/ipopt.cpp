@@ -29,6 +29,7 @@ constexpr int kDefaultSegments = 200;
 constexpr double kDefaultTol = 1e-10;
 constexpr int kDefaultMaxIter = 3000;
 constexpr double kDefaultTimeLimit = 600.0;
+constexpr int kMaxTimeSegments = 20000;
 
 struct Settings {
   IpoptSettings ipopt;
@@ -41,7 +42,9 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
                       bool default_warm) {
   OptionReader r(options, method);
   Settings s;
-  s.grid = r.getInt("N", default_grid, 2, 1000000);
+  // ipopt-time's NLP grows fast with N (N = 20000: 37 s and 270 MB on the point mass; 1e6 took
+  // 3.9 GB and ignored the time limit inside MUMPS), so its N is capped lower.
+  s.grid = r.getInt("N", default_grid, 2, method == "ipopt-time" ? kMaxTimeSegments : 1000000);
   s.ipopt.tol = r.getDouble("tol", kDefaultTol, 1e-14, 1.0);
   s.ipopt.max_iter = r.getInt("max_iter", kDefaultMaxIter, 0, 1000000);
   s.ipopt.time_limit_s = r.getDouble("time_limit_s", kDefaultTimeLimit, 1e-3, 1e7);
@@ -387,7 +390,7 @@ MethodInfo ipoptTimeMethodInfo() {
   info.summary =
       "Time-domain direct collocation (states s, s', control s'', free final time, "
       "Hermite-Simpson on N segments) solved by Ipopt/MUMPS; non-convex";
-  info.options = optionDocs(kDefaultSegments, "number of Hermite-Simpson segments in time", false,
+  info.options = optionDocs(kDefaultSegments, "number of Hermite-Simpson segments in time (at most 20000)", false,
                             "in an eps2 sweep, start each solve from the previous optimum's primal "
                             "point (off by default: it costs iterations on this non-convex NLP)");
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
