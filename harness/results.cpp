@@ -73,8 +73,10 @@ void writeFileAtomic(const std::string& file, const std::string& text) {
   std::error_code ec;
   fs::rename(tmp, file, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(file + ": cannot replace: " + ec.message());
+    std::error_code ignored;
+    const std::string why = fs::is_directory(file, ignored) ? "it is a folder" : ec.message();
+    fs::remove(tmp, ignored);
+    throw InputError(file + ": cannot replace: " + why);
   }
 }
 

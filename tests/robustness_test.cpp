@@ -305,6 +305,13 @@ TEST_F(Robustness, SymlinkLoopAndFolderInPlaceOfAFile) {
   r = runCli("compare '" + (dir_ / "run").string() + "' '" + (dir_ / "run").string() + "'");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("results.json: the results file is a folder"), std::string::npos) << r.out;
+  // A run whose results.json is a folder: the old records are ignored, the write is refused.
+  fs::create_directories(dir_ / "out" / "s" / "results.json");
+  const std::string sw =
+      write("s.json", R"({"name": "s", "problems": ["point-mass"], "methods": ["bangbang"], "eps2": [0]})");
+  r = runCli("run '" + sw + "' --output '" + (dir_ / "out").string() + "' --no-figures");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("results.json: cannot replace: it is a folder"), std::string::npos) << r.out;
 }
 
 // 6, 5: command-line mistakes exit 2 with CLI11's message (they exited 105, 106, 109, 114).
