@@ -451,6 +451,17 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
                "the torque range torque_max - torque_min = " + fmtNum(limits.tau_max[i] - limits.tau_min[i]) +
                    " of joint " + std::to_string(i) + " is below the accepted " + fmtNum(kMinPositiveInput));
   }
+  {
+    const VectorXd range = limits.tau_max - limits.tau_min;
+    Eigen::Index lo = 0, hi = 0;
+    range.minCoeff(&lo);
+    range.maxCoeff(&hi);
+    if (range[hi] > kMaxTorqueRangeRatio * range[lo])
+      lim.fail("limits.torque_max[" + std::to_string(lo) + "]", limits.tau_max[lo],
+               "the torque ranges of joints " + std::to_string(lo) + " and " + std::to_string(hi) + " (" +
+                   fmtNum(range[lo]) + " and " + fmtNum(range[hi]) + ") differ by more than the accepted factor " +
+                   fmtNum(kMaxTorqueRangeRatio) + " (docs/problem-format.md)");
+  }
   if (lim.has("velocity_max")) limits.velocity_max = lim.vec("velocity_max", n, true);
   lim.finish();
 

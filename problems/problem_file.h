@@ -23,6 +23,8 @@ inline constexpr double kMaxInputMagnitude = 1e9;
 inline constexpr double kMinPositiveInput = 1e-9;
 inline constexpr double kMinPathLength = 1e-6;
 inline constexpr double kMaxEps2Weight = 1e8;
+// The torque ranges torque_max - torque_min of two joints differ by at most this factor.
+inline constexpr double kMaxTorqueRangeRatio = 1e6;
 
 // The largest eps2 accepted for `problem`: kMaxEps2Weight / (largest |torque limit|)^2.
 double maxEps2(const PathProblem& problem);

@@ -246,6 +246,9 @@ TEST(RobustnessValidation, AbsurdProblemsAreRefusedAtLoad) {
   expectError("huge coordinate", replaced(g, "\"end\": [1.5]", "\"end\": [1e300]"), {"path.end[0]", "1e+300", "1e+09"});
   expectError("tiny torque range", replaced(kTipLine, "[40.0, 20.0]", "[40.0, 1e-250]"),
               {"limits.torque_min[1]", "below the accepted 1e-09"});
+  expectError("torque ranges 4e9 apart", replaced(kTipLine, "[40.0, 20.0]", "[40.0, 1e-8]"),
+              {"limits.torque_max[1]", "differ by more than the accepted factor 1e+06"});
+  EXPECT_EQ(errorOf(replaced(kTipLine, "[40.0, 20.0]", "[40.0, 4e-5]")), "");
   expectError("velocity 1e-12", replaced(kTipLine, "[40.0, 20.0]}", "[40.0, 20.0], \"velocity_max\": [1e-12, 1]}"),
               {"limits.velocity_max[0]", "1e-12"});
   expectError("eps2 1e300", replaced(g, "[0, 0.001]", "[0, 1e300]"), {"eps2[1]", "1e+300", "1e+09"});
