@@ -14,6 +14,7 @@
 #include "harness/record.h"
 #include "harness/sweep.h"
 #include "problems/input_error.h"
+#include "problems/input_file.h"
 
 namespace tebench {
 
@@ -73,8 +74,10 @@ void writeFileAtomic(const std::string& file, const std::string& text) {
   std::error_code ec;
   fs::rename(tmp, file, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(file + ": cannot replace: " + ec.message());
+    std::error_code ignored;
+    const std::string why = fs::is_directory(file, ignored) ? "it is a folder" : ec.message();
+    fs::remove(tmp, ignored);
+    throw InputError(file + ": cannot replace: " + why);
   }
 }
 
@@ -122,15 +125,9 @@ void writeResults(const std::string& dir, const std::vector<json>& records) {
 
 std::vector<json> readResults(const std::string& dir_or_file) {
   fs::path f(dir_or_file);
-  if (fs::is_directory(f)) f /= "results.json";
-  std::ifstream in(f);
-  if (!in) throw InputError(f.string() + ": cannot be read");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(f.string() + ": not valid JSON: " + e.what());
-  }
+  std::error_code ec;
+  if (fs::is_directory(f, ec)) f /= "results.json";
+  const json j = parseJsonInput(readInputFile(f.string(), "the results file", kMaxResultFileBytes), f.string());
   if (!j.is_array()) throw InputError(f.string() + ": expected an array of case records");
   std::vector<json> out;
   for (size_t i = 0; i < j.size(); ++i) {

@@ -14,6 +14,7 @@
 #include "harness/registry.h"
 #include "harness/tracking.h"
 #include "harness/trajectory.h"
+#include "problems/input_file.h"
 #include "problems/problem_file.h"
 
 namespace tebench {
@@ -21,10 +22,10 @@ namespace tebench {
 std::vector<double> parseEps2List(const std::vector<std::string>& values, const std::string& field) {
   std::vector<double> out;
   for (const std::string& v : values) {
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !std::isfinite(x))
-      throw InputError(field + " = '" + v + "': expected a finite number");
+    double x = 0.0;
+    if (!parseStrictNumber(v, &x))
+      throw InputError(field + " = '" + shortText(v) +
+                       "': expected a finite number in JSON's notation within double's normal range");
     if (x < 0.0) throw InputError(field + " = '" + v + "': eps^2 must be >= 0");
     out.push_back(x);
   }
@@ -85,6 +86,7 @@ int runSolve(const SolveRequest& req, std::ostream& out) {
   const std::vector<std::string> names = expandMethodList(req.method);
   const std::vector<double> eps2 = req.eps2.empty() ? problem.defaultEps2() : parseEps2List(req.eps2, "--eps2");
   if (eps2.empty()) throw InputError(req.problem + ": no --eps2 given and the problem lists none");
+  for (double e : eps2) checkEps2Range(problem, e, "--eps2");
   // Each method's options: all of them for one method (its reader refuses
   // unknown ones), else those it declares; an option no listed method declares
   // has no effect and is refused.

@@ -4,12 +4,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "problems/cartesian_paths.h"
+#include "problems/input_file.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
@@ -20,6 +21,12 @@ namespace tebench {
 namespace {
 
 using nlohmann::json;
+
+std::string fmtNum(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
 
 // Reads one JSON object, remembering its field path for messages and refusing unknown keys.
 class Reader {
@@ -32,7 +39,7 @@ class Reader {
   [[noreturn]] void fail(const std::string& field, const json& value, const std::string& why) const {
     std::ostringstream os;
     os << source_ << ": field '" << field << "'";
-    if (!value.is_null()) os << " = " << value.dump();
+    if (!value.is_null()) os << " = " << shortJson(value);
     os << ": " << why;
     throw InputError(os.str());
   }
@@ -84,7 +91,13 @@ class Reader {
     if (!v.is_number()) fail(field, v, "expected a finite number");
     const double x = v.get<double>();
     if (!std::isfinite(x)) fail(field, v, "expected a finite number");
+    if (!(std::abs(x) <= kMaxInputMagnitude))
+      fail(field, v,
+           "outside the accepted range: |value| <= " + fmtNum(kMaxInputMagnitude) + " (docs/problem-format.md)");
     if (positive && !(x > 0.0)) fail(field, v, "must be positive");
+    if (positive && !(x >= kMinPositiveInput))
+      fail(field, v, "below the accepted range: positive values are >= " + fmtNum(kMinPositiveInput) +
+                         " (docs/problem-format.md)");
     if (nonneg && !(x >= 0.0)) fail(field, v, "must be non-negative");
     return x;
   }
@@ -188,6 +201,11 @@ std::unique_ptr<RobotModel> readSerialChain(Reader& robot, const std::string& ty
     if (full.is_relative()) full = fs::path(robot.source()).parent_path() / full;
     const std::string base = robot.str("base"), tip = robot.str("tip");
     try {
+      checkInputFile(full.string(), "the URDF file");
+    } catch (const InputError& e) {
+      robot.fail(robot.path("file"), file, e.what());
+    }
+    try {
       spec = chainFromUrdf(full.string(), base, tip);
     } catch (const std::invalid_argument& e) {
       robot.fail(robot.path("file"), file, e.what());
@@ -246,8 +264,13 @@ std::vector<VectorXd> readWaypointsCsv(Reader& path, const std::string& field, c
   namespace fs = std::filesystem;
   fs::path file(name);
   if (file.is_relative()) file = fs::path(path.source()).parent_path() / file;
-  std::ifstream in(file);
-  if (!in) path.fail(field, name, "cannot open " + file.string());
+  std::string text;
+  try {
+    text = readInputFile(file.string(), "the waypoints file");
+  } catch (const InputError& e) {
+    path.fail(field, name, e.what());
+  }
+  std::istringstream in(text);
   std::vector<VectorXd> pts;
   std::string line;
   bool first = true;
@@ -269,7 +292,7 @@ std::vector<VectorXd> readWaypointsCsv(Reader& path, const std::string& field, c
       const bool rest_blank = endp != c.c_str() && std::string(endp).find_first_not_of(" \t") == std::string::npos;
       if (!rest_blank || !std::isfinite(v)) {
         numeric = false;
-        bad = "column " + std::to_string(i + 1) + " = '" + c + "' is not a finite number";
+        bad = "column " + std::to_string(i + 1) + " = '" + shortText(c) + "' is not a finite number";
         break;
       }
       q[static_cast<Eigen::Index>(i)] = v;
@@ -395,14 +418,12 @@ std::unique_ptr<Path> readPath(Reader& path, int n, const RobotModel& robot) {
 }  // namespace
 
 PathProblem parseProblem(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": not valid JSON: " + e.what());
-  }
+  const json j = parseJsonInput(text, source);
   Reader top(j, source, "");
   const std::string name = top.str("name");
+  // The name becomes part of file names in run folders (profiles, figures).
+  if (name.empty() || name.size() > kMaxNameChars)
+    top.fail("name", name, "expected 1 to " + std::to_string(kMaxNameChars) + " characters");
   if (top.has("description")) top.str("description");
 
   Reader robot_r(top.get("robot"), source, "robot");
@@ -411,15 +432,36 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
 
   Reader path_r(top.get("path"), source, "path");
   std::unique_ptr<Path> path = readPath(path_r, n, *robot);
+  const double sf = path->length();
+  if (!std::isfinite(sf)) top.fail("path", json(), "the path length s_f = " + fmtNum(sf) + " is not finite");
+  if (!(sf >= kMinPathLength))
+    top.fail("path", json(), "the path length s_f = " + fmtNum(sf) + " " + path->parameterUnit() +
+                                 " is below the accepted " + fmtNum(kMinPathLength) + " (a degenerate path)");
 
   Reader lim(top.get("limits"), source, "limits");
   Limits limits;
   limits.tau_max = lim.vec("torque_max", n);
   limits.tau_min = lim.has("torque_min") ? lim.vec("torque_min", n) : VectorXd(-limits.tau_max);
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     if (!(limits.tau_min[i] < limits.tau_max[i]))
       lim.fail("limits.torque_min[" + std::to_string(i) + "]", limits.tau_min[i],
                "must be below torque_max[" + std::to_string(i) + "] = " + std::to_string(limits.tau_max[i]));
+    if (!(limits.tau_max[i] - limits.tau_min[i] >= kMinPositiveInput))
+      lim.fail("limits.torque_min[" + std::to_string(i) + "]", limits.tau_min[i],
+               "the torque range torque_max - torque_min = " + fmtNum(limits.tau_max[i] - limits.tau_min[i]) +
+                   " of joint " + std::to_string(i) + " is below the accepted " + fmtNum(kMinPositiveInput));
+  }
+  {
+    const VectorXd range = limits.tau_max - limits.tau_min;
+    Eigen::Index lo = 0, hi = 0;
+    range.minCoeff(&lo);
+    range.maxCoeff(&hi);
+    if (range[hi] > kMaxTorqueRangeRatio * range[lo])
+      lim.fail("limits.torque_max[" + std::to_string(lo) + "]", limits.tau_max[lo],
+               "the torque ranges of joints " + std::to_string(lo) + " and " + std::to_string(hi) + " (" +
+                   fmtNum(range[lo]) + " and " + fmtNum(range[hi]) + ") differ by more than the accepted factor " +
+                   fmtNum(kMaxTorqueRangeRatio) + " (docs/problem-format.md)");
+  }
   if (lim.has("velocity_max")) limits.velocity_max = lim.vec("velocity_max", n, true);
   lim.finish();
 
@@ -432,22 +474,37 @@ PathProblem parseProblem(const std::string& text, const std::string& source) {
   }
   top.finish();
 
+  std::optional<PathProblem> problem;
   try {
-    PathProblem problem(name, std::move(robot), std::move(path), std::move(limits), std::move(eps2));
-    problem.checkHoldable();
-    problem.checkRestToRest();
-    return problem;
+    problem.emplace(name, std::move(robot), std::move(path), std::move(limits), std::move(eps2));
+    problem->checkHoldable();
+    problem->checkRestToRest();
   } catch (const std::invalid_argument& e) {
     throw InputError(source + ": field 'limits': " + e.what());
   }
+  for (size_t k = 0; k < problem->defaultEps2().size(); ++k)
+    checkEps2Range(*problem, problem->defaultEps2()[k], source + ": field 'eps2[" + std::to_string(k) + "]'");
+  return std::move(*problem);
+}
+
+double maxEps2(const PathProblem& problem) {
+  const Limits& L = problem.limits();
+  const double tau = std::max(L.tau_max.cwiseAbs().maxCoeff(), L.tau_min.cwiseAbs().maxCoeff());
+  return kMaxEps2Weight / (tau * tau);
+}
+
+void checkEps2Range(const PathProblem& problem, double eps2, const std::string& where) {
+  if (!(eps2 >= 0.0) || !std::isfinite(eps2))
+    throw InputError(where + " = " + fmtNum(eps2) + ": eps2 must be finite and >= 0");
+  if (eps2 > maxEps2(problem))
+    throw InputError(where + " = " + fmtNum(eps2) + ": above the accepted " + fmtNum(maxEps2(problem)) +
+                     " for problem '" + problem.name() +
+                     "' (eps2 times the largest |torque limit| squared may be at most " + fmtNum(kMaxEps2Weight) +
+                     "; docs/problem-format.md)");
 }
 
 PathProblem loadProblemFile(const std::string& filename) {
-  std::ifstream in(filename);
-  if (!in) throw InputError(filename + ": cannot open the problem file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseProblem(ss.str(), filename);
+  return parseProblem(readInputFile(filename, "the problem file"), filename);
 }
 
 std::string catalogueDir() {
@@ -470,7 +527,9 @@ PathProblem loadProblem(const std::string& name_or_file) {
   namespace fs = std::filesystem;
   const fs::path cat = fs::path(catalogueDir()) / (name_or_file + ".json");
   if (name_or_file.find('/') == std::string::npos && name_or_file.find(".json") == std::string::npos) {
-    if (fs::exists(cat)) return loadProblemFile(cat.string());
+    std::error_code ec;
+    // symlink_status: an entry that is a dangling link or a link loop is reported by loadProblemFile.
+    if (fs::exists(fs::symlink_status(cat, ec))) return loadProblemFile(cat.string());
     std::string known;
     for (const auto& n : catalogueNames()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("unknown problem '" + name_or_file + "' (catalogue: " + known + "; or give a .json file)");
