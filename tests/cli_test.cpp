@@ -14,27 +14,15 @@
 #include "harness/registry.h"
 #include "harness/solve_command.h"
 #include "methods/common/method.h"
+#include "tests/testing/command.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int code;
-  std::string text;
-};
+using Output = tebench::testing::CommandOutput;
 
-Output run(const std::string& cmd) {
-  FILE* f = ::popen((cmd + " 2>&1").c_str(), "r");
-  Output o{-1, ""};
-  if (f == nullptr) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) o.text.append(buf, n);
-  const int st = ::pclose(f);
-  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+Output run(const std::string& cmd) { return tebench::testing::runShell(cmd); }
 
 Output tebench(const std::string& args) {
   std::string cmd = "'";

@@ -29,6 +29,7 @@
 #include "problems/input_error.h"
 #include "problems/problem_file.h"
 #include "tests/testing/test_methods.h"
+#include "tests/testing/command.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -38,22 +39,10 @@ namespace {
 const std::string kTebench = TEBENCH_TESTING_BINARY;
 const std::string kData = TEBENCH_TEST_DATA_DIR;
 
-struct Output {
-  int code;
-  std::string text;
-};
+using Output = tebench::testing::CommandOutput;
 
 Output runTebench(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " '" + kTebench + "' " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  Output o{-1, ""};
-  if (p == nullptr) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
-  const int st = ::pclose(p);
-  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
+  return tebench::testing::runShell(env + " '" + kTebench + "' " + args);
 }
 
 std::string slurp(const fs::path& f) {

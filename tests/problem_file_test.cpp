@@ -13,6 +13,7 @@
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
+#include "tests/testing/command.h"
 
 namespace tebench {
 namespace {
@@ -412,21 +413,10 @@ TEST(ProblemFile, ToolPathsParseAndBadOnesAreNamed) {
 
 // ---- the command line ----
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using CliRun = testing::CommandOutput;
 
 CliRun runTebench(const std::string& args) {
-  const std::string cmd = std::string(TEBENCH_BINARY_DIR) + "/harness/tebench " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!f) return r;
-  char buf[4096];
-  while (fgets(buf, sizeof buf, f)) r.out += buf;
-  const int st = pclose(f);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return r;
+  return testing::runShell(std::string(TEBENCH_BINARY_DIR) + "/harness/tebench " + args);
 }
 
 class Cli : public ::testing::Test {
@@ -444,30 +434,30 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, CheckAcceptsGoodAndRejectsBadFiles) {
   const CliRun ok = runTebench("check " + write("good.json", kGood));
-  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_EQ(ok.code, 0) << ok.text;
   const std::string bad = write("bad.json", replace(kGood, "\"masses\": [1.0, 1.0]", "\"masses\": [-1.0, 1.0]"));
   const CliRun r = runTebench("check " + bad);
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("bad.json"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("robot.masses[0]"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("bad.json"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("robot.masses[0]"), std::string::npos) << r.text;
 }
 
 TEST_F(Cli, SolveRejectsUnknownMethodAndNegativeEps2) {
   CliRun r = runTebench("solve --problem point-mass --method no-such-method --eps2 0");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("unknown method 'no-such-method'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("unknown method 'no-such-method'"), std::string::npos) << r.text;
   r = runTebench("solve --problem point-mass --method bangbang --eps2=-1");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("-1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("-1"), std::string::npos) << r.text;
   r = runTebench("solve --problem point-mass --method bangbang --eps2 nan");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("nan"), std::string::npos) << r.text;
   r = runTebench("solve --problem no-such-problem --method x --eps2 0");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("unknown problem"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("unknown problem"), std::string::npos) << r.text;
   r = runTebench("frobnicate");
-  EXPECT_NE(r.code, 0) << r.out;
-  EXPECT_LT(r.code, 128) << "crashed: " << r.out;
+  EXPECT_NE(r.code, 0) << r.text;
+  EXPECT_LT(r.code, 128) << "crashed: " << r.text;
 }
 
 // Every catalogue problem loads and `tebench check` accepts its file, and docs/catalogue.md has a
@@ -482,8 +472,8 @@ TEST(Catalogue, EveryProblemLoadsChecksAndIsDocumented) {
   const std::string text = ss.str();
   for (const auto& name : names) {
     const CliRun r = runTebench("check '" + std::string(TEBENCH_TEST_DATA_DIR) + "/../../problems/catalogue/" + name + ".json'");
-    EXPECT_EQ(r.code, 0) << name << ": " << r.out;
-    EXPECT_NE(r.out.find("ok: problem '" + name + "'"), std::string::npos) << r.out;
+    EXPECT_EQ(r.code, 0) << name << ": " << r.text;
+    EXPECT_NE(r.text.find("ok: problem '" + name + "'"), std::string::npos) << r.text;
     const std::string heading = "### `" + name + "`\n";
     const auto at = text.find(heading);
     ASSERT_NE(at, std::string::npos) << "docs/catalogue.md has no paragraph for " << name;

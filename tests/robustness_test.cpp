@@ -23,6 +23,7 @@
 #include "problems/paths.h"
 #include "problems/planar2r.h"
 #include "problems/problem_file.h"
+#include "tests/testing/command.h"
 
 namespace tebench {
 namespace {
@@ -69,22 +70,10 @@ void expectError(const std::string& label, const std::string& text, const std::v
     EXPECT_NE(msg.find(w), std::string::npos) << label << ": '" << msg << "' lacks '" << w << "'";
 }
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using CliRun = testing::CommandOutput;
 
 CliRun runCli(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " '" + std::string(TEBENCH_BINARY_DIR) + "/harness/tebench' " + args + " 2>&1";
-  FILE* f = ::popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!f) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(f);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return r;
+  return testing::runShell(env + " '" + std::string(TEBENCH_BINARY_DIR) + "/harness/tebench' " + args);
 }
 
 class Robustness : public ::testing::Test {
@@ -122,20 +111,20 @@ TEST_F(Robustness, DeepNestingIsRefusedNotACrash) {
   expectError("deep problem", deep, {"bad.json", "field 'robot[0][0]", "nested deeper than 64"});
   const std::string f = write("deep.json", deep);
   CliRun r = runCli("check '" + f + "'");
-  EXPECT_EQ(r.code, 2) << r.out.substr(0, 500);
-  EXPECT_LT(r.out.size(), 1000u);
+  EXPECT_EQ(r.code, 2) << r.text.substr(0, 500);
+  EXPECT_LT(r.text.size(), 1000u);
   // A sweep file, and `list` with such a file in the catalogue.
   const std::string sw = write("sw.json", "{\"name\": \"s\", \"problems\": " + nested(100000) + "}");
   r = runCli("run '" + sw + "' --output '" + (dir_ / "out").string() + "'");
-  EXPECT_EQ(r.code, 2) << r.out.substr(0, 500);
-  EXPECT_NE(r.out.find("nested deeper"), std::string::npos) << r.out.substr(0, 500);
+  EXPECT_EQ(r.code, 2) << r.text.substr(0, 500);
+  EXPECT_NE(r.text.find("nested deeper"), std::string::npos) << r.text.substr(0, 500);
   fs::create_directories(dir_ / "cat");
   std::ofstream(dir_ / "cat" / "deep.json") << deep;
   std::ofstream(dir_ / "cat" / "pm.json") << kPointMass;
   r = runCli("list", "TEBENCH_CATALOGUE='" + (dir_ / "cat").string() + "'");
-  EXPECT_EQ(r.code, 0) << r.out.substr(0, 500);
-  EXPECT_NE(lineOf(r.out, "  deep ").find("INVALID"), std::string::npos) << r.out.substr(0, 800);
-  EXPECT_NE(lineOf(r.out, "  pm ").find("point_mass"), std::string::npos) << r.out.substr(0, 800);
+  EXPECT_EQ(r.code, 0) << r.text.substr(0, 500);
+  EXPECT_NE(lineOf(r.text, "  deep ").find("INVALID"), std::string::npos) << r.text.substr(0, 800);
+  EXPECT_NE(lineOf(r.text, "  pm ").find("point_mass"), std::string::npos) << r.text.substr(0, 800);
   // The limit is 64 levels: 64 pass the parser (and fail later as a wrong type), 65 do not.
   EXPECT_EQ(errorOf("{\"name\": \"x\", \"robot\": " + nested(63) + "}").find("nested"), std::string::npos);
   EXPECT_NE(errorOf("{\"name\": \"x\", \"robot\": " + nested(64) + "}").find("nested"), std::string::npos);
@@ -172,8 +161,8 @@ TEST_F(Robustness, NumberBeyondDoubleRangeNamesTheField) {
   const std::string t = replaced(kTipLine, "[40.0, 20.0]", "[40.0, 1e999]");
   expectError("1e999", t, {"bad.json", "limits.torque_max[1]", "1e999"});
   const CliRun r = runCli("check '" + write("big.json", t) + "'");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("limits.torque_max[1]"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("limits.torque_max[1]"), std::string::npos) << r.text;
 }
 
 // 5: eps2 strings are numbers in JSON's notation only.
@@ -270,23 +259,23 @@ TEST(RobustnessValidation, AbsurdProblemsAreRefusedAtLoad) {
 TEST_F(Robustness, SpecialAndHugeFilesAreRefusedBeforeReading) {
   const auto t0 = std::chrono::steady_clock::now();
   CliRun r = runCli("check /dev/zero");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("not a regular file"), std::string::npos) << r.text;
   const std::string fifo = (dir_ / "fifo.json").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   r = runCli("check '" + fifo + "'");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("not a regular file"), std::string::npos) << r.text;
   r = runCli("check '" + dir_.string() + "'");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("is a folder"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("is a folder"), std::string::npos) << r.text;
   // A sparse file above the limit: refused by its size, not read.
   const fs::path huge = dir_ / "huge.json";
   std::ofstream(huge) << "{";
   fs::resize_file(huge, kMaxInputFileBytes + 1);
   r = runCli("check '" + huge.string() + "'");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("more than the limit of 67108864 bytes"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("more than the limit of 67108864 bytes"), std::string::npos) << r.text;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
 
@@ -296,25 +285,25 @@ TEST_F(Robustness, SymlinkLoopAndFolderInPlaceOfAFile) {
   std::ofstream(dir_ / "cat" / "pm.json") << kPointMass;
   fs::create_symlink("loop.json", dir_ / "cat" / "loop.json");
   CliRun r = runCli("list", "TEBENCH_CATALOGUE='" + (dir_ / "cat").string() + "'");
-  EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(lineOf(r.out, "  loop ").find("INVALID"), std::string::npos) << r.out;
-  EXPECT_NE(lineOf(r.out, "  pm ").find("point_mass"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 0) << r.text;
+  EXPECT_NE(lineOf(r.text, "  loop ").find("INVALID"), std::string::npos) << r.text;
+  EXPECT_NE(lineOf(r.text, "  pm ").find("point_mass"), std::string::npos) << r.text;
   r = runCli("solve --problem loop --method bangbang --eps2 0", "TEBENCH_CATALOGUE='" + (dir_ / "cat").string() + "'");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("loop.json"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("loop.json"), std::string::npos) << r.text;
 
   fs::create_directories(dir_ / "run" / "results.json");
   EXPECT_THROW(readResults((dir_ / "run").string()), InputError);
   r = runCli("compare '" + (dir_ / "run").string() + "' '" + (dir_ / "run").string() + "'");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("results.json: the results file is a folder"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("results.json: the results file is a folder"), std::string::npos) << r.text;
   // A run whose results.json is a folder: the old records are ignored, the write is refused.
   fs::create_directories(dir_ / "out" / "s" / "results.json");
   const std::string sw =
       write("s.json", R"({"name": "s", "problems": ["point-mass"], "methods": ["bangbang"], "eps2": [0]})");
   r = runCli("run '" + sw + "' --output '" + (dir_ / "out").string() + "' --no-figures");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("results.json: cannot replace: it is a folder"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("results.json: cannot replace: it is a folder"), std::string::npos) << r.text;
 }
 
 // 6, 5: command-line mistakes exit 2 with CLI11's message (they exited 105, 106, 109, 114).
@@ -338,8 +327,8 @@ TEST_F(Robustness, CommandLineMistakesExitTwo) {
   };
   for (const auto& [args, word] : cases) {
     const CliRun r = runCli(args);
-    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
-    EXPECT_NE(r.out.find(word), std::string::npos) << args << ": " << r.out;
+    EXPECT_EQ(r.code, 2) << args << ": " << r.text;
+    EXPECT_NE(r.text.find(word), std::string::npos) << args << ": " << r.text;
   }
   EXPECT_EQ(runCli("--help").code, 0);
   EXPECT_EQ(runCli("solve --help").code, 0);

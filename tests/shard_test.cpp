@@ -29,6 +29,7 @@
 #include "harness/results.h"
 #include "harness/runner.h"
 #include "problems/input_error.h"
+#include "tests/testing/command.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -40,22 +41,9 @@ const std::string kData = TEBENCH_TEST_DATA_DIR;
 const std::string kQuickSweep = kData + "/../../harness/sweeps/quick.json";
 const std::string kPointMass = kData + "/../../problems/catalogue/point-mass.json";
 
-struct Output {
-  int code;
-  std::string text;
-};
+using Output = tebench::testing::CommandOutput;
 
-Output sh(const std::string& cmd) {
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  Output o{-1, ""};
-  if (p == nullptr) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
-  const int st = ::pclose(p);
-  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+Output sh(const std::string& cmd) { return tebench::testing::runShell(cmd); }
 
 Output tebench(const std::string& args) { return sh("'" + kTebench + "' " + args); }
 

@@ -19,6 +19,7 @@
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
+#include "tests/testing/command.h"
 
 namespace {
 
@@ -327,21 +328,9 @@ TEST(Tracking, BadInputIsAnInputError) {
 // The command line: `tebench track` prints the metrics and writes the CSV; a sweep with
 // "tracking" fills the tracking columns of solved, feasible cases and the report's section with
 // the claim row; a bad controller name is an error naming the field.
-struct Output {
-  int code;
-  std::string text;
-};
+using Output = tebench::testing::CommandOutput;
 Output runTebench(const std::string& args) {
-  const std::string cmd = std::string("'") + TEBENCH_TESTING_BINARY + "' " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  Output o{-1, ""};
-  if (p == nullptr) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
-  const int st = ::pclose(p);
-  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
+  return tebench::testing::runShell(std::string("'") + TEBENCH_TESTING_BINARY + "' " + args);
 }
 
 TEST(TrackingCli, TrackCommandAndTrackingSweep) {

@@ -23,6 +23,7 @@
 #include "problems/input_error.h"
 #include "problems/kinematics.h"
 #include "problems/problem_file.h"
+#include "tests/testing/command.h"
 
 namespace fs = std::filesystem;
 using tebench::JointTrajectory;
@@ -300,22 +301,10 @@ TEST(Trajectory, BadInputIsRefused) {
   EXPECT_THROW(tebench::writeTrajectory(tempFile("x.txt").string(), JointTrajectory{}, {}), tebench::InputError);
 }
 
-struct Output {
-  int code;
-  std::string text;
-};
+using Output = tebench::testing::CommandOutput;
 
 Output runTebench(const std::string& args) {
-  const std::string cmd = std::string(TEBENCH_BINARY_DIR) + "/harness/tebench " + args + " 2>&1";
-  FILE* f = ::popen(cmd.c_str(), "r");
-  Output o{-1, ""};
-  if (f == nullptr) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) o.text.append(buf, n);
-  const int st = ::pclose(f);
-  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
+  return tebench::testing::runShell(std::string(TEBENCH_BINARY_DIR) + "/harness/tebench " + args);
 }
 
 TEST(Trajectory, CommandLineWritesOneFilePerEps2) {

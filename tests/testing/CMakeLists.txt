@@ -1,6 +1,6 @@
 # Test-only code: closed forms (header) and the hidden test methods. Only tests and benchmarks
 # link tebench_testing; the production tebench binary does not.
-add_library(tebench_testing STATIC test_methods.cpp)
+add_library(tebench_testing STATIC test_methods.cpp command.cpp)
 target_link_libraries(tebench_testing PUBLIC tebench_harness)
 
 # tebench with the test methods registered, for the end-to-end harness tests.
