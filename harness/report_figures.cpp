@@ -66,9 +66,11 @@ class Gnuplot {
 
 std::string quote(const std::string& s) {
   std::string q;
+  // gnuplot's single-quoted strings cannot hold a quote in every context (a doubled one fails
+  // in a plot title list): a typographic apostrophe stands in for it.
   for (char c : s) {
     if (c == '\'')
-      q += "''";
+      q += "’";
     else
       q += c;
   }
@@ -84,6 +86,14 @@ std::string eps2Tics(const std::vector<double>& e) {
 
 // The multipliers of a profile file drawn in the torque figure: those of the path-acceleration
 // bound (joint -1, the paper's mu), not the per-joint torque multipliers.
+// A legend name for a multiplier series: the paper's mu_1 and mu_2 (docs/formulation.md) are the
+// multipliers of the upper and lower bound on s''; other names unchanged.
+std::string multiplierLabel(const std::string& name) {
+  if (name == "mu1_upper") return "μ1 (s̈ upper)";
+  if (name == "mu2_lower") return "μ2 (s̈ lower)";
+  return name;
+}
+
 std::vector<const json*> pathBoundMultipliers(const json& prof) {
   std::vector<const json*> out;
   if (!prof.contains("multipliers") || !field(prof, "multipliers").is_array()) return out;
@@ -236,18 +246,23 @@ void figTorques(const Run& run, const std::string& p, const std::vector<std::str
       return pt[k - 1] + w * (pt[k] - pt[k - 1]);
     };
     g << "set title 'bound multiplier μ, ε² = " << eps2Label(e1) << ", " << m
-      << "' noenhanced\nset ylabel 'μ'\nset yrange [*:*]\nplot ";
+      << "' noenhanced\nset ylabel 'μ'\n";
+    std::ostringstream plot;
+    double largest = 0.0;  // all-zero multipliers: a fixed range (gnuplot cannot scale a flat line)
     int k = 0;
     for (const json* mj : pathBoundMultipliers(prof)) {
       const std::string name = mj->value("name", "mu");
       const auto x = numbers(field(*mj, "x")), mu = numbers(field(*mj, "value"));
       const bool in_time = mj->value("axis", "") == "t";
       std::ostringstream d;
-      for (size_t j = 0; j < mu.size() && j < x.size(); ++j) d << (in_time ? x[j] : timeAt(x[j])) << " " << mu[j] << "\n";
-      g << (k++ ? ", " : "") << "'" << gp.data(base + "_" + fileSafe(name) + ".dat", d.str()) << "' w l lw 2 t "
-        << quote(name);
+      for (size_t j = 0; j < mu.size() && j < x.size(); ++j) {
+        d << (in_time ? x[j] : timeAt(x[j])) << " " << mu[j] << "\n";
+        if (std::isfinite(mu[j])) largest = std::max(largest, std::abs(mu[j]));
+      }
+      plot << (k++ ? ", " : "") << "'" << gp.data(base + "_" + fileSafe(name) + ".dat", d.str()) << "' w l lw 2 t "
+           << quote(multiplierLabel(name));
     }
-    g << "\n";
+    g << (largest > 0.0 ? "set yrange [*:*]\n" : "set yrange [-1:1]\n") << "plot " << plot.str() << "\n";
   }
   g << "unset multiplot\n";
   const std::string err = gp.render(base, g.str(), 900, 300 * rows);

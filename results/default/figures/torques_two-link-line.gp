@@ -15,7 +15,7 @@ plot 'data/torques_two-link-line_5.8e-05.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'dat
 set title 'bound multiplier μ, ε² = 5.8e-05, ipopt' noenhanced
 set ylabel 'μ'
 set yrange [*:*]
-plot 'data/torques_two-link-line_mu1_upper.dat' w l lw 2 t 'mu1_upper' noenhanced, 'data/torques_two-link-line_mu2_lower.dat' w l lw 2 t 'mu2_lower' noenhanced
+plot 'data/torques_two-link-line_mu1_upper.dat' w l lw 2 t 'μ1 (s̈ upper)' noenhanced, 'data/torques_two-link-line_mu2_lower.dat' w l lw 2 t 'μ2 (s̈ lower)' noenhanced
 unset multiplot
 
 unset output

@@ -15,7 +15,7 @@ plot 'data/torques_two-link-spline-mvc_0.001.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 
 set title 'bound multiplier μ, ε² = 0.001, ipopt' noenhanced
 set ylabel 'μ'
 set yrange [*:*]
-plot 'data/torques_two-link-spline-mvc_mu1_upper.dat' w l lw 2 t 'mu1_upper' noenhanced, 'data/torques_two-link-spline-mvc_mu2_lower.dat' w l lw 2 t 'mu2_lower' noenhanced
+plot 'data/torques_two-link-spline-mvc_mu1_upper.dat' w l lw 2 t 'μ1 (s̈ upper)' noenhanced, 'data/torques_two-link-spline-mvc_mu2_lower.dat' w l lw 2 t 'μ2 (s̈ lower)' noenhanced
 unset multiplot
 
 unset output
