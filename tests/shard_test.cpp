@@ -410,7 +410,10 @@ TEST_F(ShardTest, SecondRunOnTheSameFolderIsRefused) {
   json s = pointMassSweep();
   s["methods"] = {{{"method", "test-pointmass"}, {"options", {{"hang_at", 0.1}}}}};
   s["eps2"] = {0.1};
-  s["time_limit_s"] = 2.5;  // the window, with a margin for a loaded machine
+  // The window. 2.5 s was too short in the sanitizer build on a loaded machine (the second
+  // process reached the lock after the first had finished); the second run needs well under 1 s
+  // in Release, ~3 s there.
+  s["time_limit_s"] = 10.0;
   const std::string sweep = write("pm.json", s);
   const fs::path out = dir_ / "out", lock = out / "pm" / ".tebench.lock";
   const pid_t first = ::fork();
@@ -423,7 +426,7 @@ TEST_F(ShardTest, SecondRunOnTheSameFolderIsRefused) {
     ::_exit(127);
   }
   const std::string holder = "pid " + std::to_string(first) + " ";
-  for (int i = 0; i < 500 && slurp(lock).find(holder) == std::string::npos; ++i)
+  for (int i = 0; i < 3000 && slurp(lock).find(holder) == std::string::npos; ++i)  // up to 30 s
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_NE(slurp(lock).find(holder), std::string::npos) << "the first run did not take the lock";
   const Output second = tebench("run '" + sweep + "' --output '" + out.string() + "' --no-figures");
