@@ -14,6 +14,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/command.h"
+#include "tests/testing/problem_text.h"
 
 namespace tebench {
 namespace {
@@ -27,22 +28,8 @@ const char* kGood = R"({
   "eps2": [0, 0.001]
 })";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
-
-// Parses `text` as file "bad.json" and returns the error message ("" if it parsed).
-std::string errorOf(const std::string& text) {
-  try {
-    parseProblem(text, "bad.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::errorOf;
+using testing::replaced;
 
 TEST(ProblemFile, CatalogueIsExactlyAsSpecified) {
   const PathProblem pm = loadProblem("point-mass");
@@ -84,22 +71,22 @@ TEST(ProblemFile, BadInputNamesFileFieldAndValue) {
   const std::string g = kGood;
   const std::vector<BadCase> cases = {
       {"malformed", "{ \"name\": ", {"bad.json", "not valid JSON"}},
-      {"missing robot", replace(g, "\"robot\"", "\"robott\""), {"bad.json", "robot", "missing"}},
-      {"unknown field", replace(g, "\"eps2\"", "\"eps_2\""), {"bad.json", "eps_2", "unknown field"}},
-      {"unknown nested field", replace(g, "\"elbow\"", "\"elbows\""), {"path.elbows", "unknown field"}},
-      {"nan as string", replace(g, "\"masses\": [1.0, 1.0]", "\"masses\": [\"nan\", 1.0]"), {"robot.masses[0]", "\"nan\"", "finite"}},
-      {"non-positive mass", replace(g, "\"masses\": [1.0, 1.0]", "\"masses\": [0.0, 1.0]"), {"robot.masses[0]", "0.0", "positive"}},
-      {"negative inertia", replace(g, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, -1]"), {"robot.inertias[1]", "-1", "positive"}},
-      {"wrong length", replace(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [40.0]"), {"limits.torque_max", "expected 2 entries"}},
-      {"non-positive limit", replace(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [40.0, -20.0]"), {"limits.torque_min[1]", "20"}},
-      {"outside workspace", replace(g, "\"end\": [0.4, 1.6]", "\"end\": [2.4, 1.6]"), {"path", "outside the workspace", "2.4"}},
-      {"through singularity", replace(g, "\"start\": [1.6, 0.4]", "\"start\": [0.0, 0.0]"), {"path", "singularity"}},
-      {"unknown robot", replace(g, "\"type\": \"planar2r\"", "\"type\": \"puma\""), {"robot.type", "puma", "unknown robot type"}},
-      {"unknown path", replace(g, "\"type\": \"planar2r_line\"", "\"type\": \"circle\""), {"path.type", "circle", "unknown path type"}},
-      {"bad elbow", replace(g, "\"elbow\": \"up\"", "\"elbow\": \"sideways\""), {"path.elbow", "sideways"}},
-      {"negative eps2", replace(g, "[0, 0.001]", "[0, -0.001]"), {"eps2[1]", "-0.001", "non-negative"}},
-      {"string number", replace(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [\"40\", 20.0]"), {"limits.torque_max[0]", "\"40\""}},
-      {"robot not object", replace(g, "\"robot\": {", "\"robot\": 3, \"x\": {"), {"robot", "expected an object"}},
+      {"missing robot", replaced(g, "\"robot\"", "\"robott\""), {"bad.json", "robot", "missing"}},
+      {"unknown field", replaced(g, "\"eps2\"", "\"eps_2\""), {"bad.json", "eps_2", "unknown field"}},
+      {"unknown nested field", replaced(g, "\"elbow\"", "\"elbows\""), {"path.elbows", "unknown field"}},
+      {"nan as string", replaced(g, "\"masses\": [1.0, 1.0]", "\"masses\": [\"nan\", 1.0]"), {"robot.masses[0]", "\"nan\"", "finite"}},
+      {"non-positive mass", replaced(g, "\"masses\": [1.0, 1.0]", "\"masses\": [0.0, 1.0]"), {"robot.masses[0]", "0.0", "positive"}},
+      {"negative inertia", replaced(g, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, -1]"), {"robot.inertias[1]", "-1", "positive"}},
+      {"wrong length", replaced(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [40.0]"), {"limits.torque_max", "expected 2 entries"}},
+      {"non-positive limit", replaced(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [40.0, -20.0]"), {"limits.torque_min[1]", "20"}},
+      {"outside workspace", replaced(g, "\"end\": [0.4, 1.6]", "\"end\": [2.4, 1.6]"), {"path", "outside the workspace", "2.4"}},
+      {"through singularity", replaced(g, "\"start\": [1.6, 0.4]", "\"start\": [0.0, 0.0]"), {"path", "singularity"}},
+      {"unknown robot", replaced(g, "\"type\": \"planar2r\"", "\"type\": \"puma\""), {"robot.type", "puma", "unknown robot type"}},
+      {"unknown path", replaced(g, "\"type\": \"planar2r_line\"", "\"type\": \"circle\""), {"path.type", "circle", "unknown path type"}},
+      {"bad elbow", replaced(g, "\"elbow\": \"up\"", "\"elbow\": \"sideways\""), {"path.elbow", "sideways"}},
+      {"negative eps2", replaced(g, "[0, 0.001]", "[0, -0.001]"), {"eps2[1]", "-0.001", "non-negative"}},
+      {"string number", replaced(g, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [\"40\", 20.0]"), {"limits.torque_max[0]", "\"40\""}},
+      {"robot not object", replaced(g, "\"robot\": {", "\"robot\": 3, \"x\": {"), {"robot", "expected an object"}},
   };
   for (const auto& c : cases) {
     const std::string msg = errorOf(c.text);
@@ -170,7 +157,7 @@ std::string urdfProblem(const std::string& urdf_file, const std::string& base = 
 }
 
 std::string urdfText(const std::string& mass, const std::string& izz, const std::string& branch) {
-  return replace(replace(replace(kUrdf, "MASS", mass), "IZZ", izz), "BRANCH", branch);
+  return replaced(replaced(replaced(kUrdf, "MASS", mass), "IZZ", izz), "BRANCH", branch);
 }
 
 TEST(ProblemFile, UrdfArmMatchesItsDhDescription) {
@@ -191,22 +178,22 @@ TEST(ProblemFile, BadSerialChainsNameFileFieldAndValue) {
   const std::string d = kDhPlanar;
   const std::string good_urdf = writeTemp("good2.urdf", urdfText("1", "0.08", ""));
   const std::vector<BadCase> cases = {
-      {"negative mass", replace(d, R"("mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]},)",
+      {"negative mass", replaced(d, R"("mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]},)",
                                 R"("mass": -2.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]},)"),
        {"bad.json", "robot.links[0].mass", "-2", "non-negative"}},
-      {"inertia not PSD", replace(d, R"("inertia": [0.01, 0.01, 0.08]},)", R"("inertia": [0.01, 0.01, 0.08, 0.5, 0, 0]},)"),
+      {"inertia not PSD", replaced(d, R"("inertia": [0.01, 0.01, 0.08]},)", R"("inertia": [0.01, 0.01, 0.08, 0.5, 0, 0]},)"),
        {"bad.json", "robot.links[0].inertia", "0.5", "positive semidefinite"}},
-      {"inertia length", replace(d, R"("inertia": [0.01, 0.01, 0.08]},)", R"("inertia": [0.01, 0.08]},)"),
+      {"inertia length", replaced(d, R"("inertia": [0.01, 0.01, 0.08]},)", R"("inertia": [0.01, 0.08]},)"),
        {"robot.links[0].inertia", "[Ixx, Iyy, Izz]"}},
-      {"convention", replace(d, R"("convention": "standard")", R"("convention": "craig")"), {"robot.convention", "craig"}},
-      {"joint type", replace(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "joint": "ball", "mass")"),
+      {"convention", replaced(d, R"("convention": "standard")", R"("convention": "craig")"), {"robot.convention", "craig"}},
+      {"joint type", replaced(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "joint": "ball", "mass")"),
        {"robot.links[0].joint", "ball"}},
-      {"gear without rotor", replace(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "gear_ratio": 50, "mass")"),
+      {"gear without rotor", replaced(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "gear_ratio": 50, "mass")"),
        {"robot.links[0].rotor_inertia", "missing"}},
-      {"massless", replace(d, R"("mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]}])",
+      {"massless", replaced(d, R"("mass": 1.0, "com": [-0.5, 0, 0], "inertia": [0.01, 0.01, 0.08]}])",
                                    R"("mass": 0, "com": [-0.5, 0, 0], "inertia": [0, 0, 0]}])"),
        {"bad.json", "robot.links", "singular"}},
-      {"unknown link field", replace(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "masss": 1, "mass")"),
+      {"unknown link field", replaced(d, R"("a": 1.0, "alpha": 0, "mass")", R"("a": 1.0, "alpha": 0, "masss": 1, "mass")"),
        {"robot.links[0].masss", "unknown field"}},
       {"missing urdf", urdfProblem("/nonexistent/arm.urdf"), {"bad.json", "robot.file", "/nonexistent/arm.urdf", "no such file"}},
       {"not urdf", urdfProblem(writeTemp("junk.urdf", "<robot><link></robot>")), {"robot.file", "not a valid URDF"}},
@@ -229,8 +216,8 @@ TEST(ProblemFile, BadSerialChainsNameFileFieldAndValue) {
 }
 
 TEST(ProblemFile, LimitsThatCannotHoldTheArmAreRejected) {
-  std::string t = replace(kGood, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, 0.08], \"gravity\": 9.81");
-  t = replace(t, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [1.0, 1.0]");
+  std::string t = replaced(kGood, "\"inertias\": [0.08, 0.08]", "\"inertias\": [0.08, 0.08], \"gravity\": 9.81");
+  t = replaced(t, "\"torque_max\": [40.0, 20.0]", "\"torque_max\": [1.0, 1.0]");
   const std::string msg = errorOf(t);
   EXPECT_NE(msg.find("cannot hold the arm"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
@@ -386,13 +373,13 @@ TEST(ProblemFile, ToolPathsParseAndBadOnesAreNamed) {
   const std::string g = line;
   const std::vector<BadCase> cases = {
       {"no kinematics", pm, {"path.type", "tool_line", "needs a robot with kinematics", "point_mass"}},
-      {"3-d point on a planar arm", replace(g, "\"start\": [1.6, 0.4]", "\"start\": [1.6, 0.4, 0]"), {"path.start", "expected 2 entries"}},
-      {"missing seed", replace(g, ", \"seed\": [-0.5, 1.5]", ""), {"path.seed", "missing"}},
-      {"seed off the workspace", replace(g, "\"start\": [1.6, 0.4]", "\"start\": [2.6, 0.4]"), {"line.json", "path", "start of the path"}},
-      {"into the singularity margin", replace(replace(g, "\"end\": [0.4, 1.6]", "\"end\": [1.999, 0.0]"), "\"seed\"", "\"min_singular_value\": 0.1, \"seed\""), {"path", "singularity margin at s = "}},
-      {"negative margin", replace(g, "\"seed\"", "\"min_singular_value\": -1, \"seed\""), {"path.min_singular_value", "-1", "non-negative"}},
-      {"joint limits", replace(g, "\"seed\"", "\"joint_min\": [-3, 1.0], \"joint_max\": [3, 1.5], \"seed\""), {"path", "joint limits at s = ", "q[1]"}},
-      {"half the joint limits", replace(g, "\"seed\"", "\"joint_min\": [-3, 1.0], \"seed\""), {"path.joint_max", "missing"}},
+      {"3-d point on a planar arm", replaced(g, "\"start\": [1.6, 0.4]", "\"start\": [1.6, 0.4, 0]"), {"path.start", "expected 2 entries"}},
+      {"missing seed", replaced(g, ", \"seed\": [-0.5, 1.5]", ""), {"path.seed", "missing"}},
+      {"seed off the workspace", replaced(g, "\"start\": [1.6, 0.4]", "\"start\": [2.6, 0.4]"), {"line.json", "path", "start of the path"}},
+      {"into the singularity margin", replaced(replaced(g, "\"end\": [0.4, 1.6]", "\"end\": [1.999, 0.0]"), "\"seed\"", "\"min_singular_value\": 0.1, \"seed\""), {"path", "singularity margin at s = "}},
+      {"negative margin", replaced(g, "\"seed\"", "\"min_singular_value\": -1, \"seed\""), {"path.min_singular_value", "-1", "non-negative"}},
+      {"joint limits", replaced(g, "\"seed\"", "\"joint_min\": [-3, 1.0], \"joint_max\": [3, 1.5], \"seed\""), {"path", "joint limits at s = ", "q[1]"}},
+      {"half the joint limits", replaced(g, "\"seed\"", "\"joint_min\": [-3, 1.0], \"seed\""), {"path.joint_max", "missing"}},
       {"zero angle", problemWithPath(R"({"type": "tool_arc", "centre": [1.0, 0.5], "start": [1.5, 0.5], "angle": 0, "seed": [0, 1.5]})"),
        {"path.angle", "0 < |angle|"}},
       {"zero radius", problemWithPath(R"({"type": "tool_arc", "centre": [1.0, 0.5], "start": [1.0, 0.5], "angle": 1, "seed": [0, 1.5]})"),
@@ -435,7 +422,7 @@ class Cli : public ::testing::Test {
 TEST_F(Cli, CheckAcceptsGoodAndRejectsBadFiles) {
   const CliRun ok = runTebench("check " + write("good.json", kGood));
   EXPECT_EQ(ok.code, 0) << ok.text;
-  const std::string bad = write("bad.json", replace(kGood, "\"masses\": [1.0, 1.0]", "\"masses\": [-1.0, 1.0]"));
+  const std::string bad = write("bad.json", replaced(kGood, "\"masses\": [1.0, 1.0]", "\"masses\": [-1.0, 1.0]"));
   const CliRun r = runTebench("check " + bad);
   EXPECT_EQ(r.code, 2) << r.text;
   EXPECT_NE(r.text.find("bad.json"), std::string::npos) << r.text;

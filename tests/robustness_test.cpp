@@ -24,6 +24,7 @@
 #include "problems/planar2r.h"
 #include "problems/problem_file.h"
 #include "tests/testing/command.h"
+#include "tests/testing/problem_text.h"
 
 namespace tebench {
 namespace {
@@ -47,21 +48,8 @@ const std::string kTipLine = R"({
   "limits": {"torque_max": [40.0, 20.0]}
 })";
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
-
-std::string errorOf(const std::string& text) {
-  try {
-    parseProblem(text, "bad.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::errorOf;
+using testing::replaced;
 
 void expectError(const std::string& label, const std::string& text, const std::vector<std::string>& words) {
   const std::string msg = errorOf(text);
