@@ -2,7 +2,9 @@
 // chain of n = 1, 2, 3, 6, 7 revolute joints, by the two routes of RobotModel:
 //   rnea:   SerialChain::pathCoefficients, three dual-number Newton-Euler passes, O(n);
 //   matrix: RobotModel::pathCoefficients, the default through M, h, g and derivativesAlong,
-//           which for this model costs 2n RNEA passes for M and dM plus O(n^2) products.
+//           which for this model costs 2n RNEA passes for M and dM plus O(n^2) products;
+//   values: SerialChain::pathValues, m, c, g alone by the same three passes in doubles (what the
+//           evaluator, the final check and the grid methods read).
 // After the runs it prints CPU ns per call and the growth exponent of each route in n (least
 // squares over n = 2..7).
 // The chain is a PUMA-like arm: alternating twists, unit-ish links, random inertial data (seeded).
@@ -42,7 +44,9 @@ SerialChain makeChain(int n) {
 
 std::map<std::pair<std::string, int>, double> g_times;  // (route, n) -> CPU ns per call, fastest run
 
-void run(benchmark::State& state, bool rnea) {
+enum class Route { kRnea, kMatrix, kValues };
+
+void run(benchmark::State& state, Route route) {
   const int n = static_cast<int>(state.range(0));
   const SerialChain chain = makeChain(n);
   PathDerivatives d(n);
@@ -55,25 +59,30 @@ void run(benchmark::State& state, bool rnea) {
     d.dddq[i] = u(rng);
   }
   PathCoefficients out(n);
-  auto ws = rnea ? chain.makeWorkspace() : chain.RobotModel::makeWorkspace();
+  auto ws = route == Route::kMatrix ? chain.RobotModel::makeWorkspace() : chain.makeWorkspace();
   for (auto _ : state) {
-    if (rnea)
+    if (route == Route::kRnea)
       chain.pathCoefficients(d, out, *ws);
-    else
+    else if (route == Route::kMatrix)
       chain.RobotModel::pathCoefficients(d, out, *ws);
+    else
+      chain.pathValues(d, out, *ws);
+    benchmark::DoNotOptimize(out.c.data());
     benchmark::DoNotOptimize(out.dc.data());
     benchmark::ClobberMemory();
   }
   state.counters["dof"] = n;
 }
 
-void BM_Rnea(benchmark::State& state) { run(state, true); }
-void BM_Matrix(benchmark::State& state) { run(state, false); }
+void BM_Rnea(benchmark::State& state) { run(state, Route::kRnea); }
+void BM_Matrix(benchmark::State& state) { run(state, Route::kMatrix); }
+void BM_Values(benchmark::State& state) { run(state, Route::kValues); }
 
 void addAll() {
   for (int n : kDofs) {
     benchmark::RegisterBenchmark(("pathCoefficients/rnea/dof:" + std::to_string(n)).c_str(), BM_Rnea)->Arg(n);
     benchmark::RegisterBenchmark(("pathCoefficients/matrix/dof:" + std::to_string(n)).c_str(), BM_Matrix)->Arg(n);
+    benchmark::RegisterBenchmark(("pathValues/values/dof:" + std::to_string(n)).c_str(), BM_Values)->Arg(n);
   }
 }
 
@@ -84,7 +93,9 @@ class Collector : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
       const std::string name = r.benchmark_name();
-      const std::string route = name.find("/rnea/") != std::string::npos ? "rnea" : "matrix";
+      const std::string route = name.find("/rnea/") != std::string::npos     ? "rnea"
+                                : name.find("/values/") != std::string::npos ? "values"
+                                                                             : "matrix";
       const int n = std::stoi(name.substr(name.find("dof:") + 4));
       // CPU time (single-threaded code): less disturbed than wall time on the shared machine.
       const double ns = r.GetAdjustedCPUTime();  // in the run's time unit (ns by default)
@@ -118,12 +129,14 @@ int main(int argc, char** argv) {
   addAll();
   Collector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::printf("\nCPU ns per pathCoefficients call (fastest run):\n  dof    rnea   matrix  matrix/rnea\n");
+  std::printf("\nCPU ns per call (fastest run):\n  dof    rnea   matrix  matrix/rnea   values  values/rnea\n");
   for (int n : kDofs)
-    if (g_times.count({"rnea", n}) && g_times.count({"matrix", n}))
-      std::printf("  %3d %7.0f %8.0f %8.2f\n", n, g_times[{"rnea", n}], g_times[{"matrix", n}],
-                  g_times[{"matrix", n}] / g_times[{"rnea", n}]);
-  std::printf("growth exponent in n (n = 2..7): rnea %.2f, matrix %.2f\n", exponent("rnea"), exponent("matrix"));
+    if (g_times.count({"rnea", n}) && g_times.count({"matrix", n}) && g_times.count({"values", n}))
+      std::printf("  %3d %7.0f %8.0f %12.2f %8.0f %12.2f\n", n, g_times[{"rnea", n}], g_times[{"matrix", n}],
+                  g_times[{"matrix", n}] / g_times[{"rnea", n}], g_times[{"values", n}],
+                  g_times[{"values", n}] / g_times[{"rnea", n}]);
+  std::printf("growth exponent in n (n = 2..7): rnea %.2f, matrix %.2f, values %.2f\n", exponent("rnea"),
+              exponent("matrix"), exponent("values"));
   benchmark::Shutdown();
   return 0;
 }

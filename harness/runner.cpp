@@ -749,7 +749,7 @@ class Runner {
       PathWorkspace ws(prob.dof());
       for (int k = 0; k <= kMvcPoints; ++k) {
         const double sk = prob.length() * k / kMvcPoints;
-        prob.evaluate(sk, p, ws);
+        prob.evaluateValues(sk, p, ws);
         const double b = prob.mvcSquared(p);
         s.push_back(sk);
         v.push_back(std::isfinite(b) ? json(std::sqrt(b)) : json());

@@ -98,7 +98,7 @@ class Reference {
     q = d_.q;
     v = d_.dq * sd;
     a = d_.dq * sdd + d_.ddq * (sd * sd);
-    problem_.evaluate(s, p_, ws_);
+    problem_.evaluateValues(s, p_, ws_);
     PathProblem::torque(p_, sdd, sd * sd, tau);
   }
 

@@ -106,7 +106,7 @@ JointTrajectory sampleJointTrajectory(const PathProblem& problem, const Solution
   Eigen::Matrix3d R;
   for (const PhaseState& st : states) {
     problem.path().evaluate(st.s, d);
-    problem.evaluate(st.s, p, ws);
+    problem.evaluateValues(st.s, p, ws);
     const double b = st.sdot * st.sdot;
     PathProblem::torque(p, st.sddot, b, tau);
     size_t c = 0;

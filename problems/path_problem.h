@@ -98,6 +98,10 @@ class PathProblem {
   // m, c, g and their s-derivatives at s. Allocates nothing when ws and out are sized dof().
   void evaluate(double s, PathPoint& out, PathWorkspace& ws) const;
   PathPoint evaluate(double s) const;  // convenience, allocates
+  // m, c, g, q and q' at s without the s-derivatives (dm, dc, dg are NaN): what reading torques
+  // along a profile needs, at about 40 % of evaluate's cost on a serial chain
+  // (RobotModel::pathValues).
+  void evaluateValues(double s, PathPoint& out, PathWorkspace& ws) const;
 
   // Torque at (s, s'' = a, s'^2 = b).
   static VectorXd torque(const PathPoint& p, double a, double b) { return p.m * a + p.c * b + p.g; }

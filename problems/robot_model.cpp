@@ -1,5 +1,7 @@
 #include "problems/robot_model.h"
 
+#include <limits>
+
 namespace tebench {
 
 PathCoefficients::PathCoefficients(int n)
@@ -46,6 +48,20 @@ void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& ou
   ws.tmp = d.dq - d.ddq;
   velocityProduct(d.q, ws.tmp, ws.hm);
   out.dc += 0.5 * (ws.hp - ws.hm);
+}
+
+void RobotModel::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+  auto& ws = static_cast<MatrixRouteWorkspace&>(base);
+  inertia(d.q, ws.M);
+  velocityProduct(d.q, d.dq, ws.h);
+  gravity(d.q, out.g);
+  out.m.noalias() = ws.M * d.dq;
+  out.c.noalias() = ws.M * d.ddq;
+  out.c += ws.h;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.dm.setConstant(nan);
+  out.dc.setConstant(nan);
+  out.dg.setConstant(nan);
 }
 
 }  // namespace tebench

@@ -63,6 +63,11 @@ class RobotModel {
   // m, c, g and their s-derivatives along the path point d = (q, q', q'', q''') into out (sized
   // dof()). ws must come from makeWorkspace() of this model. Allocates nothing.
   virtual void pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const;
+  // m, c, g alone, the same values as pathCoefficients; dm, dc, dg are set to NaN so that a caller
+  // that needs them cannot read stale ones. For whoever only reads torques along a profile (the
+  // evaluator, the methods' final check, grid methods). The default is the matrix route without
+  // derivativesAlong; a recursive model runs its Newton-Euler passes in plain doubles.
+  virtual void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const;
 
   // The unit of joint i's coordinate: "rad" for a revolute joint (the default), "m" for a
   // prismatic one. Joint-space paths derive the unit of s from it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tebench {
@@ -241,7 +242,8 @@ Dual dual(double x, double dx) {
 
 struct SerialChainWorkspace final : RobotWorkspace {
   Scratch<Dual> g, m, c;
-  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n) {}
+  Scratch<double> gv, mv, cv;  // pathValues
+  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n), gv(n), mv(n), cv(n) {}
 };
 
 template <class T>
@@ -523,6 +525,29 @@ void SerialChain::pathCoefficients(const PathDerivatives& d, PathCoefficients& o
     out.dm[i] = ws.m.tau[k].c[1];
     out.c[i] = ws.c.tau[k].c[0];
     out.dc[i] = ws.c.tau[k].c[1];
+  }
+}
+
+void SerialChain::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+  auto& ws = static_cast<SerialChainWorkspace&>(base);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    ws.gv.q[k] = ws.mv.q[k] = ws.cv.q[k] = d.q[i];
+    ws.gv.v[k] = ws.gv.a[k] = ws.mv.v[k] = 0.0;
+    ws.mv.a[k] = d.dq[i];
+    ws.cv.v[k] = d.dq[i];
+    ws.cv.a[k] = d.ddq[i];
+  }
+  ws.gv.run(spec_, true);
+  ws.mv.run(spec_, false);  // without gravity, as in pathCoefficients
+  ws.cv.run(spec_, false);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    out.g[i] = ws.gv.tau[k];
+    out.m[i] = ws.mv.tau[k];
+    out.c[i] = ws.cv.tau[k];
+    out.dg[i] = out.dm[i] = out.dc[i] = nan;
   }
 }
 

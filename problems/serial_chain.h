@@ -91,6 +91,8 @@ class SerialChain final : public RobotModel, public Kinematics {
 
   std::unique_ptr<RobotWorkspace> makeWorkspace() const override;
   void pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
+  // The same three passes in doubles (a dual number costs two to three times a double).
+  void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
 
   const Kinematics* kinematics() const override { return this; }
   int taskDimension() const override;

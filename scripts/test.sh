@@ -24,8 +24,10 @@ ctest --test-dir build --output-on-failure -j"$JOBS"
 
 if [ "${TEBENCH_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEBENCH_SANITIZE=ON \
-        -DTEBENCH_BUILD_BENCHMARKS=OFF "${LAUNCHER[@]}" >/dev/null
+  # -g1 (line tables, enough for the sanitizers' stack traces) instead of -g: objects less than
+  # half the size (pmp_test.o 11.2 MB -> 4.8 MB) for the linker and the cache; the same compile time.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+        -DTEBENCH_SANITIZE=ON -DTEBENCH_BUILD_BENCHMARKS=OFF "${LAUNCHER[@]}" >/dev/null
   cmake --build build-asan -j"$JOBS"
   # Ipopt's Fortran/MUMPS internals are not built with ASan; leak checking would report their
   # allocations, so only memory errors and undefined behaviour in our code fail the run.

@@ -10,8 +10,15 @@ foreach(src ${TEBENCH_TEST_SOURCES})
                                              TEBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}"
                                              TEBENCH_TESTING_BINARY="$<TARGET_FILE:tebench-testing>"
                                              $<$<BOOL:${TEBENCH_SANITIZE}>:TEBENCH_SANITIZER_BUILD>)
-  # A hung test fails after 10 minutes instead of stalling CI (the slowest takes ~20 s).
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # A hung test fails after 10 minutes instead of stalling CI (the slowest, a block of the random
+  # regression, takes ~100 s). Those blocks are most of the Release pass: a high COST makes a
+  # fresh ctest (no timings of an earlier run yet) start them first and fill the end with the
+  # short tests, instead of leaving one core idle behind the last block.
+  set(cost 0)
+  if(name STREQUAL "random_regression_test")
+    set(cost 1000)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${cost})
   # Tests that run the command line need it built first.
   add_dependencies(${name} tebench tebench-testing)
 endforeach()

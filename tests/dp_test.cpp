@@ -12,6 +12,7 @@
 #include "methods/dp/dp.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -347,9 +348,14 @@ TEST(DpCatalogue, EveryProblemAndEps2GivesAMeasurableProfile) {
   // FinalCheckFlagsExcessBetweenStages).
   const auto method =
       info.make({{"stages", "60"}, {"velocity_points", "120"}, {"threads", "2"}, {"final_check", "false"}});
-  for (const std::string& name : catalogueNames()) {
+  // Under the sanitizers (~10x slower: 130 s of a loaded machine for the whole catalogue) every
+  // third problem at three eps2: the same code paths on planar, spatial and Cartesian problems.
+  const std::vector<std::string> names = catalogueNames();
+  const size_t stride = tebench::testing::bySize<size_t>(1, 3);
+  for (size_t k = 0; k < names.size(); k += stride) {
+    const std::string& name = names[k];
     const PathProblem problem = loadProblem(name);
-    const std::vector<double> eps2 = {0.0, 1e-5, 1e-3, 0.1, 1.0};
+    const std::vector<double> eps2 = tebench::testing::bySize<std::vector<double>>({0.0, 1e-5, 1e-3, 0.1, 1.0}, {0.0, 1e-3, 1.0});
     const std::vector<Solution> sols = method->solveSweep(problem, eps2);
     ASSERT_EQ(sols.size(), eps2.size());
     double prev_time = 0.0;

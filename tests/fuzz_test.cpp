@@ -553,7 +553,9 @@ TEST(FuzzHarness, FindsCrashesHangsAndInternalErrorsByCase) {
     if (i == 77) return "internal error (exit code 4): boom";
     return "";
   };
-  const ChunkedResult r = runChunked(fake, 100, 30, 1000);
+  // Under the sanitizers the SEGV handler symbolizes its report before the child exits, which on a
+  // loaded machine took longer than a second and was then counted as a hang: 10 s there.
+  const ChunkedResult r = runChunked(fake, 100, 30, tebench::testing::bySize(1000L, 10000L));
   ASSERT_EQ(r.failures.size(), 3u);
   EXPECT_EQ(r.failures[0].first, 17);
   // A signal in Release; under the sanitizers their SEGV handler reports and exits or aborts.
@@ -587,7 +589,9 @@ class Fuzz : public ::testing::Test {
 
 TEST_F(Fuzz, CheckPathNeverCrashesHangsOrFailsInternally) {
   const uint64_t base = static_cast<uint64_t>(envLong("TEBENCH_FUZZ_SEED", 1));
-  const long cases = envLong("TEBENCH_FUZZ_CASES", 10000);
+  // 10 000 cases in the Release pass; 2000 under the sanitizers (~10x slower per case: 360 s of a
+  // loaded 2-core machine for 10 000), the same mutation kinds, each hundreds of times.
+  const long cases = envLong("TEBENCH_FUZZ_CASES", tebench::testing::bySize(10000L, 2000L));
   if (const char* only = std::getenv("TEBENCH_FUZZ_ONLY")) {
     bool ok = false;
     const std::string fail = checkCase(corpus_, work_, base, std::atol(only), &ok, true);

@@ -17,6 +17,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -465,7 +466,10 @@ void expectMatchesIpopt(const PathProblem& pb, const std::vector<double>& eps2, 
 
 TEST(PmpUserProblems, TwoLinkJointSplineAtDefaultsSolvesEveryEps2) {
   const PathProblem pb = twoLinkJointSpline();
-  const std::vector<double> eps2 = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+  // Under the sanitizers (~10x slower, with ipopt's reference solves: 70 s of a loaded machine)
+  // two of the six.
+  const std::vector<double> eps2 =
+      tebench::testing::bySize<std::vector<double>>({1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6}, {1e-1, 1e-3});
   const std::vector<Solution> sols = solvePmpSweep(pb, eps2, shooting());
   expectMatchesIpopt(pb, eps2, sols);
   // The profile ends at (s_f, 0) and is moving everywhere inside the path (the evaluator's end
@@ -504,7 +508,7 @@ TEST(PmpUserProblems, ZeroInertiaTipLineBelowTheMvcSolves) {
 TEST(PmpUserProblems, Puma560JointSpline) {
   const PathProblem pb = loadProblem("puma560-joint-spline");
   ASSERT_FALSE(pb.zeroInertiaPoints().empty());
-  const std::vector<double> eps2 = {1e-2, 1e-3};
+  const std::vector<double> eps2 = tebench::testing::bySize<std::vector<double>>({1e-2, 1e-3}, {1e-2});
   const std::vector<Solution> sols = solvePmpSweep(pb, eps2, shooting());
   for (size_t k = 0; k < eps2.size(); ++k) {
     SCOPED_TRACE("eps2 = " + std::to_string(eps2[k]));

@@ -15,6 +15,7 @@
 #include "problems/problem_file.h"
 #include "tests/testing/command.h"
 #include "tests/testing/problem_text.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -457,10 +458,17 @@ TEST(Catalogue, EveryProblemLoadsChecksAndIsDocumented) {
   std::stringstream ss;
   ss << doc.rdbuf();
   const std::string text = ss.str();
-  for (const auto& name : names) {
-    const CliRun r = runTebench("check '" + std::string(TEBENCH_TEST_DATA_DIR) + "/../../problems/catalogue/" + name + ".json'");
-    EXPECT_EQ(r.code, 0) << name << ": " << r.text;
-    EXPECT_NE(r.text.find("ok: problem '" + name + "'"), std::string::npos) << r.text;
+  // Every problem is checked in the Release pass; under the sanitizers (~10x slower, 90 s of a
+  // loaded machine) every other one, the documentation of all of them.
+  const size_t stride = tebench::testing::bySize<size_t>(1, 2);
+  for (size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
+    if (k % stride == 0) {
+      const CliRun r =
+          runTebench("check '" + std::string(TEBENCH_TEST_DATA_DIR) + "/../../problems/catalogue/" + name + ".json'");
+      EXPECT_EQ(r.code, 0) << name << ": " << r.text;
+      EXPECT_NE(r.text.find("ok: problem '" + name + "'"), std::string::npos) << r.text;
+    }
     const std::string heading = "### `" + name + "`\n";
     const auto at = text.find(heading);
     ASSERT_NE(at, std::string::npos) << "docs/catalogue.md has no paragraph for " << name;

@@ -275,6 +275,35 @@ TEST(SerialChain, PathCoefficientsMatchTheMatrixRouteAndFiniteDifferences) {
   }
 }
 
+// pathValues (plain doubles, or the matrix route without derivativesAlong) gives pathCoefficients'
+// m, c, g and marks the derivatives as not computed, for the chain and for the default route.
+TEST(SerialChain, PathValuesAreThePathCoefficientsWithoutDerivatives) {
+  for (int n : {1, 2, 3, 6, 7}) {
+    const SerialChain chain(randomSpec(n, 500u + static_cast<unsigned>(n)));
+    const SinePath path(n, 13u * static_cast<unsigned>(n));
+    PathDerivatives d(n);
+    PathCoefficients full(n), values(n), matrix(n), matrix_values(n);
+    auto ws = chain.makeWorkspace();
+    auto mws = chain.RobotModel::makeWorkspace();
+    for (double s : {0.0, 0.3, 1.1, 1.7}) {
+      path.evaluate(s, d);
+      chain.pathCoefficients(d, full, *ws);
+      chain.pathValues(d, values, *ws);
+      chain.RobotModel::pathCoefficients(d, matrix, *mws);
+      chain.RobotModel::pathValues(d, matrix_values, *mws);
+      const double scale = 1.0 + full.m.norm() + full.c.norm() + full.g.norm();
+      // The same operations on the value parts of the dual numbers: equal up to rounding.
+      for (const auto& [a, b] : {std::pair{&values.m, &full.m}, {&values.c, &full.c}, {&values.g, &full.g},
+                                 {&matrix_values.m, &matrix.m}, {&matrix_values.c, &matrix.c},
+                                 {&matrix_values.g, &matrix.g}})
+        EXPECT_LE((*a - *b).norm(), 1e-14 * scale) << "n = " << n << " s = " << s;
+      for (const VectorXd* v : {&values.dm, &values.dc, &values.dg, &matrix_values.dm, &matrix_values.dc,
+                                &matrix_values.dg})
+        EXPECT_TRUE(v->array().isNaN().all()) << "n = " << n << ": derivatives must read as not computed";
+    }
+  }
+}
+
 TEST(SerialChain, ToolJetMatchesFiniteDifferencesAndTheJacobian) {
   for (int n : {2, 3, 6, 7}) {
     const SerialChain chain(randomSpec(n, 300u + static_cast<unsigned>(n)));

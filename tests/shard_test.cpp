@@ -30,6 +30,7 @@
 #include "harness/runner.h"
 #include "problems/input_error.h"
 #include "tests/testing/command.h"
+#include "tests/testing/test_size.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -473,6 +474,9 @@ TEST_F(QuickSweepShardTest, ThreeShardsMergeToTheUnshardedRun) {
 }
 
 TEST_F(QuickSweepShardTest, GnuParallelShardsMergeToTheUnshardedRun) {
+  // The same tebench code as ThreeShardsMergeToTheUnshardedRun, started by GNU parallel instead:
+  // nothing of ours that the sanitizers could check is new here (113 s of a loaded machine there).
+  if (tebench::testing::kSanitizerBuild) GTEST_SKIP() << "runs the code of ThreeShardsMergeToTheUnshardedRun: Release pass only";
   if (std::system("command -v parallel >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "GNU parallel is not installed (Debian package `parallel`, installed by scripts/install-deps.sh)";
   const fs::path out = dir_ / "shards";

@@ -24,6 +24,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/test_size.h"
 
 namespace tebench {
 namespace {
@@ -264,7 +265,9 @@ TEST(Toppra, ZeroInertiaTipLineNeverFails) {
   int checked_solved = 0, checked_total = 0;
   for (auto scheme : {ToppraOptions::Scheme::kCollocation, ToppraOptions::Scheme::kInterpolation}) {
     for (auto grid : {ToppraOptions::Grid::kUniform, ToppraOptions::Grid::kBreakpoints}) {
-      for (int N : {10, 37, 100, 101, 255, 256, 999, 1000, 1001, 2048, 4097, 10000}) {
+      // Under the sanitizers (~10x slower) the odd, even and power-of-two sizes around 100 and 1000.
+      for (int N : tebench::testing::bySize<std::vector<int>>({10, 37, 100, 101, 255, 256, 999, 1000, 1001, 2048, 4097, 10000},
+                                                     {10, 37, 101, 256, 1000})) {
         ToppraOptions o = withN(N, grid);
         o.scheme = scheme;
         // With the final check: feasible as the evaluator measures it, or flagged with the excess.

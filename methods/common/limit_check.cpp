@@ -67,7 +67,7 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       const double x = xs[j].first;
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
-      if (!(sj == evaluated_s)) problem.evaluate(sj, p, ws);  // an interval's start: its neighbour's end
+      if (!(sj == evaluated_s)) problem.evaluateValues(sj, p, ws);  // an interval's start: its neighbour's end
       evaluated_s = sj;
       ss[j] = sj;
       PathProblem::torque(p, 0.5 * q.db(x), std::max(b, 0.0), tau);

@@ -162,7 +162,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   PathWorkspace ws(n);
   for (int k = 0; k <= Ns; ++k) {
     g.s[k] = (k == Ns) ? problem.length() : k * g.h;
-    problem.evaluate(g.s[k], p, ws);
+    problem.evaluateValues(g.s[k], p, ws);
     const size_t o = static_cast<size_t>(k) * un;
     for (int l = 0; l < n; ++l) {
       g.M[o + l] = p.m[l];
@@ -179,7 +179,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
     g.mvc[k] = std::isfinite(mvc) ? std::min(mvc, kHugeB) : kHugeB;
   }
   for (int k = 0; k < Ns; ++k) {
-    problem.evaluate(0.5 * (g.s[k] + g.s[k + 1]), p, ws);
+    problem.evaluateValues(0.5 * (g.s[k] + g.s[k + 1]), p, ws);
     for (int l = 0; l < n; ++l) {
       const size_t o = static_cast<size_t>(k) * un + l;
       g.A2[o] = g.M[(static_cast<size_t>(k) + 1) * un + l] * g.inv2h + g.C[(static_cast<size_t>(k) + 1) * un + l];

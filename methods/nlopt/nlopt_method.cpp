@@ -191,7 +191,7 @@ class NloptSolver {
     PathWorkspace ws(n);
     std::vector<double> target(static_cast<size_t>(K));
     for (const SplinePoint& c : check_) {
-      problem_.evaluate(c.s, p, ws);
+      problem_.evaluateValues(c.s, p, ws);
       const AccelBounds ab = problem_.accelBounds(p, 0.0);
       a0 = std::min(a0, std::min(ab.hi, -ab.lo));
     }
@@ -199,7 +199,7 @@ class NloptSolver {
     double top = 0.0;
     for (int j = 0; j < K; ++j) {
       const double s = tr_.spline().greville(j);
-      problem_.evaluate(s, p, ws);
+      problem_.evaluateValues(s, p, ws);
       const double ramp = 2.0 * a0 * std::min(s, sf - s);
       target[j] = kInitialFraction * std::min(ramp, problem_.mvcSquared(p));
       top = std::max(top, target[j]);

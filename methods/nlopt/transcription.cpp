@@ -124,7 +124,9 @@ SplinePoint SplineTranscription::pointAt(double s) const {
   SplinePoint p;
   p.s = s;
   spline_.basis(s, &p.first, p.B, p.dB);
-  const PathPoint pp = problem_.evaluate(s);
+  PathPoint pp(problem_.dof());
+  PathWorkspace ws(problem_.dof());
+  problem_.evaluateValues(s, pp, ws);
   p.m = pp.m;
   p.c = pp.c;
   p.g = pp.g;

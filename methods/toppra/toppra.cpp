@@ -195,7 +195,7 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
     PathPoint p(n);
     PathWorkspace ws(n);
     for (size_t i = 0; i < points; ++i) {
-      problem.evaluate(G.s[i], p, ws);
+      problem.evaluateValues(G.s[i], p, ws);
       for (int j = 0; j < n; ++j) {
         G.m[i * un + j] = p.m[j];
         G.c[i * un + j] = p.c[j];
