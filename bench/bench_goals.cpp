@@ -32,7 +32,7 @@ using tebench::OptionMap;
 using tebench::PathProblem;
 using tebench::Solution;
 
-constexpr double kTopprandN1000_s = 0.97e-3;  // TOPP-RA full call at N = 1000, two-link-line
+constexpr double kToppraN1000_s = 0.97e-3;  // TOPP-RA full call at N = 1000, two-link-line
 
 struct Goal {
   std::string text;    // what is asked, in words
@@ -154,6 +154,22 @@ void printGoals() {
     std::printf("%-44s %10.4g s %10.4g s %8.2f %10.2g %10.2g  %s  (%s)\n", key.c_str(), t, o.goal.target_s,
                 t / o.goal.target_s, o.error, o.violation, met ? "yes" : "NO", o.goal.text.c_str());
   }
+  // Time to accuracy of ipopt per grid: the fastest feasible row within its accuracy.
+  for (const std::string grid : {"graded", "uniform"}) {
+    const std::string prefix = "ipopt/two-link-line/eps2:1e-3/grid:" + grid + "/";
+    std::string best;
+    double best_t = INFINITY;
+    for (const auto& [key, o] : outcomes()) {
+      if (key.rfind(prefix, 0) != 0 || o.times.empty()) continue;
+      const double t = median(o.times);
+      if (std::isfinite(o.error) && o.error <= o.goal.accuracy && !(o.violation > 1e-6) && t < best_t) {
+        best_t = t;
+        best = key;
+      }
+    }
+    if (best.empty()) std::printf("ipopt time to 1e-6, %s grid: no row reached it\n", grid.c_str());
+    else std::printf("ipopt time to 1e-6, %s grid: %.4g s (%s)\n", grid.c_str(), best_t, best.c_str());
+  }
   // Speed-up goals: the ratio of a 1-thread to a 2-thread median of the same solve.
   for (const auto& [key, o] : outcomes()) {
     if (!o.goal.speedup) continue;
@@ -180,7 +196,7 @@ void add(const std::string& key, const Goal& goal, const std::string& method, co
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double half_topp = 0.5 * kTopprandN1000_s;
+  const double half_topp = 0.5 * kToppraN1000_s;
   // bangbang at three tolerances (the default is 1e-10): the goal is met if one of them is fast
   // enough, accurate enough and feasible.
   for (const std::string name : {"two-link-line", "two-link-zero-inertia"})
@@ -188,9 +204,14 @@ int main(int argc, char** argv) {
              {"1e-6", "1e-8"}, {"1e-8", "1e-10"}, {"1e-10", "1e-12"}})
       add("bangbang/" + name + "/rtol:" + rtol, {"<= 0.5x TOPP-RA's N = 1000 call, error <= 1e-6", half_topp, 1e-6},
           "bangbang", {{"rtol", rtol}, {"atol", atol}}, name, 0.0, benchmark::kMicrosecond);
-  for (int n : {250, 500, 1000, 2000})
-    add("ipopt/two-link-line/eps2:1e-3/N:" + std::to_string(n), {"cost within 1e-6 of the reference in <= 20 ms", 20e-3, 1e-6},
-        "ipopt", {{"N", std::to_string(n)}}, "two-link-line", 1e-3);
+  // ipopt on its default graded grid (second order: 1e-6 from N ~ 550) and on the uniform one
+  // (order 1.5: N ~ 2700); the time to 1e-6 is the fastest row of each grid that meets the accuracy.
+  for (const auto& [grid, ns] : std::vector<std::pair<std::string, std::vector<int>>>{
+           {"graded", {250, 500, 600, 1000}}, {"uniform", {1000, 3000}}})
+    for (int n : ns)
+      add("ipopt/two-link-line/eps2:1e-3/grid:" + grid + "/N:" + std::to_string(n),
+          {"cost within 1e-6 of the reference in <= 20 ms", 20e-3, 1e-6}, "ipopt",
+          {{"N", std::to_string(n)}, {"grid", grid}}, "two-link-line", 1e-3);
   add("pmp/two-link-line/eps2:1e-3/warm", {"<= 3 ms per warm eps2, cost error <= 1e-8", 3e-3, 1e-8}, "pmp",
       {{"lambda1_guess", pmpLambda("two-link-line", 1e-3)}}, "two-link-line", 1e-3);
   add("pmp/puma560-joint-spline/eps2:1e-3/warm", {"<= 10 ms per warm eps2 on the PUMA 560", 10e-3, NAN}, "pmp",
@@ -207,7 +228,7 @@ int main(int argc, char** argv) {
   }
   // TOPP-RA per grid point: the original's 0.97 ms / 1000 points, here at N = 1000.
   add("toppra/two-link-line/N:1000", {"no slower per grid point than the original (0.97 ms at N = 1000)",
-                                      kTopprandN1000_s, NAN},
+                                      kToppraN1000_s, NAN},
       "toppra", {{"N", "1000"}}, "two-link-line", 0.0, benchmark::kMicrosecond);
 
   benchmark::Initialize(&argc, argv);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "harness/evaluator.h"
+#include "harness/reference.h"
 #include "harness/registry.h"
 #include "methods/ipopt/ipopt.h"
 #include "methods/ipopt/nlp.h"
@@ -21,6 +22,7 @@ namespace tebench {
 namespace {
 
 using ipopt_detail::Nlp;
+using ipopt_detail::PathGrid;
 using ipopt_detail::PathNlp;
 using ipopt_detail::TimeNlp;
 using ipopt_detail::TorquePoints;
@@ -153,15 +155,50 @@ std::vector<double> perturbedStart(Nlp& nlp, double rel) {
 
 TEST(IpoptDerivatives, PathTranscriptionMatchesFiniteDifferences) {
   const PathProblem problem = loadProblem("two-link-line");
-  for (TorquePoints tp : {TorquePoints::kMidpoint, TorquePoints::kEnds}) {
-    for (double eps2 : {0.0, 0.01, 1.0}) {
-      PathNlp nlp(problem, 12, tp);
-      nlp.setEps2(eps2);
-      checkDerivatives(nlp, perturbedStart(nlp, 0.3),
-                       std::string("ipopt, ") + (tp == TorquePoints::kEnds ? "ends" : "midpoint") +
-                           ", eps2 = " + std::to_string(eps2));
+  for (PathGrid grid : {PathGrid::kUniform, PathGrid::kGraded}) {
+    for (TorquePoints tp : {TorquePoints::kMidpoint, TorquePoints::kEnds, TorquePoints::kEndsMidpoint}) {
+      for (double eps2 : {0.0, 0.01, 1.0}) {
+        PathNlp nlp(problem, 12, tp, grid);
+        nlp.setEps2(eps2);
+        checkDerivatives(nlp, perturbedStart(nlp, 0.3),
+                         std::string("ipopt, ") + (grid == PathGrid::kGraded ? "graded" : "uniform") + ", " +
+                             (tp == TorquePoints::kEnds ? "ends" : tp == TorquePoints::kMidpoint ? "midpoint" : "ends-midpoint") +
+                             ", eps2 = " + std::to_string(eps2));
+      }
     }
   }
+}
+
+// The graded grid: exact ends, strictly increasing, symmetric about s_f / 2; near the ends the
+// spacing goes as sqrt(d) (first interval O(1 / N^2)), in the middle as 1 / N.
+TEST(IpoptGrid, GradedNodesClusterAtTheRestEnds) {
+  const double sf = 2.5;
+  for (int N : {2, 3, 7, 100, 101, 1000}) {
+    const std::vector<double> u = ipopt_detail::pathGrid(sf, N, PathGrid::kUniform);
+    const std::vector<double> g = ipopt_detail::pathGrid(sf, N, PathGrid::kGraded);
+    ASSERT_EQ(u.size(), static_cast<size_t>(N) + 1);
+    ASSERT_EQ(g.size(), static_cast<size_t>(N) + 1);
+    EXPECT_EQ(g.front(), 0.0);
+    EXPECT_EQ(g.back(), sf);
+    for (int k = 0; k < N; ++k) {
+      EXPECT_GT(g[k + 1], g[k]) << "N = " << N << ", k = " << k;
+      EXPECT_NEAR(g[k] + g[N - k], sf, 1e-12 * sf) << "N = " << N << ", k = " << k;
+      EXPECT_NEAR(u[k], sf * k / N, 1e-15 * sf);
+    }
+  }
+  const std::vector<double> a = ipopt_detail::pathGrid(sf, 400, PathGrid::kGraded);
+  const std::vector<double> b = ipopt_detail::pathGrid(sf, 800, PathGrid::kGraded);
+  // First interval: d = (G(u)/(2 sqrt(l)))^2 to leading order, a quarter when N doubles.
+  EXPECT_NEAR(b[1] / a[1], 0.25, 0.01);
+  EXPECT_LT(a[1], 0.1 * sf / 400);
+  // Middle interval: halves when N doubles; it is the widest one.
+  EXPECT_NEAR((b[401] - b[400]) / (a[201] - a[200]), 0.5, 0.01);
+  for (int k = 0; k < 400; ++k) EXPECT_LE(a[k + 1] - a[k], (a[201] - a[200]) * (1.0 + 1e-12));
+  // Near the end, the spacing over sqrt(d) (d at the interval's middle) is the same for intervals
+  // a factor 4 apart in d.
+  const double r1 = (a[5] - a[4]) / std::sqrt(0.5 * (a[4] + a[5]));
+  const double r2 = (a[9] - a[8]) / std::sqrt(0.5 * (a[8] + a[9]));
+  EXPECT_NEAR(r1 / r2, 1.0, 0.05);
 }
 
 TEST(IpoptDerivatives, TimeTranscriptionMatchesFiniteDifferences) {
@@ -230,9 +267,9 @@ TEST(IpoptDerivatives, CheckerCountsAWrongGradient) {
 // Point mass against the closed forms (tests/testing/closed_forms.h), both regimes (the switch between
 // saturated and unsaturated is at eps2 = 1/F^2 = 0.01).
 
-// Default grids; measured relative errors of the evaluated cost and time: ipopt (N = 1000)
-// <= 5.3e-6 in T and 4.0e-6 in J, ipopt-time (N = 200) <= 2.1e-6. The bounds below are those of
-// the claimed orders (1.5 and 2) with a factor 3 of margin.
+// Default grids; measured relative errors of the evaluated cost and time: ipopt (N = 1000, graded)
+// <= 2.7e-7 (uniform grid: 5.3e-6 in T and 4.0e-6 in J), ipopt-time (N = 200) <= 2.1e-6. The
+// bound below is that of the uniform grid's order (1.5) with a factor 3 of margin.
 constexpr double kPointMassTol = 2e-5;
 
 class PointMass : public ::testing::TestWithParam<std::string> {};
@@ -268,7 +305,8 @@ INSTANTIATE_TEST_SUITE_P(Ipopt, PointMass, ::testing::Values("ipopt", "ipopt-tim
 // two-link-line, eps2 = 0: motion time against bangbang (CVODE, ~1e-10 accurate).
 // With the torque bounds held along every interval (s'' constant per interval, the evaluator's
 // reading) a feasible answer is slower than the optimum, by O(h) on saturated arcs. Measured:
-// ipopt N = 1000 (rows at ends and midpoint) 4.8e-4 above, ipopt-time N = 200 (tightened rows)
+// ipopt N = 1000 (rows at ends and midpoint, graded grid) 3.7e-4 above (uniform grid: 4.8e-4),
+// ipopt-time N = 200 (tightened rows)
 // 1.1e-3 above. (Before the final check the two were 6.5e-6 below and 3e-6 above, infeasible by
 // 3.2e-3 and 7.8e-3.) Feasible answers cannot be faster than the optimum: checked from above.
 constexpr double kTimeOptimalTol = 2e-3;
@@ -327,8 +365,9 @@ TEST(IpoptVelocity, LimitsHoldBetweenTheNodes) {
 
 // ---------------------------------------------------------------------------------------------
 // Convergence: both variants approach the same optimum; the error shrinks at the claimed order.
-//   ipopt:      order 1.5 (b has an s^{3/2} term at rest); measured 1.36-1.6 on the evaluated
-//               cost over N = 125 -> 1000.
+//   ipopt:      order 2 on its default graded grid (b has an s^{3/2} term at rest, which the
+//               grid's sqrt(s) spacing there absorbs; uniform: 1.5); measured 2.00 on the
+//               evaluated cost over N = 125 -> 1000 (uniform: 1.36-1.6).
 //   ipopt-time: order 4 (Hermite-Simpson) where the optimum is smooth (eps2 >= 1e-3 here: no
 //               torque bound active), measured 4.0-4.4; with active bounds the kinks of s'' limit
 //               it, measured >= 1.3 over N = 12 -> 100 (irregular, errors change sign).
@@ -336,11 +375,11 @@ TEST(IpoptVelocity, LimitsHoldBetweenTheNodes) {
 // Only eps2 >= 1e-3, where no torque bound is active: there the final check changes nothing and
 // the transcriptions' own orders show. With active bounds the feasible answers are first order
 // (tightened rows, TimeOptimalMotionTimeAgreesWithBangBang; random problems below).
-constexpr double kPathOrderMin = 1.2;
+constexpr double kPathOrderMin = 1.8;
 constexpr double kTimeSmoothOrderMin = 3.5;
 constexpr double kTimeKinkedOrderMin = 1.0;
-// Finest pair (ipopt N = 1000, ipopt-time N = 100): measured <= 8.3e-6 apart.
-constexpr double kAgreementTol = 3e-5;
+// Finest pair (ipopt N = 1000, ipopt-time N = 100): measured 5.9e-7 apart (uniform grid: 8.3e-6).
+constexpr double kAgreementTol = 3e-6;
 
 TEST(IpoptTwoLink, VariantsConvergeToEachOtherAtTheClaimedOrders) {
   TEBENCH_RELEASE_PASS_ONLY();
@@ -374,6 +413,73 @@ TEST(IpoptTwoLink, VariantsConvergeToEachOtherAtTheClaimedOrders) {
     EXPECT_GE(p_time, eps2[i] >= 1e-3 ? kTimeSmoothOrderMin : kTimeKinkedOrderMin) << "eps2 = " << eps2[i];
     EXPECT_LT(gap.back(), gap.front()) << "eps2 = " << eps2[i];
     EXPECT_LE(gap.back(), kAgreementTol) << "eps2 = " << eps2[i];
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The graded grid (option grid, default graded) against the uniform one, both against the stored
+// references (problems/catalogue/<name>.reference.json, error bars <= 5e-8), evaluated cost. Where
+// the rest ends are unsaturated (two-link-line at eps2 >= 1e-3, point-mass at eps2 = 0.1) b has a
+// d^{3/2} term at the ends: uniform converges at order 1.5, graded at 2 (docs/method-ipopt.md,
+// "The graded grid"). Measured over N = 125, 250, 500 (graded; uniform):
+//   two-link-line eps2 = 1e-3 and 0.1: errors 2.15e-5 5.38e-6 1.35e-6 (order 2.00);
+//                                      1.25e-4 4.07e-5 1.35e-5 (1.61);
+//   point-mass eps2 = 0.1:             1.72e-5 4.29e-6 1.07e-6 (2.00); 9.54e-5 3.29e-5 1.14e-5 (1.53);
+// the order from the three costs alone (no reference), log2((J_125 - J_250) / (J_250 - J_500)):
+// 2.00 graded. At eps2 = 0 (saturated: first order, the tightened rows) graded is also ahead on
+// two-link-line: 2.99e-3 1.49e-3 7.43e-4 (1.00) against 3.86e-3 1.94e-3 9.66e-4 (1.00).
+constexpr double kGradedOrderMin = 1.8;
+constexpr double kUniformOrderMin = 1.2;
+
+TEST(IpoptGrid, GradedGridIsSecondOrderAndUniformStillWorks) {
+  TEBENCH_RELEASE_PASS_ONLY();
+  struct Case {
+    std::string problem;
+    double eps2;
+    bool smooth_rest;  // unsaturated rest ends: the orders above; else first order
+  };
+  const std::vector<Case> cases = {
+      {"two-link-line", 1e-3, true}, {"two-link-line", 1e-1, true}, {"point-mass", 0.1, true}, {"two-link-line", 0.0, false}};
+  const std::vector<int> Ns = {125, 250, 500};
+  for (const Case& c : cases) {
+    const PathProblem problem = loadProblem(c.problem);
+    const ReferenceSet refs = loadReferences(referenceFileFor(problemFileOf(c.problem)));
+    const ReferenceValue* r = refs.find(c.eps2);
+    ASSERT_NE(r, nullptr) << c.problem << " eps2 = " << c.eps2;
+    const double J_ref = c.eps2 == 0.0 ? r->motion_time : r->cost;
+    std::vector<double> err[2], J[2];
+    for (int g = 0; g < 2; ++g) {
+      for (int n : Ns) {
+        const Solution s = make("ipopt", {{"N", std::to_string(n)}, {"grid", g ? "graded" : "uniform"}})->solve(problem, c.eps2);
+        ASSERT_EQ(s.status, Status::kSolved) << c.problem << " " << s.message;
+        EXPECT_EQ(s.details.text.at("grid"), g ? "graded" : "uniform");
+        const Metrics m = evaluate(problem, s, c.eps2);
+        ASSERT_TRUE(m.valid) << m.error;
+        EXPECT_LE(m.max_torque_violation, ipopt_detail::kFeasibilityTol);
+        J[g].push_back(c.eps2 == 0.0 ? m.motion_time : m.cost);
+        err[g].push_back(J[g].back() / J_ref - 1.0);
+        // A feasible profile, exactly evaluated, is never better than the optimum.
+        EXPECT_GT(err[g].back(), -1e-7) << c.problem << " eps2 = " << c.eps2 << " N = " << n;
+      }
+    }
+    const double doublings = std::log2(static_cast<double>(Ns.back()) / Ns.front());
+    const double p_graded = std::log2(err[1].front() / err[1].back()) / doublings;
+    const double p_uniform = std::log2(err[0].front() / err[0].back()) / doublings;
+    const double p_three = std::log2((J[1][0] - J[1][1]) / (J[1][1] - J[1][2]));
+    std::printf("%s eps2 = %g: graded errors %.2e %.2e %.2e (order %.2f, from the costs alone %.2f); uniform %.2e "
+                "%.2e %.2e (order %.2f)\n",
+                c.problem.c_str(), c.eps2, err[1][0], err[1][1], err[1][2], p_graded, p_three, err[0][0], err[0][1],
+                err[0][2], p_uniform);
+    for (size_t k = 0; k < Ns.size(); ++k)
+      EXPECT_LT(err[1][k], err[0][k]) << c.problem << " eps2 = " << c.eps2 << ": graded behind uniform at N = " << Ns[k];
+    if (c.smooth_rest) {
+      EXPECT_GE(p_graded, kGradedOrderMin) << c.problem << " eps2 = " << c.eps2;
+      EXPECT_GE(p_three, kGradedOrderMin) << c.problem << " eps2 = " << c.eps2;
+      EXPECT_GE(p_uniform, kUniformOrderMin) << c.problem << " eps2 = " << c.eps2;
+    } else {
+      EXPECT_GE(p_graded, 0.9) << c.problem << " eps2 = " << c.eps2;
+      EXPECT_GE(p_uniform, 0.9) << c.problem << " eps2 = " << c.eps2;
+    }
   }
 }
 
@@ -626,7 +732,7 @@ std::unique_ptr<PathProblem> randomProblem(int family, bool gravity, std::mt1993
 
 // Every `solved` answer of `ipopt` (default options) is feasible to 1e-6 as measured from the
 // robot model, and its cost agrees with a finer solve (ipopt, N = 2000) within 2e-3: the
-// feasible answers are first order in cost on saturated arcs (docs/method-ipopt.md: 4.8e-4 at
+// feasible answers are first order in cost on saturated arcs (docs/method-ipopt.md: 3.7e-4 at
 // N = 1000 on two-link-line), so N = 1000 and N = 2000 differ by about half that.
 TEST(IpoptRandom, SolvedAnswersAreFeasibleAndAccurate) {
   TEBENCH_RELEASE_PASS_ONLY();

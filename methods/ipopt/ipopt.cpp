@@ -36,6 +36,8 @@ struct Settings {
   int grid = 0;
   bool final_check = true;
   ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kEndsMidpoint;
+  ipopt_detail::PathGrid path_grid = ipopt_detail::PathGrid::kGraded;
+  std::string grid_name;  // `ipopt`: the grid option's value, reported as details.text.grid
 };
 
 Settings readSettings(const OptionMap& options, const std::string& method, int default_grid,
@@ -58,6 +60,8 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
     s.torque_points = at == "ends"       ? ipopt_detail::TorquePoints::kEnds
                       : at == "midpoint" ? ipopt_detail::TorquePoints::kMidpoint
                                          : ipopt_detail::TorquePoints::kEndsMidpoint;
+    s.grid_name = r.getString("grid", "graded", {"graded", "uniform"});
+    s.path_grid = s.grid_name == "uniform" ? ipopt_detail::PathGrid::kUniform : ipopt_detail::PathGrid::kGraded;
   }
   const std::string ls = r.getString("linear_solver", "mumps");
   if (ls != "mumps")
@@ -202,6 +206,7 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
       }
     }
     sol.details.numbers[grid_key] = st.grid;
+    if (!st.grid_name.empty()) sol.details.text["grid"] = st.grid_name;
     sol.details.numbers["warm_started"] = warm_started ? 1.0 : 0.0;
     if (last && hasProfile(sol.status)) *last = run.solution;
     if (st.ipopt.warm_start && hasProfile(run.status)) warm = run.solution;
@@ -224,7 +229,7 @@ class IpoptPathMethod final : public Method {
     for (double e : eps2) checkEps2(name(), e);
     if (eps2.empty()) return {};
     Stopwatch setup;
-    PathNlp nlp(problem, s_.grid, s_.torque_points);
+    PathNlp nlp(problem, s_.grid, s_.torque_points, s_.path_grid);
     // The profile's samples are the grid nodes: profile interval k is NLP interval k.
     auto tighten = [&problem](PathNlp& n, const IpoptRun&, const Solution& sol) {
       std::vector<double> hi, lo;
@@ -367,8 +372,9 @@ MethodInfo ipoptMethodInfo() {
   info.kind = MethodKind::kDirectTranscription;
   info.capabilities = ipoptCapabilities();
   info.summary =
-      "Convex path-coordinate transcription (b = s'^2 on a uniform grid in s, exact dt per "
-      "interval, torque at interval midpoints or ends) solved by Ipopt/MUMPS; sweeps warm-start";
+      "Convex path-coordinate transcription (b = s'^2 on a grid in s graded towards the rest ends, "
+      "exact dt per interval, torque at interval ends and midpoints) solved by Ipopt/MUMPS; sweeps "
+      "warm-start";
   info.options = optionDocs(kDefaultIntervals, "number of intervals of the grid in s", true,
                             "in an eps2 sweep, start each solve from the previous optimum (primal "
                             "and dual, small initial barrier parameter)");
@@ -377,6 +383,9 @@ MethodInfo ipoptMethodInfo() {
                           "rows per joint, midpoint cost), midpoint (one row: the ends exceed the "
                           "bound by O(h) and the final check flags it) or ends (two rows, "
                           "trapezoidal cost)"});
+  info.options.push_back({"grid", "graded",
+                          "the nodes in s: graded (spacing ~ sqrt of the distance to the nearer rest end "
+                          "there, where s' ~ sqrt(s): second order in cost) or uniform (order 1.5)"});
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy

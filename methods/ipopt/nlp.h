@@ -74,9 +74,9 @@ constexpr int kCheckSubdivisions = 32;
 using tebench::kCheckTarget;
 
 // ---------------------------------------------------------------------------------------------
-// `ipopt`: nodes s_k = k h, h = s_f / N. Variables b_1 .. b_{N-1} (b_0 = b_N = 0 are constants);
-// a_k = (b_{k+1} - b_k) / (2h) is substituted, so b_{k+1} - b_k = 2 a_k h holds exactly.
-// Interval k: dt_k = 2h / (sqrt(b_k) + sqrt(b_{k+1})) (exact for constant a_k). The torque is
+// `ipopt`: nodes s_0 .. s_N (pathGrid), h_k = s_{k+1} - s_k. Variables b_1 .. b_{N-1} (b_0 = b_N = 0
+// are constants); a_k = (b_{k+1} - b_k) / (2 h_k) is substituted, so b_{k+1} - b_k = 2 a_k h_k holds
+// exactly. Interval k: dt_k = 2 h_k / (sqrt(b_k) + sqrt(b_{k+1})) (exact for constant a_k). The torque is
 // taken at E points per interval, tau_{k,e} = m(s_e) a_k + c(s_e) b_e + g(s_e), b_e linear in b:
 //   midpoint (E = 1): s_e = s_{k+1/2}, b_e = (b_k + b_{k+1})/2, weight 1;
 //   ends (E = 2):     s_e = s_k, s_{k+1}, b_e = b_k, b_{k+1}, weights 1/2 (trapezoid);
@@ -86,9 +86,21 @@ using tebench::kCheckTarget;
 // |tau|^2 / (sqrt(b_k) + sqrt(b_{k+1})) is quadratic-over-concave.
 enum class TorquePoints { kMidpoint, kEnds, kEndsMidpoint };
 
+// The nodes s_0 = 0 < s_1 < ... < s_N = s_f of the `ipopt` grid. kUniform: s_k = k s_f / N.
+// kGraded: spacing h(s) proportional to sqrt(d / (d + l)), d = min(s, s_f - s) the distance to the
+// nearer rest end and l = kGradedLength s_f: h ~ sqrt(d) near the ends (there b = s'^2 has a
+// d^{3/2} term, and this spacing equidistributes its interpolation error), uniform in the middle
+// (docs/method-ipopt.md, "The graded grid"). Symmetric, strictly increasing, exact ends.
+enum class PathGrid { kUniform, kGraded };
+constexpr double kGradedLength = 0.1;
+std::vector<double> pathGrid(double sf, int intervals, PathGrid grid);
+
 class PathNlp final : public Nlp {
  public:
-  PathNlp(const PathProblem& problem, int intervals, TorquePoints points = TorquePoints::kMidpoint);
+  PathNlp(const PathProblem& problem, int intervals, TorquePoints points = TorquePoints::kMidpoint,
+          PathGrid grid = PathGrid::kUniform);
+  // On the given nodes (strictly increasing from 0 to the path length, at least 2 intervals).
+  PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePoints points);
   void setEps2(double eps2) { eps2_ = eps2; }
 
   int numVariables() const override { return N_ - 1; }
@@ -128,8 +140,8 @@ class PathNlp final : public Nlp {
   void torqueTerms(int k, double b0, double b1, double& Q, double& dQ0, double& dQ1) const;
 
   int N_, n_, E_;
-  double h_, sf_, eps2_ = 0.0, b_floor_ = 0.0;
-  std::vector<double> s_, b_max_, b_init_;
+  double sf_, eps2_ = 0.0, b_floor_ = 0.0;
+  std::vector<double> s_, h_, b_max_, b_init_;  // nodes, interval lengths h_k = s_{k+1} - s_k
   // Per point e, column k: tau_{k,e} = A0_[e] b_k + A1_[e] b_{k+1} + G_[e]; M_[e] = m(s_e).
   std::vector<MatrixXd> A0_, A1_, G_, M_;
   std::vector<double> w_;

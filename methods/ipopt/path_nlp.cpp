@@ -33,22 +33,57 @@ double safeAcceleration(const PathProblem& problem, int samples) {
   return 1.0;
 }
 
-PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
-    : N_(intervals),
+std::vector<double> pathGrid(double sf, int intervals, PathGrid grid) {
+  const int N = intervals;
+  std::vector<double> s(static_cast<size_t>(N) + 1);
+  if (grid == PathGrid::kUniform) {
+    const double h = sf / N;
+    for (int k = 0; k <= N; ++k) s[k] = k * h;
+    s[N] = sf;
+    return s;
+  }
+  // In units of s_f, with d = u^2 the distance to the nearer end: the node count up to d is
+  // proportional to G(u) = int_0^d sqrt((d' + l) / d') dd' = u sqrt(u^2 + l) + l asinh(u / sqrt(l)),
+  // G'(u) = 2 sqrt(u^2 + l) > 0, G convex: Newton from the right end converges monotonically.
+  const double l = kGradedLength;
+  auto G = [l](double u) { return u * std::sqrt(u * u + l) + l * std::asinh(u / std::sqrt(l)); };
+  const double u_half = std::sqrt(0.5), G_half = G(u_half);
+  for (int k = 0; k <= N; ++k) {
+    const double target = 2.0 * G_half * k / N;
+    const bool upper = target > G_half;
+    const double g = upper ? 2.0 * G_half - target : target;
+    double u = u_half;
+    for (int it = 0; it < 100; ++it) {
+      const double step = (G(u) - g) / (2.0 * std::sqrt(u * u + l));
+      u = std::max(u - step, 0.0);
+      if (std::abs(step) <= 1e-16 * u_half) break;
+    }
+    s[k] = upper ? sf * (1.0 - u * u) : sf * u * u;
+  }
+  s[0] = 0.0;
+  s[N] = sf;
+  return s;
+}
+
+PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points, PathGrid grid)
+    : PathNlp(problem, pathGrid(problem.length(), intervals, grid), points) {}
+
+PathNlp::PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePoints points)
+    : N_(static_cast<int>(nodes.size()) - 1),
       n_(problem.dof()),
       E_(points == TorquePoints::kMidpoint ? 1 : points == TorquePoints::kEnds ? 2 : 3),
-      h_(problem.length() / intervals),
-      sf_(problem.length()) {
+      sf_(problem.length()),
+      s_(std::move(nodes)) {
   const int n = n_, N = N_, E = E_;
   PathPoint p(n);
   PathWorkspace ws(n);
-  s_.resize(N + 1);
+  h_.resize(N);
+  for (int k = 0; k < N; ++k) h_[k] = s_[k + 1] - s_[k];
   b_max_.assign(N + 1, kInf);
   std::vector<double> cap(N + 1);
   MatrixXd M(n, N + 1), C(n, N + 1), G(n, N + 1);
   const Limits& lim = problem.limits();
   for (int k = 0; k <= N; ++k) {
-    s_[k] = (k == N) ? sf_ : k * h_;
     problem.evaluate(s_[k], p, ws);
     M.col(k) = p.m;
     C.col(k) = p.c;
@@ -100,7 +135,6 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
   margin_hi_.assign(static_cast<size_t>(N) * n, 0.0);
   margin_lo_.assign(static_cast<size_t>(N) * n, 0.0);
 
-  const double inv2h = 1.0 / (2.0 * h_);
   A0_.assign(E, MatrixXd(n, N));
   A1_.assign(E, MatrixXd(n, N));
   G_.assign(E, MatrixXd(n, N));
@@ -112,6 +146,7 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
   else w_ = {0.0, 1.0, 0.0};
   const int e_start = E == 1 ? -1 : 0, e_mid = E == 2 ? -1 : (E == 1 ? 0 : 1), e_end = E - 1;
   for (int k = 0; k < N; ++k) {
+    const double inv2h = 1.0 / (2.0 * h_[k]);
     if (e_mid >= 0) {
       problem.evaluate(0.5 * (s_[k] + s_[k + 1]), p, ws);
       A0_[e_mid].col(k) = -p.m * inv2h + 0.5 * p.c;
@@ -173,14 +208,14 @@ PathNlp::PathNlp(const PathProblem& problem, int intervals, TorquePoints points)
   const double a0 = safeAcceleration(problem, std::min(N, 1000));
   b_init_.assign(N + 1, 0.0);
   std::vector<double> back(N + 1, 0.0);
-  for (int k = 1; k <= N; ++k) b_init_[k] = std::min(b_init_[k - 1] + 2.0 * a0 * h_, cap[k]);
-  for (int k = N - 1; k >= 0; --k) back[k] = std::min(back[k + 1] + 2.0 * a0 * h_, cap[k]);
+  for (int k = 1; k <= N; ++k) b_init_[k] = std::min(b_init_[k - 1] + 2.0 * a0 * h_[k - 1], cap[k]);
+  for (int k = N - 1; k >= 0; --k) back[k] = std::min(back[k + 1] + 2.0 * a0 * h_[k], cap[k]);
   double b_scale = 0.0;
   for (int k = 0; k <= N; ++k) {
     b_init_[k] = std::min(b_init_[k], back[k]);
     b_scale = std::max(b_scale, b_init_[k]);
   }
-  if (!(b_scale > 0.0)) b_scale = 2.0 * a0 * h_;
+  if (!(b_scale > 0.0)) b_scale = 2.0 * a0 * *std::min_element(h_.begin(), h_.end());
   b_floor_ = kBFloorRel * b_scale;
   for (int k = 1; k < N; ++k) b_init_[k] = std::max(b_init_[k], 1e3 * b_floor_);
 }
@@ -239,7 +274,7 @@ bool PathNlp::objective(const double* x, double* f) {
     if (!(S > 0.0)) return false;
     double Q, dQ0, dQ1;
     torqueTerms(k, b0, b1, Q, dQ0, dQ1);
-    total += 2.0 * h_ / S * (1.0 + eps2_ * Q);
+    total += 2.0 * h_[k] / S * (1.0 + eps2_ * Q);
   }
   *f = total;
   return std::isfinite(total);
@@ -252,7 +287,7 @@ bool PathNlp::gradient(const double* x, double* grad) {
     if (b0 < 0.0 || b1 < 0.0) return false;
     const double r0 = std::sqrt(b0), r1 = std::sqrt(b1), S = r0 + r1;
     if (!(S > 0.0)) return false;
-    const double dt = 2.0 * h_ / S;
+    const double h = h_[k], dt = 2.0 * h / S;
     double Q, dQ0, dQ1;
     torqueTerms(k, b0, b1, Q, dQ0, dQ1);
     const double L = 1.0 + eps2_ * Q;
@@ -260,11 +295,11 @@ bool PathNlp::gradient(const double* x, double* grad) {
     // derivative at rest never appears (interior b >= b_floor > 0).
     if (var(k) >= 0) {
       if (!(r0 > 0.0)) return false;
-      grad[var(k)] += -h_ / (S * S * r0) * L + eps2_ * dt * dQ0;
+      grad[var(k)] += -h / (S * S * r0) * L + eps2_ * dt * dQ0;
     }
     if (var(k + 1) >= 0) {
       if (!(r1 > 0.0)) return false;
-      grad[var(k + 1)] += -h_ / (S * S * r1) * L + eps2_ * dt * dQ1;
+      grad[var(k + 1)] += -h / (S * S * r1) * L + eps2_ * dt * dQ1;
     }
   }
   return true;
@@ -294,7 +329,7 @@ bool PathNlp::hessian(const double* x, double obj_factor, const double*, double*
     if (b0 < 0.0 || b1 < 0.0) return false;
     const double r0 = std::sqrt(b0), r1 = std::sqrt(b1), S = r0 + r1;
     if (!(S > 0.0)) return false;
-    const double dt = 2.0 * h_ / S;
+    const double h = h_[k], dt = 2.0 * h / S;
     double Q, dQ0, dQ1;
     torqueTerms(k, b0, b1, Q, dQ0, dQ1);
     const double L = 1.0 + eps2_ * Q;
@@ -304,18 +339,18 @@ bool PathNlp::hessian(const double* x, double obj_factor, const double*, double*
     // f = dt L:  f'' = dt'' L + dt' L'^T + L' dt'^T + dt L'',  L' = eps2 dQ, L'' = eps2 Q''.
     if (v0 >= 0) {
       if (!(r0 > 0.0)) return false;
-      d0 = -h_ / (S2 * r0);
-      const double dd = h_ * (1.0 / (S3 * b0) + 0.5 / (S2 * r0 * b0));
+      d0 = -h / (S2 * r0);
+      const double dd = h * (1.0 / (S3 * b0) + 0.5 / (S2 * r0 * b0));
       values[v0] += obj_factor * (dd * L + 2.0 * eps2_ * d0 * dQ0 + eps2_ * dt * Q00_[k]);
     }
     if (v1 >= 0) {
       if (!(r1 > 0.0)) return false;
-      d1 = -h_ / (S2 * r1);
-      const double dd = h_ * (1.0 / (S3 * b1) + 0.5 / (S2 * r1 * b1));
+      d1 = -h / (S2 * r1);
+      const double dd = h * (1.0 / (S3 * b1) + 0.5 / (S2 * r1 * b1));
       values[v1] += obj_factor * (dd * L + 2.0 * eps2_ * d1 * dQ1 + eps2_ * dt * Q11_[k]);
     }
     if (v0 >= 0 && v1 >= 0) {
-      const double dd = h_ / (S3 * r0 * r1);
+      const double dd = h / (S3 * r0 * r1);
       values[off + v0] +=
           obj_factor * (dd * L + eps2_ * (d0 * dQ1 + d1 * dQ0) + eps2_ * dt * Q01_[k]);
     }
@@ -325,7 +360,7 @@ bool PathNlp::hessian(const double* x, double obj_factor, const double*, double*
 
 double PathNlp::motionTime(const double* x) const {
   double T = 0.0;
-  for (int k = 0; k < N_; ++k) T += 2.0 * h_ / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
+  for (int k = 0; k < N_; ++k) T += 2.0 * h_[k] / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
   return T;
 }
 
@@ -341,7 +376,7 @@ void PathNlp::multipliers(const double* x, const double* lambda, Details& detail
   std::vector<std::vector<double>> raw(n_, std::vector<double>(N_, 0.0));
   for (int k = 0; k < N_; ++k) {
     ms[k] = 0.5 * (s_[k] + s_[k + 1]);
-    const double dt = 2.0 * h_ / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
+    const double dt = 2.0 * h_[k] / (std::sqrt(b(x, k)) + std::sqrt(b(x, k + 1)));
     for (int e = 0; e < E_; ++e) {
       for (int i = 0; i < n_; ++i) {
         const double l = lambda[(E_ * k + e) * n_ + i];
