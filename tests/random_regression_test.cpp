@@ -70,12 +70,15 @@ const std::map<std::string, MethodSetup>& setups() {
       // Default CVODE tolerances (rtol 1e-10): motion time to ~1e-7 (docs/method-bangbang.md);
       // the reference may be an s-domain transcription with its own O(h^2) error, hence 1e-4.
       {"bangbang", {{{"time_limit_s", "5"}}, 1e-4}},
-      // N = 100 intervals. Since the final feasibility check (rows tightened until the profile
-      // holds the limits to 1e-6) the cost is first order on saturated arcs: 4.8e-4 above the
-      // optimum at N = 1000 on two-link-line (docs/method-ipopt.md), so ~5e-3 at N = 100, and up
-      // to 4.5e-2 measured on random paths (seeds 15, 70, 398: the row tightening moves bounds
-      // inward by more than needed on a coarse grid; open, issue 12): 0.1, as dp's coarse grid.
-      {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 0.1}},
+      // N = 100 intervals on the default graded grid. Since the final feasibility check (rows
+      // tightened until the profile holds the limits to 1e-6) the cost is first order on saturated
+      // arcs: 3.7e-4 above the optimum at N = 1000 on two-link-line (docs/method-ipopt.md), so
+      // ~4e-3 at N = 100. Measured (cost - best) / best: <= 1.15e-2 over the 120 answers of the
+      // 60-case run (seeds 0-59; uniform grid: 1.30e-2), and on the worst seeds known, 15, 70, 398
+      // (the row tightening moves bounds inward by more than needed on a coarse grid; open,
+      // issue 12): 1.15e-2, 1.39e-2, 2.68e-2 (uniform grid: 1.26e-2, 2.15e-2, 4.49e-2, for which
+      // 0.1 was allowed): 5e-2, about twice the worst seen.
+      {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 5e-2}},
       // 30 Hermite-Simpson segments: fourth order where smooth, first order across switches.
       {"ipopt-time", {{{"N", "30"}, {"time_limit_s", "5"}}, 1e-2}},
       // Shooting to a 1e-9 miss: integration accuracy (docs/method-pmp.md); reference error as
