@@ -390,6 +390,7 @@ MethodInfo ipoptMethodInfo() {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy
     s.ipopt.mumps_pivot_order = 6;      // QAMD, see IpoptSettings::mumps_pivot_order
+    s.ipopt.bound_push = 1e-6;          // the small b at the rest ends, see IpoptSettings::bound_push
     return std::make_unique<IpoptPathMethod>(std::move(s));
   };
   return info;

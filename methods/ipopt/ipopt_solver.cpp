@@ -184,6 +184,8 @@ IpoptRun runIpopt(Nlp& nlp, const IpoptSettings& st, const PrimalDual& warm) {
     o->SetIntegerValue("mumps_pivot_order", st.mumps_pivot_order);
     // Bounds are not relaxed: interior b (ipopt) and s in [0, s_f] (ipopt-time) must stay inside.
     o->SetNumericValue("bound_relax_factor", 0.0);
+    o->SetNumericValue("bound_push", st.bound_push);
+    o->SetNumericValue("bound_frac", st.bound_push);
     o->SetStringValue("mu_strategy", st.mu_strategy);
     // No iterative refinement unless the residual asks for it: one back-solve less per
     // iteration (MUMPS dominates the run time; measured -10% on two-link-line, N = 1000).

@@ -238,6 +238,11 @@ struct IpoptSettings {
   // MUMPS fill-reducing ordering (ICNTL(7)): 7 = MUMPS's automatic choice; 6 = QAMD was 20%
   // faster on the banded `ipopt` KKT (N = 1000 and 4000) and 30% slower on `ipopt-time`.
   int mumps_pivot_order = 7;
+  // Ipopt's bound_push and bound_frac: how far a cold initial point is moved inside its bounds
+  // (absolutely, for bounds near 0). Ipopt's default 1e-2 lifts the small b near the rest ends of
+  // the graded `ipopt` grid (b ~ 2 a d, d down to ~5 s_f / N^2) to 1e-2: the start then violates
+  // the torque rows by ~300 (two-link-line, N = 600) and takes 2 more iterations; `ipopt` uses 1e-6.
+  double bound_push = 1e-2;
 };
 
 struct PrimalDual {
