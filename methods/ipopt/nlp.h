@@ -89,8 +89,9 @@ enum class TorquePoints { kMidpoint, kEnds, kEndsMidpoint };
 // The nodes s_0 = 0 < s_1 < ... < s_N = s_f of the `ipopt` grid. kUniform: s_k = k s_f / N.
 // kGraded: spacing h(s) proportional to sqrt(d / (d + l)), d = min(s, s_f - s) the distance to the
 // nearer rest end and l = kGradedLength s_f: h ~ sqrt(d) near the ends (there b = s'^2 has a
-// d^{3/2} term, and this spacing equidistributes its interpolation error), uniform in the middle
-// (docs/method-ipopt.md, "The graded grid"). Symmetric, strictly increasing, exact ends.
+// d^{3/2} term, and this spacing equidistributes its interpolation error), nearly uniform in the
+// middle (docs/method-ipopt.md, "The graded grid"). Symmetric, strictly increasing, exact ends.
+// l = 0.1 s_f: of 0.1, 0.25 and 0.5 the one ahead of uniform on the most catalogue cases.
 enum class PathGrid { kUniform, kGraded };
 constexpr double kGradedLength = 0.1;
 std::vector<double> pathGrid(double sf, int intervals, PathGrid grid);
