@@ -21,7 +21,7 @@ double safeAcceleration(const PathProblem& problem, int samples) {
   double a = std::numeric_limits<double>::infinity();
   double width = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= samples; ++k) {
-    problem.evaluate(problem.length() * k / samples, p, ws);
+    problem.evaluateValues(problem.length() * k / samples, p, ws);
     const AccelBounds ab = problem.accelBounds(p, 0.0);
     a = std::min(a, std::min(ab.hi, -ab.lo));
     width = std::min(width, ab.hi - ab.lo);
@@ -84,7 +84,7 @@ PathNlp::PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePo
   MatrixXd M(n, N + 1), C(n, N + 1), G(n, N + 1);
   const Limits& lim = problem.limits();
   for (int k = 0; k <= N; ++k) {
-    problem.evaluate(s_[k], p, ws);
+    problem.evaluateValues(s_[k], p, ws);
     M.col(k) = p.m;
     C.col(k) = p.c;
     G.col(k) = p.g;
@@ -105,7 +105,7 @@ PathNlp::PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePo
       bool finite = true;
       double low = kInf;
       for (int j = 0; j <= sub; ++j) {
-        problem.evaluate(j == sub ? s_[k + 1] : s_[k] + static_cast<double>(j) / sub * ds, p, ws);
+        problem.evaluateValues(j == sub ? s_[k + 1] : s_[k] + static_cast<double>(j) / sub * ds, p, ws);
         c[j] = problem.velocityCapSquared(p);
         finite = finite && std::isfinite(c[j]);
         low = std::min(low, c[j]);
@@ -148,7 +148,7 @@ PathNlp::PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePo
   for (int k = 0; k < N; ++k) {
     const double inv2h = 1.0 / (2.0 * h_[k]);
     if (e_mid >= 0) {
-      problem.evaluate(0.5 * (s_[k] + s_[k + 1]), p, ws);
+      problem.evaluateValues(0.5 * (s_[k] + s_[k + 1]), p, ws);
       A0_[e_mid].col(k) = -p.m * inv2h + 0.5 * p.c;
       A1_[e_mid].col(k) = p.m * inv2h + 0.5 * p.c;
       G_[e_mid].col(k) = p.g;
