@@ -56,6 +56,12 @@ constexpr double kZipDivergeRelS = 1e-2;
 // Relative slack of the test whether s'' on a velocity cap is admissible (riding it).
 constexpr double kRideRelTol = 1e-9;
 constexpr int kBridgeChecks = 8;
+// The refinement of a crossing (refineCrossing): at most this many Newton steps, each at most this
+// far (relative to s_f).
+constexpr int kCrossRefineSteps = 4;
+constexpr double kCrossRefineRelS = 1e-6;
+// CVODE's stop time when none is wanted (beyond any arc's time).
+constexpr double kNoStopTime = 1e300;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
 constexpr double kSameRelS = 1e-9;
 // Integration steps of one arc before it is declared a failure.
@@ -170,12 +176,13 @@ class ArcIntegrator final : public OdeSystem {
   };
 
   // Root functions: 2 per joint (torque limits), s' = 0, the target, the crossing, one per joint
-  // with a velocity limit (b reaches its cap) and one per zero-inertia point (the arc comes within
-  // kZipRelStep s_f of it).
+  // with a velocity limit (b reaches its cap), one per zero-inertia point (the arc comes within
+  // kZipRelStep s_f of it) and one per interior path knot (passed: restart there).
   ArcIntegrator(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock)
       : pb_(pb), opt_(opt), clock_(clock), n_(pb.dof()), p_(pb.dof()), ws_(pb.dof()),
-        nv_(pb.limits().velocity_max.size() != 0 ? n_ : 0), zips_(usableZips(pb, opt)),
-        nroots_(2 * n_ + 3 + nv_ + static_cast<int>(zips_.size())), cvode_(*this, config(nroots_, opt)) {
+        nv_(pb.limits().velocity_max.size() != 0 ? n_ : 0), zips_(usableZips(pb, opt)), knots_(interiorKnots(pb)),
+        nroots_(2 * n_ + 3 + nv_ + static_cast<int>(zips_.size() + knots_.size())),
+        cvode_(*this, config(nroots_, opt)) {
     root_dir_.assign(static_cast<size_t>(nroots_), -1);
     root_dir_[static_cast<size_t>(2 * n_ + 2)] = +1;  // crossing: b - b_curve rises through 0
     cvode_.setDeadline([this] { return clock_.seconds() > opt_.time_limit_s; });
@@ -358,10 +365,18 @@ class ArcIntegrator final : public OdeSystem {
           else if (found(2 * j + 1)) { hit = j; hit_lim = pb_.limits().tau_min[j]; }
         }
         if (hit < 0 || fixed_) {
-          // A zero-inertia point passed below its singular line, or
-          // a crossing outside the other curve's range: keep going (restarting, so that CVODE
-          // does not refuse a root function that stays at zero next to the root).
-          out.push_back(Node{s, sd * sd, a, a, t, active_, false});
+          // A zero-inertia point passed below its singular line, a path knot, or a crossing
+          // outside the other curve's range: keep going, restarting (so that CVODE does not
+          // refuse a root function that stays at zero next to the root; at a knot, so that no
+          // multistep formula spans the jump of ds''/ds, which cost up to 1e-4 of a torque limit
+          // in the reading between the samples).
+          bool knot = false;
+          for (size_t k = 0; k < knots_.size(); ++k) knot = knot || found(2 * n_ + 3 + nv_ + static_cast<int>(zips_.size() + k));
+          if (knot && !fixed_ && std::abs(s - out.back().s) > kSameRelS * pb_.length()) {
+            if (!redoToKnot(t, out)) return fail(r, cvode_.message());
+          } else {
+            out.push_back(Node{s, sd * sd, a, a, t, active_, knot});
+          }
           if (!cvode_.reinit(t)) return fail(r, cvode_.message());
           ++segments_;
           continue;
@@ -433,6 +448,41 @@ class ArcIntegrator final : public OdeSystem {
   const char* limitName(Constraint c) const {
     if (c.velocity) return "velocity limit";
     return c.tau_lim == pb_.limits().tau_max[c.joint] ? "upper torque limit" : "lower torque limit";
+  }
+  // The step that found a knot root spans the knot, where ds''/ds jumps; its state interpolated
+  // there carries the multistep formula's error across the jump (measured: 4e-8 relative in b, a
+  // 6e-5 torque excess in the reading next to the knot). The step is redone from the last sample
+  // with the knot's sigma as CVODE's stop time, so that no step spans it, and the samples are
+  // appended up to and including the knot (a junction). Roots are not looked for on the way (the
+  // first pass found none before the knot). False on a CVODE failure.
+  bool redoToKnot(double sigma_knot, std::vector<Node>& out) {
+    const Node prev = out.back();
+    double* y = cvode_.state();
+    y[0] = prev.s - s_origin_;
+    y[1] = std::sqrt(std::max(prev.b, 0.0));
+    fixed_ = true;
+    bool ok = cvode_.reinit(prev.t) && cvode_.setStopTime(sigma_knot);
+    for (int k = 0; ok && k < 100000; ++k) {
+      double t = 0.0;
+      const CvodeIntegrator::Step st = cvode_.step(sigma_knot + 1e10, &t);
+      if (st != CvodeIntegrator::Step::kStep && st != CvodeIntegrator::Step::kStop) {
+        ok = false;
+        break;
+      }
+      const double s = s_origin_ + y[0], a = accel(s, y[1]);
+      out.push_back(Node{s, y[1] * y[1], a, a, t, active_, st == CvodeIntegrator::Step::kStop});
+      ++steps_;
+      if (st == CvodeIntegrator::Step::kStop) break;
+    }
+    fixed_ = false;
+    return cvode_.setStopTime(kNoStopTime) && ok;
+  }
+  // The path's interior breakpoints (spline knots: q''' jumps there, and so does ds''/ds).
+  static std::vector<double> interiorKnots(const PathProblem& pb) {
+    std::vector<double> out;
+    for (double s : pb.path().breakpoints())
+      if (s > 0.0 && s < pb.length()) out.push_back(s);
+    return out;
   }
   static std::vector<ZeroInertiaPoint> usableZips(const PathProblem& pb, const BangBangOptions& opt) {
     std::vector<ZeroInertiaPoint> out;
@@ -566,6 +616,8 @@ class ArcIntegrator final : public OdeSystem {
     const double d = kZipRelStep * pb_.length();
     for (size_t z = 0; z < zips_.size(); ++z)
       g[static_cast<size_t>(2 * n + 3 + nv_) + z] = fixed_ ? 1.0 : dir_ > 0 ? zips_[z].s - d - s : s - zips_[z].s - d;
+    const size_t k0 = static_cast<size_t>(2 * n + 3 + nv_) + zips_.size();
+    for (size_t k = 0; k < knots_.size(); ++k) g[k0 + k] = fixed_ ? 1.0 : dir_ > 0 ? knots_[k] - s : s - knots_[k];
     return 0;
   }
 
@@ -578,6 +630,7 @@ class ArcIntegrator final : public OdeSystem {
   double cached_s_ = std::numeric_limits<double>::quiet_NaN();
   int nv_ = 0;
   std::vector<ZeroInertiaPoint> zips_;
+  std::vector<double> knots_;
   int nroots_ = 0;
   double b_ceiling_ = kInf;
   VectorXd lo_, hi_;
@@ -631,29 +684,73 @@ Curve toCurve(const std::vector<Node>& raw, int dir, double t0, double min_ds) {
   return c;
 }
 
-// Time along curve c from its sample k to s (c[k].s <= s <= c[k+1].s), by re-integrating that
-// piece with its constraint (the stored samples only give the time at the samples).
-bool pieceTime(ArcIntegrator& integ, const Curve& c, size_t k, double s, double min_ds, double* dt,
-               std::string* why) {
-  if (s - c[k].s <= min_ds) {
+// The point at s on the curve through `from` with its constraint from.seg, reached in direction
+// dir (+1: s increasing) by re-integrating that piece: b, s'' and the time from `from` (the stored
+// samples give them only at the samples). On a zero-inertia bridge (no constraint, read with
+// dir = +1 only) b is linear in s.
+bool alongPiece(ArcIntegrator& integ, const Node& from, int dir, double s, double min_ds, double* b, double* a,
+                double* dt, std::string* why) {
+  if (std::abs(s - from.s) <= min_ds) {
+    *b = from.b;
+    *a = from.ar;  // the s'' after `from` in the direction of travel (raw arcs and curves alike)
     *dt = 0.0;
     return true;
   }
-  if (c[k].seg.joint < 0) {  // a zero-inertia bridge: b linear in s
-    const double b = curveB(c, s);
-    *dt = 2.0 * (s - c[k].s) / (std::sqrt(std::max(c[k].b, 0.0)) + std::sqrt(std::max(b, 0.0)));
+  if (from.seg.joint < 0) {
+    *a = from.ar;
+    *b = std::max(from.b + 2.0 * from.ar * (s - from.s), 0.0);
+    *dt = 2.0 * std::abs(s - from.s) / (std::sqrt(std::max(from.b, 0.0)) + std::sqrt(*b));
     return true;
   }
   std::vector<Node> tmp;
   const ArcIntegrator::Result r =
-      integ.run(c[k].s, std::sqrt(std::max(c[k].b, 0.0)), c[k].seg, +1, s, nullptr, true, tmp);
+      integ.run(from.s, std::sqrt(std::max(from.b, 0.0)), from.seg, dir, s, nullptr, true, tmp);
   if (r.stop != ArcIntegrator::Stop::kTarget) {
     std::ostringstream os;
-    os << "re-integrating the piece from s = " << c[k].s << " to " << s << " failed: " << r.message;
+    os << "re-integrating the piece from s = " << from.s << " to " << s << " failed: " << r.message;
     *why = os.str();
     return false;
   }
+  *b = r.sd * r.sd;
+  *a = integ.accelOf(from.seg, s, r.sd);
   *dt = r.sigma;
+  return true;
+}
+
+// Where an arc meets a stored curve c. CVODE locates the root of b_arc - b_c with b_c from the
+// cubic interpolant of c's samples, whose error on Adams' long steps (~1e-9 in b) would make the
+// junction's b disagree with c's own arc: read between the samples that disagreement is an s''
+// error of (1e-9 / h), measured up to 1.9e-6 of a torque limit. Both curves are re-integrated to
+// the crossing from their last samples (`from` for the arc, reached in direction dir, and c's
+// sample k) and the crossing moved by Newton steps on b_arc - b_c (slope 2 (s''_arc - s''_c))
+// until they agree to rounding.
+struct Crossing {
+  double s = 0, b = 0, a_arc = 0, a_curve = 0, dt_arc = 0, dt_curve = 0;
+  size_t k = 0;
+};
+bool refineCrossing(ArcIntegrator& integ, const Node& from, int dir, const Curve& c, double s_root, double sf,
+                    double min_ds, Crossing* x, std::string* why) {
+  double s = s_root;
+  for (int it = 0; it < kCrossRefineSteps; ++it) {
+    const size_t k = findInterval(c, s);
+    Crossing y;
+    y.s = s;
+    y.k = k;
+    double b_arc = 0.0;
+    if (!alongPiece(integ, c[k], +1, s, min_ds, &y.b, &y.a_curve, &y.dt_curve, why) ||
+        !alongPiece(integ, from, dir, s, min_ds, &b_arc, &y.a_arc, &y.dt_arc, why))
+      return false;
+    *x = y;
+    const double delta = b_arc - y.b, slope = 2.0 * (y.a_arc - y.a_curve);
+    if (std::abs(delta) <= 1e-15 * std::max(y.b, 1e-300) || !(std::abs(slope) > 0.0)) break;
+    const double next = s - delta / slope;
+    // Only a small move of a transversal crossing, which stays on the arc's side of `from` and
+    // inside c.
+    if (!(std::abs(next - s) <= kCrossRefineRelS * sf) || (next - from.s) * dir < 0.0 || next < c.front().s ||
+        next > c.back().s)
+      break;
+    s = next;
+  }
   return true;
 }
 
@@ -731,13 +828,18 @@ std::vector<Candidate> findCandidates(const PathProblem& pb, const BangBangOptio
     auto vcap = [&](double s) {
       VelocityCap v;
       pb.evaluate(s, p, ws);
-      const double bc = pb.velocityCapSquared(p);
-      if (!std::isfinite(bc) || !(bc < mvc.at(p).b)) return v;
+      // The lowest joint cap, in the arcs' own formula v^2 / q'^2 (PathProblem::velocityCapSquared
+      // rounds differently: matching it with == lost the joint now and then, and with it the
+      // bisection, which then stopped 0.04 in s'' short of the switching point).
+      double bc = kInf;
       for (int j = 0; j < n; ++j) {
         const double vm = pb.limits().velocity_max[j], dq = ws.path.dq[j];
-        if (dq != 0.0 && vm * vm / (dq * dq) == bc) v.joint = j;
+        if (dq != 0.0 && vm * vm / (dq * dq) < bc) {
+          bc = vm * vm / (dq * dq);
+          v.joint = j;
+        }
       }
-      if (v.joint < 0) return v;
+      if (v.joint < 0 || !(bc < mvc.at(p).b)) return VelocityCap{};
       const double vm = pb.limits().velocity_max[v.joint], dq = ws.path.dq[v.joint];
       v.on = true;
       v.b = bc;
@@ -934,8 +1036,14 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
   std::vector<Sample> base;
   base.reserve(static_cast<size_t>(M) + 1 + P.size());
   ProfileSampler sampler(pb, P);
+  // Samples within kSameRelS s_f of the last one are that sample (its s'' to the right becomes
+  // theirs): two samples 1e-11 apart, e.g. a knot reached twice, read as one interval, turned their
+  // ~1e-16 relative rounding in b into a 2.6e-5 torque excess.
   auto push = [&](double s, const Node* at) {
-    if (!base.empty() && s - base.back().s <= 1e-12 * sf) return;
+    if (!base.empty() && s - base.back().s <= kSameRelS * sf) {
+      if (at && base.size() > 1) base.back().a = at->ar;
+      return;
+    }
     Sample x{s, 0.0, 0.0, 0.0};
     if (at) {
       x.b = std::max(at->b, 0.0);
@@ -1138,6 +1246,15 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
     if (r.stop == ArcIntegrator::Stop::kFailure || r.stop == ArcIntegrator::Stop::kMvc)
       z = zipAhead(raw.back().s, raw.back().b, +1);
     if (!z && r.stop == ArcIntegrator::Stop::kFailure) return statusFrom(r, "acceleration arc");
+    Crossing x;
+    if (r.stop == ArcIntegrator::Stop::kCross) {
+      if (raw.size() < 2 || !refineCrossing(integ, raw[raw.size() - 2], +1, B, r.s, sf, min_ds, &x, &why))
+        return failedSolution(Status::kNumericalFailure, why);
+      raw.back().s = x.s;
+      raw.back().b = x.b;
+      raw.back().al = raw.back().ar = x.a_arc;
+      raw.back().t = raw[raw.size() - 2].t + x.dt_arc;
+    }
     const Curve F = toCurve(raw, +1, t0, min_ds);
     if (P.empty()) {
       P = F;
@@ -1158,11 +1275,9 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
       continue;
     }
     if (r.stop == ArcIntegrator::Stop::kCross) {
-      const size_t k = findInterval(B, r.s);
-      double dt = 0.0;
-      if (!pieceTime(integ, B, k, r.s, min_ds, &dt, &why)) return failedSolution(Status::kNumericalFailure, why);
-      const double shift = P.back().t - (B[k].t + dt);
-      P.back().ar = integ.accelOf(B[k].seg, r.s, r.sd);
+      const size_t k = x.k;
+      const double shift = P.back().t - (B[k].t + x.dt_curve);
+      P.back().ar = x.a_curve;
       P.back().seg = B[k].seg;
       P.back().junction = true;
       for (size_t i = k + 1; i < B.size(); ++i) {
@@ -1172,7 +1287,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         P.push_back(n);
       }
       for (size_t i = used_end.size(); i-- > 0;)
-        if (used_end[i].s > r.s) used.push_back(used_end[i]);
+        if (used_end[i].s > x.s) used.push_back(used_end[i]);
       break;
     }
     if (r.stop == ArcIntegrator::Stop::kTarget) {
@@ -1209,17 +1324,20 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         if (rejected.size() < 2000) rejected += os.str();
         continue;
       }
+      Crossing xb;
+      if (raw.size() < 2 || !refineCrossing(integ, raw[raw.size() - 2], -1, P, rb.s, sf, min_ds, &xb, &why))
+        return failedSolution(Status::kNumericalFailure, why);
+      raw.back().s = xb.s;
+      raw.back().b = xb.b;
+      raw.back().al = raw.back().ar = xb.a_arc;
+      raw.back().t = raw[raw.size() - 2].t + xb.dt_arc;
       const Curve Bk = toCurve(raw, -1, 0.0, min_ds);
-      const size_t k = findInterval(P, rb.s);
-      double dt = 0.0;
-      if (!pieceTime(integ, P, k, rb.s, min_ds, &dt, &why)) return failedSolution(Status::kNumericalFailure, why);
-      const double t_x = P[k].t + dt;
-      const bool at_sample = rb.s - P[k].s <= min_ds;
-      const double a_left = at_sample ? P[k].al
-                              : P[k].seg.joint < 0 ? P[k].ar
-                                                   : integ.accelOf(P[k].seg, rb.s, rb.sd);
+      const size_t k = xb.k;
+      const double t_x = P[k].t + xb.dt_curve;
+      const bool at_sample = xb.s - P[k].s <= min_ds;
+      const double a_left = at_sample ? P[k].al : xb.a_curve;
       P.resize(at_sample ? k : k + 1);
-      P.push_back(Node{rb.s, rb.sd * rb.sd, a_left, Bk.front().ar, t_x, Bk.front().seg, true});
+      P.push_back(Node{xb.s, xb.b, a_left, Bk.front().ar, t_x, Bk.front().seg, true});
       const double shift = t_x - Bk.front().t;
       for (size_t i = 1; i < Bk.size(); ++i) {
         Node n = Bk[i];
@@ -1238,7 +1356,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         P.push_back(Node{c.s, c.b, a, a, P.back().t + dtTo(c.s, c.b), Constraint{}, true});
         P.push_back(Node{c.fwd_s, c.fwd_b, a, a, P.back().t + dtTo(c.fwd_s, c.fwd_b), Constraint{}, true});
       }
-      while (!used.empty() && used.back().s >= rb.s) used.pop_back();
+      while (!used.empty() && used.back().s >= xb.s) used.pop_back();
       used.push_back(UsedSwitch{c.s, std::sqrt(c.b), c.type});
       s0 = c.fwd_s;
       sd0 = std::sqrt(c.fwd_b);

@@ -126,12 +126,17 @@ bool CvodeIntegrator::setRootDirections(const std::vector<int>& directions) {
   return check(CVodeSetRootDirection(impl_->mem, d.data()), "CVodeSetRootDirection");
 }
 
+bool CvodeIntegrator::setStopTime(double t_stop) {
+  return check(CVodeSetStopTime(impl_->mem, t_stop), "CVodeSetStopTime");
+}
+
 CvodeIntegrator::Step CvodeIntegrator::step(double t_out, double* t) {
   const int flag = CVode(impl_->mem, t_out, impl_->y, t, CV_ONE_STEP);
   if (flag == CV_SUCCESS) return Step::kStep;
   if (flag == CV_ROOT_RETURN) return Step::kRoot;
+  if (flag == CV_TSTOP_RETURN) return Step::kStop;
   if (flag >= 0) {
-    // CV_TSTOP_RETURN cannot occur (no stop time is set); any other nonnegative flag is unexpected.
+    // Any other nonnegative flag is unexpected.
     last_flag_ = flag;
     message_ = "CVode returned the unexpected flag " + std::to_string(flag);
     return Step::kFailure;

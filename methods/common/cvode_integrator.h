@@ -69,7 +69,11 @@ class CvodeIntegrator {
   void setDeadline(std::function<bool()> expired) { expired_ = std::move(expired); }
   bool timedOut() const { return timed_out_; }
 
-  enum class Step { kStep, kRoot, kFailure };
+  // No step goes beyond t_stop (CVodeSetStopTime); the step that reaches it returns Step::kStop.
+  // Held until changed (a value beyond the range integrated lifts it). False on failure.
+  bool setStopTime(double t_stop);
+
+  enum class Step { kStep, kRoot, kStop, kFailure };
   // One internal step towards t_out (CV_ONE_STEP); *t is the time reached, state() the solution.
   Step step(double t_out, double* t);
   // Which roots were found at the last Step::kRoot (one entry per root, nonzero where found).
