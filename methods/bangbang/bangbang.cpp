@@ -20,6 +20,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // re-triggering on rounding noise; the resulting violation and motion-time change are ~1e-12
 // relative, far below any tolerance a test or benchmark uses.
 constexpr double kTorqueRootSlack = 1e-12;
+// Likewise a joint speed may pass its limit by this much (relative) before the root function
+// reports it: an arc that starts on the cap at a velocity switching point and leaves it below,
+// tangentially, would otherwise "reach" it again on rounding (measured: random regression seed 138
+// at rtol 1e-10, the switching point rejected).
+constexpr double kVelocityRootSlack = 1e-12;
 // Bisection on F(s) for switching points stops at this width, relative to s_f.
 constexpr double kBisectRelTol = 1e-13;
 // One-sided MVC values at a kink or path breakpoint are taken this far (relative to s_f) from it.
@@ -611,7 +616,8 @@ class ArcIntegrator final : public OdeSystem {
     g[2 * n + 2] = cross_ ? b - curveB(*cross_, s) : -1.0;
     for (int j = 0; j < nv_; ++j) {
       const double v = L.velocity_max[j], dq = ws_.path.dq[j];
-      g[2 * n + 3 + j] = (fixed_ || (active_.velocity && active_.joint == j)) ? 1.0 : 1.0 - dq * dq * b / (v * v);
+      g[2 * n + 3 + j] =
+          (fixed_ || (active_.velocity && active_.joint == j)) ? 1.0 : 1.0 - dq * dq * b / (v * v) + kVelocityRootSlack;
     }
     const double d = kZipRelStep * pb_.length();
     for (size_t z = 0; z < zips_.size(); ++z)

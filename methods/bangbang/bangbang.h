@@ -11,10 +11,13 @@ namespace tebench {
 
 struct BangBangOptions {
   // CVODE relative tolerance on (s, s'). The default makes the two-link-line motion time
-  // accurate to ~2e-10 relative (docs/method-bangbang.md, convergence table).
-  double rtol = 1e-10;
-  // CVODE absolute tolerance on s [m or rad] and s' [per second].
-  double atol = 1e-12;
+  // accurate to ~2e-12 relative (docs/method-bangbang.md, convergence table). It is set by the
+  // profile's feasibility, not its time: each step's local error in b, read between samples
+  // ~1e-4 s_f apart as b' = 2 s'', is an s'' error; at rtol 1e-10 it put 8 % of the random
+  // regression's answers 1e-6 to 7e-6 over a torque limit, at 1e-12 none of 300.
+  double rtol = 1e-12;
+  // CVODE absolute tolerance on s - s0 [m or rad] and s' [per second].
+  double atol = 1e-14;
   // Uniform samples of the returned profile; every integration step and junction (switching and
   // crossing points) is added exactly. Read with b linear between samples (the evaluator), the
   // profile's torque is off by (h/2)|ds''/ds| at the samples, O(h): on two-link-line the measured
