@@ -28,9 +28,11 @@ endif()
 # library so that benchmarks can draw the same cases.
 add_library(tebench_random_problems STATIC testing/random_problems.cpp)
 target_link_libraries(tebench_random_problems PUBLIC tebench_problems PRIVATE nlohmann_json::nlohmann_json)
-if(TARGET random_regression_test)
-  target_link_libraries(random_regression_test PRIVATE tebench_random_problems)
-endif()
+foreach(t random_regression_test bangbang_test)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE tebench_random_problems)
+  endif()
+endforeach()
 
 # A one-node Slurm cluster on localhost runs the quick sweep as a job array of 3 shards plus the
 # merge, compared with an unsharded run (scripts/slurm/try-local.sh, docs/cluster.md; ~35 s).

@@ -21,6 +21,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/random_problems.h"
 #include "tests/testing/test_size.h"
 
 namespace tebench {
@@ -473,6 +474,86 @@ TEST(BangBang, VelocityLimitedTwoLinkLineMatchesTheTranscription) {
   ASSERT_TRUE(hasProfile(ipo[0].status)) << ipo[0].message;
   const Metrics mi = evaluate(pb, ipo[0], 0.0);
   EXPECT_NEAR(mi.motion_time / sol.motion_time - 1.0, 0.0, 1e-4);
+}
+
+// TOPP-RA's motion time is first order in 1/N (docs/method-toppra.md): the Richardson value
+// T(4N) - (T(N) - T(4N)) / 3 from N = 16000 and 64000 is an independent reference (measured to
+// agree with bangbang to 1e-9 on two-link-velocity and two-link-reversal).
+double toppraExtrapolated(const PathProblem& pb) {
+  double t[2];
+  int k = 0;
+  for (const char* N : {"16000", "64000"}) {
+    const auto sol = findMethod("toppra").make({{"N", N}})->solveSweep(pb, {0.0});
+    EXPECT_EQ(sol[0].status, Status::kSolved) << sol[0].message;
+    t[k++] = sol[0].motion_time;
+  }
+  return t[1] - (t[0] - t[1]) / 3.0;
+}
+
+// Catalogue two-link-velocity: the joint-speed limits cut the MVC over most of the path and the
+// optimum rides them (the acceleration arc reaches the cap, follows it as a boundary arc with
+// s'' = b_cap'/2 and leaves it on maximum acceleration where the cap rises faster). Feasible in
+// torque and speed, on the cap (a joint at its speed limit), and its motion time agrees with
+// TOPP-RA extrapolated from N = 16000 and 64000 (measured: 1e-9) and with ipopt at its defaults
+// (first order on saturated arcs: 8.7e-5 measured).
+TEST(BangBang, CatalogueVelocityLimitsAgreeWithToppraAndIpopt) {
+  const PathProblem pb = loadProblem("two-link-velocity");
+  EXPECT_EQ(explainNotApplicable("bangbang", bangbangMethodInfo().capabilities, attributesOf(pb), 0.0), "");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_LT(m.max_velocity_violation, 1e-6);
+  double ride = 0.0;  // the largest |q_i'| s' / v_i over the samples: 1 on the cap
+  for (size_t k = 0; k < sol.s.size(); ++k) {
+    const PathPoint p = pb.evaluate(sol.s[k]);
+    for (int i = 0; i < pb.dof(); ++i)
+      ride = std::max(ride, std::abs(p.dq[i]) * sol.sdot[k] / pb.limits().velocity_max[i]);
+  }
+  EXPECT_NEAR(ride, 1.0, 1e-9);
+  EXPECT_NEAR(sol.motion_time / toppraExtrapolated(pb) - 1.0, 0.0, 1e-7);
+  const auto ipo = findMethod("ipopt").make({})->solveSweep(pb, {0.0});
+  ASSERT_EQ(ipo[0].status, Status::kSolved) << ipo[0].message;
+  EXPECT_GT(ipo[0].motion_time, sol.motion_time);  // a feasible profile cannot be faster than the optimum
+  EXPECT_NEAR(ipo[0].motion_time / sol.motion_time - 1.0, 0.0, 2e-4);
+}
+
+// Catalogue two-link-reversal: joint 1 reverses (q1' = 0 inside the path), with three
+// zero-inertia points. Solved, feasible, and the motion time agrees with extrapolated TOPP-RA
+// (measured: 1e-9).
+TEST(BangBang, CatalogueReversingPathAgreesWithToppra) {
+  const PathProblem pb = loadProblem("two-link-reversal");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_NEAR(sol.motion_time / toppraExtrapolated(pb) - 1.0, 0.0, 1e-7);
+}
+
+// Random regression cases (tests/testing/random_problems.h): the first 40 seeds, and seeds that
+// exposed a cause of excess in the read profile: 32 (an Adams step across a spline knot), 8 (a
+// crossing located on the cubic interpolant of the other arc), 138 (a velocity switching point
+// whose bisection lost the capped joint), 422 and 497 (a 0.04 N m limit beside a 77 N m one,
+// s'' varying fast: the uniform samples alone read 1.6e-5 over it). Every one solved at the
+// defaults, feasible to 1e-6 as the evaluator measures (before these fixes 14 of the first 40
+// were flagged by the final check, 1.1e-6 to 6.4e-5).
+TEST(BangBang, RandomCasesAreSolvedFeasibly) {
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t k = 0; k < 40; ++k) seeds.push_back(k);
+  for (std::uint64_t k : {138, 422, 497}) seeds.push_back(k);
+  for (std::uint64_t seed : seeds) {
+    const testing::RandomCase c = testing::randomCase(seed);
+    const PathProblem pb = c.problem();
+    const Solution sol = solveBangBang(pb, 0.0);
+    ASSERT_EQ(sol.status, Status::kSolved) << c.description << ": " << sol.message;
+    const Metrics m = evaluate(pb, sol, 0.0);
+    ASSERT_TRUE(m.valid) << c.description << ": " << m.error;
+    EXPECT_LT(m.max_torque_violation, 1e-6) << c.description;
+    EXPECT_LT(m.max_velocity_violation, 1e-6) << c.description;
+    EXPECT_TRUE(std::isfinite(sol.motion_time)) << c.description;
+  }
 }
 }  // namespace
 }  // namespace tebench

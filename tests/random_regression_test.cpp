@@ -67,7 +67,7 @@ struct MethodSetup {
 
 const std::map<std::string, MethodSetup>& setups() {
   static const std::map<std::string, MethodSetup> s = {
-      // Default CVODE tolerances (rtol 1e-10): motion time to ~1e-7 (docs/method-bangbang.md);
+      // Default CVODE tolerances (rtol 1e-12): motion time to ~1e-11 (docs/method-bangbang.md);
       // the reference may be an s-domain transcription with its own O(h^2) error, hence 1e-4.
       {"bangbang", {{{"time_limit_s", "5"}}, 1e-4}},
       // N = 100 intervals. Since the final feasibility check (rows tightened until the profile
@@ -136,14 +136,9 @@ const std::vector<KnownIssue>& knownIssues() {
       {"ipopt", kViolation, "any case (torque rows at interval midpoints only)", [](const CaseTags&) { return true; }, 12},
       // (bangbang, pmp, dp, toppra and nlopt check their profile as the evaluator reads it and
       // flag what exceeds the tolerance, methods/common/limit_check.h: no kViolation entries.)
-      {"bangbang", kInaccurate, "velocity limits (not handled)", [](const CaseTags& t) { return t.velocity_limits; }, 12},
       // Issue 12 item 2 (end-of-path check): an `acceptable` shooting whose profile stops a miss
       // of ~1e-9 s_f short of s_f.
       {"pmp", kUnmeasurable, "any case (profile stops short of s_f by the shooting miss)",
-       [](const CaseTags&) { return true; }, 12},
-      // Issue 12 item 3 (no unbounded blow-up, a clean status when an arc diverges): seed 896,
-      // a planar2r spline, comes back `solved` with s' = nan in the profile.
-      {"bangbang", kUnmeasurable, "any case (NaN in a solved profile, e.g. seed 896)",
        [](const CaseTags&) { return true; }, 12},
       // Issue 12 item 4: an ipopt-time profile whose collocation points read with b linear
       // reach s' = 0 inside the path (seed 48 of the 60-case run).

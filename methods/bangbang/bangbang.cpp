@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -65,6 +66,10 @@ constexpr int kBridgeChecks = 8;
 // far (relative to s_f).
 constexpr int kCrossRefineSteps = 4;
 constexpr double kCrossRefineRelS = 1e-6;
+// The profile's refinement (writeProfile): intervals whose reading exceeds a limit by more than
+// this (relative) are halved, at most kRefineDepth times (an interval's Hermite error falls as h^3).
+constexpr double kRefineTarget = 1e-7;
+constexpr int kRefineDepth = 5;
 // CVODE's stop time when none is wanted (beyond any arc's time).
 constexpr double kNoStopTime = 1e300;
 // Two candidate switching points closer than this (relative to s_f) are the same point.
@@ -1121,7 +1126,57 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
   base.back().b = 0.0;
   base.back().a = base.back().a_left = P.back().al;
 
-  const std::vector<Sample>& out = base;
+  // Refinement: the reading (cubic Hermite in b with b' = 2 s'' at the samples) is checked at a
+  // quarter and three quarters of each interval, near where the Hermite derivative's error peaks
+  // (h/2 +- h/(2 sqrt 3)); an interval whose torque or speed there exceeds a limit by more than
+  // kRefineTarget (relative, as the final check measures) is halved with a sample from the arcs,
+  // up to kRefineDepth times. Where s'' varies fast next to a small limit (a 0.04 N m bound beside
+  // a 40 N m one on a reversing path) the uniform spacing alone read 1.6e-5 over it.
+  std::vector<Sample> out;
+  out.reserve(base.size());
+  {
+    const int n = pb.dof();
+    const Limits& L = pb.limits();
+    const bool vel = L.velocity_max.size() != 0;
+    PathPoint p(n);
+    PathWorkspace ws(n);
+    long budget = 4L * M;  // samples the refinement may add
+    auto excess = [&](const Sample& x0, const Sample& x1) {
+      ProfileInterval q{x0.s, x1.s, x1.s - x0.s, x0.b, x1.b, 2.0 * x0.a, 2.0 * x1.a_left, false};
+      double worst = 0.0;
+      for (double f : {0.25, 0.75}) {
+        const double x = f * q.h, b = std::max(q.b(x), 0.0), a = 0.5 * q.db(x);
+        pb.evaluate(q.s0 + x, p, ws);
+        for (int i = 0; i < n; ++i) {
+          worst = std::max(worst, pb.torqueViolation(i, p.m[i] * a + p.c[i] * b + p.g[i]));
+          if (vel) worst = std::max(worst, std::abs(p.dq[i]) * std::sqrt(b) / L.velocity_max[i] - 1.0);
+        }
+      }
+      return worst;
+    };
+    // A halving is kept only when it helps (both halves below half the excess): where the excess
+    // comes from the samples' own error in b (~rtol b, e.g. next to a restart), which the reading
+    // divides by h, shorter intervals would read worse.
+    std::function<void(const Sample&, const Sample&, double, int)> refine = [&](const Sample& x0, const Sample& x1,
+                                                                                double e, int depth) {
+      if (depth < kRefineDepth && budget > 0 && x1.s - x0.s > 4.0 * kSameRelS * sf && e > kRefineTarget) {
+        Sample mid{0.5 * (x0.s + x1.s), 0.0, 0.0, 0.0};
+        sampler.at(mid.s, &mid.b, &mid.a);
+        mid.a_left = mid.a;
+        const double e0 = excess(x0, mid), e1 = excess(mid, x1);
+        if (std::max(e0, e1) < 0.5 * e) {
+          --budget;
+          refine(x0, mid, e0, depth + 1);
+          refine(mid, x1, e1, depth + 1);
+          return;
+        }
+      }
+      out.push_back(x1);
+    };
+    out.push_back(base.front());
+    for (size_t k = 0; k + 1 < base.size(); ++k) refine(base[k], base[k + 1], excess(base[k], base[k + 1]), 0);
+  }
+
   sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
   sol.s.resize(out.size());
   sol.sdot.resize(out.size());
