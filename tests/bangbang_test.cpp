@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -140,6 +141,7 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> coord(-2.5, 2.5);
   int with_switches = 0, cases = 0;
+  double max_violation = 0.0;
   for (int it = 0; cases < 40; ++it) {
     std::vector<Eigen::Vector2d> w;
     for (int k = 0; k < 2 + it % 4; ++k) w.emplace_back(coord(rng), coord(rng));
@@ -166,22 +168,23 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
     const Solution sol = solveBangBang(pb, 0.0, raw);
     ASSERT_TRUE(hasProfile(sol.status)) << input.str() << ": " << sol.message;
     BangBangOptions tight;
-    tight.rtol = 1e-12;
-    tight.atol = 1e-14;
+    tight.rtol = 1e-13;
+    tight.atol = 1e-15;
     tight.final_check = false;
     const Solution ref = solveBangBang(pb, 0.0, tight);
     ASSERT_TRUE(hasProfile(ref.status)) << input.str() << ": " << ref.message;
     EXPECT_LT(std::abs(sol.motion_time / ref.motion_time - 1.0), 1e-8) << input.str();
     const Metrics m = evaluate(pb, sol, 0.0);
     ASSERT_TRUE(m.valid) << input.str() << ": " << m.error;
-    // Measured up to 1.9e-4 on this set (3.2e-4 before this change; the bound was 5e-2). Not at
-    // the zero-inertia points, knots or switches: inside smooth arcs, between samples, and it does
-    // not shrink with profile_points (an open item of docs/method-bangbang.md).
-    EXPECT_LT(m.max_torque_violation, 1e-3) << input.str();
+    // The feasibility tolerance (it was 1e-3: up to 1.9e-4 was measured on this set before the
+    // knot restarts, the crossing refinement, rtol 1e-12 and the profile refinement).
+    EXPECT_LT(m.max_torque_violation, 1e-6) << input.str();
+    max_violation = std::max(max_violation, m.max_torque_violation);
     EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5) << input.str();
     with_switches += sol.details.numbers.at("switching_points") > 0;
   }
   EXPECT_GE(with_switches, 10);  // the set does exercise switching points
+  std::cout << "largest torque violation on the random splines: " << max_violation << "\n";
 }
 
 TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {

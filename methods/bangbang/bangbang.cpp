@@ -325,7 +325,10 @@ class ArcIntegrator final : public OdeSystem {
             const ZeroInertiaPoint& zp = zips_[z];
             const double b_line = zp.b + 2.0 * zp.a * (s - zp.s);
             const bool on_joint = !active_.velocity && active_.joint == zp.joint;
-            if (sd * sd >= b_line * (1.0 - kZipLineRelTol) || on_joint) {
+            // Above the singular line, or arriving at s* above b* (the line alone, steep where
+            // a* is large, lies below 0 a step before s* and would stop every arc).
+            const double b_arrive = sd * sd + 2.0 * a * (zp.s - s);
+            if ((sd * sd >= b_line * (1.0 - kZipLineRelTol) && b_arrive >= zp.b * (1.0 - kZipLineRelTol)) || on_joint) {
               out.push_back(Node{s, sd * sd, a, a, t, active_, true});
               r.stop = Stop::kMvc;
               r.joint = zp.joint;
