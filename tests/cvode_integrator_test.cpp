@@ -96,5 +96,34 @@ TEST(CvodeIntegrator, InvalidToleranceFailsTheSetup) {
   EXPECT_NE(cv.message().find("CVodeSStolerances failed"), std::string::npos) << cv.message();
 }
 
+
+// A stop time: no step goes beyond it, the step that reaches it returns kStop exactly there with
+// the closed-form state, and a stop time beyond the range lifts it (integration goes on past).
+TEST(CvodeIntegrator, StopsExactlyAtTheStopTime) {
+  Decay sys;
+  CvodeConfig c = config(CvodeConfig::Method::kAdams);
+  c.roots = 0;
+  c.root_directions.clear();
+  CvodeIntegrator integ(sys, c);
+  ASSERT_TRUE(integ.ok()) << integ.message();
+  integ.state()[0] = 1.0;
+  ASSERT_TRUE(integ.reinit(0.0));
+  const double t_stop = 0.3;
+  ASSERT_TRUE(integ.setStopTime(t_stop));
+  double t = 0.0;
+  CvodeIntegrator::Step st = CvodeIntegrator::Step::kStep;
+  int steps = 0;
+  while (st == CvodeIntegrator::Step::kStep && steps++ < 10000) {
+    st = integ.step(10.0, &t);
+    ASSERT_LE(t, t_stop);
+  }
+  ASSERT_EQ(st, CvodeIntegrator::Step::kStop) << integ.message();
+  EXPECT_EQ(t, t_stop);
+  EXPECT_NEAR(integ.state()[0], std::exp(-sys.k * t_stop), 1e-9);
+  ASSERT_TRUE(integ.setStopTime(1e300));
+  ASSERT_TRUE(integ.reinit(t));
+  EXPECT_EQ(integ.step(10.0, &t), CvodeIntegrator::Step::kStep);
+  EXPECT_GT(t, t_stop);
+}
 }  // namespace
 }  // namespace tebench

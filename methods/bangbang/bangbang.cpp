@@ -162,7 +162,7 @@ class Mvc {
   }
   MvcPoint at(const PathPoint& p) const {
     MvcPoint r = pb_.mvcPoint(p);
-    if (r.finite()) r.b = std::max(r.b, 0.0);  // as mvcSquared (bangbang has no velocity limits)
+    if (r.finite()) r.b = std::max(r.b, 0.0);  // the torque MVC (velocity caps are handled apart)
     return r;
   }
 
