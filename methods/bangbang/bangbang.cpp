@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -386,7 +387,11 @@ class ArcIntegrator final : public OdeSystem {
           bool knot = false;
           for (size_t k = 0; k < knots_.size(); ++k) knot = knot || found(2 * n_ + 3 + nv_ + static_cast<int>(zips_.size() + k));
           if (knot && !fixed_ && std::abs(s - out.back().s) > kSameRelS * pb_.length()) {
-            if (!redoToKnot(t, out)) return fail(r, cvode_.message());
+            if (!redoToKnot(t, out)) {
+              fail(r, "re-integrating the step to the knot at s = " + std::to_string(s) + ": " + cvode_.message());
+              if (cvode_.timedOut()) r.stop = Stop::kTimeLimit;
+              return r;
+            }
           } else {
             out.push_back(Node{s, sd * sd, a, a, t, active_, knot});
           }
@@ -735,25 +740,32 @@ bool alongPiece(ArcIntegrator& integ, const Node& from, int dir, double s, doubl
 // cubic interpolant of c's samples, whose error on Adams' long steps (~1e-9 in b) would make the
 // junction's b disagree with c's own arc: read between the samples that disagreement is an s''
 // error of (1e-9 / h), measured up to 1.9e-6 of a torque limit. Both curves are re-integrated to
-// the crossing from their last samples (`from` for the arc, reached in direction dir, and c's
-// sample k) and the crossing moved by Newton steps on b_arc - b_c (slope 2 (s''_arc - s''_c))
-// until they agree to rounding.
+// the crossing from their last samples (`from` for the arc, reached in direction dir; for c its
+// sample on the side of c that the profile keeps, k + 1 with keep_right, else k, so that the
+// junction agrees with its kept neighbour to the integration's rounding rather than to the
+// tolerance of a second integration) and the crossing moved by Newton steps on b_arc - b_c
+// (slope 2 (s''_arc - s''_c)) until they agree to rounding. t_curve: c's time at the crossing.
 struct Crossing {
-  double s = 0, b = 0, a_arc = 0, a_curve = 0, dt_arc = 0, dt_curve = 0;
+  double s = 0, b = 0, a_arc = 0, a_curve = 0, dt_arc = 0, t_curve = 0;
   size_t k = 0;
 };
-bool refineCrossing(ArcIntegrator& integ, const Node& from, int dir, const Curve& c, double s_root, double sf,
-                    double min_ds, Crossing* x, std::string* why) {
+bool refineCrossing(ArcIntegrator& integ, const Node& from, int dir, const Curve& c, bool keep_right, double s_root,
+                    double sf, double min_ds, Crossing* x, std::string* why) {
   double s = s_root;
   for (int it = 0; it < kCrossRefineSteps; ++it) {
     const size_t k = findInterval(c, s);
     Crossing y;
     y.s = s;
     y.k = k;
-    double b_arc = 0.0;
-    if (!alongPiece(integ, c[k], +1, s, min_ds, &y.b, &y.a_curve, &y.dt_curve, why) ||
+    double b_arc = 0.0, dt_curve = 0.0;
+    Node right = c[k + 1];  // read leftwards: the constraint of [k, k + 1], s'' on its left
+    right.seg = c[k].seg;
+    right.ar = c[k + 1].al;
+    if (!(keep_right ? alongPiece(integ, right, -1, s, min_ds, &y.b, &y.a_curve, &dt_curve, why)
+                     : alongPiece(integ, c[k], +1, s, min_ds, &y.b, &y.a_curve, &dt_curve, why)) ||
         !alongPiece(integ, from, dir, s, min_ds, &b_arc, &y.a_arc, &y.dt_arc, why))
       return false;
+    y.t_curve = keep_right ? c[k + 1].t - dt_curve : c[k].t + dt_curve;
     *x = y;
     const double delta = b_arc - y.b, slope = 2.0 * (y.a_arc - y.a_curve);
     if (std::abs(delta) <= 1e-15 * std::max(y.b, 1e-300) || !(std::abs(slope) > 0.0)) break;
@@ -1312,7 +1324,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
     if (!z && r.stop == ArcIntegrator::Stop::kFailure) return statusFrom(r, "acceleration arc");
     Crossing x;
     if (r.stop == ArcIntegrator::Stop::kCross) {
-      if (raw.size() < 2 || !refineCrossing(integ, raw[raw.size() - 2], +1, B, r.s, sf, min_ds, &x, &why))
+      if (raw.size() < 2 || !refineCrossing(integ, raw[raw.size() - 2], +1, B, true, r.s, sf, min_ds, &x, &why))
         return failedSolution(Status::kNumericalFailure, why);
       raw.back().s = x.s;
       raw.back().b = x.b;
@@ -1340,7 +1352,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
     }
     if (r.stop == ArcIntegrator::Stop::kCross) {
       const size_t k = x.k;
-      const double shift = P.back().t - (B[k].t + x.dt_curve);
+      const double shift = P.back().t - x.t_curve;
       P.back().ar = x.a_curve;
       P.back().seg = B[k].seg;
       P.back().junction = true;
@@ -1389,7 +1401,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
         continue;
       }
       Crossing xb;
-      if (raw.size() < 2 || !refineCrossing(integ, raw[raw.size() - 2], -1, P, rb.s, sf, min_ds, &xb, &why))
+      if (raw.size() < 2 || !refineCrossing(integ, raw[raw.size() - 2], -1, P, false, rb.s, sf, min_ds, &xb, &why))
         return failedSolution(Status::kNumericalFailure, why);
       raw.back().s = xb.s;
       raw.back().b = xb.b;
@@ -1397,7 +1409,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
       raw.back().t = raw[raw.size() - 2].t + xb.dt_arc;
       const Curve Bk = toCurve(raw, -1, 0.0, min_ds);
       const size_t k = xb.k;
-      const double t_x = P[k].t + xb.dt_curve;
+      const double t_x = xb.t_curve;
       const bool at_sample = xb.s - P[k].s <= min_ds;
       const double a_left = at_sample ? P[k].al : xb.a_curve;
       P.resize(at_sample ? k : k + 1);
