@@ -382,7 +382,7 @@ fs::path sweepWithTrajectories(const std::string& name, const std::string& traje
   const fs::path f = tempFile(name + ".json");
   std::ofstream(f) << R"({"name": ")" << name << R"(", "problems": ["two-link-line"],
     "methods": ["bangbang", {"method": "ipopt", "label": "ipopt-coarse", "options": {"N": 8}}],
-    "eps2": [0, 0.01], "profile_points": 20, "feasibility_tolerance": 1e-9, "trajectories": )"
+    "eps2": [0, 0.01], "profile_points": 20, "feasibility_tolerance": 1e-11, "trajectories": )"
                    << trajectories << "}";
   return f;
 }
@@ -418,8 +418,8 @@ TEST(Trajectory, SweepWritesOneFilePerSolvedFeasibleCase) {
     EXPECT_NEAR(tab.at(1, "t"), 2e-3, 1e-15);
     EXPECT_NEAR(tab.rows.back()[0], r["motion_time"].get<double>(), 1e-12 * r["motion_time"].get<double>());
   }
-  // The tolerance 1e-9 is below bangbang's measured violation on this problem (~2e-8, its
-  // integrator's tolerance at the switching points) and above ipopt's (0 on the evaluator's grid
+  // The tolerance 1e-11 is below bangbang's measured violation on this problem (3e-10 at its
+  // default rtol 1e-12, the integration's error between samples) and above ipopt's (0 on the evaluator's grid
   // here): bangbang at 0 is solved but infeasible, at 0.01 not applicable; ipopt-coarse is
   // feasible at both. So two files, and the solved, infeasible case has none.
   EXPECT_EQ(files, 2u);

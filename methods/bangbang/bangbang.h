@@ -14,7 +14,7 @@ struct BangBangOptions {
   // accurate to ~2e-12 relative (docs/method-bangbang.md, convergence table). It is set by the
   // profile's feasibility, not its time: each step's local error in b, read between samples
   // ~1e-4 s_f apart as b' = 2 s'', is an s'' error; at rtol 1e-10 it put 8 % of the random
-  // regression's answers 1e-6 to 7e-6 over a torque limit, at 1e-12 none of 300.
+  // regression's answers 1e-6 to 7e-6 over a torque limit, at 1e-12 none of 1000.
   double rtol = 1e-12;
   // CVODE absolute tolerance on s - s0 [m or rad] and s' [per second].
   double atol = 1e-14;
