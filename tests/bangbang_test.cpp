@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/random_problems.h"
 #include "tests/testing/test_size.h"
 
 namespace tebench {
@@ -139,6 +141,7 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> coord(-2.5, 2.5);
   int with_switches = 0, cases = 0;
+  double max_violation = 0.0;
   for (int it = 0; cases < 40; ++it) {
     std::vector<Eigen::Vector2d> w;
     for (int k = 0; k < 2 + it % 4; ++k) w.emplace_back(coord(rng), coord(rng));
@@ -165,22 +168,23 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
     const Solution sol = solveBangBang(pb, 0.0, raw);
     ASSERT_TRUE(hasProfile(sol.status)) << input.str() << ": " << sol.message;
     BangBangOptions tight;
-    tight.rtol = 1e-12;
-    tight.atol = 1e-14;
+    tight.rtol = 1e-13;
+    tight.atol = 1e-15;
     tight.final_check = false;
     const Solution ref = solveBangBang(pb, 0.0, tight);
     ASSERT_TRUE(hasProfile(ref.status)) << input.str() << ": " << ref.message;
     EXPECT_LT(std::abs(sol.motion_time / ref.motion_time - 1.0), 1e-8) << input.str();
     const Metrics m = evaluate(pb, sol, 0.0);
     ASSERT_TRUE(m.valid) << input.str() << ": " << m.error;
-    // Measured up to 1.9e-4 on this set (3.2e-4 before this change; the bound was 5e-2). Not at
-    // the zero-inertia points, knots or switches: inside smooth arcs, between samples, and it does
-    // not shrink with profile_points (an open item of docs/method-bangbang.md).
-    EXPECT_LT(m.max_torque_violation, 1e-3) << input.str();
+    // The feasibility tolerance (it was 1e-3: up to 1.9e-4 was measured on this set before the
+    // knot restarts, the crossing refinement, rtol 1e-12 and the profile refinement).
+    EXPECT_LT(m.max_torque_violation, 1e-6) << input.str();
+    max_violation = std::max(max_violation, m.max_torque_violation);
     EXPECT_NEAR(m.motion_time / sol.motion_time - 1.0, 0.0, 1e-5) << input.str();
     with_switches += sol.details.numbers.at("switching_points") > 0;
   }
   EXPECT_GE(with_switches, 10);  // the set does exercise switching points
+  std::cout << "largest torque violation on the random splines: " << max_violation << "\n";
 }
 
 TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {
@@ -473,6 +477,86 @@ TEST(BangBang, VelocityLimitedTwoLinkLineMatchesTheTranscription) {
   ASSERT_TRUE(hasProfile(ipo[0].status)) << ipo[0].message;
   const Metrics mi = evaluate(pb, ipo[0], 0.0);
   EXPECT_NEAR(mi.motion_time / sol.motion_time - 1.0, 0.0, 1e-4);
+}
+
+// TOPP-RA's motion time is first order in 1/N (docs/method-toppra.md): the Richardson value
+// T(4N) - (T(N) - T(4N)) / 3 from N = 16000 and 64000 is an independent reference (measured to
+// agree with bangbang to 1e-9 on two-link-velocity and two-link-reversal).
+double toppraExtrapolated(const PathProblem& pb) {
+  double t[2];
+  int k = 0;
+  for (const char* N : {"16000", "64000"}) {
+    const auto sol = findMethod("toppra").make({{"N", N}})->solveSweep(pb, {0.0});
+    EXPECT_EQ(sol[0].status, Status::kSolved) << sol[0].message;
+    t[k++] = sol[0].motion_time;
+  }
+  return t[1] - (t[0] - t[1]) / 3.0;
+}
+
+// Catalogue two-link-velocity: the joint-speed limits cut the MVC over most of the path and the
+// optimum rides them (the acceleration arc reaches the cap, follows it as a boundary arc with
+// s'' = b_cap'/2 and leaves it on maximum acceleration where the cap rises faster). Feasible in
+// torque and speed, on the cap (a joint at its speed limit), and its motion time agrees with
+// TOPP-RA extrapolated from N = 16000 and 64000 (measured: 1e-9) and with ipopt at its defaults
+// (first order on saturated arcs: 8.7e-5 measured).
+TEST(BangBang, CatalogueVelocityLimitsAgreeWithToppraAndIpopt) {
+  const PathProblem pb = loadProblem("two-link-velocity");
+  EXPECT_EQ(explainNotApplicable("bangbang", bangbangMethodInfo().capabilities, attributesOf(pb), 0.0), "");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_LT(m.max_velocity_violation, 1e-6);
+  double ride = 0.0;  // the largest |q_i'| s' / v_i over the samples: 1 on the cap
+  for (size_t k = 0; k < sol.s.size(); ++k) {
+    const PathPoint p = pb.evaluate(sol.s[k]);
+    for (int i = 0; i < pb.dof(); ++i)
+      ride = std::max(ride, std::abs(p.dq[i]) * sol.sdot[k] / pb.limits().velocity_max[i]);
+  }
+  EXPECT_NEAR(ride, 1.0, 1e-9);
+  EXPECT_NEAR(sol.motion_time / toppraExtrapolated(pb) - 1.0, 0.0, 1e-7);
+  const auto ipo = findMethod("ipopt").make({})->solveSweep(pb, {0.0});
+  ASSERT_EQ(ipo[0].status, Status::kSolved) << ipo[0].message;
+  EXPECT_GT(ipo[0].motion_time, sol.motion_time);  // a feasible profile cannot be faster than the optimum
+  EXPECT_NEAR(ipo[0].motion_time / sol.motion_time - 1.0, 0.0, 2e-4);
+}
+
+// Catalogue two-link-reversal: joint 1 reverses (q1' = 0 inside the path), with three
+// zero-inertia points. Solved, feasible, and the motion time agrees with extrapolated TOPP-RA
+// (measured: 1e-9).
+TEST(BangBang, CatalogueReversingPathAgreesWithToppra) {
+  const PathProblem pb = loadProblem("two-link-reversal");
+  const Solution sol = solveBangBang(pb, 0.0);
+  ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+  const Metrics m = evaluate(pb, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LT(m.max_torque_violation, 1e-6);
+  EXPECT_NEAR(sol.motion_time / toppraExtrapolated(pb) - 1.0, 0.0, 1e-7);
+}
+
+// Random regression cases (tests/testing/random_problems.h): the first 40 seeds, and seeds that
+// exposed a cause of excess in the read profile: 32 (an Adams step across a spline knot), 8 (a
+// crossing located on the cubic interpolant of the other arc), 138 (a velocity switching point
+// whose bisection lost the capped joint), 422 and 497 (a 0.04 N m limit beside a 77 N m one,
+// s'' varying fast: the uniform samples alone read 1.6e-5 over it). Every one solved at the
+// defaults, feasible to 1e-6 as the evaluator measures (before these fixes 14 of the first 40
+// were flagged by the final check, 1.1e-6 to 6.4e-5).
+TEST(BangBang, RandomCasesAreSolvedFeasibly) {
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t k = 0; k < 40; ++k) seeds.push_back(k);
+  for (std::uint64_t k : {138, 422, 497}) seeds.push_back(k);
+  for (std::uint64_t seed : seeds) {
+    const testing::RandomCase c = testing::randomCase(seed);
+    const PathProblem pb = c.problem();
+    const Solution sol = solveBangBang(pb, 0.0);
+    ASSERT_EQ(sol.status, Status::kSolved) << c.description << ": " << sol.message;
+    const Metrics m = evaluate(pb, sol, 0.0);
+    ASSERT_TRUE(m.valid) << c.description << ": " << m.error;
+    EXPECT_LT(m.max_torque_violation, 1e-6) << c.description;
+    EXPECT_LT(m.max_velocity_violation, 1e-6) << c.description;
+    EXPECT_TRUE(std::isfinite(sol.motion_time)) << c.description;
+  }
 }
 }  // namespace
 }  // namespace tebench
