@@ -267,7 +267,7 @@ Metrics measure(const PathProblem& problem, const Solution& sol, double eps2, in
   Walker walker(problem, sol, N);
   const std::string err = walker.walk([&](const Walker::Piece& pc) {
     // Left end: pe holds the dynamics at the previous piece's right end (the same s).
-    if (!have_prev || pc.left.s != prev_s) problem.evaluate(pc.left.s, pe, ws);
+    if (!have_prev || pc.left.s != prev_s) problem.evaluateValues(pc.left.s, pe, ws);
     check(pe, pc.left.a, pc.left.b);
     if (have_prev) {
       // The node between the previous piece and this one.
@@ -279,11 +279,11 @@ Metrics measure(const PathProblem& problem, const Solution& sol, double eps2, in
     }
     T += pc.dt;
     for (int i = 0; i < pc.nodes; ++i) {
-      problem.evaluate(pc.node[i].s, p, ws);
+      problem.evaluateValues(pc.node[i].s, p, ws);
       check(p, pc.node[i].a, pc.node[i].b);
       energy += pc.wt[i] * tau.squaredNorm();
     }
-    problem.evaluate(pc.right.s, pe, ws);
+    problem.evaluateValues(pc.right.s, pe, ws);
     check(pe, pc.right.a, pc.right.b);
     have_prev = true;
     prev_a_right = pc.right.a;
@@ -391,7 +391,7 @@ Trajectory sampleTrajectory(const PathProblem& problem, const Solution& sol, con
   VectorXd tau(n);
   double t = 0.0, prev_a_right = 0.0;
   auto push = [&](const Node& nd, double a) {
-    problem.evaluate(nd.s, p, ws);
+    problem.evaluateValues(nd.s, p, ws);
     torqueInto(p, a, nd.b, tau);
     tr.t.push_back(t);
     tr.s.push_back(nd.s);

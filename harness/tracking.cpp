@@ -67,7 +67,7 @@ void validate(const PathProblem& problem, const TrackingOptions& o) {
 class Reference {
  public:
   Reference(const PathProblem& problem, Trajectory tr)
-      : problem_(problem), tr_(std::move(tr)), n_(problem.dof()), d_(n_), p_(n_), ws_(n_) {}
+      : problem_(problem), tr_(std::move(tr)), n_(problem.dof()), p_(n_), ws_(n_) {}
   double duration() const { return tr_.t.back(); }
   const Trajectory& trajectory() const { return tr_; }
 
@@ -94,11 +94,12 @@ class Reference {
       sd = tr_.sdot[j] + sdd * x;
       s = std::clamp(tr_.s[j] + tr_.sdot[j] * x + 0.5 * sdd * x * x, tr_.s[j], tr_.s[j + 1]);
     }
-    problem_.path().evaluate(s, d_);
-    q = d_.q;
-    v = d_.dq * sd;
-    a = d_.dq * sdd + d_.ddq * (sd * sd);
-    problem_.evaluate(s, p_, ws_);
+    // One evaluation for both: the values of the dynamics, with q, q', q'' left in ws_.path.
+    problem_.evaluateValues(s, p_, ws_);
+    const PathDerivatives& d = ws_.path;
+    q = d.q;
+    v = d.dq * sd;
+    a = d.dq * sdd + d.ddq * (sd * sd);
     PathProblem::torque(p_, sdd, sd * sd, tau);
   }
 
@@ -106,7 +107,6 @@ class Reference {
   const PathProblem& problem_;
   Trajectory tr_;
   int n_;
-  PathDerivatives d_;
   PathPoint p_;
   PathWorkspace ws_;
   size_t cursor_ = 0;

@@ -253,7 +253,7 @@ double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iter
   return last;
 }
 
-void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w) const {
+void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool third) const {
   curve_->evaluate(s, w.c);
   taskJacobian(out.q, w, w.JT);
   const Eigen::PartialPivLU<TaskMatrix> lu(w.JT);
@@ -280,6 +280,7 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w) cons
   minusDrift(w.jet.ddp, w.jet.dw, w.rhs);
   w.step = lu.solve(w.rhs);
   out.ddq = w.step;
+  if (!third) return;
   kin_.toolJet(out, w.jet);  // with q''' = 0: the drift of the third derivative
   target(w.c.dddx, w.rhs);
   minusDrift(w.jet.dddp, w.jet.ddw, w.rhs);
@@ -291,7 +292,11 @@ void CartesianPath::predict(const PathDerivatives& d, double ds, VectorXd& q) {
   q = d.q + ds * (d.dq + (ds / 2.0) * (d.ddq + (ds / 3.0) * d.dddq));
 }
 
-void CartesianPath::evaluate(double s, PathDerivatives& out) const {
+void CartesianPath::evaluate(double s, PathDerivatives& out) const { evaluateAt(s, out, true); }
+
+void CartesianPath::evaluateSecondOrder(double s, PathDerivatives& out) const { evaluateAt(s, out, false); }
+
+void CartesianPath::evaluateAt(double s, PathDerivatives& out, bool third) const {
   thread_local Scratch w;
   w.size(n_);
   const auto last = static_cast<long>(nodes_.size()) - 1;
@@ -299,7 +304,7 @@ void CartesianPath::evaluate(double s, PathDerivatives& out) const {
   predict(nodes_[k], s - static_cast<double>(k) * h_, out.q);
   curve_->evaluate(s, w.c);
   newton(w.c.x, out.q, 10, w);
-  derivatives(s, out, w);
+  derivatives(s, out, w, third);
 }
 
 }  // namespace tebench

@@ -101,6 +101,8 @@ class CartesianPath final : public Path {
   std::string parameterUnit() const override { return "m"; }
   std::string parameterMeaning() const override;
   void evaluate(double s, PathDerivatives& out) const override;
+  // The same q, q', q'' without q''' (one tool jet and two solves instead of two and three).
+  void evaluateSecondOrder(double s, PathDerivatives& out) const override;
 
   // Largest distance between continuation nodes [m]; at least 16 nodes are used.
   static constexpr double kNodeSpacing = 1e-3;
@@ -121,8 +123,10 @@ class CartesianPath final : public Path {
   void taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) const;
   // Undamped Newton from q; returns the size (max norm) of the last step.
   double newton(const Eigen::Vector3d& x, VectorXd& q, int max_iterations, Scratch& w) const;
-  // q', q'', q''' at out.q (already on the path at s).
-  void derivatives(double s, PathDerivatives& out, Scratch& w) const;
+  // q', q'', q''' (q''' only with `third`) at out.q (already on the path at s).
+  void derivatives(double s, PathDerivatives& out, Scratch& w, bool third = true) const;
+  // evaluate (third) or evaluateSecondOrder.
+  void evaluateAt(double s, PathDerivatives& out, bool third) const;
   // q at s from the derivatives d at s0 (third-order Taylor).
   static void predict(const PathDerivatives& d, double ds, VectorXd& q);
 

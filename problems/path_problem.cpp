@@ -52,6 +52,16 @@ void PathProblem::evaluate(double s, PathPoint& out, PathWorkspace& ws) const {
   robot_->pathCoefficients(d, out, *ws.robot);
 }
 
+void PathProblem::evaluateValues(double s, PathPoint& out, PathWorkspace& ws) const {
+  PathDerivatives& d = ws.path;
+  path_->evaluateSecondOrder(s, d);
+  out.s = s;
+  out.q = d.q;
+  out.dq = d.dq;
+  if (!ws.robot) ws.robot = robot_->makeWorkspace();
+  robot_->pathValues(d, out, *ws.robot);
+}
+
 PathPoint PathProblem::evaluate(double s) const {
   PathPoint p(n_);
   PathWorkspace ws(n_);
@@ -202,7 +212,7 @@ std::vector<ZeroInertiaPoint> PathProblem::zeroInertiaSingularities(int samples,
   PathPoint p(n_);
   PathWorkspace ws(n_);
   const double sf = length();
-  auto m_at = [&](double s, int i) { evaluate(s, p, ws); return p.m[i]; };
+  auto m_at = [&](double s, int i) { evaluateValues(s, p, ws); return p.m[i]; };
   for (int i = 0; i < n_; ++i) {
     double s0 = 0.0, m0 = m_at(0.0, i);
     for (int k = 1; k <= samples; ++k) {
@@ -245,7 +255,7 @@ void PathProblem::checkHoldable(int samples) const {
   PathWorkspace ws(n_);
   for (int k = 0; k <= samples; ++k) {
     const double s = length() * k / samples;
-    evaluate(s, p, ws);
+    evaluateValues(s, p, ws);
     const AccelBounds ab = accelBounds(p, 0.0);
     if (!ab.feasible()) {
       std::ostringstream os;
@@ -264,7 +274,7 @@ void PathProblem::checkRestToRest() const {
   const double sf = length();
   // One end: sign +1 needs some s'' > 0 at b = 0 (start), -1 some s'' < 0 (stop).
   auto check = [&](double s, int sign) {
-    evaluate(s, p, ws);
+    evaluateValues(s, p, ws);
     const AccelBounds ab = accelBounds(p, 0.0);
     const bool ok = ab.feasible() && (sign > 0 ? ab.hi > 0.0 : ab.lo < 0.0);
     if (ok) return true;

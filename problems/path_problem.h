@@ -98,6 +98,10 @@ class PathProblem {
   // m, c, g and their s-derivatives at s. Allocates nothing when ws and out are sized dof().
   void evaluate(double s, PathPoint& out, PathWorkspace& ws) const;
   PathPoint evaluate(double s) const;  // convenience, allocates
+  // q, q', m, c, g at s, the same numbers as evaluate() (out.dm, dc, dg unspecified; ws.path holds
+  // q, q', q'' afterwards): for torques at given (s'', s'^2), the evaluator's and the final
+  // check's measurements, at about half the cost (no derivatives of the dynamics, no q''').
+  void evaluateValues(double s, PathPoint& out, PathWorkspace& ws) const;
 
   // Torque at (s, s'' = a, s'^2 = b).
   static VectorXd torque(const PathPoint& p, double a, double b) { return p.m * a + p.c * b + p.g; }

@@ -29,6 +29,10 @@ class Path {
   virtual std::string parameterMeaning() const = 0;
   // Writes q(s), q'(s), q''(s), q'''(s) into out (already sized dof()).
   virtual void evaluate(double s, PathDerivatives& out) const = 0;
+  // q(s), q'(s), q''(s) only (out.dddq unspecified): what the values m, c, g of the dynamics need
+  // (PathProblem::evaluateValues). The same numbers as evaluate(); paths whose third derivative
+  // costs extra (Cartesian paths: one more tool jet and solve) override it to skip that.
+  virtual void evaluateSecondOrder(double s, PathDerivatives& out) const { evaluate(s, out); }
   // Values of s where some derivative up to q''' jumps (spline knots); methods may place grid
   // nodes there. Empty for smooth paths.
   virtual std::vector<double> breakpoints() const { return {}; }

@@ -21,7 +21,7 @@ std::unique_ptr<RobotWorkspace> RobotModel::makeWorkspace() const {
   return std::make_unique<MatrixRouteWorkspace>(dof());
 }
 
-void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+void RobotModel::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
   auto& ws = static_cast<MatrixRouteWorkspace&>(base);
   inertia(d.q, ws.M);
   velocityProduct(d.q, d.dq, ws.h);
@@ -29,6 +29,11 @@ void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& ou
   out.m.noalias() = ws.M * d.dq;
   out.c.noalias() = ws.M * d.ddq;
   out.c += ws.h;
+}
+
+void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+  auto& ws = static_cast<MatrixRouteWorkspace&>(base);
+  RobotModel::pathValues(d, out, base);  // M and h stay in ws for the derivatives
   // s-derivatives. With D = d/ds along the path and dM = (dM/dq) q':
   //   m' = dM q' + M q''
   //   c' = dM q'' + M q''' + (dh/dq) q' + 2 B(q', q'')

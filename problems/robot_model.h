@@ -63,6 +63,11 @@ class RobotModel {
   // m, c, g and their s-derivatives along the path point d = (q, q', q'', q''') into out (sized
   // dof()). ws must come from makeWorkspace() of this model. Allocates nothing.
   virtual void pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const;
+  // m, c, g alone, the same numbers as pathCoefficients writes (out.dm, dc, dg unspecified), from
+  // q, q', q'' of d (q''' is not read): all that a torque at given (s'', s'^2) needs, at a fraction
+  // of the cost (no derivative terms). The default takes the first half of the matrix route; a
+  // model with a workspace of its own (makeWorkspace) overrides both.
+  virtual void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const;
 
   // The unit of joint i's coordinate: "rad" for a revolute joint (the default), "m" for a
   // prismatic one. Joint-space paths derive the unit of s from it.

@@ -241,7 +241,8 @@ Dual dual(double x, double dx) {
 
 struct SerialChainWorkspace final : RobotWorkspace {
   Scratch<Dual> g, m, c;
-  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n) {}
+  Scratch<double> vg, vm, vc;  // pathValues
+  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n), vg(n), vm(n), vc(n) {}
 };
 
 template <class T>
@@ -523,6 +524,29 @@ void SerialChain::pathCoefficients(const PathDerivatives& d, PathCoefficients& o
     out.dm[i] = ws.m.tau[k].c[1];
     out.c[i] = ws.c.tau[k].c[0];
     out.dc[i] = ws.c.tau[k].c[1];
+  }
+}
+
+void SerialChain::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+  auto& ws = static_cast<SerialChainWorkspace&>(base);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    ws.vg.q[k] = ws.vm.q[k] = ws.vc.q[k] = d.q[i];
+    ws.vg.v[k] = 0.0;
+    ws.vg.a[k] = 0.0;
+    ws.vm.v[k] = 0.0;
+    ws.vm.a[k] = d.dq[i];
+    ws.vc.v[k] = d.dq[i];
+    ws.vc.a[k] = d.ddq[i];
+  }
+  ws.vg.run(spec_, true);
+  ws.vm.run(spec_, false);
+  ws.vc.run(spec_, false);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    out.g[i] = ws.vg.tau[k];
+    out.m[i] = ws.vm.tau[k];
+    out.c[i] = ws.vc.tau[k];
   }
 }
 

@@ -91,6 +91,9 @@ class SerialChain final : public RobotModel, public Kinematics {
 
   std::unique_ptr<RobotWorkspace> makeWorkspace() const override;
   void pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
+  // The same three RNEA passes in plain doubles: the value parts of the dual-number passes, bit for
+  // bit (a dual product's value is the product of the values).
+  void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
 
   const Kinematics* kinematics() const override { return this; }
   int taskDimension() const override;

@@ -1,7 +1,12 @@
 // The evaluator on profiles whose metrics are known by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+#include <vector>
 
 #include "harness/evaluator.h"
 #include "methods/common/limit_check.h"
@@ -172,6 +177,160 @@ TEST(Evaluator, FinalCheckMeasuresWhatTheEvaluatorMeasures) {
   bad.profile_kind = Solution::ProfileKind::kSmoothArcs;
   EXPECT_FALSE(finalCheck("test", pm, bad));
   EXPECT_NE(bad.message.find("cannot read"), std::string::npos) << bad.message;
+}
+
+// evaluateValues (what the evaluator and the final check call) gives the very numbers of evaluate:
+// q, q', m, c, g and, in the workspace, q'' (the tracking reference reads it), on every kind of
+// robot model (closed-form planar2r and point mass: the matrix route; serial chains: the RNEA in
+// doubles against its dual-number values) and path (joint line and spline, the two-link tip line,
+// Cartesian lines and arcs, a CSV spline).
+TEST(Evaluator, EvaluateValuesGivesTheValuesOfEvaluate) {
+  for (const char* name : {"two-link-line", "point-mass", "two-link-spline-mvc", "planar3r-tool-line",
+                           "planar3r-csv-spline", "puma560-joint-spline-motors", "puma560-tool-arc",
+                           "puma560-urdf-joint-spline", "panda-urdf-joint-spline"}) {
+    SCOPED_TRACE(name);
+    const PathProblem p = loadProblem(name);
+    const int n = p.dof();
+    PathPoint full(n), values(n);
+    PathWorkspace wf(n), wv(n);
+    for (int k = 0; k <= 40; ++k) {
+      const double s = p.length() * (k == 40 ? 1.0 : std::fmod(0.618033988749895 * k, 1.0));
+      p.evaluate(s, full, wf);
+      p.evaluateValues(s, values, wv);
+      for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(values.q[i], full.q[i]) << "s = " << s << ", joint " << i + 1;
+        EXPECT_EQ(values.dq[i], full.dq[i]) << "s = " << s << ", joint " << i + 1;
+        EXPECT_EQ(wv.path.ddq[i], wf.path.ddq[i]) << "s = " << s << ", joint " << i + 1;
+        EXPECT_EQ(values.m[i], full.m[i]) << "s = " << s << ", joint " << i + 1;
+        EXPECT_EQ(values.c[i], full.c[i]) << "s = " << s << ", joint " << i + 1;
+        EXPECT_EQ(values.g[i], full.g[i]) << "s = " << s << ", joint " << i + 1;
+      }
+    }
+  }
+}
+
+// The final check as first written (sorted sample lists, evaluate with the s-derivatives, torques
+// through PathProblem::torque), kept here to pin the faster one (merged lists, evaluateValues,
+// joint-by-joint torques) to the same numbers.
+LimitCheck plainCheck(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
+                      const CheckDensity& density, std::vector<double>& over_hi, std::vector<double>& over_lo) {
+  LimitCheck out;
+  const int n = problem.dof();
+  const size_t nn = static_cast<size_t>(n);
+  over_hi.assign(reading.size() * nn, 0.0);
+  over_lo.assign(reading.size() * nn, 0.0);
+  const Limits& lim = problem.limits();
+  const bool vel = lim.velocity_max.size() != 0;
+  std::vector<double> knots = problem.path().breakpoints();
+  std::sort(knots.begin(), knots.end());
+  auto vertex = [](double x0, double f0, double x1, double f1, double x2, double f2) {
+    const double d0 = (f1 - f0) / (x1 - x0), d1 = (f2 - f1) / (x2 - x1);
+    const double c = (d1 - d0) / (x2 - x0);
+    if (!(c < 0.0)) return -std::numeric_limits<double>::infinity();
+    const double slope1 = d0 + c * (x1 - x0);
+    const double xv = x1 - slope1 / (2.0 * c);
+    if (!(xv >= x0 && xv <= x2)) return -std::numeric_limits<double>::infinity();
+    return f1 - slope1 * slope1 / (4.0 * c);
+  };
+  for (size_t k = 0; k < reading.size(); ++k) {
+    const ProfileInterval& q = reading[k];
+    const int m = std::max({1, density.per_interval,
+                            static_cast<int>(std::ceil(density.pieces * q.h / problem.length() - 1e-9))});
+    std::vector<std::pair<double, bool>> xs;
+    for (int j = 0; j <= m; ++j) xs.emplace_back((j == m) ? q.h : q.h * j / m, false);
+    for (double kn : knots)
+      if (kn > q.s0 && kn < q.s1) xs.emplace_back(kn - q.s0, true);
+    std::sort(xs.begin(), xs.end());
+    const size_t ns = xs.size();
+    std::vector<double> ss(ns), f[3] = {std::vector<double>(ns * nn), std::vector<double>(ns * nn),
+                                        std::vector<double>(ns * nn, 0.0)};
+    for (size_t j = 0; j < ns; ++j) {
+      const double x = xs[j].first, b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
+      ss[j] = q.sAt(x);
+      const PathPoint p = problem.evaluate(ss[j]);
+      const VectorXd tau = PathProblem::torque(p, 0.5 * q.db(x), std::max(b, 0.0));
+      for (size_t i = 0; i < nn; ++i) {
+        const int ii = static_cast<int>(i);
+        f[0][j * nn + i] = tau[ii] - lim.tau_max[ii];
+        f[1][j * nn + i] = lim.tau_min[ii] - tau[ii];
+        if (vel) f[2][j * nn + i] = std::abs(p.dq[ii]) * std::sqrt(std::max(b, 0.0)) - lim.velocity_max[ii];
+      }
+    }
+    auto top = [&](const std::vector<double>& g, size_t i, double* where) {
+      size_t jm = 0;
+      for (size_t j = 1; j < ns; ++j)
+        if (g[j * nn + i] > g[jm * nn + i]) jm = j;
+      *where = ss[jm];
+      const double v = g[jm * nn + i];
+      if (ns < 3) return v;
+      const size_t c = std::clamp<size_t>(jm, 1, ns - 2);
+      if (xs[c].second) return v;
+      return std::max(v, vertex(xs[c - 1].first, g[(c - 1) * nn + i], xs[c].first, g[c * nn + i], xs[c + 1].first,
+                                g[(c + 1) * nn + i]));
+    };
+    for (size_t i = 0; i < nn; ++i) {
+      const int ii = static_cast<int>(i);
+      double s_hi = 0.0, s_lo = 0.0;
+      const double e_hi = top(f[0], i, &s_hi), e_lo = top(f[1], i, &s_lo);
+      over_hi[k * nn + i] = e_hi;
+      over_lo[k * nn + i] = e_lo;
+      const double r_hi = problem.torqueViolation(ii, lim.tau_max[ii] + e_hi);
+      const double r_lo = problem.torqueViolation(ii, lim.tau_min[ii] - e_lo);
+      const double e = std::max(r_hi, r_lo), se = r_hi >= r_lo ? s_hi : s_lo;
+      if (e > out.torque) out.torque = e, out.torque_s = se, out.torque_joint = ii;
+      if (vel) {
+        double sv = 0.0;
+        const double ev = std::max(0.0, top(f[2], i, &sv)) / lim.velocity_max[ii];
+        if (ev > out.velocity) out.velocity = ev, out.velocity_s = sv, out.velocity_joint = ii;
+      }
+    }
+  }
+  return out;
+}
+
+// The final check gives bit for bit what the plain check gives, on profiles that exceed the limits
+// and on ones that keep within them, linear and smooth-arc readings, paths with knots (splines)
+// and without, with and without velocity limits.
+TEST(Evaluator, FinalCheckGivesThePlainChecksNumbers) {
+  for (const char* name : {"two-link-line", "two-link-spline-mvc", "two-link-velocity", "planar3r-csv-spline",
+                           "puma560-tool-arc", "puma560-joint-spline"}) {
+    const PathProblem p = loadProblem(name);
+    const double sf = p.length();
+    // A rest-to-rest hump b = B sin(pi s / s_f) on 57 intervals (not aligned with any knot), B set
+    // from the lowest MVC of the samples.
+    double bmin = std::numeric_limits<double>::infinity();
+    for (int k = 1; k < 57; ++k) bmin = std::min(bmin, p.mvcSquared(p.evaluate(sf * k / 57)));
+    if (!std::isfinite(bmin)) bmin = 1.0;
+    for (double scale : {0.3, 2.0}) {
+      for (bool smooth : {false, true}) {
+        SCOPED_TRACE(std::string(name) + " scale " + std::to_string(scale) + (smooth ? " smooth" : " linear"));
+        Solution sol;
+        sol.status = Status::kSolved;
+        for (int k = 0; k <= 57; ++k) {
+          const double x = std::numbers::pi * k / 57, B = scale * bmin;
+          sol.s.push_back(sf * k / 57);
+          sol.sdot.push_back(k == 0 || k == 57 ? 0.0 : std::sqrt(B * std::sin(x)));
+          sol.sddot.push_back(0.5 * B * std::cos(x) * std::numbers::pi / sf);  // b' / 2
+        }
+        if (smooth) sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
+        const auto reading = readProfile(sol);
+        std::vector<double> hi, lo, plain_hi, plain_lo;
+        const LimitCheck c = checkLimits(p, reading, CheckDensity{}, &hi, &lo);
+        const LimitCheck r = plainCheck(p, reading, CheckDensity{}, plain_hi, plain_lo);
+        EXPECT_EQ(c.torque, r.torque);
+        EXPECT_EQ(c.torque_s, r.torque_s);
+        EXPECT_EQ(c.torque_joint, r.torque_joint);
+        EXPECT_EQ(c.velocity, r.velocity);
+        EXPECT_EQ(c.velocity_s, r.velocity_s);
+        EXPECT_EQ(c.velocity_joint, r.velocity_joint);
+        EXPECT_EQ(hi, plain_hi);
+        EXPECT_EQ(lo, plain_lo);
+        if (scale > 1.0) {
+          EXPECT_GT(c.worst(), 1e-3);  // the test covers a violation found
+        }
+      }
+    }
+  }
 }
 
 // bangbang's two-link-line profile at rtol 1e-12 (its claim accurate to ~1e-12) is measured to

@@ -41,11 +41,11 @@ ProblemAttributes attributesOf(const PathProblem& problem, int samples) {
   const int n = problem.dof();
   PathPoint p(n), p0(n);
   PathWorkspace ws(n);
-  problem.evaluate(0.0, p0, ws);
+  problem.evaluateValues(0.0, p0, ws);  // m, c, g only
   double max_m = 0.0;
   a.min_inertia = p0.m.minCoeff();
   for (int k = 0; k <= samples; ++k) {
-    problem.evaluate(problem.length() * k / samples, p, ws);
+    problem.evaluateValues(problem.length() * k / samples, p, ws);
     max_m = std::max(max_m, p.m.cwiseAbs().maxCoeff());
     a.min_inertia = std::min(a.min_inertia, p.m.minCoeff());
     a.max_inertia_change = std::max(a.max_inertia_change, (p.m - p0.m).cwiseAbs().maxCoeff());

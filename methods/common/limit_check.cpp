@@ -22,7 +22,6 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   const double sf = problem.length();
   PathPoint p(n);
   PathWorkspace ws(n);
-  VectorXd tau(n);
   double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
   // The path's breakpoints (spline knots): the torque has a kink there, so its peak can sit exactly
   // on one, between any equally spaced points; each is measured too.
@@ -31,6 +30,9 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   size_t next_knot = 0;
   std::vector<std::pair<double, bool>> xs;  // sample positions in the interval, and whether a knot
   std::vector<double> ss, hi, lo, ve;         // per sample j and joint i (index j n + i): s, excesses
+  // The measurement needs tau = m s'' + c s'^2 + g and q' only: evaluateValues (no s-derivatives of
+  // the dynamics, the same m, c, g), once per sample; an interval's first sample is its
+  // neighbour's last.
   // The largest of three neighbouring samples underestimates a smooth peak between them by up to
   // |f''| dx^2 / 8; that was 2.8 times the sampled excess on random regression seed 253 (dp: 4.7e-7
   // measured, 1.29e-6 by the evaluator's other points), and a peak between an interval's first two
@@ -53,11 +55,17 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
     if (!(q.h > 0.0)) continue;
     const int m = std::max({1, density.per_interval,
                             static_cast<int>(std::ceil(density.pieces * q.h / sf - 1e-9))});
+    // The equally spaced samples merged with the knots inside the interval, in increasing x; a
+    // knot at a sample's x comes after it (the order of sorted (x, is_knot) pairs).
     xs.clear();
-    for (int j = 0; j <= m; ++j) xs.emplace_back((j == m) ? q.h : q.h * j / m, false);
     while (next_knot < knots.size() && knots[next_knot] <= q.s0) ++next_knot;
-    for (size_t kn = next_knot; kn < knots.size() && knots[kn] < q.s1; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
-    std::sort(xs.begin(), xs.end());
+    size_t kn = next_knot;
+    for (int j = 0; j <= m; ++j) {
+      const double x = (j == m) ? q.h : q.h * j / m;
+      for (; kn < knots.size() && knots[kn] < q.s1 && knots[kn] - q.s0 < x; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
+      xs.emplace_back(x, false);
+    }
+    for (; kn < knots.size() && knots[kn] < q.s1; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
     const size_t ns = xs.size(), nn = static_cast<size_t>(n);
     ss.assign(ns, 0.0);
     hi.assign(ns * nn, 0.0);
@@ -67,15 +75,16 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       const double x = xs[j].first;
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
-      if (!(sj == evaluated_s)) problem.evaluate(sj, p, ws);  // an interval's start: its neighbour's end
+      if (!(sj == evaluated_s)) problem.evaluateValues(sj, p, ws);
       evaluated_s = sj;
       ss[j] = sj;
-      PathProblem::torque(p, 0.5 * q.db(x), std::max(b, 0.0), tau);
+      const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
       for (size_t i = 0; i < nn; ++i) {
         const int ii = static_cast<int>(i);
-        hi[j * nn + i] = tau[ii] - lim.tau_max[ii];
-        lo[j * nn + i] = lim.tau_min[ii] - tau[ii];
-        if (vel) ve[j * nn + i] = std::abs(p.dq[ii]) * std::sqrt(std::max(b, 0.0)) - lim.velocity_max[ii];
+        const double t = p.m[ii] * a + p.c[ii] * bp + p.g[ii];  // PathProblem::torque, joint by joint
+        hi[j * nn + i] = t - lim.tau_max[ii];
+        lo[j * nn + i] = lim.tau_min[ii] - t;
+        if (vel) ve[j * nn + i] = std::abs(p.dq[ii]) * v - lim.velocity_max[ii];
       }
     }
     IntervalPeak peak{k, q.s0, 0.0};
