@@ -49,6 +49,9 @@ constexpr int kMvcPoints = 400;
 constexpr double kOwnTimeLimitShare = 0.9;
 // Kept from a worker's stderr for the message of a crashed case.
 constexpr size_t kStderrTail = 600;
+// Finished cases are written to results.json and results.csv at most this often (and at the end):
+// a kill -9 of the run loses at most the cases of the last interval, which a resume runs again.
+constexpr double kWriteInterval_s = 1.0;
 
 struct Case {
   size_t problem, method;
@@ -668,7 +671,10 @@ class Runner {
       out_.flush();
     }
     records_[c.key] = std::move(rec);
-    writeAll();
+    // Rewriting both files whole after every case made the parent's cost grow with the square of
+    // the cases (about 10 s of CPU for the 378 cases of the default sweep, taken from the workers'
+    // two cores): at most once per kWriteInterval_s, and at the end (runLocked, interrupted).
+    if (now() - last_write_ >= kWriteInterval_s) writeAll();
   }
 
   // The trajectory the worker wrote (solve --trajectory) goes beside the profile when the case is
@@ -690,6 +696,7 @@ class Runner {
   }
 
   void writeAll() {
+    last_write_ = now();
     std::vector<json> recs;
     for (const auto& c : plan_) {
       auto it = records_.find(c.key);
@@ -810,6 +817,7 @@ class Runner {
   std::vector<Worker> running_;
   size_t total_ = 0, done_ = 0, failures_ = 0;
   double start_ = 0.0;
+  double last_write_ = 0.0;  // when writeAll last ran (now())
 };
 
 }  // namespace
