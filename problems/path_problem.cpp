@@ -213,10 +213,17 @@ std::vector<ZeroInertiaPoint> PathProblem::zeroInertiaSingularities(int samples,
   PathWorkspace ws(n_);
   const double sf = length();
   auto m_at = [&](double s, int i) { evaluateValues(s, p, ws); return p.m[i]; };
+  // The scan's samples, evaluated once for all joints (index k n + i).
+  const size_t nn = static_cast<size_t>(n_);
+  std::vector<double> scan((static_cast<size_t>(samples) + 1) * nn);
+  for (int k = 0; k <= samples; ++k) {
+    evaluateValues(sf * k / samples, p, ws);
+    for (size_t i = 0; i < nn; ++i) scan[static_cast<size_t>(k) * nn + i] = p.m[static_cast<int>(i)];
+  }
   for (int i = 0; i < n_; ++i) {
-    double s0 = 0.0, m0 = m_at(0.0, i);
+    double s0 = 0.0, m0 = scan[static_cast<size_t>(i)];
     for (int k = 1; k <= samples; ++k) {
-      const double s1 = sf * k / samples, m1 = m_at(s1, i);
+      const double s1 = sf * k / samples, m1 = scan[static_cast<size_t>(k) * nn + static_cast<size_t>(i)];
       if ((m0 < 0.0 && m1 > 0.0) || (m0 > 0.0 && m1 < 0.0)) {
         double a = s0, b = s1;
         for (int it = 0; it < 200 && b - a > rel_tol * sf; ++it) {
