@@ -7,8 +7,9 @@
 //   build/bench/bench_limit_check --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
 // The profiles are solved once per (problem, method) before timing: bangbang (default rtol, as in
-// the default sweep, and rtol 1e-6 as in issue 17) and toppra (N = 1000) on two-link-line, dp (500 velocity points) on puma560-tool-arc (a Cartesian
-// path: inverse kinematics at every evaluation). Times are the process CPU time (the machine is
+// the default sweep; at rtol 1e-6, issue 17's setting, its final check now rejects the profile),
+// dp (500 velocity points, as in the default sweep) and toppra (N = 1000) on two-link-line, and dp
+// on puma560-tool-arc (a Cartesian path: inverse kinematics at every evaluation). Times are the process CPU time (the machine is
 // shared: its wall clock mostly measures the other users). Counters: the check's worst excess and
 // the evaluator's cost, so that two runs can be seen to measure the same thing.
 #include <benchmark/benchmark.h>
@@ -41,7 +42,7 @@ struct Case {
 };
 const Case kCases[] = {
     {"two-link-line", "bangbang", {}},
-    {"two-link-line", "bangbang", {{"rtol", "1e-6"}}},
+    {"two-link-line", "dp", {{"velocity_points", "500"}, {"threads", "1"}}},
     {"two-link-line", "toppra", {{"N", "1000"}}},
     {"puma560-tool-arc", "dp", {{"velocity_points", "500"}, {"threads", "1"}}},
 };
