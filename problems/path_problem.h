@@ -98,9 +98,9 @@ class PathProblem {
   // m, c, g and their s-derivatives at s. Allocates nothing when ws and out are sized dof().
   void evaluate(double s, PathPoint& out, PathWorkspace& ws) const;
   PathPoint evaluate(double s) const;  // convenience, allocates
-  // m, c, g, q and q' at s without the s-derivatives (dm, dc, dg are NaN): what reading torques
-  // along a profile needs, at about 40 % of evaluate's cost on a serial chain
-  // (RobotModel::pathValues).
+  // q, q', m, c, g at s, the same numbers as evaluate() (out.dm, dc, dg are NaN; ws.path holds
+  // q, q', q'' afterwards): for torques at given (s'', s'^2), the evaluator's and the final
+  // check's measurements, at about half the cost (no derivatives of the dynamics, no q''').
   void evaluateValues(double s, PathPoint& out, PathWorkspace& ws) const;
 
   // Torque at (s, s'' = a, s'^2 = b).

@@ -23,7 +23,7 @@ std::unique_ptr<RobotWorkspace> RobotModel::makeWorkspace() const {
   return std::make_unique<MatrixRouteWorkspace>(dof());
 }
 
-void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+void RobotModel::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
   auto& ws = static_cast<MatrixRouteWorkspace&>(base);
   inertia(d.q, ws.M);
   velocityProduct(d.q, d.dq, ws.h);
@@ -31,6 +31,16 @@ void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& ou
   out.m.noalias() = ws.M * d.dq;
   out.c.noalias() = ws.M * d.ddq;
   out.c += ws.h;
+  // Not computed here: NaN, so that a caller that needs them cannot read stale ones.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.dm.setConstant(nan);
+  out.dc.setConstant(nan);
+  out.dg.setConstant(nan);
+}
+
+void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
+  auto& ws = static_cast<MatrixRouteWorkspace&>(base);
+  RobotModel::pathValues(d, out, base);  // M and h stay in ws for the derivatives
   // s-derivatives. With D = d/ds along the path and dM = (dM/dq) q':
   //   m' = dM q' + M q''
   //   c' = dM q'' + M q''' + (dh/dq) q' + 2 B(q', q'')
@@ -48,20 +58,6 @@ void RobotModel::pathCoefficients(const PathDerivatives& d, PathCoefficients& ou
   ws.tmp = d.dq - d.ddq;
   velocityProduct(d.q, ws.tmp, ws.hm);
   out.dc += 0.5 * (ws.hp - ws.hm);
-}
-
-void RobotModel::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
-  auto& ws = static_cast<MatrixRouteWorkspace&>(base);
-  inertia(d.q, ws.M);
-  velocityProduct(d.q, d.dq, ws.h);
-  gravity(d.q, out.g);
-  out.m.noalias() = ws.M * d.dq;
-  out.c.noalias() = ws.M * d.ddq;
-  out.c += ws.h;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  out.dm.setConstant(nan);
-  out.dc.setConstant(nan);
-  out.dg.setConstant(nan);
 }
 
 }  // namespace tebench

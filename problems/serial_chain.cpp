@@ -242,8 +242,8 @@ Dual dual(double x, double dx) {
 
 struct SerialChainWorkspace final : RobotWorkspace {
   Scratch<Dual> g, m, c;
-  Scratch<double> gv, mv, cv;  // pathValues
-  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n), gv(n), mv(n), cv(n) {}
+  Scratch<double> vg, vm, vc;  // pathValues
+  explicit SerialChainWorkspace(int n) : g(n), m(n), c(n), vg(n), vm(n), vc(n) {}
 };
 
 template <class T>
@@ -532,22 +532,23 @@ void SerialChain::pathValues(const PathDerivatives& d, PathCoefficients& out, Ro
   auto& ws = static_cast<SerialChainWorkspace&>(base);
   for (int i = 0; i < n_; ++i) {
     const size_t k = static_cast<size_t>(i);
-    ws.gv.q[k] = ws.mv.q[k] = ws.cv.q[k] = d.q[i];
-    ws.gv.v[k] = ws.gv.a[k] = ws.mv.v[k] = 0.0;
-    ws.mv.a[k] = d.dq[i];
-    ws.cv.v[k] = d.dq[i];
-    ws.cv.a[k] = d.ddq[i];
+    ws.vg.q[k] = ws.vm.q[k] = ws.vc.q[k] = d.q[i];
+    ws.vg.v[k] = 0.0;
+    ws.vg.a[k] = 0.0;
+    ws.vm.v[k] = 0.0;
+    ws.vm.a[k] = d.dq[i];
+    ws.vc.v[k] = d.dq[i];
+    ws.vc.a[k] = d.ddq[i];
   }
-  ws.gv.run(spec_, true);
-  ws.mv.run(spec_, false);  // without gravity, as in pathCoefficients
-  ws.cv.run(spec_, false);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ws.vg.run(spec_, true);
+  ws.vm.run(spec_, false);
+  ws.vc.run(spec_, false);
   for (int i = 0; i < n_; ++i) {
     const size_t k = static_cast<size_t>(i);
-    out.g[i] = ws.gv.tau[k];
-    out.m[i] = ws.mv.tau[k];
-    out.c[i] = ws.cv.tau[k];
-    out.dg[i] = out.dm[i] = out.dc[i] = nan;
+    out.g[i] = ws.vg.tau[k];
+    out.m[i] = ws.vm.tau[k];
+    out.c[i] = ws.vc.tau[k];
+    out.dg[i] = out.dm[i] = out.dc[i] = std::numeric_limits<double>::quiet_NaN();  // not computed
   }
 }
 

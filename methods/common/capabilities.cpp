@@ -41,7 +41,7 @@ ProblemAttributes attributesOf(const PathProblem& problem, int samples) {
   const int n = problem.dof();
   PathPoint p(n), p0(n);
   PathWorkspace ws(n);
-  problem.evaluateValues(0.0, p0, ws);
+  problem.evaluateValues(0.0, p0, ws);  // m, c, g only
   double max_m = 0.0;
   a.min_inertia = p0.m.minCoeff();
   for (int k = 0; k <= samples; ++k) {
