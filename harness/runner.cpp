@@ -49,9 +49,13 @@ constexpr int kMvcPoints = 400;
 constexpr double kOwnTimeLimitShare = 0.9;
 // Kept from a worker's stderr for the message of a crashed case.
 constexpr size_t kStderrTail = 600;
-// Finished cases are written to results.json and results.csv at most this often (and at the end):
-// a kill -9 of the run loses at most the cases of the last interval, which a resume runs again.
+// Finished cases are written to results.json and results.csv (writeDue): the first at once, then
+// whenever kWriteCostFactor times the last write's duration has passed, and at least every
+// kWriteInterval_s (and at the end). The parent then spends at most ~1/kWriteCostFactor of its
+// time writing, and a small run is written case by case; a kill -9 loses at most the cases of the
+// last interval, which a resume runs again.
 constexpr double kWriteInterval_s = 1.0;
+constexpr double kWriteCostFactor = 20.0;
 
 struct Case {
   size_t problem, method;
@@ -221,6 +225,9 @@ class Runner {
       }
       pollWorkers(running, queue);
       progress(false);
+      // Cases finished since the last write are written within kWriteInterval_s even while the
+      // remaining workers run on (pollWorkers returns at least twice a second).
+      if (writeDue()) writeAll();
     }
     if (g_stop_signal != 0) return interrupted(static_cast<int>(g_stop_signal));
     progress(true);
@@ -673,8 +680,15 @@ class Runner {
     records_[c.key] = std::move(rec);
     // Rewriting both files whole after every case made the parent's cost grow with the square of
     // the cases (about 10 s of CPU for the 378 cases of the default sweep, taken from the workers'
-    // two cores): at most once per kWriteInterval_s, and at the end (runLocked, interrupted).
-    if (now() - last_write_ >= kWriteInterval_s) writeAll();
+    // two cores): writeDue, and at the end (runLocked, interrupted).
+    unwritten_ = true;
+    if (writeDue()) writeAll();
+  }
+
+  bool writeDue() const {
+    if (!unwritten_) return false;
+    if (done_at_write_ == 0) return true;  // this run's first finished case
+    return now() - last_write_ >= std::min(kWriteInterval_s, kWriteCostFactor * last_write_cost_);
   }
 
   // The trajectory the worker wrote (solve --trajectory) goes beside the profile when the case is
@@ -696,7 +710,18 @@ class Runner {
   }
 
   void writeAll() {
-    last_write_ = now();
+    const double t0 = now();
+    // Set on every way out (a failed write throws and stops the run).
+    struct Stamp {
+      Runner& r;
+      double t0;
+      ~Stamp() {
+        r.last_write_ = now();
+        r.last_write_cost_ = r.last_write_ - t0;
+      }
+    } stamp{*this, t0};
+    unwritten_ = false;
+    done_at_write_ = done_;
     std::vector<json> recs;
     for (const auto& c : plan_) {
       auto it = records_.find(c.key);
@@ -817,7 +842,10 @@ class Runner {
   std::vector<Worker> running_;
   size_t total_ = 0, done_ = 0, failures_ = 0;
   double start_ = 0.0;
-  double last_write_ = 0.0;  // when writeAll last ran (now())
+  double last_write_ = 0.0;       // when writeAll last ended (now())
+  double last_write_cost_ = 0.0;  // how long it took
+  size_t done_at_write_ = 0;      // done_ when writeAll last ran
+  bool unwritten_ = false;        // records_ holds cases that writeAll has not written yet
 };
 
 }  // namespace
