@@ -6,7 +6,7 @@ set key box opaque
 set title 'two-link-velocity: phase plane, method ipopt' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:6.42754]
+set yrange [0:6.4332]
 set key top right
 plot 'data/phase_two-link-velocity_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_two-link-velocity_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -8,7 +8,7 @@ set xlabel 't [s]'
 set ylabel 'τ [N·m]'
 set key outside right
 set yrange [-144:144]
-set title 'ε² = 0 (time-optimal), toppra' noenhanced
+set title 'ε² = 0 (time-optimal), bangbang' noenhanced
 plot 'data/torques_planar3r-tool-line_0.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_planar3r-tool-line_0.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 'data/torques_planar3r-tool-line_0.dat' u 1:4 w l lw 2 lc 3 t 'τ_3', 120 w l dt 2 lc 1 notitle, -120 w l dt 2 lc 1 notitle, 50 w l dt 2 lc 2 notitle, -50 w l dt 2 lc 2 notitle, 15 w l dt 2 lc 3 notitle, -15 w l dt 2 lc 3 notitle
 set title 'ε² = 0.001, pmp' noenhanced
 plot 'data/torques_planar3r-tool-line_0.001.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_planar3r-tool-line_0.001.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 'data/torques_planar3r-tool-line_0.001.dat' u 1:4 w l lw 2 lc 3 t 'τ_3', 120 w l dt 2 lc 1 notitle, -120 w l dt 2 lc 1 notitle, 50 w l dt 2 lc 2 notitle, -50 w l dt 2 lc 2 notitle, 15 w l dt 2 lc 3 notitle, -15 w l dt 2 lc 3 notitle

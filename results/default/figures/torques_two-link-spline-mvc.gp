@@ -8,7 +8,7 @@ set xlabel 't [s]'
 set ylabel 'τ [N·m]'
 set key outside right
 set yrange [-48:48]
-set title 'ε² = 0 (time-optimal), toppra' noenhanced
+set title 'ε² = 0 (time-optimal), bangbang' noenhanced
 plot 'data/torques_two-link-spline-mvc_0.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_two-link-spline-mvc_0.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 40 w l dt 2 lc 1 notitle, -40 w l dt 2 lc 1 notitle, 20 w l dt 2 lc 2 notitle, -20 w l dt 2 lc 2 notitle
 set title 'ε² = 0.001, ipopt' noenhanced
 plot 'data/torques_two-link-spline-mvc_0.001.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_two-link-spline-mvc_0.001.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 40 w l dt 2 lc 1 notitle, -40 w l dt 2 lc 1 notitle, 20 w l dt 2 lc 2 notitle, -20 w l dt 2 lc 2 notitle
