@@ -190,8 +190,8 @@ TEST(BangBang, RandomSplinesSolveAndConverge) {
 TEST(BangBang, TwoLinkLineRespectsTorqueLimits) {
   const PathProblem pb = loadProblem("two-link-line");
   // The profile carries s'' at its samples and is read as smooth arcs (cubic Hermite in b), so
-  // the measured violation is the method's: ~2e-8 at the default rtol 1e-10 (the integration's
-  // own error in b between samples), ~3e-10 at rtol 1e-12 (evaluator_test). A finer output must
+  // the measured violation is the method's: ~2e-8 at rtol 1e-10 (the integration's own error
+  // in b between samples), ~3e-10 at the default rtol 1e-12 (evaluator_test). A finer output must
   // not make it worse than that (the chord reading of old shrank only like 1/profile_points).
   const Solution sol = solveBangBang(pb, 0.0);
   ASSERT_EQ(sol.status, Status::kSolved) << sol.message;

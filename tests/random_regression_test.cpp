@@ -134,7 +134,7 @@ struct KnownIssue {
 const std::vector<KnownIssue>& knownIssues() {
   static const std::vector<KnownIssue> k = {
       {"ipopt-time", kViolation, "any case (bounds only at collocation points)", [](const CaseTags&) { return true; }, 12},
-      {"ipopt-time", kInaccurate, "any case (infeasible profiles cost less than the optimum)",
+      {"ipopt-time", kInaccurate, "any case (feasible since the final check, but 1-2 % above the best on 30 segments: 306 of 2000 answers in one 1000-case run)",
        [](const CaseTags&) { return true; }, 12},
       {"ipopt", kViolation, "any case (torque rows at interval midpoints only)", [](const CaseTags&) { return true; }, 12},
       // (bangbang, pmp, dp, toppra and nlopt check their profile as the evaluator reads it and
