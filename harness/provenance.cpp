@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "harness/sweep.h"
 
@@ -56,12 +57,17 @@ std::string selfExecutable() {
 }
 
 const std::string& binaryHash() {
+  // Read in 1 MiB pieces: the sanitizer build's executable is ~100 MB.
   static const std::string h = [] {
-    try {
-      return fnv1aHex(readFile(selfExecutable()));
-    } catch (const std::exception&) {
-      return std::string("unknown");
+    std::ifstream in(selfExecutable(), std::ios::binary);
+    if (!in) return std::string("unknown");
+    std::vector<char> buf(1 << 20);
+    unsigned long long x = kFnv1aBasis;
+    while (in) {
+      in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+      x = fnv1aUpdate(x, buf.data(), static_cast<size_t>(in.gcount()));
     }
+    return in.bad() ? std::string("unknown") : fnv1aHex(x);
   }();
   return h;
 }

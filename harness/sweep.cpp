@@ -17,16 +17,27 @@ namespace tebench {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string fnv1aHex(const std::string& data) {
-  unsigned long long h = 1469598103934665603ULL;
-  for (unsigned char c : data) {
-    h ^= c;
+// Not instrumented by the sanitizers: the loop reads n bytes from p (the callers' buffers) and
+// unsigned overflow is defined. Instrumented, hashing the 96 MB sanitizer build of tebench for the
+// provenance took several seconds of every `tebench run` there; the values are the same either way.
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((no_sanitize("address", "undefined")))
+#endif
+unsigned long long fnv1aUpdate(unsigned long long h, const char* p, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
     h *= 1099511628211ULL;
   }
+  return h;
+}
+
+std::string fnv1aHex(unsigned long long h) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", h);
   return buf;
 }
+
+std::string fnv1aHex(const std::string& data) { return fnv1aHex(fnv1aUpdate(kFnv1aBasis, data.data(), data.size())); }
 
 std::string readFile(const std::string& file) {
   std::ifstream in(file, std::ios::binary);

@@ -63,8 +63,15 @@ struct Sweep {
 Sweep parseSweep(const std::string& json_text, const std::string& source);
 Sweep loadSweep(const std::string& file);
 
-// FNV-1a 64-bit hash as 16 hex digits (stable across platforms and runs).
+// FNV-1a 64-bit hash as 16 hex digits (stable across platforms and runs). Its offset basis,
+// kFnv1aBasis, is one digit short of the published 14695981039346656037: kept, since every stored
+// problem hash and result key was made with it.
 std::string fnv1aHex(const std::string& data);
+// The same hash fed in pieces: h = fnv1aUpdate(kFnv1aBasis, ...) over the pieces in order, then
+// fnv1aHex(h) (what binaryHash() does to hash the executable without holding it in memory).
+inline constexpr unsigned long long kFnv1aBasis = 1469598103934665603ULL;
+unsigned long long fnv1aUpdate(unsigned long long h, const char* p, size_t n);
+std::string fnv1aHex(unsigned long long h);
 // Reads a whole file; throws InputError naming it.
 std::string readFile(const std::string& file);
 // Exact decimal form of a double (round-trips through strtod).

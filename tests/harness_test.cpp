@@ -329,6 +329,8 @@ TEST_F(HarnessTest, RunWritesEveryKeyAndResumeDoesNoWork) {
     EXPECT_TRUE(prov.contains(k)) << k;
   EXPECT_TRUE(prov["versions"].contains("eigen"));
   EXPECT_TRUE(prov["versions"].contains("ipopt"));
+  // The executable's hash, read in pieces by the run, is the whole file's.
+  EXPECT_EQ(prov["binary_hash"], tebench::fnv1aHex(tebench::readFile(kTebench)));
 
   // The report and, when gnuplot is installed, the figures.
   const std::string report = slurp(run / "report.md");
@@ -516,6 +518,22 @@ TEST_F(HarnessTest, ReducedSweepMatchesCommittedExpectations) {
   o = runTebench("compare '" + kData + "/harness_reduced_expected.json' '" + (out / "reduced").string() + "'");
   EXPECT_EQ(o.code, 0) << o.text;
   EXPECT_EQ(o.text.find("missing"), std::string::npos) << o.text;
+}
+
+// The hash behind every stored problem hash and result key: pinned, because a change would make
+// every stored reference (tests/reference_test.cpp) and resumable run stale. Its offset basis is
+// one digit short of FNV-1a's published one (sweep.h), so the published test vectors do not apply.
+// The piecewise form equals the whole-string one.
+TEST(HarnessHash, Fnv1aIsPinnedAndPiecewiseIsWhole) {
+  EXPECT_EQ(tebench::fnv1aHex(""), "14650fb0739d0383");
+  EXPECT_EQ(tebench::fnv1aHex("a"), "44bd8ad473cd9906");
+  std::string data;
+  for (int i = 0; i < 5000; ++i) data += static_cast<char>((i * 7919) % 256);
+  for (const size_t cut : {size_t{0}, size_t{1}, size_t{2500}, data.size()}) {
+    unsigned long long h = tebench::fnv1aUpdate(tebench::kFnv1aBasis, data.data(), cut);
+    h = tebench::fnv1aUpdate(h, data.data() + cut, data.size() - cut);
+    EXPECT_EQ(tebench::fnv1aHex(h), tebench::fnv1aHex(data)) << "cut at " << cut;
+  }
 }
 
 TEST(HarnessGaps, GapIsRelativeToTheBestFeasibleCost) {
