@@ -401,10 +401,14 @@ class Shooter final : public OdeSystem {
     return c;
   }
 
-  // Everything at (y, mode): u, tau, nu, the costate rates, the root functions' ingredients.
-  void compute(const double* y, Mode mode) {
+  // Everything at (y, mode): u, tau, nu, the root functions' ingredients and, with derivatives
+  // (the right-hand side only), the slopes of the active bound that enter the costate rates. The
+  // root functions, arc switches and recorded samples need no derivatives of the dynamics:
+  // PathProblem::evaluateValues gives the same m, c, g at about half the cost of evaluate().
+  void compute(const double* y, Mode mode, bool derivatives = false) {
     const double s = y[kS], v = y[kV], l2 = y[kL2];
-    pb_.evaluate(s, p_, ws_);
+    if (derivatives) pb_.evaluate(s, p_, ws_);
+    else pb_.evaluateValues(s, p_, ws_);
     const double b = v * v;
     bounds(b);
     hi_ = kInf; lo_ = -kInf;
@@ -417,7 +421,7 @@ class Shooter final : public OdeSystem {
     nu_ = mode.arc == 0 ? 0.0 : -(l2 + 2.0 * e2_ * p_.m.dot(tau_));
     // Derivatives of the active bound (tau_lim_j - c_j b - g_j) / m_j at u = that bound.
     dub_ds_ = 0.0; dub_dv_ = 0.0;
-    if (mode.arc != 0) {
+    if (derivatives && mode.arc != 0) {
       const int j = mode.joint;
       dub_ds_ = -(p_.dc[j] * b + p_.dg[j] + p_.dm[j] * u_) / p_.m[j];
       dub_dv_ = -2.0 * p_.c[j] * v / p_.m[j];
@@ -427,7 +431,7 @@ class Shooter final : public OdeSystem {
   int rhs(double, const double* y, double* f) override {
     Shooter* self = this;
     if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
-    self->compute(y, self->mode_);
+    self->compute(y, self->mode_, true);
     const double e2 = self->e2_, v = y[kV], u = self->u_;
     const PathPoint& p = self->p_;
     self->tmp_ = p.dm * u + p.dc * (v * v) + p.dg;  // d tau / ds at fixed (s', u)
@@ -836,6 +840,22 @@ Capabilities pmpCapabilities() {
   return c;
 }
 
+// The attributes explainNotApplicable needs for pmp's capabilities. pmp declines only eps2 = 0
+// and velocity limits, neither of which needs attributesOf()'s scan of the dynamics along the path
+// (2000 evaluations: as long as a warm solve of two-link-line, 1/6 of one on the PUMA 560); a
+// capability set that declines more gets the full scan.
+ProblemAttributes pmpAttributes(const PathProblem& pb) {
+  const Capabilities c = pmpCapabilities();
+  if (!(c.eps2_positive && c.max_dof == 0 && c.zero_inertia_points && c.gravity && c.velocity_products &&
+        c.varying_inertia && c.asymmetric_limits))
+    return attributesOf(pb);
+  ProblemAttributes a;
+  a.problem = pb.name();
+  a.dof = pb.dof();
+  a.velocity_limits = pb.limits().velocity_max.size() != 0;
+  return a;
+}
+
 }  // namespace
 
 std::string PmpOptions::validate() const {
@@ -868,7 +888,7 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return eps2[i] > eps2[j]; });
 
-  const ProblemAttributes attributes = attributesOf(pb);
+  const ProblemAttributes attributes = pmpAttributes(pb);
   Shooter sh(pb, opt);
   const double sf = pb.length();
   History hist;  // the solved chain so far (eps2 decreasing), warm start of the next value
