@@ -139,10 +139,9 @@ const std::vector<KnownIssue>& knownIssues() {
       {"ipopt", kViolation, "any case (torque rows at interval midpoints only)", [](const CaseTags&) { return true; }, 12},
       // (bangbang, pmp, dp, toppra and nlopt check their profile as the evaluator reads it and
       // flag what exceeds the tolerance, methods/common/limit_check.h: no kViolation entries.)
-      // Issue 12 item 2 (end-of-path check): an `acceptable` shooting whose profile stops a miss
-      // of ~1e-9 s_f short of s_f.
-      {"pmp", kUnmeasurable, "any case (profile stops short of s_f by the shooting miss)",
-       [](const CaseTags&) { return true; }, 12},
+      // (pmp: no entry. Its profile is the converged run scaled by s_f / s_end, so it ends at
+      // (s_f, 0) exactly, with s' > 0 at every sample before: it cannot stop short of s_f. The
+      // former entry for that fired 0 times in a 200-case run.)
       // Issue 12 item 4: an ipopt-time profile whose collocation points read with b linear
       // reach s' = 0 inside the path (seed 48 of the 60-case run).
       {"ipopt-time", kUnmeasurable, "any case (profile reaches s' = 0 inside the path)",

@@ -72,6 +72,14 @@ constexpr double kMvcContactRel = 1e-9;
 // end over <= 1e-9 s_f: measured 1e-10 of the motion time on two-link-line.
 constexpr double kStartSampleRel = 1e-9;
 constexpr double kEndSampleRel = 1e-9;
+// A rest end reached on a bound arc keeps its samples this many uniform path spacings
+// (s_f / samples) away. Uniform time samples come closer to rest ends in s like (k dt)^2: the
+// last pieces were ~3e-7 s_f long, and the states' errors of ~1e-13 s_f (the integration's, and
+// the stop root's location) turned into a torque 1.1-1.4e-6 of the limit over it, as the
+// evaluator reads the pieces (random regression seeds 76, 106: the final lower arc; 125: the
+// initial upper arc). On a bound arc b(s) is smooth (u does not depend on s' = sqrt(b)), so one
+// longer piece reads it to O(h^4); interior ends are graded instead (sampleTimes()).
+constexpr double kBoundRestGap = 0.5;
 // Recorded samples graded towards each rest end over kRestSpan uniform intervals (sampleTimes()).
 constexpr int kRestSpan = 16;
 // Integration steps after a restart whose states are not recorded (run()).
@@ -766,16 +774,29 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   // the final approach 2 miss / s' too fast, ~1e-6 of the motion time at miss = 1e-9 s_f.
   sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
   const double scale = sf / r.s_end;
+  // The gaps at bound-arc rest ends stay within the first and the last arc (and path segment):
+  // at most half way to the nearest located root (arc switch, path breakpoint).
+  double first_root = sf, last_root = 0.0;
+  for (size_t k = 1; k + 1 < rec.size(); ++k)
+    if (rec[k].at_root) {
+      first_root = std::min(first_root, rec[k].y[kS] * scale);
+      last_root = std::max(last_root, rec[k].y[kS] * scale);
+    }
+  const double bound_gap = sh.optSamples() > 0 ? kBoundRestGap * sf / sh.optSamples() : 0.0;
+  const double start_gap =
+      std::max(sf * kStartSampleRel, rec.front().mode.arc != 0 ? std::min(bound_gap, 0.5 * first_root) : 0.0);
+  const double end_gap =
+      std::max(sf * kEndSampleRel, r.end_arc != 0 ? std::min(bound_gap, 0.5 * (sf - last_root)) : 0.0);
   for (size_t k = 0; k + 1 < rec.size(); ++k) {
     const double s = rec[k].y[kS] * scale;
     // The run stops at s_f (the last sample, added below); a sample within rounding of it, or one
     // at rest before it (s' interpolated to <= 0 just before the stop root), would read as the
     // profile stopping inside the path.
-    if (s >= sf * (1.0 - kEndSampleRel)) break;
+    if (s >= sf - end_gap) break;
     if (k > 0 && !(rec[k].y[kV] > 0.0)) continue;
     // Likewise a sample within rounding of the start: b there is of the order of the rounding
     // of s'^2, and its reading could dip below zero.
-    if (k > 0 && s <= sf * kStartSampleRel) continue;
+    if (k > 0 && s <= start_gap) continue;
     if (!sol.s.empty() && !(s > sol.s.back())) {
       if (s == sol.s.back() && sol.s.size() > 1 && u[k] * scale != sol.sddot.back()) {
         if (sol.sddot_breaks.empty() || sol.sddot_breaks.back().index != sol.s.size() - 1)

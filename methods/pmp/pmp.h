@@ -15,8 +15,12 @@ namespace tebench {
 
 struct PmpOptions {
   // CVODE tolerances. The shooting can only be as accurate as the integration: the miss, H drift
-  // and cost all follow rtol.
-  double rtol = 1e-10;
+  // and cost all follow rtol. 1e-11 rather than 1e-10 at about the same number of right-hand-side
+  // evaluations (Adams raises its order): at 1e-10 the miss scattered by ~1e-8 m between
+  // neighbouring lambda1(0) on the PUMA 560 joint spline (no convergence to miss_tol, 14
+  // integrations for a warm solve instead of 2), and the states' errors read as torque excesses
+  // of up to 1.1e-6 next to arc junctions (docs/method-pmp.md, "Options").
+  double rtol = 1e-11;
   double atol = 1e-12;
   std::string integrator = "adams";  // "adams" (non-stiff, fixed-point) or "bdf" (Newton, dense)
   // Converged when |s(t*) - s_f| <= miss_tol * s_f, t* being the time s' returns to 0.
