@@ -84,7 +84,9 @@ constexpr double kEvalCostRel = 1e-5;
 // The final check reads the returned arcs as the evaluator does: with the check off, the excess
 // it records is the evaluator's (up to their different sample points); with it on (the default),
 // a `solved` answer is feasible as the evaluator measures it, and an excess makes it `acceptable`
-// with the excess, joint and s in the message (measured 2.1e-5 at eps2 = 5e-3, 7.9e-6 at 1e-3).
+// with the excess, joint and s in the message. The point mass starts and ends on bound arcs: before
+// their rest ends kept their samples away (docs/method-pmp.md, "Output") and rtol 1e-11, the check
+// measured 2.1e-5 at eps2 = 5e-3 and 7.9e-6 at 1e-3 (flagged); now all four are solved, <= 4.5e-8.
 TEST(Pmp, FinalCheckMeasuresWhatTheEvaluatorMeasures) {
   const PathProblem pm = loadProblem("point-mass");
   const std::vector<double> eps2 = {0.1, 0.01, 5e-3, 1e-3};
@@ -101,6 +103,7 @@ TEST(Pmp, FinalCheckMeasuresWhatTheEvaluatorMeasures) {
     std::printf("pmp point-mass eps2 = %g: checked %.3e, evaluator %.3e (%s)\n", eps2[k], c, m.max_torque_violation,
                 toString(raw[k].status));
     EXPECT_NEAR(c, m.max_torque_violation, 0.05 * m.max_torque_violation + 1e-9);
+    EXPECT_EQ(checked[k].status, Status::kSolved) << checked[k].message;
     if (checked[k].status == Status::kSolved) {
       const Metrics mc = evaluate(pm, checked[k], eps2[k]);
       ASSERT_TRUE(mc.valid) << mc.error;
@@ -513,6 +516,9 @@ TEST(PmpUserProblems, Puma560JointSpline) {
   for (size_t k = 0; k < eps2.size(); ++k) {
     SCOPED_TRACE("eps2 = " + std::to_string(eps2[k]));
     ASSERT_TRUE(ok(sols[k])) << toString(sols[k].status) << ": " << sols[k].message;
+    // Converged to miss_tol since rtol 1e-11 (at 1e-10 the miss scattered by ~1e-8 m at 1e-3:
+    // `acceptable`, resolved to machine precision).
+    EXPECT_EQ(sols[k].status, Status::kSolved) << sols[k].message;
     const Metrics me = evaluate(pb, sols[k], eps2[k]);
     ASSERT_TRUE(me.valid) << me.error;
     EXPECT_NEAR(me.cost, sols[k].cost, kEvalCostRel * sols[k].cost);
@@ -526,10 +532,12 @@ TEST(PmpUserProblems, Puma560JointSpline) {
     const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     ASSERT_TRUE(ok(w)) << w.message;
     EXPECT_NEAR(w.cost, sols[k].cost, 1e-9 * w.cost);
+    // The converged lambda1(0) converges at once: one shooting run and the recording run.
+    EXPECT_LE(w.details.numbers.at("integrations"), 2.0);
     std::cout << "puma560-joint-spline eps2 = " << eps2[k] << ": " << toString(sols[k].status) << ", cost "
               << std::setprecision(10) << sols[k].cost << ", sweep solve " << std::setprecision(3)
               << sols[k].solve_time_s << " s; warm solve " << w.solve_time_s * 1e3 << " ms wall, "
-              << cpu_ms << " ms CPU with the problem's attribute scan, "
+              << cpu_ms << " ms CPU, "
               << w.details.numbers.at("integrations") << " integrations\n";
   }
 }
