@@ -72,6 +72,14 @@ constexpr double kMvcContactRel = 1e-9;
 // end over <= 1e-9 s_f: measured 1e-10 of the motion time on two-link-line.
 constexpr double kStartSampleRel = 1e-9;
 constexpr double kEndSampleRel = 1e-9;
+// A rest end reached on a bound arc keeps its samples this many uniform path spacings
+// (s_f / samples) away. Uniform time samples come closer to rest ends in s like (k dt)^2: the
+// last pieces were ~3e-7 s_f long, and the states' errors of ~1e-13 s_f (the integration's, and
+// the stop root's location) turned into a torque 1.1-1.4e-6 of the limit over it, as the
+// evaluator reads the pieces (random regression seeds 76, 106: the final lower arc; 125: the
+// initial upper arc). On a bound arc b(s) is smooth (u does not depend on s' = sqrt(b)), so one
+// longer piece reads it to O(h^4); interior ends are graded instead (sampleTimes()).
+constexpr double kBoundRestGap = 0.5;
 // Recorded samples graded towards each rest end over kRestSpan uniform intervals (sampleTimes()).
 constexpr int kRestSpan = 16;
 // Integration steps after a restart whose states are not recorded (run()).
@@ -401,10 +409,14 @@ class Shooter final : public OdeSystem {
     return c;
   }
 
-  // Everything at (y, mode): u, tau, nu, the costate rates, the root functions' ingredients.
-  void compute(const double* y, Mode mode) {
+  // Everything at (y, mode): u, tau, nu, the root functions' ingredients and, with derivatives
+  // (the right-hand side only), the slopes of the active bound that enter the costate rates. The
+  // root functions, arc switches and recorded samples need no derivatives of the dynamics:
+  // PathProblem::evaluateValues gives the same m, c, g at about half the cost of evaluate().
+  void compute(const double* y, Mode mode, bool derivatives = false) {
     const double s = y[kS], v = y[kV], l2 = y[kL2];
-    pb_.evaluate(s, p_, ws_);
+    if (derivatives) pb_.evaluate(s, p_, ws_);
+    else pb_.evaluateValues(s, p_, ws_);
     const double b = v * v;
     bounds(b);
     hi_ = kInf; lo_ = -kInf;
@@ -417,7 +429,7 @@ class Shooter final : public OdeSystem {
     nu_ = mode.arc == 0 ? 0.0 : -(l2 + 2.0 * e2_ * p_.m.dot(tau_));
     // Derivatives of the active bound (tau_lim_j - c_j b - g_j) / m_j at u = that bound.
     dub_ds_ = 0.0; dub_dv_ = 0.0;
-    if (mode.arc != 0) {
+    if (derivatives && mode.arc != 0) {
       const int j = mode.joint;
       dub_ds_ = -(p_.dc[j] * b + p_.dg[j] + p_.dm[j] * u_) / p_.m[j];
       dub_dv_ = -2.0 * p_.c[j] * v / p_.m[j];
@@ -427,7 +439,7 @@ class Shooter final : public OdeSystem {
   int rhs(double, const double* y, double* f) override {
     Shooter* self = this;
     if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
-    self->compute(y, self->mode_);
+    self->compute(y, self->mode_, true);
     const double e2 = self->e2_, v = y[kV], u = self->u_;
     const PathPoint& p = self->p_;
     self->tmp_ = p.dm * u + p.dc * (v * v) + p.dg;  // d tau / ds at fixed (s', u)
@@ -762,16 +774,29 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   // the final approach 2 miss / s' too fast, ~1e-6 of the motion time at miss = 1e-9 s_f.
   sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
   const double scale = sf / r.s_end;
+  // The gaps at bound-arc rest ends stay within the first and the last arc (and path segment):
+  // at most half way to the nearest located root (arc switch, path breakpoint).
+  double first_root = sf, last_root = 0.0;
+  for (size_t k = 1; k + 1 < rec.size(); ++k)
+    if (rec[k].at_root) {
+      first_root = std::min(first_root, rec[k].y[kS] * scale);
+      last_root = std::max(last_root, rec[k].y[kS] * scale);
+    }
+  const double bound_gap = sh.optSamples() > 0 ? kBoundRestGap * sf / sh.optSamples() : 0.0;
+  const double start_gap =
+      std::max(sf * kStartSampleRel, rec.front().mode.arc != 0 ? std::min(bound_gap, 0.5 * first_root) : 0.0);
+  const double end_gap =
+      std::max(sf * kEndSampleRel, r.end_arc != 0 ? std::min(bound_gap, 0.5 * (sf - last_root)) : 0.0);
   for (size_t k = 0; k + 1 < rec.size(); ++k) {
     const double s = rec[k].y[kS] * scale;
     // The run stops at s_f (the last sample, added below); a sample within rounding of it, or one
     // at rest before it (s' interpolated to <= 0 just before the stop root), would read as the
     // profile stopping inside the path.
-    if (s >= sf * (1.0 - kEndSampleRel)) break;
+    if (s >= sf - end_gap) break;
     if (k > 0 && !(rec[k].y[kV] > 0.0)) continue;
     // Likewise a sample within rounding of the start: b there is of the order of the rounding
     // of s'^2, and its reading could dip below zero.
-    if (k > 0 && s <= sf * kStartSampleRel) continue;
+    if (k > 0 && s <= start_gap) continue;
     if (!sol.s.empty() && !(s > sol.s.back())) {
       if (s == sol.s.back() && sol.s.size() > 1 && u[k] * scale != sol.sddot.back()) {
         if (sol.sddot_breaks.empty() || sol.sddot_breaks.back().index != sol.s.size() - 1)
@@ -836,6 +861,22 @@ Capabilities pmpCapabilities() {
   return c;
 }
 
+// The attributes explainNotApplicable needs for pmp's capabilities. pmp declines only eps2 = 0
+// and velocity limits, neither of which needs attributesOf()'s scan of the dynamics along the path
+// (2000 evaluations: as long as a warm solve of two-link-line, 1/6 of one on the PUMA 560); a
+// capability set that declines more gets the full scan.
+ProblemAttributes pmpAttributes(const PathProblem& pb) {
+  const Capabilities c = pmpCapabilities();
+  if (!(c.eps2_positive && c.max_dof == 0 && c.zero_inertia_points && c.gravity && c.velocity_products &&
+        c.varying_inertia && c.asymmetric_limits))
+    return attributesOf(pb);
+  ProblemAttributes a;
+  a.problem = pb.name();
+  a.dof = pb.dof();
+  a.velocity_limits = pb.limits().velocity_max.size() != 0;
+  return a;
+}
+
 }  // namespace
 
 std::string PmpOptions::validate() const {
@@ -868,7 +909,7 @@ std::vector<Solution> solvePmpSweep(const PathProblem& pb, const std::vector<dou
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return eps2[i] > eps2[j]; });
 
-  const ProblemAttributes attributes = attributesOf(pb);
+  const ProblemAttributes attributes = pmpAttributes(pb);
   Shooter sh(pb, opt);
   const double sf = pb.length();
   History hist;  // the solved chain so far (eps2 decreasing), warm start of the next value
