@@ -48,10 +48,11 @@ void runToppra(benchmark::State& state, int N, ToppraOptions::Scheme scheme) {
   o.scheme = scheme;
   const PathProblem& p = problem();
   Solution sol;
-  double solve_only = 0.0, total = 0.0;
+  double solve_only = 0.0, total = 0.0, check = 0.0;
   for (auto _ : state) {
     sol = solveToppra(p, 0.0, o);
     solve_only += sol.solve_time_s - sol.details.numbers.at("setup_time_s");
+    check += sol.details.numbers.at("final_check_time_s");
     total += sol.solve_time_s;
     benchmark::ClobberMemory();
   }
@@ -67,8 +68,30 @@ void runToppra(benchmark::State& state, int N, ToppraOptions::Scheme scheme) {
   state.counters["grid_points"] = N + 1;
   // Both passes, without the evaluation of m, c, g at the grid points (setup_time_s).
   state.counters["solve_only_fraction"] = solve_only / total;
+  // The final check's share (all its rounds; included in solve_only), and its tightening rounds.
+  state.counters["check_fraction"] = check / total;
+  state.counters["tightening_rounds"] = sol.details.numbers.at("tightening_rounds");
   state.counters["rel_time_error"] = sol.motion_time / referenceTime() - 1.0;
   state.counters["violation"] = m.max_torque_violation;
+}
+
+// The floor of a checked call: the path values (PathProblem::evaluateValues: inverse kinematics and
+// m, c, g) at the final check's samples, 8001 at N = 1000 (8 steps per interval; the grid points
+// among them are the passes' own, evaluated once). No call with the check can be faster than this.
+void runPathValues(benchmark::State& state, int samples) {
+  const PathProblem& p = problem();
+  PathPoint pt(p.dof());
+  PathWorkspace ws(p.dof());
+  const double sf = p.length();
+  double sum = 0.0;
+  for (auto _ : state) {
+    for (int k = 0; k <= samples; ++k) {
+      p.evaluateValues(sf * k / samples, pt, ws);
+      sum += pt.m[0];
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["evaluations"] = samples + 1;
 }
 
 class SummaryReporter : public benchmark::ConsoleReporter {
@@ -106,6 +129,12 @@ int main(int argc, char** argv) {
           ->ReportAggregatesOnly(true);
     }
   }
+  reporter.keys["path_values_two_link_line/8001"] = {"path values", 8000};
+  benchmark::RegisterBenchmark("path_values_two_link_line/8001", [](benchmark::State& st) { runPathValues(st, 8000); })
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime()
+      ->Repetitions(5)
+      ->ReportAggregatesOnly(true);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks(&reporter);
@@ -117,6 +146,11 @@ int main(int argc, char** argv) {
   for (const auto& [key, v] : reporter.median) {
     const auto [real, cpu, frac] = v;
     const double pts = key.second + 1.0;
+    if (key.first == "path values") {
+      std::printf("  floor of a checked call at N = 1000: %d path-value evaluations %.3f ms real, %.3f ms CPU\n",
+                  key.second + 1, 1e3 * real, 1e3 * cpu);
+      continue;
+    }
     std::printf("  %-13s N = %5d: full call %8.3f ms real, %8.3f ms CPU = %.3f us CPU per point (%s); solve only "
                 "%.3f us CPU per point\n",
                 key.first.c_str(), key.second, 1e3 * real, 1e3 * cpu, 1e6 * cpu / pts, 1e6 * cpu / pts <= 1.0 ? "met" : "NOT met",

@@ -18,6 +18,7 @@
 
 #include "harness/evaluator.h"
 #include "harness/registry.h"
+#include "methods/common/limit_check.h"
 #include "methods/bangbang/bangbang.h"
 #include "problems/paths.h"
 #include "problems/planar2r.h"
@@ -319,6 +320,64 @@ TEST(Toppra, ZeroInertiaTipLineNeverFails) {
   std::printf("tip line with the final check: %d of %d solved (feasible), the others flagged\n", checked_solved,
               checked_total);
   EXPECT_GE(checked_solved, checked_total / 2);
+}
+
+// The final check reads the path values at the grid points from toppra's own (KnownPathValues):
+// the measurement is bit for bit the one that evaluates every sample itself, on a uniform grid, on
+// one with the path's breakpoints and zero-inertia points, and with velocity limits.
+TEST(Toppra, CheckWithKnownGridValuesIsIdentical) {
+  struct Case {
+    PathProblem problem;
+    ToppraOptions options;
+  };
+  std::vector<Case> cases;
+  cases.push_back({loadProblem("two-link-line"), withN(100)});
+  cases.push_back({zeroInertiaTipLine(), withN(101, ToppraOptions::Grid::kBreakpoints)});
+  cases.push_back({pointMass(1.0, 0.0, 1.0, 1.0, 0.6), withN(37)});
+  int with_excess = 0;
+  for (Case& c : cases) {
+    c.options.final_check = false;
+    const Solution sol = solveToppra(c.problem, 0.0, c.options);
+    ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+    const int n = c.problem.dof();
+    const size_t un = static_cast<size_t>(n);
+    std::vector<double> m(sol.s.size() * un), cc(m.size()), g(m.size()), dq(m.size());
+    PathPoint p(n);
+    PathWorkspace ws(n);
+    for (size_t k = 0; k < sol.s.size(); ++k) {
+      c.problem.evaluateValues(sol.s[k], p, ws);
+      for (size_t i = 0; i < un; ++i) {
+        const int ii = static_cast<int>(i);
+        m[k * un + i] = p.m[ii];
+        cc[k * un + i] = p.c[ii];
+        g[k * un + i] = p.g[ii];
+        dq[k * un + i] = p.dq[ii];
+      }
+    }
+    const KnownPathValues known{sol.s, m, cc, g, dq};
+    std::vector<double> hi0, lo0, hi1, lo1;
+    std::vector<IntervalPeak> pk0, pk1;
+    const std::vector<ProfileInterval> reading = readProfile(sol);
+    const LimitCheck a = checkLimits(c.problem, reading, CheckDensity{}, &hi0, &lo0, &pk0);
+    const LimitCheck b = checkLimits(c.problem, reading, CheckDensity{}, &hi1, &lo1, &pk1, &known);
+    EXPECT_EQ(a.torque, b.torque) << c.problem.name();
+    EXPECT_EQ(a.velocity, b.velocity) << c.problem.name();
+    EXPECT_EQ(a.torque_s, b.torque_s);
+    EXPECT_EQ(a.velocity_s, b.velocity_s);
+    EXPECT_EQ(a.torque_joint, b.torque_joint);
+    EXPECT_EQ(a.velocity_joint, b.velocity_joint);
+    EXPECT_EQ(hi0, hi1);
+    EXPECT_EQ(lo0, lo1);
+    ASSERT_EQ(pk0.size(), pk1.size());
+    for (size_t k = 0; k < pk0.size(); ++k) {
+      EXPECT_EQ(pk0[k].interval, pk1[k].interval);
+      EXPECT_EQ(pk0[k].s, pk1[k].s);
+      EXPECT_EQ(pk0[k].excess, pk1[k].excess);
+    }
+    if (a.worst() > 0.0) ++with_excess;
+  }
+  // Something to compare: an excess inside some interval (the final check is off) on the two arms.
+  EXPECT_GE(with_excess, 2);
 }
 
 // The final check's cost on two-link-line at the defaults (N = 4000): reported, and a fraction of

@@ -10,7 +10,7 @@ namespace tebench {
 
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi, std::vector<double>* over_lo,
-                       std::vector<IntervalPeak>* peaks) {
+                       std::vector<IntervalPeak>* peaks, const KnownPathValues* known) {
   LimitCheck out;
   if (peaks) peaks->clear();
   const int n = problem.dof();
@@ -23,6 +23,7 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   PathPoint p(n);
   PathWorkspace ws(n);
   double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
+  size_t next_known = 0;  // the first of known->s not below the samples so far
   // The path's breakpoints (spline knots): the torque has a kink there, so its peak can sit exactly
   // on one, between any equally spaced points; each is measured too.
   std::vector<double> knots = problem.path().breakpoints();
@@ -75,6 +76,17 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       const double x = xs[j].first;
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
+      if (known && !(sj == evaluated_s)) {
+        while (next_known < known->s.size() && known->s[next_known] < sj) ++next_known;
+        if (next_known < known->s.size() && known->s[next_known] == sj) {
+          const size_t o = next_known * static_cast<size_t>(n);
+          p.m = Eigen::Map<const VectorXd>(known->m.data() + o, n);
+          p.c = Eigen::Map<const VectorXd>(known->c.data() + o, n);
+          p.g = Eigen::Map<const VectorXd>(known->g.data() + o, n);
+          p.dq = Eigen::Map<const VectorXd>(known->dq.data() + o, n);
+          evaluated_s = sj;
+        }
+      }
       if (!(sj == evaluated_s)) problem.evaluateValues(sj, p, ws);
       evaluated_s = sj;
       ss[j] = sj;

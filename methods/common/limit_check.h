@@ -49,12 +49,22 @@ struct IntervalPeak {
   size_t interval;
   double s, excess;
 };
+// Path values that the caller has evaluated already with PathProblem::evaluateValues (toppra: at
+// its grid points, which are the ends of the reading's intervals): at the points s (increasing),
+// m, c, g and q' (index k n + i). checkLimits reads a sample whose s equals one of them exactly
+// from here instead of evaluating it again, so it measures bit for bit what it measures without.
+struct KnownPathValues {
+  const std::vector<double>&s, &m, &c, &g, &dq;
+};
+
 // With over_hi / over_lo: per interval k and joint i (index k n + i), the largest torque excess
 // over tau_max_i, resp. under tau_min_i, in torque units (<= 0 where the bound holds). With
-// peaks: one entry per interval that exceeds a limit, in increasing s.
+// peaks: one entry per interval that exceeds a limit, in increasing s. With known: the path values
+// at those of the samples are not evaluated again (the result is the same).
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi = nullptr,
-                       std::vector<double>* over_lo = nullptr, std::vector<IntervalPeak>* peaks = nullptr);
+                       std::vector<double>* over_lo = nullptr, std::vector<IntervalPeak>* peaks = nullptr,
+                       const KnownPathValues* known = nullptr);
 
 // The final check of a solution with a profile (hasProfile(status)); others are left alone.
 // Records checked_torque_violation and checked_velocity_violation (and where: checked_torque_s,

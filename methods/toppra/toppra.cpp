@@ -44,7 +44,7 @@ struct UBound {
 struct Grid {
   int n = 0, N = 0;
   std::vector<double> s;       // N + 1 points, s_0 = 0, s_N = s_f
-  std::vector<double> m, c, g; // (N + 1) * n
+  std::vector<double> m, c, g, dq;  // (N + 1) * n; dq = q' (for the final check)
   std::vector<double> xv;      // velocity cap on x = s'^2 at each point (kInf: none)
   std::vector<double> range;   // tau_max - tau_min per joint
   // Per interval i and joint j (index i n + j): how far the tightening rounds moved the upper and
@@ -185,6 +185,7 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
   G.m.resize(points * un);
   G.c.resize(points * un);
   G.g.resize(points * un);
+  G.dq.resize(points * un);
   G.xv.assign(points, kInf);
   G.range.resize(un);
   for (int j = 0; j < n; ++j) G.range[j] = lim.tau_max[j] - lim.tau_min[j];
@@ -200,6 +201,7 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
         G.m[i * un + j] = p.m[j];
         G.c[i * un + j] = p.c[j];
         G.g[i * un + j] = p.g[j];
+        G.dq[i * un + j] = p.dq[j];
         if (vlim && p.dq[j] != 0.0) {
           const double v = lim.velocity_max[j] / p.dq[j];
           G.xv[i] = std::min(G.xv[i], v * v);
@@ -397,13 +399,16 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
   // more across a kink of the path); while it does, the violated interval's limits are moved
   // inward by kTightenFactor times the measured excess and both passes run again.
   Solution sol = pass();
+  // The check samples the grid points among others (the ends of every interval): their path
+  // values are those computed above, not evaluated again.
+  const KnownPathValues grid_values{G.s, G.m, G.c, G.g, G.dq};
   double check_time = 0.0;
   int rounds = 0;
   LimitCheck last;  // the check of the profile in sol
   for (; hasProfile(sol.status); ++rounds) {
     const double t0 = clock.seconds();
     std::vector<double> over_hi, over_lo;
-    last = checkLimits(problem, readProfile(sol), CheckDensity{}, &over_hi, &over_lo);
+    last = checkLimits(problem, readProfile(sol), CheckDensity{}, &over_hi, &over_lo, nullptr, &grid_values);
     check_time += clock.seconds() - t0;
     if (last.torque <= kCheckTarget || rounds == kMaxTightenings || !opt.final_check) break;
     if (G.tighten_hi.empty()) {
