@@ -54,7 +54,11 @@ struct IntervalPeak {
 // m, c, g and q' (index k n + i). checkLimits reads a sample whose s equals one of them exactly
 // from here instead of evaluating it again, so it measures bit for bit what it measures without.
 struct KnownPathValues {
-  const std::vector<double>&s, &m, &c, &g, &dq;
+  const std::vector<double>& s;
+  const std::vector<double>& m;
+  const std::vector<double>& c;
+  const std::vector<double>& g;
+  const std::vector<double>& dq;
 };
 
 // With over_hi / over_lo: per interval k and joint i (index k n + i), the largest torque excess
