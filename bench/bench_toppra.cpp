@@ -1,7 +1,9 @@
 // Runtime of TOPP-RA (methods/toppra) on two-link-line at eps2 = 0, N = 100, 1000, 10000, for
-// both schemes: the full call (grid evaluation of m, c, g + backward + forward pass), with the
-// time per grid point and the solve-only part (both passes, detail backward_time_s plus the
-// forward pass) as counters. After the runs it prints the medians per grid point and compares with
+// both schemes: the full call (grid evaluation of m, c, g + backward + forward pass + the final
+// check), with the time per grid point, the part without the grid evaluation (solve_only_fraction),
+// the final check's share (check_fraction) and its tightening rounds as counters, and the floor a
+// checked call cannot go below (path_values_two_link_line: the check's 8001 samples at N = 1000,
+// evaluated alone). After the runs it prints the medians per grid point and compares with
 // the original C++ library on this machine (issue 14: N = 1000 in ~1.0 ms full, 0.5 ms solve only,
 // i.e. 1.0 us and 0.5 us per grid point). Problem loading is outside the timed loop; the evaluator
 // runs once after it. The machine is shared: check `uptime` and run with
