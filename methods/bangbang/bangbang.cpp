@@ -573,9 +573,12 @@ class ArcIntegrator final : public OdeSystem {
     r.message = msg;
     return r;
   }
+  // m, c, g, q' and q'' at s: values only (the arcs, their roots and bounds need no s-derivatives
+  // of the dynamics; PathProblem::evaluateValues gives the same numbers as evaluate at ~2/3 of
+  // its cost).
   void evalAt(double s) {
     if (s != cached_s_) {
-      pb_.evaluate(s, p_, ws_);
+      pb_.evaluateValues(s, p_, ws_);
       cached_s_ = s;
     }
   }
@@ -994,15 +997,16 @@ void appendBridge(Curve& c, std::initializer_list<std::pair<double, double>> poi
 // is off by ~1e-12 in b, enough to move s'' = b'/2 by ~1e-6 of a torque limit.
 class ProfileSampler {
  public:
-  ProfileSampler(const PathProblem& pb, const Curve& c) : pb_(pb), c_(c), p_(pb.dof()), ws_(pb.dof()) {}
+  ProfileSampler(const PathProblem& pb, const Curve& c)
+      : pb_(pb), c_(c), p_(pb.dof()), pe_(pb.dof()), ws_(pb.dof()), wse_(pb.dof()) {}
   // b and s'' at s, and the active constraint there (joint -1 on a zero-inertia bridge); point()
-  // then holds the path coefficients at s.
+  // then holds the path's values at s (m, c, g, q': PathProblem::evaluateValues).
   Constraint at(double s, double* b, double* a) {
     const size_t k = findInterval(c_, s);
     const Node& n0 = c_[k];
     const Node& n1 = c_[k + 1];
     const int j = n0.seg.joint;
-    pb_.evaluate(s, p_, ws_);
+    pb_.evaluateValues(s, p_, ws_);
     if (j < 0) {  // a zero-inertia bridge: b linear, s'' constant
       *b = n0.b + (n1.b - n0.b) * (s - n0.s) / (n1.s - n0.s);
       *a = n0.ar;
@@ -1018,7 +1022,6 @@ class ProfileSampler {
       end(n0, j, n0.seg.tau_lim, &d0_, &dd0_);
       end(n1, j, n0.seg.tau_lim, &d1_, &dd1_);
       loaded_ = k;
-      pb_.evaluate(s, p_, ws_);
     }
     const double h = n1.s - n0.s, x = (s - n0.s) / h, x2 = x * x, x3 = x2 * x;
     const double y = 1.0 - x, y2 = y * y, y3 = y2 * y;
@@ -1034,18 +1037,19 @@ class ProfileSampler {
 
  private:
   // b' = 2 s'' and b'' = 2 ds''/ds on joint j's limit at node n, from
-  // m s'' + c b + g = tau_lim: ds''/ds = -(m' s'' + c' b + 2 c s'' + g') / m.
+  // m s'' + c b + g = tau_lim: ds''/ds = -(m' s'' + c' b + 2 c s'' + g') / m (the full evaluation,
+  // with the s-derivatives, into its own point).
   void end(const Node& n, int j, double lim, double* d, double* dd) {
-    pb_.evaluate(n.s, p_, ws_);
-    const double a = (lim - p_.c[j] * n.b - p_.g[j]) / p_.m[j];
+    pb_.evaluate(n.s, pe_, wse_);
+    const double a = (lim - pe_.c[j] * n.b - pe_.g[j]) / pe_.m[j];
     *d = 2.0 * a;
-    *dd = -2.0 * (p_.dm[j] * a + p_.dc[j] * n.b + 2.0 * p_.c[j] * a + p_.dg[j]) / p_.m[j];
+    *dd = -2.0 * (pe_.dm[j] * a + pe_.dc[j] * n.b + 2.0 * pe_.c[j] * a + pe_.dg[j]) / pe_.m[j];
   }
 
   const PathProblem& pb_;
   const Curve& c_;
-  PathPoint p_;
-  PathWorkspace ws_;
+  PathPoint p_, pe_;
+  PathWorkspace ws_, wse_;
   size_t loaded_ = static_cast<size_t>(-1);
   double d0_ = 0, dd0_ = 0, d1_ = 0, dd1_ = 0;
 };
@@ -1053,15 +1057,40 @@ class ProfileSampler {
 // Samples: uniform (profile_points) merged with the arcs' junctions and their integration steps.
 // s'' at a sample: its arc's at (s, b), or at an arc sample the
 // one stored on each side (a break where they differ); on a zero-inertia bridge the bridge's.
-void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Solution& sol) {
+//
+// Every path evaluation here (values only) is added to `cache`, in increasing s, which the final
+// check then reads instead of evaluating again (bit for bit the same numbers): the refinement's
+// test points (a quarter and three quarters of each interval) and the uniform samples are points
+// the check measures too (the check's samples of an interval are its quarters, at the default
+// density and spacing), so it evaluates only the midpoints and the arcs' own samples.
+void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Solution& sol, PathValueCache& cache) {
   const double sf = pb.length();
   const int M = profile_points - 1;
   struct Sample {
     double s, b, a, a_left;
+    long val = -1;  // its path values in `pool` (uniform samples), -1: none
   };
   std::vector<Sample> base;
   base.reserve(static_cast<size_t>(M) + 1 + P.size());
   ProfileSampler sampler(pb, P);
+  // The path values evaluated, 4n per point (m, c, g, q'), handed to the cache in increasing s.
+  const size_t width = 4 * static_cast<size_t>(pb.dof());
+  std::vector<double> pool;
+  pool.reserve(width * (4 * static_cast<size_t>(M) + P.size() + 16));
+  auto keep = [&](const PathPoint& q) {
+    for (const VectorXd* x : {&q.m, &q.c, &q.g, &q.dq}) pool.insert(pool.end(), x->data(), x->data() + x->size());
+    return static_cast<long>(pool.size() / width) - 1;
+  };
+  PathPoint staged(pb.dof());
+  auto hand = [&](double s, long val) {
+    const double* v = pool.data() + width * static_cast<size_t>(val);
+    const Eigen::Index n = pb.dof();
+    staged.m = Eigen::Map<const VectorXd>(v, n);
+    staged.c = Eigen::Map<const VectorXd>(v + n, n);
+    staged.g = Eigen::Map<const VectorXd>(v + 2 * n, n);
+    staged.dq = Eigen::Map<const VectorXd>(v + 3 * n, n);
+    cache.add(s, staged);
+  };
   // Samples within kSameRelS s_f of the last one are that sample (its s'' to the right becomes
   // theirs): two samples 1e-11 apart, e.g. a knot reached twice, read as one interval, turned their
   // ~1e-16 relative rounding in b into a 2.6e-5 torque excess.
@@ -1077,6 +1106,7 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
       x.a_left = at->al;
     } else {
       sampler.at(s, &x.b, &x.a);
+      x.val = keep(sampler.point());
       x.a_left = x.a;
     }
     base.push_back(x);
@@ -1156,12 +1186,15 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
     PathPoint p(n);
     PathWorkspace ws(n);
     long budget = 4L * M;  // samples the refinement may add
+    std::vector<std::pair<double, long>> inside;  // the points evaluated inside the current interval
+    cache.reserve(3 * base.size() + 16);
     auto excess = [&](const Sample& x0, const Sample& x1) {
       ProfileInterval q{x0.s, x1.s, x1.s - x0.s, x0.b, x1.b, 2.0 * x0.a, 2.0 * x1.a_left, false};
       double worst = 0.0;
       for (double f : {0.25, 0.75}) {
         const double x = f * q.h, b = std::max(q.b(x), 0.0), a = 0.5 * q.db(x);
-        pb.evaluate(q.s0 + x, p, ws);
+        pb.evaluateValues(q.s0 + x, p, ws);
+        inside.emplace_back(q.s0 + x, keep(p));
         for (int i = 0; i < n; ++i) {
           worst = std::max(worst, pb.torqueViolation(i, p.m[i] * a + p.c[i] * b + p.g[i]));
           if (vel) worst = std::max(worst, std::abs(p.dq[i]) * std::sqrt(b) / L.velocity_max[i] - 1.0);
@@ -1177,6 +1210,7 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
       if (depth < kRefineDepth && budget > 0 && x1.s - x0.s > 4.0 * kSameRelS * sf && e > kRefineTarget) {
         Sample mid{0.5 * (x0.s + x1.s), 0.0, 0.0, 0.0};
         sampler.at(mid.s, &mid.b, &mid.a);
+        inside.emplace_back(mid.s, keep(sampler.point()));
         mid.a_left = mid.a;
         const double e0 = excess(x0, mid), e1 = excess(mid, x1);
         if (std::max(e0, e1) < 0.5 * e) {
@@ -1189,7 +1223,13 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
       out.push_back(x1);
     };
     out.push_back(base.front());
-    for (size_t k = 0; k + 1 < base.size(); ++k) refine(base[k], base[k + 1], excess(base[k], base[k + 1]), 0);
+    for (size_t k = 0; k + 1 < base.size(); ++k) {
+      inside.clear();
+      refine(base[k], base[k + 1], excess(base[k], base[k + 1]), 0);
+      std::sort(inside.begin(), inside.end());
+      for (const auto& [s, val] : inside) hand(s, val);
+      if (base[k + 1].val >= 0) hand(base[k + 1].s, base[k + 1].val);
+    }
   }
 
   sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
@@ -1206,7 +1246,7 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
   sol.sddot.back() = out.back().a_left;
 }
 
-Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock) {
+Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stopwatch& clock, PathValueCache& cache) {
   const double sf = pb.length();
   const double min_ds = 1e-14 * sf;  // samples closer than this are one sample
   ArcIntegrator integ(pb, opt, clock);
@@ -1457,7 +1497,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
   sol.motion_time = P.back().t - P.front().t;
   sol.cost = sol.motion_time;
   sol.iterations = arcs;
-  writeProfile(pb, P, opt.profile_points, sol);
+  writeProfile(pb, P, opt.profile_points, sol, cache);
 
   Details& d = sol.details;
   d.numbers["arcs"] = arcs;
@@ -1520,19 +1560,27 @@ Solution solveBangBang(const PathProblem& problem, double eps2, const BangBangOp
   if (!(eps2 >= 0.0)) throw InputError("method 'bangbang': eps2 = " + fmt(eps2) + " must be >= 0");
   Stopwatch clock;
   Solution sol;
-  const std::string na = explainNotApplicable("bangbang", bangbangCapabilities(), attributesOf(problem), eps2);
+  PathValueCache cache(problem.dof());  // the profile's path evaluations, read again by the final check
+  // bangbang handles every problem attribute; only eps2 > 0 is outside it. The attributes (a
+  // sampling of the path, ~2000 evaluations, as costly as a quarter of a solve on two-link-line) are
+  // then needed only for the explanation's wording.
+  const Capabilities caps = bangbangCapabilities();
+  const bool attribute_free = caps.max_dof == 0 && caps.velocity_limits && caps.zero_inertia_points &&
+                              caps.gravity && caps.velocity_products && caps.varying_inertia && caps.asymmetric_limits;
+  const bool applicable = attribute_free && ((eps2 == 0.0 && caps.eps2_zero) || (eps2 > 0.0 && caps.eps2_positive));
+  const std::string na = applicable ? "" : explainNotApplicable("bangbang", caps, attributesOf(problem), eps2);
   if (!na.empty()) {
     sol = failedSolution(Status::kNotApplicable, na);
   } else {
     try {
-      sol = solveImpl(problem, options, clock);
+      sol = solveImpl(problem, options, clock, cache);
     } catch (const std::exception& e) {
       sol = failedSolution(Status::kError, std::string("bangbang: ") + e.what());
     }
   }
   // The final check: the written profile as the evaluator reads it (methods/common/limit_check.h).
   if (options.final_check) {
-    finalCheck("bangbang", problem, sol);
+    finalCheck("bangbang", problem, sol, "", {}, false, &cache);
   } else {
     reportExcess(problem, sol);
   }

@@ -10,7 +10,7 @@ namespace tebench {
 
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi, std::vector<double>* over_lo,
-                       std::vector<IntervalPeak>* peaks) {
+                       std::vector<IntervalPeak>* peaks, PathValueCache* cache) {
   LimitCheck out;
   if (peaks) peaks->clear();
   const int n = problem.dof();
@@ -23,6 +23,8 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   PathPoint p(n);
   PathWorkspace ws(n);
   double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
+  size_t cursor = 0;  // in cache
+  if (cache) cache->merge();
   // The path's breakpoints (spline knots): the torque has a kink there, so its peak can sit exactly
   // on one, between any equally spaced points; each is measured too.
   std::vector<double> knots = problem.path().breakpoints();
@@ -75,7 +77,18 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       const double x = xs[j].first;
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
-      if (!(sj == evaluated_s)) problem.evaluateValues(sj, p, ws);
+      if (!(sj == evaluated_s)) {
+        const double* v = cache ? cache->find(sj, &cursor) : nullptr;
+        if (v) {
+          p.m = Eigen::Map<const VectorXd>(v, n);
+          p.c = Eigen::Map<const VectorXd>(v + n, n);
+          p.g = Eigen::Map<const VectorXd>(v + 2 * n, n);
+          p.dq = Eigen::Map<const VectorXd>(v + 3 * n, n);
+        } else {
+          problem.evaluateValues(sj, p, ws);
+          if (cache) cache->add(sj, p);
+        }
+      }
       evaluated_s = sj;
       ss[j] = sj;
       const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
@@ -127,14 +140,69 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   return out;
 }
 
+void PathValueCache::add(double s, const PathPoint& p) {
+  if (!pending_s_.empty() && !(s > pending_s_.back())) pending_sorted_ = false;
+  pending_s_.push_back(s);
+  for (const VectorXd* x : {&p.m, &p.c, &p.g, &p.dq}) pending_v_.insert(pending_v_.end(), x->data(), x->data() + n_);
+}
+
+void PathValueCache::reserve(size_t entries) {
+  pending_s_.reserve(entries);
+  pending_v_.reserve(4 * n_ * entries);
+}
+
+const double* PathValueCache::find(double s, size_t* cursor) const {
+  size_t& k = *cursor;
+  while (k < s_.size() && s_[k] < s) ++k;
+  return k < s_.size() && s_[k] == s ? v_.data() + 4 * n_ * k : nullptr;
+}
+
+void PathValueCache::merge() {
+  if (pending_s_.empty()) return;
+  if (s_.empty() && pending_sorted_) {  // added in increasing s: taken over as they are
+    s_.swap(pending_s_);
+    v_.swap(pending_v_);
+    pending_s_.clear();
+    pending_v_.clear();
+    return;
+  }
+  std::vector<size_t> order(pending_s_.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return pending_s_[a] < pending_s_[b]; });
+  const size_t w = 4 * n_;
+  std::vector<double> s, v;
+  s.reserve(s_.size() + order.size());
+  v.reserve(v_.size() + pending_v_.size());
+  auto take = [&](double x, const double* values) {
+    if (!s.empty() && s.back() == x) return;  // a repeated s: the first values stay
+    s.push_back(x);
+    v.insert(v.end(), values, values + w);
+  };
+  size_t a = 0, b = 0;
+  while (a < s_.size() || b < order.size()) {
+    if (b == order.size() || (a < s_.size() && !(pending_s_[order[b]] < s_[a]))) {
+      take(s_[a], v_.data() + w * a);
+      ++a;
+    } else {
+      take(pending_s_[order[b]], pending_v_.data() + w * order[b]);
+      ++b;
+    }
+  }
+  s_ = std::move(s);
+  v_ = std::move(v);
+  pending_s_.clear();
+  pending_v_.clear();
+  pending_sorted_ = true;
+}
+
 bool finalCheck(const std::string& method, const PathProblem& problem, Solution& sol, const std::string& context,
-                const CheckDensity& density, bool keep_profile) {
+                const CheckDensity& density, bool keep_profile, PathValueCache* cache) {
   if (!hasProfile(sol.status)) return true;
   std::ostringstream os;
   const std::string shape = profileShapeError(sol);
   bool ok = shape.empty();
   if (ok) {
-    const LimitCheck c = checkLimits(problem, readProfile(sol), density);
+    const LimitCheck c = checkLimits(problem, readProfile(sol), density, nullptr, nullptr, nullptr, cache);
     auto& num = sol.details.numbers;
     num["checked_torque_violation"] = c.torque;
     num["checked_velocity_violation"] = c.velocity;

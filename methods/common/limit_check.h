@@ -49,12 +49,41 @@ struct IntervalPeak {
   size_t interval;
   double s, excess;
 };
+// The values PathProblem::evaluateValues gives at points s (m, c, g, q'), kept for checkLimits:
+// a method that checks several profiles on the same grid (toppra's tightening rounds), or that has
+// evaluated the dynamics at the grid points itself (add), evaluates each point once. A sample is
+// looked up by exact equality of s, so the check measures bit for bit what it measures without
+// the cache; any other sample is evaluated and added.
+class PathValueCache {
+ public:
+  explicit PathValueCache(int dof) : n_(static_cast<size_t>(dof)) {}
+  // The values p at s (p from evaluateValues(s, p, ...)); any order, a repeated s is ignored.
+  void add(double s, const PathPoint& p);
+  // Room for this many add()s without reallocating.
+  void reserve(size_t entries);
+  size_t size() const { return s_.size() + pending_s_.size(); }
+  // The values at s as m, c, g, q' (n each), or nullptr. Queries in increasing s are fastest:
+  // *cursor (start at 0) moves forward; a query behind it is a miss.
+  const double* find(double s, size_t* cursor) const;
+  // Sorts the added values in (find sees only merged ones).
+  void merge();
+
+ private:
+  size_t n_;
+  std::vector<double> s_, v_;                  // sorted s; 4 n values each
+  std::vector<double> pending_s_, pending_v_;  // added since the last merge
+  bool pending_sorted_ = true;                 // pending_s_ strictly increasing
+};
+
 // With over_hi / over_lo: per interval k and joint i (index k n + i), the largest torque excess
 // over tau_max_i, resp. under tau_min_i, in torque units (<= 0 where the bound holds). With
-// peaks: one entry per interval that exceeds a limit, in increasing s.
+// peaks: one entry per interval that exceeds a limit, in increasing s. With cache: the path values
+// at the samples are read from it where present, and those evaluated are added (the result is the
+// same as without).
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi = nullptr,
-                       std::vector<double>* over_lo = nullptr, std::vector<IntervalPeak>* peaks = nullptr);
+                       std::vector<double>* over_lo = nullptr, std::vector<IntervalPeak>* peaks = nullptr,
+                       PathValueCache* cache = nullptr);
 
 // The final check of a solution with a profile (hasProfile(status)); others are left alone.
 // Records checked_torque_violation and checked_velocity_violation (and where: checked_torque_s,
@@ -65,9 +94,11 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
 // then `context` and the original message. A profile that cannot be read is flagged likewise.
 // With keep_profile (pmp: its small excess between samples is its output's, not the optimum's)
 // the flagged answer is `acceptable` instead, with the same message, and keeps its profile.
-// Returns true when the answer passed (or carried no profile).
+// Returns true when the answer passed (or carried no profile). With cache: checkLimits reads the
+// path values there (the same result, fewer evaluations where the method has evaluated them).
 bool finalCheck(const std::string& method, const PathProblem& problem, Solution& solution,
-                const std::string& context = "", const CheckDensity& density = {}, bool keep_profile = false);
+                const std::string& context = "", const CheckDensity& density = {}, bool keep_profile = false,
+                PathValueCache* cache = nullptr);
 
 // The final check switched off: the same measurement recorded in details.numbers; an excess above
 // kFeasibilityTol makes a `solved` answer `acceptable`, its message saying by how much. The
