@@ -1063,20 +1063,47 @@ class ProfileSampler {
 // test points (a quarter and three quarters of each interval) and the uniform samples are points
 // the check measures too (the check's samples of an interval are its quarters, at the default
 // density and spacing), so it evaluates only the midpoints and the arcs' own samples.
+struct ProfileSample {
+  double s, b, a, a_left;
+  long val = -1;  // its path values in the pool (uniform samples), -1: none
+};
+struct ProfileEvent {
+  double s;
+  const Node* node;  // nullptr: a uniform sample
+  bool junction;
+};
+// writeProfile's working arrays, kept per thread from one solve to the next: a fresh ~1 MB a solve
+// cost more than the path evaluations it holds (first-touch page faults, measured 20 % of a
+// two-link-line solve).
+struct ProfileScratch {
+  std::vector<ProfileSample> base, out;
+  std::vector<ProfileEvent> ev;
+  std::vector<double> next_junction, pool;
+  std::vector<std::pair<double, long>> inside;
+  void clear() {
+    base.clear();
+    out.clear();
+    ev.clear();
+    next_junction.clear();
+    pool.clear();
+    inside.clear();
+  }
+};
+
 void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Solution& sol, PathValueCache& cache) {
   const double sf = pb.length();
   const int M = profile_points - 1;
-  struct Sample {
-    double s, b, a, a_left;
-    long val = -1;  // its path values in `pool` (uniform samples), -1: none
-  };
-  std::vector<Sample> base;
+  using Sample = ProfileSample;
+  thread_local ProfileScratch scratch;
+  scratch.clear();
+  std::vector<Sample>& base = scratch.base;
   base.reserve(static_cast<size_t>(M) + 1 + P.size());
   ProfileSampler sampler(pb, P);
-  // The path values evaluated, 4n per point (m, c, g, q'), handed to the cache in increasing s.
+  // The path values of the uniform samples and of the points evaluated inside the interval being
+  // refined, 4n per point (m, c, g, q'), handed to the cache in increasing s.
   const size_t width = 4 * static_cast<size_t>(pb.dof());
-  std::vector<double> pool;
-  pool.reserve(width * (4 * static_cast<size_t>(M) + P.size() + 16));
+  std::vector<double>& pool = scratch.pool;
+  pool.reserve(width * (static_cast<size_t>(M) + 16));
   auto keep = [&](const PathPoint& q) {
     for (const VectorXd* x : {&q.m, &q.c, &q.g, &q.dq}) pool.insert(pool.end(), x->data(), x->data() + x->size());
     return static_cast<long>(pool.size() / width) - 1;
@@ -1119,12 +1146,8 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
   // uniform samples. Steps inside the first and last uniform intervals are left out: next to the
   // rest points b carries CVODE's absolute error in s relative to a tiny s.
   const double gap = 0.25 * sf / M, rest_gap = sf / M;
-  struct Event {
-    double s;
-    const Node* node;  // nullptr: a uniform sample
-    bool junction;
-  };
-  std::vector<Event> ev;
+  using Event = ProfileEvent;
+  std::vector<Event>& ev = scratch.ev;
   ev.reserve(static_cast<size_t>(M) + P.size());
   {
     size_t j = 0;
@@ -1143,7 +1166,8 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
       if (bp > 0.0 && bp < sf) ev.push_back(Event{bp, nullptr, true});
     std::stable_sort(ev.begin(), ev.end(), [](const Event& x, const Event& y) { return x.s < y.s; });
   }
-  std::vector<double> next_junction(ev.size() + 1, sf);
+  std::vector<double>& next_junction = scratch.next_junction;
+  next_junction.assign(ev.size() + 1, sf);
   for (size_t k = ev.size(); k-- > 0;) next_junction[k] = ev[k].junction ? ev[k].s : next_junction[k + 1];
   push(0.0, &P.front());
   std::vector<bool> kept_junction = {true};
@@ -1177,7 +1201,7 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
   // kRefineTarget (relative, as the final check measures) is halved with a sample from the arcs,
   // up to kRefineDepth times. Where s'' varies fast next to a small limit (a 0.04 N m bound beside
   // a 40 N m one on a reversing path) the uniform spacing alone read 1.6e-5 over it.
-  std::vector<Sample> out;
+  std::vector<Sample>& out = scratch.out;
   out.reserve(base.size());
   {
     const int n = pb.dof();
@@ -1186,7 +1210,9 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
     PathPoint p(n);
     PathWorkspace ws(n);
     long budget = 4L * M;  // samples the refinement may add
-    std::vector<std::pair<double, long>> inside;  // the points evaluated inside the current interval
+    // The points evaluated inside the current interval (two test points, more where it is halved),
+    // staged in the pool and handed to the cache sorted.
+    std::vector<std::pair<double, long>>& inside = scratch.inside;
     cache.reserve(3 * base.size() + 16);
     auto excess = [&](const Sample& x0, const Sample& x1) {
       ProfileInterval q{x0.s, x1.s, x1.s - x0.s, x0.b, x1.b, 2.0 * x0.a, 2.0 * x1.a_left, false};
@@ -1224,10 +1250,12 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
     };
     out.push_back(base.front());
     for (size_t k = 0; k + 1 < base.size(); ++k) {
+      const size_t pool_size = pool.size();
       inside.clear();
       refine(base[k], base[k + 1], excess(base[k], base[k + 1]), 0);
       std::sort(inside.begin(), inside.end());
       for (const auto& [s, val] : inside) hand(s, val);
+      pool.resize(pool_size);  // the staged points are in the cache now
       if (base[k + 1].val >= 0) hand(base[k + 1].s, base[k + 1].val);
     }
   }
@@ -1264,7 +1292,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
     PathPoint p(pb.dof());
     PathWorkspace ws(pb.dof());
     for (int k = 0; k <= 200; ++k) {
-      pb.evaluate(sf * k / 200, p, ws);
+      pb.evaluateValues(sf * k / 200, p, ws);
       const double b = pb.mvcSquared(p);
       if (std::isfinite(b)) b_known = std::max(b_known, b);
     }
@@ -1274,6 +1302,7 @@ Solution solveImpl(const PathProblem& pb, const BangBangOptions& opt, const Stop
 
   // A zero-inertia point the arc (direction dir) that ended at (s_end, b_end) is passing through.
   auto zipAhead = [&](double s_end, double b_end, int dir) -> const Candidate* {
+    if (integ.zips().empty()) return nullptr;  // no zero-inertia candidates: the search can wait
     if (!have_candidates) {
       candidates = findCandidates(pb, opt, mvc, integ);
       have_candidates = true;
@@ -1560,7 +1589,10 @@ Solution solveBangBang(const PathProblem& problem, double eps2, const BangBangOp
   if (!(eps2 >= 0.0)) throw InputError("method 'bangbang': eps2 = " + fmt(eps2) + " must be >= 0");
   Stopwatch clock;
   Solution sol;
-  PathValueCache cache(problem.dof());  // the profile's path evaluations, read again by the final check
+  // The profile's path evaluations, read again by the final check; per thread, its storage kept from
+  // one solve to the next (as writeProfile's arrays).
+  thread_local PathValueCache cache(problem.dof());
+  cache.clear(problem.dof());
   // bangbang handles every problem attribute; only eps2 > 0 is outside it. The attributes (a
   // sampling of the path, ~2000 evaluations, as costly as a quarter of a solve on two-link-line) are
   // then needed only for the explanation's wording.
@@ -1580,6 +1612,7 @@ Solution solveBangBang(const PathProblem& problem, double eps2, const BangBangOp
   }
   // The final check: the written profile as the evaluator reads it (methods/common/limit_check.h).
   if (options.final_check) {
+    cache.setRecording(false);  // one check: what it evaluates is not read again
     finalCheck("bangbang", problem, sol, "", {}, false, &cache);
   } else {
     reportExcess(problem, sol);

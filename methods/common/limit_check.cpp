@@ -86,7 +86,7 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
           p.dq = Eigen::Map<const VectorXd>(v + 3 * n, n);
         } else {
           problem.evaluateValues(sj, p, ws);
-          if (cache) cache->add(sj, p);
+          if (cache && cache->recording()) cache->add(sj, p);
         }
       }
       evaluated_s = sj;
@@ -144,6 +144,16 @@ void PathValueCache::add(double s, const PathPoint& p) {
   if (!pending_s_.empty() && !(s > pending_s_.back())) pending_sorted_ = false;
   pending_s_.push_back(s);
   for (const VectorXd* x : {&p.m, &p.c, &p.g, &p.dq}) pending_v_.insert(pending_v_.end(), x->data(), x->data() + n_);
+}
+
+void PathValueCache::clear(int dof) {
+  n_ = static_cast<size_t>(dof);
+  s_.clear();
+  v_.clear();
+  pending_s_.clear();
+  pending_v_.clear();
+  pending_sorted_ = true;
+  recording_ = true;
 }
 
 void PathValueCache::reserve(size_t entries) {

@@ -61,6 +61,12 @@ class PathValueCache {
   void add(double s, const PathPoint& p);
   // Room for this many add()s without reallocating.
   void reserve(size_t entries);
+  // Empty, for dof joints, its storage kept (for reuse from one solve to the next).
+  void clear(int dof);
+  // Whether checkLimits adds the points it evaluates (default true; a method that checks once
+  // switches it off).
+  void setRecording(bool on) { recording_ = on; }
+  bool recording() const { return recording_; }
   size_t size() const { return s_.size() + pending_s_.size(); }
   // The values at s as m, c, g, q' (n each), or nullptr. Queries in increasing s are fastest:
   // *cursor (start at 0) moves forward; a query behind it is a miss.
@@ -73,6 +79,7 @@ class PathValueCache {
   std::vector<double> s_, v_;                  // sorted s; 4 n values each
   std::vector<double> pending_s_, pending_v_;  // added since the last merge
   bool pending_sorted_ = true;                 // pending_s_ strictly increasing
+  bool recording_ = true;
 };
 
 // With over_hi / over_lo: per interval k and joint i (index k n + i), the largest torque excess
