@@ -197,7 +197,7 @@ void add(const std::string& key, const Goal& goal, const std::string& method, co
 
 int main(int argc, char** argv) {
   const double half_topp = 0.5 * kToppraN1000_s;
-  // bangbang at three tolerances (the default is 1e-10): the goal is met if one of them is fast
+  // bangbang at three tolerances (the default is 1e-12): the goal is met if one of them is fast
   // enough, accurate enough and feasible.
   for (const std::string name : {"two-link-line", "two-link-zero-inertia"})
     for (const auto& [rtol, atol] : std::vector<std::pair<std::string, std::string>>{

@@ -268,6 +268,35 @@ TEST(BangBang, FinalCheckFlagsWhatExceedsTheTolerance) {
   EXPECT_LE(std::max(md.max_torque_violation, md.max_velocity_violation), 1e-6);
 }
 
+// The final check reads the path values that the profile output evaluated (PathValueCache) instead
+// of evaluating them again; the measurement must be bit for bit the one without the cache
+// (final_check = false measures the same profile without it), on torque and velocity limits, and
+// a second solve (which reuses the per-thread arrays) must return the same profile.
+TEST(BangBang, FinalCheckWithTheProfilesEvaluationsMeasuresTheSame) {
+  for (const std::string name : {"two-link-line", "two-link-velocity", "two-link-zero-inertia"}) {
+    SCOPED_TRACE(name);
+    const PathProblem pb = loadProblem(name);
+    for (double rtol : {1e-6, 1e-12}) {
+      BangBangOptions o;
+      o.rtol = rtol;
+      o.atol = 1e-2 * rtol;
+      const Solution checked = solveBangBang(pb, 0.0, o);
+      o.final_check = false;
+      const Solution plain = solveBangBang(pb, 0.0, o);
+      ASSERT_TRUE(hasProfile(plain.status)) << plain.message;
+      for (const char* key : {"checked_torque_violation", "checked_velocity_violation", "checked_torque_s",
+                              "checked_torque_joint"})
+        EXPECT_EQ(checked.details.numbers.at(key), plain.details.numbers.at(key)) << key << " at rtol " << rtol;
+      o.final_check = true;
+      const Solution again = solveBangBang(pb, 0.0, o);
+      EXPECT_EQ(again.status, checked.status);
+      EXPECT_EQ(again.s, checked.s);
+      EXPECT_EQ(again.sdot, checked.sdot);
+      EXPECT_EQ(again.sddot, checked.sddot);
+    }
+  }
+}
+
 TEST(BangBang, TwoLinkLineMotionTimeConvergesWithTolerance) {
   const PathProblem pb = loadProblem("two-link-line");
   const std::vector<double> rtols = {1e-6, 1e-8, 1e-10, 1e-12};
