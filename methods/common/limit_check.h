@@ -85,7 +85,7 @@ class PathValueCache {
 // With over_hi / over_lo: per interval k and joint i (index k n + i), the largest torque excess
 // over tau_max_i, resp. under tau_min_i, in torque units (<= 0 where the bound holds). With
 // peaks: one entry per interval that exceeds a limit, in increasing s. With cache: the path values
-// at the samples are read from it where present, and those evaluated are added (the result is the
+// at the samples are read from it where present, and those evaluated are added while it records (the result is the
 // same as without).
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi = nullptr,
