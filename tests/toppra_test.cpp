@@ -322,7 +322,7 @@ TEST(Toppra, ZeroInertiaTipLineNeverFails) {
   EXPECT_GE(checked_solved, checked_total / 2);
 }
 
-// The final check reads the path values at the grid points from toppra's own (KnownPathValues):
+// The final check reads the path values at the grid points from toppra's own (a PathValueCache):
 // the measurement is bit for bit the one that evaluates every sample itself, on a uniform grid, on
 // one with the path's breakpoints and zero-inertia points, and with velocity limits.
 TEST(Toppra, CheckWithKnownGridValuesIsIdentical) {
@@ -340,21 +340,14 @@ TEST(Toppra, CheckWithKnownGridValuesIsIdentical) {
     const Solution sol = solveToppra(c.problem, 0.0, c.options);
     ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
     const int n = c.problem.dof();
-    const size_t un = static_cast<size_t>(n);
-    std::vector<double> m(sol.s.size() * un), cc(m.size()), g(m.size()), dq(m.size());
+    PathValueCache known(n);
+    known.setRecording(false);  // as toppra uses it: the grid points only
     PathPoint p(n);
     PathWorkspace ws(n);
-    for (size_t k = 0; k < sol.s.size(); ++k) {
-      c.problem.evaluateValues(sol.s[k], p, ws);
-      for (size_t i = 0; i < un; ++i) {
-        const int ii = static_cast<int>(i);
-        m[k * un + i] = p.m[ii];
-        cc[k * un + i] = p.c[ii];
-        g[k * un + i] = p.g[ii];
-        dq[k * un + i] = p.dq[ii];
-      }
+    for (const double s : sol.s) {
+      c.problem.evaluateValues(s, p, ws);
+      known.add(s, p);
     }
-    const KnownPathValues known{sol.s, m, cc, g, dq};
     std::vector<double> hi0, lo0, hi1, lo1;
     std::vector<IntervalPeak> pk0, pk1;
     const std::vector<ProfileInterval> reading = readProfile(sol);

@@ -44,7 +44,7 @@ struct UBound {
 struct Grid {
   int n = 0, N = 0;
   std::vector<double> s;       // N + 1 points, s_0 = 0, s_N = s_f
-  std::vector<double> m, c, g, dq;  // (N + 1) * n; dq = q' (for the final check)
+  std::vector<double> m, c, g; // (N + 1) * n
   std::vector<double> xv;      // velocity cap on x = s'^2 at each point (kInf: none)
   std::vector<double> range;   // tau_max - tau_min per joint
   // Per interval i and joint j (index i n + j): how far the tightening rounds moved the upper and
@@ -185,11 +185,16 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
   G.m.resize(points * un);
   G.c.resize(points * un);
   G.g.resize(points * un);
-  G.dq.resize(points * un);
   G.xv.assign(points, kInf);
   G.range.resize(un);
   for (int j = 0; j < n; ++j) G.range[j] = lim.tau_max[j] - lim.tau_min[j];
   const bool vlim = lim.velocity_max.size() != 0;
+  // The final check samples the grid points among others (the ends of every interval): it reads
+  // their values from grid_values instead of evaluating them again (and records nothing else:
+  // keeping its inner samples for the next tightening round was slower, ~0.6 MB per call).
+  PathValueCache grid_values(n);
+  grid_values.reserve(points);
+  grid_values.setRecording(false);
   // Velocity limits |q'_j| s' <= v_j: x <= (v_j / q'_j)^2, exact (a bound on x alone needs no slack:
   // the controllable sets and the forward pass apply it by clamping x).
   {
@@ -197,11 +202,11 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
     PathWorkspace ws(n);
     for (size_t i = 0; i < points; ++i) {
       problem.evaluateValues(G.s[i], p, ws);
+      grid_values.add(G.s[i], p);
       for (int j = 0; j < n; ++j) {
         G.m[i * un + j] = p.m[j];
         G.c[i * un + j] = p.c[j];
         G.g[i * un + j] = p.g[j];
-        G.dq[i * un + j] = p.dq[j];
         if (vlim && p.dq[j] != 0.0) {
           const double v = lim.velocity_max[j] / p.dq[j];
           G.xv[i] = std::min(G.xv[i], v * v);
@@ -399,9 +404,6 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
   // more across a kink of the path); while it does, the violated interval's limits are moved
   // inward by kTightenFactor times the measured excess and both passes run again.
   Solution sol = pass();
-  // The check samples the grid points among others (the ends of every interval): their path
-  // values are those computed above, not evaluated again.
-  const KnownPathValues grid_values{G.s, G.m, G.c, G.g, G.dq};
   double check_time = 0.0;
   int rounds = 0;
   LimitCheck last;  // the check of the profile in sol
