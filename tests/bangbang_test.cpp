@@ -412,7 +412,12 @@ TEST(BangBang, ReversingSplineIsTwoRestToRestMoves) {
   const double T = 2.0 * std::sqrt(mass * q_max / F) + 2.0 * std::sqrt(mass * (q_max - 0.5) / F);
   const Solution sol = solveBangBang(pb, 0.0);
   ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
-  EXPECT_LT(sol.solve_time_s, 1.0);
+  // No blow-up (it once ran 4.5 s to s' = 1.5e21): a bounded amount of integration work, counted
+  // rather than timed (a time bound fails on a loaded machine).
+  std::printf("reversing spline: %g arcs, %g CVODE steps, %.3f s\n", sol.details.numbers.at("arcs"),
+              sol.details.numbers.at("cvode_steps"), sol.solve_time_s);
+  EXPECT_LE(sol.details.numbers.at("arcs"), 20.0);
+  EXPECT_LE(sol.details.numbers.at("cvode_steps"), 5000.0);
   EXPECT_NEAR(sol.motion_time / T - 1.0, 0.0, 1e-8);
   const Metrics m = evaluate(pb, sol, 0.0);
   ASSERT_TRUE(m.valid) << m.error;
