@@ -119,6 +119,15 @@ struct Grid {
   std::vector<double> mvc;         // b_mvc at the stages (kHugeB when unbounded)
   std::vector<double> top, sqrt_top;  // grid top U_k and sqrt(U_k), Ns + 1
   std::vector<double> frac, sqrt_frac;  // i / (Nv - 1) and its root, Nv
+  // The band of one row as straight lines in its b = x, per interval k (kBandSlots slots from
+  // k kBandSlots): y >= lo_a + lo_b x and y <= hi_a + hi_b x for each of the nlines[k]
+  // constraints (joint limits at both stages and the middle) whose torque depends on y; one whose
+  // coefficient of y is exactly zero is a condition on x alone, lo <= xq + xp x <= hi for
+  // nchecks[k] of them (otherwise the row has no successor).
+  int slots = 0;
+  std::vector<double> lo_a, lo_b, hi_a, hi_b;
+  std::vector<double> xp, xq, xlo, xhi;
+  std::vector<int> nlines, nchecks;
   int rows(int k) const { return top[k] > 0.0 ? Nv : 1; }
   double b(int k, int i) const { return top[k] * frac[i]; }
   double sdot(int k, int i) const { return sqrt_top[k] * sqrt_frac[i]; }
@@ -188,6 +197,40 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
       g.GM[o] = p.g[l];
     }
   }
+  // Band lines: the joint-l torque of a transition x -> y is alpha y + beta + gamma x at each of
+  // the three points, so lo <= tau <= hi is y >= (lo - beta - gamma x)/alpha etc. for alpha > 0.
+  g.slots = 3 * n;
+  const size_t slots = static_cast<size_t>(g.slots) * static_cast<size_t>(Ns);
+  for (auto* v : {&g.lo_a, &g.lo_b, &g.hi_a, &g.hi_b, &g.xp, &g.xq, &g.xlo, &g.xhi}) v->assign(slots, 0.0);
+  g.nlines.assign(static_cast<size_t>(Ns), 0);
+  g.nchecks.assign(static_cast<size_t>(Ns), 0);
+  for (int k = 0; k < Ns; ++k) {
+    const size_t o0 = static_cast<size_t>(k) * un, o1 = o0 + un, base = static_cast<size_t>(k) * g.slots;
+    auto add = [&](double alpha, double beta, double gamma, double lo, double hi) {
+      if (alpha == 0.0) {
+        const size_t c = base + static_cast<size_t>(g.nchecks[k]++);
+        g.xp[c] = gamma;
+        g.xq[c] = beta;
+        g.xlo[c] = lo;
+        g.xhi[c] = hi;
+        return;
+      }
+      const size_t c = base + static_cast<size_t>(g.nlines[k]++);
+      const double ylo = alpha > 0.0 ? lo : hi, yhi = alpha > 0.0 ? hi : lo;
+      g.lo_a[c] = (ylo - beta) / alpha;
+      g.hi_a[c] = (yhi - beta) / alpha;
+      g.lo_b[c] = g.hi_b[c] = -gamma / alpha;
+    };
+    for (int l = 0; l < n; ++l) {
+      const double lo = g.lo[o0 + l], hi = g.hi[o0 + l];
+      // node k: tau = m_k (y - x)/(2h) + c_k x + g_k
+      add(g.M[o0 + l] * g.inv2h, g.G[o0 + l], g.C[o0 + l] - g.M[o0 + l] * g.inv2h, lo, hi);
+      // node k+1: tau = A2 y - m_{k+1} x/(2h) + g_{k+1}
+      add(g.A2[o0 + l], g.G[o1 + l], -g.M[o1 + l] * g.inv2h, lo, hi);
+      // the interval's middle: tau = AM y + BM x + GM
+      add(g.AM[o0 + l], g.GM[o0 + l], g.BM[o0 + l], lo, hi);
+    }
+  }
   g.frac.resize(static_cast<size_t>(Nv));
   g.sqrt_frac.resize(static_cast<size_t>(Nv));
   for (int i = 0; i < Nv; ++i) {
@@ -252,105 +295,84 @@ struct alignas(64) WorkerStats {
   long long transitions = 0;
 };
 
-// The recursion's work for rows [i0, i1) of stage k: best successor and cost-to-go.
-struct StageKernel {
-  const Grid& g;
-  double eps2;
-  // scratch: N_v doubles owned by the calling worker.
-  void run(int k, int i0, int i1, const double* vnext, double* vcur, int32_t* policy, double* scratch,
-           WorkerStats& stats) const {
-    const int n = g.n;
-    const size_t o0 = static_cast<size_t>(k) * n, o1 = o0 + n;
-    const double* m0 = &g.M[o0];
-    const double* c0 = &g.C[o0];
-    const double* g0 = &g.G[o0];
-    const double* m1 = &g.M[o1];
-    const double* g1 = &g.G[o1];
-    const double* a2 = &g.A2[o0];
-    const double* lo = &g.lo[o0];
-    const double* hi = &g.hi[o0];
-    const double* am = &g.AM[o0];
-    const double* bm = &g.BM[o0];
-    const double* gm = &g.GM[o0];
-    const double twoh = 2.0 * g.h, inv2h = g.inv2h;
+// Lanes of the first-minimum search: independent running minima, so that the search is not one
+// chain of dependent comparisons (and the compiler can keep them in vector registers).
+constexpr int kLanes = 8;
+
+// The recursion's work for rows [i0, i1) of stage k: best successor and cost-to-go. scratch: N_v
+// doubles owned by the calling worker. Inlined into one function per instruction set (below).
+#if defined(__GNUC__)
+[[gnu::always_inline]]
+#endif
+inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const double* vnext, double* vcur,
+                      int32_t* policy, double* scratch, WorkerStats& stats) {
+  {
+    const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
+    const int nl = g.nlines[k], nx = g.nchecks[k];
+    const double* la = &g.lo_a[base];
+    const double* lb = &g.lo_b[base];
+    const double* ha = &g.hi_a[base];
+    const double* hb = &g.hi_b[base];
+    const double* xp = &g.xp[base];
+    const double* xq = &g.xq[base];
+    const double* xlo = &g.xlo[base];
+    const double* xhi = &g.xhi[base];
+    const double twoh = 2.0 * g.h, inv2h = g.inv2h, half_eps2 = 0.5 * eps2;
+    const double U0 = g.top[k], sU0 = g.sqrt_top[k];
     const double U1 = g.top[k + 1], sU1 = g.sqrt_top[k + 1];
     const int rows1 = g.rows(k + 1);
     const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
-    const double mm0 = g.mm[k], mm1 = g.mm[k + 1];
-    const double mc1 = g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], cg1 = g.cg[k + 1], gg1 = g.gg[k + 1];
+    // ||tau_k||^2 + ||tau_{k+1}||^2 = (mm a + p1 + 2 mc1 y) a + p0 + (cc1 y + 2 cg1) y, with a the
+    // transition's s'', p1, p0 per row (b = x at stage k) and the rest per stage.
+    const double mm = g.mm[k] + g.mm[k + 1];
+    const double mc0 = g.mc[k], mg0 = g.mg[k], cc0 = g.cc[k], cg0 = g.cg[k], gg0 = g.gg[k];
+    const double two_mc1 = 2.0 * g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], two_cg1 = 2.0 * g.cg[k + 1],
+                 gg1 = g.gg[k + 1];
+    const double* fr = g.frac.data();
+    const double* sf = g.sqrt_frac.data();
     long long count = 0;
     for (int i = i0; i < i1; ++i) {
-      const double x = g.b(k, i), sx = g.sdot(k, i);
-      // Band of admissible s'' from the torque limits at node k ...
-      double alo = -kInf, ahi = kInf;
-      bool empty = false;
-      for (int l = 0; l < n; ++l) {
-        const double r = c0[l] * x + g0[l], m = m0[l];
-        if (m > 0.0) {
-          alo = std::max(alo, (lo[l] - r) / m);
-          ahi = std::min(ahi, (hi[l] - r) / m);
-        } else if (m < 0.0) {
-          alo = std::max(alo, (hi[l] - r) / m);
-          ahi = std::min(ahi, (lo[l] - r) / m);
-        } else if (r < lo[l] || r > hi[l]) {
-          empty = true;
-        }
+      const double x = U0 * fr[i], sx = sU0 * sf[i];
+      // Band of admissible y = b_j: the torque limits at both stages and the middle (Grid's lines).
+      double ylo = 0.0, yhi = U1;
+      for (int c = 0; c < nl; ++c) {
+        ylo = std::max(ylo, la[c] + lb[c] * x);
+        yhi = std::min(yhi, ha[c] + hb[c] * x);
       }
-      double ylo = std::max(0.0, x + twoh * alo), yhi = std::min(U1, x + twoh * ahi);
-      // ... and at node k+1, where tau = A2 y + (g_{k+1} - m_{k+1} x / (2h)) is linear in y.
-      for (int l = 0; l < n; ++l) {
-        const double alpha = a2[l], beta = g1[l] - m1[l] * x * inv2h;
-        if (alpha > 0.0) {
-          ylo = std::max(ylo, (lo[l] - beta) / alpha);
-          yhi = std::min(yhi, (hi[l] - beta) / alpha);
-        } else if (alpha < 0.0) {
-          ylo = std::max(ylo, (hi[l] - beta) / alpha);
-          yhi = std::min(yhi, (lo[l] - beta) / alpha);
-        } else if (beta < lo[l] || beta > hi[l]) {
-          empty = true;
-        }
-        // ... and at the interval's middle (b linear in s: the torque there is linear in y too),
-        // which bounds the bulge of the torque between the stages (docs/method-dp.md).
-        const double alpha_m = am[l], beta_m = gm[l] + bm[l] * x;
-        if (alpha_m > 0.0) {
-          ylo = std::max(ylo, (lo[l] - beta_m) / alpha_m);
-          yhi = std::min(yhi, (hi[l] - beta_m) / alpha_m);
-        } else if (alpha_m < 0.0) {
-          ylo = std::max(ylo, (hi[l] - beta_m) / alpha_m);
-          yhi = std::min(yhi, (lo[l] - beta_m) / alpha_m);
-        } else if (beta_m < lo[l] || beta_m > hi[l]) {
-          empty = true;
-        }
+      bool empty = !(ylo <= yhi);
+      for (int c = 0; c < nx; ++c) {
+        const double t = xq[c] + xp[c] * x;
+        if (t < xlo[c] || t > xhi[c]) empty = true;
       }
       double best = kInf;
       int32_t arg = -1;
-      if (!empty && ylo <= yhi) {
+      if (!empty) {
         int jlo = (ylo <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo * inv_step1, 1e9)));
         const int jhi = (yhi >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi * inv_step1));
         if (x == 0.0) jlo = std::max(jlo, 1);  // b = 0 at both ends: the path would stop
-        // ||tau_k||^2 = mm0 a^2 + p1 a + p0 with this row's b = x
-        const double p1 = 2.0 * (g.mc[k] * x + g.mg[k]);
-        const double p0 = (g.cc[k] * x + 2.0 * g.cg[k]) * x + g.gg[k];
+        const double p1 = 2.0 * (mc0 * x + mg0 + mg1);
+        const double p0 = (cc0 * x + 2.0 * cg0) * x + gg0 + gg1;
         const int jend = std::min(jhi, rows1 - 1) + 1;
         // Costs of the band into the worker's scratch row (a loop without branches, which the
-        // compiler vectorises), then the first minimum.
-        const double* fr = g.frac.data();
-        const double* sf = g.sqrt_frac.data();
-        const double half_eps2 = 0.5 * eps2;
+        // compiler vectorises): the trapezoid in time of 1 + eps2 ||tau||^2 over the transition.
         for (int j = jlo; j < jend; ++j) {
           const double y = U1 * fr[j];
           const double a = (y - x) * inv2h;
-          const double dt = twoh / (sx + sU1 * sf[j]);
-          const double e0 = (mm0 * a + p1) * a + p0;
-          const double e1 = (mm1 * a + 2.0 * (mc1 * y + mg1)) * a + (cc1 * y + 2.0 * cg1) * y + gg1;
-          // trapezoid in time of 1 + eps2 ||tau||^2 over the transition
-          scratch[j] = dt * (1.0 + half_eps2 * std::max(e0 + e1, 0.0)) + vnext[j];
+          const double e = (mm * a + (p1 + two_mc1 * y)) * a + (p0 + (cc1 * y + two_cg1) * y);
+          scratch[j] = twoh / (sx + sU1 * sf[j]) * (1.0 + half_eps2 * std::max(e, 0.0)) + vnext[j];
         }
-        for (int j = jlo; j < jend; ++j) {
-          if (scratch[j] < best) {
-            best = scratch[j];
-            arg = j;
-          }
+        // The first minimum: the smallest value from kLanes running minima (no chain of dependent
+        // comparisons; the compiler vectorises the lanes), then its first index.
+        double lv[kLanes];
+        for (int l = 0; l < kLanes; ++l) lv[l] = kInf;
+        int j = jlo;
+        for (; j + kLanes <= jend; j += kLanes)
+          for (int l = 0; l < kLanes; ++l) lv[l] = std::min(lv[l], scratch[j + l]);
+        for (int l = 0; j < jend; ++j, ++l) lv[l] = std::min(lv[l], scratch[j]);
+        for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
+        if (best < kInf) {
+          arg = jlo;
+          while (scratch[arg] != best) ++arg;
         }
         if (jhi >= jlo) count += std::min(jhi, rows1 - 1) - jlo + 1;
       }
@@ -359,7 +381,34 @@ struct StageKernel {
     }
     stats.transitions += count;
   }
-};
+}
+
+void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const double* vnext, double* vcur,
+                      int32_t* policy, double* scratch, WorkerStats& stats) {
+  stageRows(g, eps2, k, i0, i1, vnext, vcur, policy, scratch, stats);
+}
+
+using StageRowsFn = void (*)(const Grid&, double, int, int, int, const double*, double*, int32_t*, double*,
+                             WorkerStats&);
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// The same code for AVX2 + FMA (4 doubles a vector instead of SSE2's 2): the band's cost loop is
+// bound by the division 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time (stageRowsFor), so the
+// binary still runs on any x86-64. FMA contraction changes the costs by round-off only.
+__attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps2, int k, int i0, int i1,
+                                                         const double* vnext, double* vcur, int32_t* policy,
+                                                         double* scratch, WorkerStats& stats) {
+  stageRows(g, eps2, k, i0, i1, vnext, vcur, policy, scratch, stats);
+}
+
+StageRowsFn stageRowsFor() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return stageRowsAvx2;
+  return stageRowsDefault;
+}
+#else
+StageRowsFn stageRowsFor() { return stageRowsDefault; }
+#endif
 
 std::string gridName(const DpOptions& o) {
   return "N_s = " + std::to_string(o.stages) + " intervals x N_v = " + std::to_string(o.velocity_points) +
@@ -403,7 +452,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
   std::vector<double> scratch(static_cast<size_t>(T) * uNv);
-  const StageKernel kernel{g, eps2};
+  const StageRowsFn kernel = stageRowsFor();
   // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
   // rows. A thread takes the next ticket, waits until the previous stage is complete, and does the
   // block; whoever completes a stage's last block closes the stage (time check) and publishes it.
@@ -441,7 +490,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
       const int k = Ns - 1 - m;
       const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
       if (i0 < i1)
-        kernel.run(k, i0, i1, rows_v[(k + 1) % 2], rows_v[k % 2], &policy[static_cast<size_t>(k) * uNv], buf, st);
+        kernel(g, eps2, k, i0, i1, rows_v[(k + 1) % 2], rows_v[k % 2], &policy[static_cast<size_t>(k) * uNv], buf, st);
       if (blocks_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<long long>(m + 1) * B) {
         if (m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true, std::memory_order_release);
         stages_done.store(m + 1, std::memory_order_release);
