@@ -64,6 +64,8 @@ void runDp(benchmark::State& state, int N, int threads, bool cap_pass) {
   state.counters["band"] = sol.details.numbers.at("mean_band_width");
   state.counters["threads_used"] = sol.details.numbers.at("threads");
   state.counters["envelope_ms"] = 1e3 * sol.details.numbers.at("envelope_time_s");
+  state.counters["recursion_ms"] = 1e3 * sol.details.numbers.at("recursion_time_s");
+  state.counters["check_ms"] = 1e3 * sol.details.numbers.at("final_check_time_s");
 }
 
 // Console output as usual, plus the medians collected for the summary.

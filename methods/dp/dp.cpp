@@ -7,6 +7,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -46,8 +47,14 @@ constexpr long long kMaxGridNodes = 400'000'000;
 constexpr double kCapMargin = 2.0;
 constexpr double kCapMinGain = 0.8;
 constexpr double kCapTouch = 0.98;
-// Rows of one stage handed to a worker at a time (dynamic split inside a stage).
-constexpr int kMinBlock = 16;
+// Path evaluations (m, c, g at a point) per thread at least when the grid is built on several.
+constexpr int kMinTasksPerThread = 64;
+// Rows of one stage handed to a worker at a time: about N_v / (kBlocksPerThread T), at least
+// kMinBlock (each block costs a few contended atomic operations).
+constexpr int kMinBlock = 32;
+constexpr int kBlocksPerThread = 4;
+// Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
+constexpr int kRing = 8;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
@@ -80,6 +87,8 @@ bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, d
       const double x = (u.r * v.ay - u.ay * v.r) / det;
       const double y = (u.ax * v.r - u.r * v.ax) / det;
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      const double val = cx * x + cy * y;
+      if (found && !(val > best)) continue;  // cannot win: skip the feasibility test
       bool ok = true;
       for (const HalfPlane& w : hp) {
         const double sc = std::abs(w.ax * x) + std::abs(w.ay * y) + std::abs(w.r);
@@ -89,13 +98,10 @@ bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, d
         }
       }
       if (!ok) continue;
-      const double val = cx * x + cy * y;
-      if (!found || val > best) {
-        found = true;
-        best = val;
-        *bx = x;
-        *by = y;
-      }
+      found = true;
+      best = val;
+      *bx = x;
+      *by = y;
     }
   }
   return found;
@@ -140,7 +146,8 @@ struct Tightening {
 };
 
 // Fills the stage data; returns "" or why the problem cannot be gridded.
-std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Tightening& tight, Grid& g) {
+std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Tightening& tight, int threads,
+                      Grid& g) {
   const int n = problem.dof(), Ns = opt.stages, Nv = opt.velocity_points;
   const size_t un = static_cast<size_t>(n);
   g.n = n;
@@ -167,36 +174,72 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
     g.lo[o] = lim.tau_min[l] - kTorqueSlack * problem.torqueLimitScale(l, false) + in_lo;
     g.hi[o] = lim.tau_max[l] + kTorqueSlack * problem.torqueLimitScale(l, true) - in_hi;
   }
-  PathPoint p(n);
-  PathWorkspace ws(n);
-  for (int k = 0; k <= Ns; ++k) {
-    g.s[k] = (k == Ns) ? problem.length() : k * g.h;
-    problem.evaluateValues(g.s[k], p, ws);
-    const size_t o = static_cast<size_t>(k) * un;
-    for (int l = 0; l < n; ++l) {
-      g.M[o + l] = p.m[l];
-      g.C[o + l] = p.c[l];
-      g.G[o + l] = p.g[l];
+  for (int k = 0; k <= Ns; ++k) g.s[k] = (k == Ns) ? problem.length() : k * g.h;
+  // m, c, g at the stages (tasks 0..Ns) and at the middles of the intervals (tasks Ns+1..2Ns), in
+  // `threads` contiguous ranges at once.
+  auto evaluate = [&](int t0, int t1) {
+    PathPoint p(n);
+    PathWorkspace ws(n);
+    for (int t = t0; t < t1; ++t) {
+      if (t <= Ns) {
+        const int k = t;
+        problem.evaluateValues(g.s[k], p, ws);
+        const size_t o = static_cast<size_t>(k) * un;
+        for (int l = 0; l < n; ++l) {
+          g.M[o + l] = p.m[l];
+          g.C[o + l] = p.c[l];
+          g.G[o + l] = p.g[l];
+        }
+        g.mm[k] = p.m.squaredNorm();
+        g.mc[k] = p.m.dot(p.c);
+        g.mg[k] = p.m.dot(p.g);
+        g.cc[k] = p.c.squaredNorm();
+        g.cg[k] = p.c.dot(p.g);
+        g.gg[k] = p.g.squaredNorm();
+        const double mvc = problem.mvcSquared(p);
+        g.mvc[k] = std::isfinite(mvc) ? std::min(mvc, kHugeB) : kHugeB;
+      } else {
+        const int k = t - Ns - 1;
+        problem.evaluateValues(0.5 * (g.s[k] + g.s[k + 1]), p, ws);
+        for (int l = 0; l < n; ++l) {
+          const size_t o = static_cast<size_t>(k) * un + l;
+          g.AM[o] = p.m[l] * g.inv2h + 0.5 * p.c[l];
+          g.BM[o] = 0.5 * p.c[l] - p.m[l] * g.inv2h;
+          g.GM[o] = p.g[l];
+        }
+      }
     }
-    g.mm[k] = p.m.squaredNorm();
-    g.mc[k] = p.m.dot(p.c);
-    g.mg[k] = p.m.dot(p.g);
-    g.cc[k] = p.c.squaredNorm();
-    g.cg[k] = p.c.dot(p.g);
-    g.gg[k] = p.g.squaredNorm();
-    const double mvc = problem.mvcSquared(p);
-    g.mvc[k] = std::isfinite(mvc) ? std::min(mvc, kHugeB) : kHugeB;
-  }
-  for (int k = 0; k < Ns; ++k) {
-    problem.evaluateValues(0.5 * (g.s[k] + g.s[k + 1]), p, ws);
-    for (int l = 0; l < n; ++l) {
-      const size_t o = static_cast<size_t>(k) * un + l;
-      g.A2[o] = g.M[(static_cast<size_t>(k) + 1) * un + l] * g.inv2h + g.C[(static_cast<size_t>(k) + 1) * un + l];
-      g.AM[o] = p.m[l] * g.inv2h + 0.5 * p.c[l];
-      g.BM[o] = 0.5 * p.c[l] - p.m[l] * g.inv2h;
-      g.GM[o] = p.g[l];
+  };
+  const int tasks = 2 * Ns + 1;
+  const int T = std::clamp(tasks / kMinTasksPerThread, 1, threads);
+  std::vector<std::thread> helpers;
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(T));
+  auto range = [&](int t) {
+    try {
+      evaluate(static_cast<int>(static_cast<long long>(tasks) * t / T),
+               static_cast<int>(static_cast<long long>(tasks) * (t + 1) / T));
+    } catch (...) {
+      errors[static_cast<size_t>(t)] = std::current_exception();
+    }
+  };
+  int started = 1;
+  for (; started < T; ++started) {
+    try {
+      helpers.emplace_back(range, started);
+    } catch (const std::system_error&) {
+      break;
     }
   }
+  range(0);
+  for (auto& h : helpers) h.join();
+  for (int t = started; t < T; ++t) range(t);  // the ranges no thread could be started for
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (int k = 0; k < Ns; ++k)
+    for (int l = 0; l < n; ++l) {
+      const size_t o = static_cast<size_t>(k) * un + l, o1 = (static_cast<size_t>(k) + 1) * un + l;
+      g.A2[o] = g.M[o1] * g.inv2h + g.C[o1];
+    }
   // Band lines: the joint-l torque of a transition x -> y is alpha y + beta + gamma x at each of
   // the three points, so lo <= tau <= hi is y >= (lo - beta - gamma x)/alpha etc. for alpha > 0.
   g.slots = 3 * n;
@@ -295,110 +338,120 @@ struct alignas(64) WorkerStats {
   long long transitions = 0;
 };
 
+// The band of each row i in [i0, i1) of stage k as successor indices [jlo[i], jend[i]) (empty:
+// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle.
+void stageBands(const Grid& g, int k, int i0, int i1, int* jlo, int* jend) {
+  const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
+  const int nl = g.nlines[k], nx = g.nchecks[k];
+  const double* la = &g.lo_a[base];
+  const double* lb = &g.lo_b[base];
+  const double* ha = &g.hi_a[base];
+  const double* hb = &g.hi_b[base];
+  const double* xp = &g.xp[base];
+  const double* xq = &g.xq[base];
+  const double* xlo = &g.xlo[base];
+  const double* xhi = &g.xhi[base];
+  const double U1 = g.top[k + 1];
+  const int rows1 = g.rows(k + 1);
+  const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
+  for (int i = i0; i < i1; ++i) {
+    const double x = g.b(k, i);
+    double ylo = 0.0, yhi = U1;
+    for (int c = 0; c < nl; ++c) {
+      ylo = std::max(ylo, la[c] + lb[c] * x);
+      yhi = std::min(yhi, ha[c] + hb[c] * x);
+    }
+    bool empty = !(ylo <= yhi);
+    for (int c = 0; c < nx; ++c) {
+      const double t = xq[c] + xp[c] * x;
+      if (t < xlo[c] || t > xhi[c]) empty = true;
+    }
+    int lo = (ylo <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo * inv_step1, 1e9)));
+    const int hi = (yhi >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi * inv_step1));
+    if (x == 0.0) lo = std::max(lo, 1);  // b = 0 at both ends: the path would stop
+    jlo[i] = lo;
+    jend[i] = (empty || hi < lo) ? lo : std::min(hi, rows1 - 1) + 1;
+  }
+}
+
 // Lanes of the first-minimum search: independent running minima, so that the search is not one
 // chain of dependent comparisons (and the compiler can keep them in vector registers).
 constexpr int kLanes = 8;
 
-// The recursion's work for rows [i0, i1) of stage k: best successor and cost-to-go. scratch: N_v
-// doubles owned by the calling worker. Inlined into one function per instruction set (below).
+// The recursion's work for rows [i0, i1) of stage k with their bands (stageBands): best successor
+// and cost-to-go. scratch: N_v doubles owned by the calling worker. Inlined into one function per
+// instruction set (below).
 #if defined(__GNUC__)
 [[gnu::always_inline]]
 #endif
-inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const double* vnext, double* vcur,
-                      int32_t* policy, double* scratch, WorkerStats& stats) {
-  {
-    const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
-    const int nl = g.nlines[k], nx = g.nchecks[k];
-    const double* la = &g.lo_a[base];
-    const double* lb = &g.lo_b[base];
-    const double* ha = &g.hi_a[base];
-    const double* hb = &g.hi_b[base];
-    const double* xp = &g.xp[base];
-    const double* xq = &g.xq[base];
-    const double* xlo = &g.xlo[base];
-    const double* xhi = &g.xhi[base];
-    const double twoh = 2.0 * g.h, inv2h = g.inv2h, half_eps2 = 0.5 * eps2;
-    const double U0 = g.top[k], sU0 = g.sqrt_top[k];
-    const double U1 = g.top[k + 1], sU1 = g.sqrt_top[k + 1];
-    const int rows1 = g.rows(k + 1);
-    const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
-    // ||tau_k||^2 + ||tau_{k+1}||^2 = (mm a + p1 + 2 mc1 y) a + p0 + (cc1 y + 2 cg1) y, with a the
-    // transition's s'', p1, p0 per row (b = x at stage k) and the rest per stage.
-    const double mm = g.mm[k] + g.mm[k + 1];
-    const double mc0 = g.mc[k], mg0 = g.mg[k], cc0 = g.cc[k], cg0 = g.cg[k], gg0 = g.gg[k];
-    const double two_mc1 = 2.0 * g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], two_cg1 = 2.0 * g.cg[k + 1],
-                 gg1 = g.gg[k + 1];
-    const double* fr = g.frac.data();
-    const double* sf = g.sqrt_frac.data();
-    long long count = 0;
-    for (int i = i0; i < i1; ++i) {
-      const double x = U0 * fr[i], sx = sU0 * sf[i];
-      // Band of admissible y = b_j: the torque limits at both stages and the middle (Grid's lines).
-      double ylo = 0.0, yhi = U1;
-      for (int c = 0; c < nl; ++c) {
-        ylo = std::max(ylo, la[c] + lb[c] * x);
-        yhi = std::min(yhi, ha[c] + hb[c] * x);
+inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
+                      const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
+  const double twoh = 2.0 * g.h, inv2h = g.inv2h, half_eps2 = 0.5 * eps2;
+  const double U0 = g.top[k], sU0 = g.sqrt_top[k];
+  const double U1 = g.top[k + 1], sU1 = g.sqrt_top[k + 1];
+  // ||tau_k||^2 + ||tau_{k+1}||^2 = (mm a + p1 + 2 mc1 y) a + p0 + (cc1 y + 2 cg1) y, with a the
+  // transition's s'', p1, p0 per row (b = x at stage k) and the rest per stage.
+  const double mm = g.mm[k] + g.mm[k + 1];
+  const double mc0 = g.mc[k], mg0 = g.mg[k], cc0 = g.cc[k], cg0 = g.cg[k], gg0 = g.gg[k];
+  const double two_mc1 = 2.0 * g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], two_cg1 = 2.0 * g.cg[k + 1],
+               gg1 = g.gg[k + 1];
+  const double* fr = g.frac.data();
+  const double* sf = g.sqrt_frac.data();
+  long long count = 0;
+  for (int i = i0; i < i1; ++i) {
+    const double x = U0 * fr[i], sx = sU0 * sf[i];
+    const int j0 = jlo[i], j1 = jend[i];
+    double best = kInf;
+    int32_t arg = -1;
+    if (j1 > j0) {
+      const double p1 = 2.0 * (mc0 * x + mg0 + mg1);
+      const double p0 = (cc0 * x + 2.0 * cg0) * x + gg0 + gg1;
+      // Costs of the band into the worker's scratch row (a loop without branches, which the
+      // compiler vectorises): the trapezoid in time of 1 + eps2 ||tau||^2 over the transition.
+      for (int j = j0; j < j1; ++j) {
+        const double y = U1 * fr[j];
+        const double a = (y - x) * inv2h;
+        const double e = (mm * a + (p1 + two_mc1 * y)) * a + (p0 + (cc1 * y + two_cg1) * y);
+        scratch[j] = twoh / (sx + sU1 * sf[j]) * (1.0 + half_eps2 * std::max(e, 0.0)) + vnext[j];
       }
-      bool empty = !(ylo <= yhi);
-      for (int c = 0; c < nx; ++c) {
-        const double t = xq[c] + xp[c] * x;
-        if (t < xlo[c] || t > xhi[c]) empty = true;
+      // The first minimum: the smallest value from kLanes running minima (no chain of dependent
+      // comparisons; the compiler vectorises the lanes), then its first index.
+      double lv[kLanes];
+      for (int l = 0; l < kLanes; ++l) lv[l] = kInf;
+      int j = j0;
+      for (; j + kLanes <= j1; j += kLanes)
+        for (int l = 0; l < kLanes; ++l) lv[l] = std::min(lv[l], scratch[j + l]);
+      for (int l = 0; j < j1; ++j, ++l) lv[l] = std::min(lv[l], scratch[j]);
+      for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
+      if (best < kInf) {
+        arg = j0;
+        while (scratch[arg] != best) ++arg;
       }
-      double best = kInf;
-      int32_t arg = -1;
-      if (!empty) {
-        int jlo = (ylo <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo * inv_step1, 1e9)));
-        const int jhi = (yhi >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi * inv_step1));
-        if (x == 0.0) jlo = std::max(jlo, 1);  // b = 0 at both ends: the path would stop
-        const double p1 = 2.0 * (mc0 * x + mg0 + mg1);
-        const double p0 = (cc0 * x + 2.0 * cg0) * x + gg0 + gg1;
-        const int jend = std::min(jhi, rows1 - 1) + 1;
-        // Costs of the band into the worker's scratch row (a loop without branches, which the
-        // compiler vectorises): the trapezoid in time of 1 + eps2 ||tau||^2 over the transition.
-        for (int j = jlo; j < jend; ++j) {
-          const double y = U1 * fr[j];
-          const double a = (y - x) * inv2h;
-          const double e = (mm * a + (p1 + two_mc1 * y)) * a + (p0 + (cc1 * y + two_cg1) * y);
-          scratch[j] = twoh / (sx + sU1 * sf[j]) * (1.0 + half_eps2 * std::max(e, 0.0)) + vnext[j];
-        }
-        // The first minimum: the smallest value from kLanes running minima (no chain of dependent
-        // comparisons; the compiler vectorises the lanes), then its first index.
-        double lv[kLanes];
-        for (int l = 0; l < kLanes; ++l) lv[l] = kInf;
-        int j = jlo;
-        for (; j + kLanes <= jend; j += kLanes)
-          for (int l = 0; l < kLanes; ++l) lv[l] = std::min(lv[l], scratch[j + l]);
-        for (int l = 0; j < jend; ++j, ++l) lv[l] = std::min(lv[l], scratch[j]);
-        for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
-        if (best < kInf) {
-          arg = jlo;
-          while (scratch[arg] != best) ++arg;
-        }
-        if (jhi >= jlo) count += std::min(jhi, rows1 - 1) - jlo + 1;
-      }
-      vcur[i] = best;
-      policy[i] = arg;
+      count += j1 - j0;
     }
-    stats.transitions += count;
+    vcur[i] = best;
+    policy[i] = arg;
   }
+  stats.transitions += count;
 }
 
-void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const double* vnext, double* vcur,
-                      int32_t* policy, double* scratch, WorkerStats& stats) {
-  stageRows(g, eps2, k, i0, i1, vnext, vcur, policy, scratch, stats);
+void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
+                      const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
+  stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
 }
 
-using StageRowsFn = void (*)(const Grid&, double, int, int, int, const double*, double*, int32_t*, double*,
-                             WorkerStats&);
+using StageRowsFn = void (*)(const Grid&, double, int, int, int, const int*, const int*, const double*, double*,
+                             int32_t*, double*, WorkerStats&);
 
 #if defined(__GNUC__) && defined(__x86_64__)
 // The same code for AVX2 + FMA (4 doubles a vector instead of SSE2's 2): the band's cost loop is
 // bound by the division 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time (stageRowsFor), so the
 // binary still runs on any x86-64. FMA contraction changes the costs by round-off only.
 __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps2, int k, int i0, int i1,
-                                                         const double* vnext, double* vcur, int32_t* policy,
-                                                         double* scratch, WorkerStats& stats) {
-  stageRows(g, eps2, k, i0, i1, vnext, vcur, policy, scratch, stats);
+                                                         const int* jlo, const int* jend, const double* vnext,
+                                                         double* vcur, int32_t* policy, double* scratch,
+                                                         WorkerStats& stats) {
+  stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
 }
 
 StageRowsFn stageRowsFor() {
@@ -441,63 +494,94 @@ struct RecursionResult {
 };
 
 RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stopwatch& clock, double time_limit_s,
-                             std::vector<int32_t>& policy, std::vector<double>& va, std::vector<double>& vb) {
+                             int32_t* policy, std::vector<double>& ring) {
   const int Ns = g.Ns, Nv = g.Nv;
   const size_t uNv = static_cast<size_t>(Nv);
-  // Stage k writes V_k into row k % 2 and reads V_{k+1} from the other.
-  std::fill(va.begin(), va.end(), kInf);
-  std::fill(vb.begin(), vb.end(), kInf);
-  double* rows_v[2] = {va.data(), vb.data()};
-  rows_v[Ns % 2][0] = 0.0;  // cost-to-go at (s_f, b = 0)
+  // V_k lives in row k % kRing of the ring (stage k reads row (k + 1) % kRing).
+  ring.assign(static_cast<size_t>(kRing) * uNv, kInf);
+  auto vrow = [&](int k) { return &ring[static_cast<size_t>(k % kRing) * uNv]; };
+  vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
   std::vector<double> scratch(static_cast<size_t>(T) * uNv);
+  std::vector<int> bands(2 * static_cast<size_t>(T) * uNv);
   const StageRowsFn kernel = stageRowsFor();
   // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
-  // rows. A thread takes the next ticket, waits until the previous stage is complete, and does the
-  // block; whoever completes a stage's last block closes the stage (time check) and publishes it.
-  // There is no barrier: a descheduled thread holds up the others only while it holds a block.
-  const int block = std::max(kMinBlock, (Nv + 8 * T - 1) / (8 * T));
+  // rows, taken in order from an atomic counter. A block waits only for the blocks of the previous
+  // stage that its rows' bands read (and, before it overwrites a ring row, for the stage that read
+  // it last), not for the whole previous stage: there is no barrier, and a thread that is slow
+  // or descheduled holds up only the blocks that depend on its block, a cone one block wider per
+  // stage.
+  const int block = std::max(kMinBlock, (Nv + kBlocksPerThread * T - 1) / (kBlocksPerThread * T));
   const int B = (Nv + block - 1) / block;
   const long long tickets = static_cast<long long>(Ns) * B;
-  // Each counter on its own cache line: the waiters' spinning on stages_done must not share a
-  // line with the tickets the other threads keep taking.
+  const std::unique_ptr<std::atomic<int>[]> done(new std::atomic<int>[static_cast<size_t>(tickets)]());
+  // Each counter on its own cache line: the waiters must not share a line with the tickets.
   alignas(64) std::atomic<long long> next_ticket{0};
-  alignas(64) std::atomic<long long> blocks_done{0};
-  alignas(64) std::atomic<int> stages_done{0};
+  alignas(64) std::atomic<int> sleepers{0};
   alignas(64) std::atomic<bool> stop{false};
   std::mutex wake_mutex;
   std::condition_variable wake;
+  auto notify = [&] {
+    // seq_cst on both sides (the flag or stop store here and the sleepers increment there, then
+    // this load and the sleeper's predicate under the mutex): a sleeper sees the store or is woken.
+    if (sleepers.load() > 0) {
+      { const std::lock_guard<std::mutex> lock(wake_mutex); }
+      wake.notify_all();
+    }
+  };
+  // Waits until block (m, b) is done: spin, then sleep on the condition variable. (Not
+  // std::atomic::wait: libstdc++ 12's can lose a wake-up, GCC PR 104928; it hung here.) False: stopped.
+  auto waitFor = [&](int m, int b) {
+    const std::atomic<int>& f = done[static_cast<size_t>(m) * B + static_cast<size_t>(b)];
+    for (int spin = 0; f.load(std::memory_order_acquire) == 0; ++spin) {
+      if (stop.load(std::memory_order_acquire)) return false;
+      if (spin >= kWaitSpins) {
+        sleepers.fetch_add(1);
+        {
+          std::unique_lock<std::mutex> lock(wake_mutex);
+          wake.wait(lock, [&] { return f.load() != 0 || stop.load(); });
+        }
+        sleepers.fetch_sub(1);
+      }
+    }
+    return true;
+  };
   auto work = [&](int t) {
     WorkerStats& st = stats[static_cast<size_t>(t)];
     double* buf = &scratch[static_cast<size_t>(t) * uNv];
+    int* jlo = &bands[2 * static_cast<size_t>(t) * uNv];
+    int* jend = jlo + uNv;
+    int complete = 0;  // stage ordinals [0, complete) are known to be done
     for (;;) {
       if (stop.load(std::memory_order_acquire)) return;
       const long long ticket = next_ticket.fetch_add(1, std::memory_order_relaxed);
       if (ticket >= tickets) return;
       const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
-      // Wait for stage ordinal m - 1: spin, then sleep on the condition variable. (Not
-      // std::atomic::wait: libstdc++ 12's can lose a wake-up, GCC PR 104928; it hung here.)
-      for (int spin = 0; stages_done.load(std::memory_order_acquire) < m; ++spin) {
-        if (stop.load(std::memory_order_acquire)) return;
-        if (spin >= kWaitSpins) {
-          std::unique_lock<std::mutex> lock(wake_mutex);
-          wake.wait(lock, [&] {
-            return stages_done.load(std::memory_order_acquire) >= m || stop.load(std::memory_order_acquire);
-          });
-        }
-      }
       const int k = Ns - 1 - m;
       const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
-      if (i0 < i1)
-        kernel(g, eps2, k, i0, i1, rows_v[(k + 1) % 2], rows_v[k % 2], &policy[static_cast<size_t>(k) * uNv], buf, st);
-      if (blocks_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<long long>(m + 1) * B) {
-        if (m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true, std::memory_order_release);
-        stages_done.store(m + 1, std::memory_order_release);
-        // Taking the mutex orders the store before any sleeper's predicate check: no lost wake-up.
-        { const std::lock_guard<std::mutex> lock(wake_mutex); }
-        wake.notify_all();
+      if (i0 < i1) {
+        // The bands depend on the grid only: computed before waiting.
+        stageBands(g, k, i0, i1, jlo, jend);
+        int lo = Nv, hi = 0;
+        for (int i = i0; i < i1; ++i) {
+          if (jend[i] <= jlo[i]) continue;
+          lo = std::min(lo, jlo[i]);
+          hi = std::max(hi, jend[i]);
+        }
+        // The blocks of stage k + 1 that the bands read ...
+        if (m > 0)
+          for (int b = lo / block; b <= (hi - 1) / block && lo < hi; ++b)
+            if (!waitFor(m - 1, b)) return;
+        // ... and the last readers of the ring row that V_k overwrites (V_{k + kRing}'s readers).
+        for (; complete <= m - kRing + 1; ++complete)
+          for (int b = 0; b < B; ++b)
+            if (!waitFor(complete, b)) return;
+        kernel(g, eps2, k, i0, i1, jlo, jend, vrow(k + 1), vrow(k), &policy[static_cast<size_t>(k) * uNv], buf, st);
       }
+      done[static_cast<size_t>(ticket)].store(1);
+      if (blk == B - 1 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
+      notify();
     }
   };
   std::vector<std::thread> workers;
@@ -513,15 +597,22 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   for (auto& w : workers) w.join();
   RecursionResult r;
   r.stopped = stop.load();
-  r.stages_left = Ns - stages_done.load();
-  r.v0 = rows_v[0][0];
+  int stages_done = 0;
+  while (stages_done < Ns) {
+    bool all = true;
+    for (int b = 0; b < B && all; ++b) all = done[static_cast<size_t>(stages_done) * B + static_cast<size_t>(b)].load() != 0;
+    if (!all) break;
+    ++stages_done;
+  }
+  r.stages_left = Ns - stages_done;
+  r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
   r.threads = static_cast<int>(workers.size()) + 1;
   return r;
 }
 
 // Forward extraction from (0, 0) along the policy; returns the motion time and the peak b.
-double extract(const Grid& g, const std::vector<int32_t>& policy, std::vector<double>& sdot, double* peak_b) {
+double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, double* peak_b) {
   const size_t uNv = static_cast<size_t>(g.Nv);
   sdot.resize(g.s.size());
   int i = 0;
@@ -541,7 +632,7 @@ double extract(const Grid& g, const std::vector<int32_t>& policy, std::vector<do
 Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt, const Tightening& tight) {
   const Stopwatch clock;
   Grid g;
-  const std::string why = buildGrid(problem, opt, tight, g);
+  const std::string why = buildGrid(problem, opt, tight, resolveThreads(opt.threads), g);
   if (!why.empty()) {
     Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
     sol.solve_time_s = clock.seconds();
@@ -550,18 +641,21 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   const double envelope_time = clock.seconds();
   const int Ns = opt.stages, Nv = opt.velocity_points;
   const size_t uNv = static_cast<size_t>(Nv);
-  std::vector<int32_t> policy(static_cast<size_t>(Ns) * uNv, -1);
-  std::vector<double> va(uNv), vb(uNv);
+  // Every row that the extraction can reach is written by the recursion: no initialisation (the
+  // pages are first touched by the workers).
+  const size_t nodes = static_cast<size_t>(Ns) * uNv;
+  const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
+  std::vector<double> ring;
   const int threads = std::clamp(Nv / kMinRowsPerThread, 1, resolveThreads(opt.threads));
 
-  const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy, va, vb);
+  const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
   num["velocity_points"] = Nv;
   num["threads"] = r1.threads;
   num["transitions"] = static_cast<double>(r1.transitions);
-  num["policy_bytes"] = static_cast<double>(policy.size() * sizeof(int32_t));
+  num["policy_bytes"] = static_cast<double>(nodes * sizeof(int32_t));
   num["envelope_time_s"] = envelope_time;
   sol.details.series["grid_top_sdot"] = g.sqrt_top;
   if (r1.stopped) {
@@ -583,7 +677,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   sol.s = g.s;
   sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;  // one s'' per transition
   double peak_b = 0.0;
-  sol.motion_time = extract(g, policy, sol.sdot, &peak_b);
+  sol.motion_time = extract(g, policy.get(), sol.sdot, &peak_b);
   sol.cost = r1.v0;
   sol.status = Status::kSolved;
   sol.message = "dp (" + gridName(opt) + "): optimal on the grid";
@@ -600,7 +694,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
       g.top[k] = std::min(g.top[k], cap);
       g.sqrt_top[k] = std::sqrt(g.top[k]);
     }
-    const RecursionResult r2 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy, va, vb);
+    const RecursionResult r2 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
     num["transitions"] += static_cast<double>(r2.transitions);
     num["cap_b"] = cap;
     if (r2.stopped) {
@@ -608,7 +702,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     } else if (r2.v0 < r1.v0) {
       // The capped grid is a different grid: keep whichever profile is cheaper.
       double peak2 = 0.0;
-      sol.motion_time = extract(g, policy, sol.sdot, &peak2);
+      sol.motion_time = extract(g, policy.get(), sol.sdot, &peak2);
       sol.cost = r2.v0;
       sol.iterations = 2;
       sol.details.series["grid_top_sdot"] = g.sqrt_top;
