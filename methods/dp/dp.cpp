@@ -339,35 +339,40 @@ struct alignas(64) WorkerStats {
 };
 
 // The band of each row i in [i0, i1) of stage k as successor indices [jlo[i], jend[i]) (empty:
-// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle.
-void stageBands(const Grid& g, int k, int i0, int i1, int* jlo, int* jend) {
+// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle. ylo,
+// yhi: N_v doubles of scratch. Line by line over the rows, so that the loops vectorise.
+#if defined(__GNUC__)
+[[gnu::always_inline]]
+#endif
+inline void stageBands(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
   const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
   const int nl = g.nlines[k], nx = g.nchecks[k];
-  const double* la = &g.lo_a[base];
-  const double* lb = &g.lo_b[base];
-  const double* ha = &g.hi_a[base];
-  const double* hb = &g.hi_b[base];
-  const double* xp = &g.xp[base];
-  const double* xq = &g.xq[base];
-  const double* xlo = &g.xlo[base];
-  const double* xhi = &g.xhi[base];
-  const double U1 = g.top[k + 1];
+  const double U0 = g.top[k], U1 = g.top[k + 1];
   const int rows1 = g.rows(k + 1);
   const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
+  const double* fr = g.frac.data();
   for (int i = i0; i < i1; ++i) {
-    const double x = g.b(k, i);
-    double ylo = 0.0, yhi = U1;
-    for (int c = 0; c < nl; ++c) {
-      ylo = std::max(ylo, la[c] + lb[c] * x);
-      yhi = std::min(yhi, ha[c] + hb[c] * x);
+    ylo[i] = 0.0;
+    yhi[i] = U1;
+  }
+  for (int c = 0; c < nl; ++c) {
+    const double la = g.lo_a[base + c], lb = g.lo_b[base + c], ha = g.hi_a[base + c], hb = g.hi_b[base + c];
+    for (int i = i0; i < i1; ++i) {
+      const double x = U0 * fr[i];
+      ylo[i] = std::max(ylo[i], la + lb * x);
+      yhi[i] = std::min(yhi[i], ha + hb * x);
     }
-    bool empty = !(ylo <= yhi);
+  }
+  for (int i = i0; i < i1; ++i) {
+    const double x = U0 * fr[i];
+    bool empty = !(ylo[i] <= yhi[i]);
     for (int c = 0; c < nx; ++c) {
-      const double t = xq[c] + xp[c] * x;
-      if (t < xlo[c] || t > xhi[c]) empty = true;
+      const size_t o = base + static_cast<size_t>(c);
+      const double t = g.xq[o] + g.xp[o] * x;
+      if (t < g.xlo[o] || t > g.xhi[o]) empty = true;
     }
-    int lo = (ylo <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo * inv_step1, 1e9)));
-    const int hi = (yhi >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi * inv_step1));
+    int lo = (ylo[i] <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo[i] * inv_step1, 1e9)));
+    const int hi = (yhi[i] >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi[i] * inv_step1));
     if (x == 0.0) lo = std::max(lo, 1);  // b = 0 at both ends: the path would stop
     jlo[i] = lo;
     jend[i] = (empty || hi < lo) ? lo : std::min(hi, rows1 - 1) + 1;
@@ -435,18 +440,30 @@ inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const i
   stats.transitions += count;
 }
 
+// The two kernels, compiled once per instruction set and chosen at run time (kernelsFor).
+struct Kernels {
+  void (*bands)(const Grid&, int, int, int, double*, double*, int*, int*);
+  void (*rows)(const Grid&, double, int, int, int, const int*, const int*, const double*, double*, int32_t*,
+               double*, WorkerStats&);
+};
+
+void stageBandsDefault(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
+  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+}
 void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
                       const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
   stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
 }
 
-using StageRowsFn = void (*)(const Grid&, double, int, int, int, const int*, const int*, const double*, double*,
-                             int32_t*, double*, WorkerStats&);
-
 #if defined(__GNUC__) && defined(__x86_64__)
-// The same code for AVX2 + FMA (4 doubles a vector instead of SSE2's 2): the band's cost loop is
-// bound by the division 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time (stageRowsFor), so the
-// binary still runs on any x86-64. FMA contraction changes the costs by round-off only.
+// The same code for AVX2 + FMA (4 doubles a vector instead of SSE2's 2, and a rounding
+// instruction for ceil/floor): the band's cost loop is bound by the division
+// 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time, so the binary still runs on any x86-64. FMA
+// contraction changes the costs by round-off only.
+__attribute__((target("avx2,fma"))) void stageBandsAvx2(const Grid& g, int k, int i0, int i1, double* ylo,
+                                                          double* yhi, int* jlo, int* jend) {
+  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+}
 __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps2, int k, int i0, int i1,
                                                          const int* jlo, const int* jend, const double* vnext,
                                                          double* vcur, int32_t* policy, double* scratch,
@@ -454,13 +471,13 @@ __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps
   stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
 }
 
-StageRowsFn stageRowsFor() {
+Kernels kernelsFor() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return stageRowsAvx2;
-  return stageRowsDefault;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return {stageBandsAvx2, stageRowsAvx2};
+  return {stageBandsDefault, stageRowsDefault};
 }
 #else
-StageRowsFn stageRowsFor() { return stageRowsDefault; }
+Kernels kernelsFor() { return {stageBandsDefault, stageRowsDefault}; }
 #endif
 
 std::string gridName(const DpOptions& o) {
@@ -503,9 +520,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
-  std::vector<double> scratch(static_cast<size_t>(T) * uNv);
+  std::vector<double> scratch(3 * static_cast<size_t>(T) * uNv);  // costs, ylo, yhi per worker
   std::vector<int> bands(2 * static_cast<size_t>(T) * uNv);
-  const StageRowsFn kernel = stageRowsFor();
+  const Kernels kernels = kernelsFor();
   // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
   // rows, taken in order from an atomic counter. A block waits only for the blocks of the previous
   // stage that its rows' bands read (and, before it overwrites a ring row, for the stage that read
@@ -515,7 +532,16 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   const int block = std::max(kMinBlock, (Nv + kBlocksPerThread * T - 1) / (kBlocksPerThread * T));
   const int B = (Nv + block - 1) / block;
   const long long tickets = static_cast<long long>(Ns) * B;
-  const std::unique_ptr<std::atomic<int>[]> done(new std::atomic<int>[static_cast<size_t>(tickets)]());
+  // Block (m, b) is done when flag (m % kRing, b) holds m + 1 or more: a ring (a flag is reused
+  // kRing stages later, which the ring check below orders after every reader of its old value),
+  // one cache line per flag so that the threads' stores do not contend.
+  struct alignas(64) Flag {
+    std::atomic<int> v{0};
+  };
+  std::vector<Flag> done(static_cast<size_t>(kRing) * static_cast<size_t>(B));
+  auto flag = [&](int m, int b) -> std::atomic<int>& {
+    return done[static_cast<size_t>(m % kRing) * static_cast<size_t>(B) + static_cast<size_t>(b)].v;
+  };
   // Each counter on its own cache line: the waiters must not share a line with the tickets.
   alignas(64) std::atomic<long long> next_ticket{0};
   alignas(64) std::atomic<int> sleepers{0};
@@ -533,14 +559,14 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   // Waits until block (m, b) is done: spin, then sleep on the condition variable. (Not
   // std::atomic::wait: libstdc++ 12's can lose a wake-up, GCC PR 104928; it hung here.) False: stopped.
   auto waitFor = [&](int m, int b) {
-    const std::atomic<int>& f = done[static_cast<size_t>(m) * B + static_cast<size_t>(b)];
-    for (int spin = 0; f.load(std::memory_order_acquire) == 0; ++spin) {
+    const std::atomic<int>& f = flag(m, b);
+    for (int spin = 0; f.load(std::memory_order_acquire) <= m; ++spin) {
       if (stop.load(std::memory_order_acquire)) return false;
       if (spin >= kWaitSpins) {
         sleepers.fetch_add(1);
         {
           std::unique_lock<std::mutex> lock(wake_mutex);
-          wake.wait(lock, [&] { return f.load() != 0 || stop.load(); });
+          wake.wait(lock, [&] { return f.load() > m || stop.load(); });
         }
         sleepers.fetch_sub(1);
       }
@@ -549,7 +575,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   };
   auto work = [&](int t) {
     WorkerStats& st = stats[static_cast<size_t>(t)];
-    double* buf = &scratch[static_cast<size_t>(t) * uNv];
+    double* buf = &scratch[3 * static_cast<size_t>(t) * uNv];
+    double* ylo = buf + uNv;
+    double* yhi = ylo + uNv;
     int* jlo = &bands[2 * static_cast<size_t>(t) * uNv];
     int* jend = jlo + uNv;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
@@ -560,26 +588,28 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
       const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
       const int k = Ns - 1 - m;
       const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
+      // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
+      // flag that this block reuses must be done, also for an empty block (so that a flag only
+      // grows) ...
+      for (; complete <= m - kRing + 1; ++complete)
+        for (int b = 0; b < B; ++b)
+          if (!waitFor(complete, b)) return;
       if (i0 < i1) {
         // The bands depend on the grid only: computed before waiting.
-        stageBands(g, k, i0, i1, jlo, jend);
+        kernels.bands(g, k, i0, i1, ylo, yhi, jlo, jend);
         int lo = Nv, hi = 0;
         for (int i = i0; i < i1; ++i) {
           if (jend[i] <= jlo[i]) continue;
           lo = std::min(lo, jlo[i]);
           hi = std::max(hi, jend[i]);
         }
-        // The blocks of stage k + 1 that the bands read ...
+        // ... and the blocks of stage k + 1 that the bands read.
         if (m > 0)
           for (int b = lo / block; b <= (hi - 1) / block && lo < hi; ++b)
             if (!waitFor(m - 1, b)) return;
-        // ... and the last readers of the ring row that V_k overwrites (V_{k + kRing}'s readers).
-        for (; complete <= m - kRing + 1; ++complete)
-          for (int b = 0; b < B; ++b)
-            if (!waitFor(complete, b)) return;
-        kernel(g, eps2, k, i0, i1, jlo, jend, vrow(k + 1), vrow(k), &policy[static_cast<size_t>(k) * uNv], buf, st);
+        kernels.rows(g, eps2, k, i0, i1, jlo, jend, vrow(k + 1), vrow(k), &policy[static_cast<size_t>(k) * uNv], buf, st);
       }
-      done[static_cast<size_t>(ticket)].store(1);
+      flag(m, blk).store(m + 1);
       if (blk == B - 1 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
       notify();
     }
@@ -597,13 +627,11 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   for (auto& w : workers) w.join();
   RecursionResult r;
   r.stopped = stop.load();
+  // The stages done: ordinal m is when its flags have reached m + 1 (a larger value is a later
+  // stage's, which began only after m was done).
   int stages_done = 0;
-  while (stages_done < Ns) {
-    bool all = true;
-    for (int b = 0; b < B && all; ++b) all = done[static_cast<size_t>(stages_done) * B + static_cast<size_t>(b)].load() != 0;
-    if (!all) break;
-    ++stages_done;
-  }
+  for (bool all = true; all && stages_done < Ns; stages_done += all ? 1 : 0)
+    for (int b = 0; b < B && all; ++b) all = flag(stages_done, b).load() > stages_done;
   r.stages_left = Ns - stages_done;
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
