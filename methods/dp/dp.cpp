@@ -5,12 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
@@ -59,10 +58,10 @@ constexpr int kRing = 8;
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
 
-// A thread waiting for the previous stage spins this many times before sleeping (condition
-// variable). A stage of a 100 x 100 grid takes ~10 us, less than a futex sleep and
-// wake-up, so short waits spin.
-constexpr int kWaitSpins = 4000;
+// A thread waiting for a block spins this many times (a pause each, ~10-30 us in all, several
+// times a block's work) before it computes the block itself: its owner has probably been
+// descheduled.
+constexpr int kStealSpins = 1000;
 // Tightening rounds of the final check at most (each one a full DP), and by how much more than the
 // measured excess each round moves an interval's limits inward (as ipopt's and toppra's).
 constexpr int kMaxTightenings = 2;
@@ -510,31 +509,43 @@ struct RecursionResult {
   int threads = 1;
 };
 
+void cpuPause() {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  __builtin_ia32_pause();
+#endif
+}
+
 RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stopwatch& clock, double time_limit_s,
                              int32_t* policy, std::vector<double>& ring) {
   const int Ns = g.Ns, Nv = g.Nv;
   const size_t uNv = static_cast<size_t>(Nv);
-  // V_k lives in row k % kRing of the ring (stage k reads row (k + 1) % kRing).
+  // V_k lives in row k % kRing of the ring (stage k reads row (k + 1) % kRing). While the threads
+  // run, the ring is only accessed through relaxed atomics (std::atomic_ref): a thread that
+  // computes a block that another has already committed (below) may read a row being rewritten;
+  // its result is discarded, and there is no data race.
   ring.assign(static_cast<size_t>(kRing) * uNv, kInf);
   auto vrow = [&](int k) { return &ring[static_cast<size_t>(k % kRing) * uNv]; };
   vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
-  std::vector<double> scratch(3 * static_cast<size_t>(T) * uNv);  // costs, ylo, yhi per worker
-  std::vector<int> bands(2 * static_cast<size_t>(T) * uNv);
+  // Per worker: costs, ylo, yhi, V_{k+1} (copy), V_k and the policy of its block (before commit).
+  std::vector<double> scratch(5 * static_cast<size_t>(T) * uNv);
+  std::vector<int> bands(3 * static_cast<size_t>(T) * uNv);  // jlo, jend, policy
   const Kernels kernels = kernelsFor();
   // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
   // rows, taken in order from an atomic counter. A block waits only for the blocks of the previous
   // stage that its rows' bands read (and, before it overwrites a ring row, for the stage that read
-  // it last), not for the whole previous stage: there is no barrier, and a thread that is slow
-  // or descheduled holds up only the blocks that depend on its block, a cone one block wider per
-  // stage.
+  // it last), not for the whole previous stage: there is no barrier. A block is computed into the
+  // worker's own buffers and then committed (copied to the ring and the policy) by the first
+  // worker that claims it. A worker that has waited kStealSpins for a block computes it itself,
+  // so a thread that the OS deschedules holds up nobody for long; the results are the same
+  // whoever computes a block.
   const int block = std::max(kMinBlock, (Nv + kBlocksPerThread * T - 1) / (kBlocksPerThread * T));
   const int B = (Nv + block - 1) / block;
   const long long tickets = static_cast<long long>(Ns) * B;
-  // Block (m, b) is done when flag (m % kRing, b) holds m + 1 or more: a ring (a flag is reused
-  // kRing stages later, which the ring check below orders after every reader of its old value),
-  // one cache line per flag so that the threads' stores do not contend.
+  // Block (m, b) has flag (m % kRing, b) = 2m + 1 while it is being committed, >= 2m + 2 when
+  // done: a ring (a flag is reused kRing stages later, after every reader of its old value, by
+  // the ring check below, so its value only grows), one cache line per flag.
   struct alignas(64) Flag {
     std::atomic<int> v{0};
   };
@@ -542,76 +553,101 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   auto flag = [&](int m, int b) -> std::atomic<int>& {
     return done[static_cast<size_t>(m % kRing) * static_cast<size_t>(B) + static_cast<size_t>(b)].v;
   };
-  // Each counter on its own cache line: the waiters must not share a line with the tickets.
   alignas(64) std::atomic<long long> next_ticket{0};
-  alignas(64) std::atomic<int> sleepers{0};
   alignas(64) std::atomic<bool> stop{false};
-  std::mutex wake_mutex;
-  std::condition_variable wake;
-  auto notify = [&] {
-    // seq_cst on both sides (the flag or stop store here and the sleepers increment there, then
-    // this load and the sleeper's predicate under the mutex): a sleeper sees the store or is woken.
-    if (sleepers.load() > 0) {
-      { const std::lock_guard<std::mutex> lock(wake_mutex); }
-      wake.notify_all();
+
+  struct Worker {
+    double *costs, *ylo, *yhi, *vnext, *vcur;
+    int *jlo, *jend, *pol;
+    int complete = 0;  // stage ordinals [0, complete) are known to be done
+    WorkerStats* stats;
+  };
+  // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
+  std::function<bool(Worker&, int, int)> compute, ensure;
+  // Waits until block (m, b) is done, computing it after kStealSpins. *stole: it was computed here.
+  auto ensureBlock = [&](Worker& w, int m, int b, bool* stole) {
+    const std::atomic<int>& f = flag(m, b);
+    for (int spin = 0;; ++spin) {
+      const int v = f.load(std::memory_order_acquire);
+      if (v >= 2 * m + 2) return true;
+      if (stop.load(std::memory_order_relaxed)) return false;
+      if (v == 2 * m + 1 || spin < kStealSpins) {  // being committed (a short copy), or just wait
+        if (spin % 1024 == 1023) std::this_thread::yield();
+        cpuPause();
+        continue;
+      }
+      if (!compute(w, m, b)) return false;
+      *stole = true;
     }
   };
-  // Waits until block (m, b) is done: spin, then sleep on the condition variable. (Not
-  // std::atomic::wait: libstdc++ 12's can lose a wake-up, GCC PR 104928; it hung here.) False: stopped.
-  auto waitFor = [&](int m, int b) {
-    const std::atomic<int>& f = flag(m, b);
-    for (int spin = 0; f.load(std::memory_order_acquire) <= m; ++spin) {
-      if (stop.load(std::memory_order_acquire)) return false;
-      if (spin >= kWaitSpins) {
-        sleepers.fetch_add(1);
-        {
-          std::unique_lock<std::mutex> lock(wake_mutex);
-          wake.wait(lock, [&] { return f.load() > m || stop.load(); });
+  ensure = [&](Worker& w, int m, int b) {
+    bool stole = false;
+    return ensureBlock(w, m, b, &stole);
+  };
+  compute = [&](Worker& w, int m, int b) {
+    std::atomic<int>& f = flag(m, b);
+    if (f.load(std::memory_order_acquire) >= 2 * m + 1) return true;  // committed already
+    // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
+    // flag that this block reuses must be done, also for an empty block (so that a flag only
+    // grows).
+    for (; w.complete <= m - kRing + 1; ++w.complete)
+      for (int c = 0; c < B; ++c)
+        if (!ensure(w, w.complete, c)) return false;
+    const int k = Ns - 1 - m;
+    const int rows = g.rows(k), i0 = b * block, i1 = std::min(rows, i0 + block);
+    int lo = Nv, hi = 0;
+    long long count = 0;
+    if (i0 < i1) {
+      // The bands depend on the grid only: computed before waiting (and again if a wait computed
+      // another block in these buffers).
+      for (bool again = true; again;) {
+        kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
+        lo = Nv;
+        hi = 0;
+        for (int i = i0; i < i1; ++i) {
+          if (w.jend[i] <= w.jlo[i]) continue;
+          lo = std::min(lo, w.jlo[i]);
+          hi = std::max(hi, w.jend[i]);
         }
-        sleepers.fetch_sub(1);
+        // The blocks of stage k + 1 that the bands read.
+        again = false;
+        if (m > 0)
+          for (int c = lo / block; c <= (hi - 1) / block && lo < hi; ++c)
+            if (!ensureBlock(w, m - 1, c, &again)) return false;
       }
+      const double* src = vrow(k + 1);
+      for (int j = lo; j < hi; ++j) w.vnext[j] = std::atomic_ref<const double>(src[j]).load(std::memory_order_relaxed);
+      WorkerStats local;
+      kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
+      count = local.transitions;
     }
+    // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.
+    for (int v = f.load(std::memory_order_acquire);;) {
+      if (v >= 2 * m + 1) return true;
+      if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
+    }
+    double* dst = vrow(k);
+    int32_t* pdst = &policy[static_cast<size_t>(k) * uNv];
+    for (int i = i0; i < i1; ++i) {
+      std::atomic_ref<double>(dst[i]).store(w.vcur[i], std::memory_order_relaxed);
+      pdst[i] = w.pol[i];
+    }
+    w.stats->transitions += count;
+    f.store(2 * m + 2, std::memory_order_release);
     return true;
   };
   auto work = [&](int t) {
-    WorkerStats& st = stats[static_cast<size_t>(t)];
-    double* buf = &scratch[3 * static_cast<size_t>(t) * uNv];
-    double* ylo = buf + uNv;
-    double* yhi = ylo + uNv;
-    int* jlo = &bands[2 * static_cast<size_t>(t) * uNv];
-    int* jend = jlo + uNv;
-    int complete = 0;  // stage ordinals [0, complete) are known to be done
+    const size_t o = static_cast<size_t>(t) * uNv;
+    Worker w{&scratch[5 * o], &scratch[5 * o + uNv], &scratch[5 * o + 2 * uNv], &scratch[5 * o + 3 * uNv],
+             &scratch[5 * o + 4 * uNv], &bands[3 * o], &bands[3 * o + uNv], &bands[3 * o + 2 * uNv], 0,
+             &stats[static_cast<size_t>(t)]};
     for (;;) {
-      if (stop.load(std::memory_order_acquire)) return;
+      if (stop.load(std::memory_order_relaxed)) return;
       const long long ticket = next_ticket.fetch_add(1, std::memory_order_relaxed);
       if (ticket >= tickets) return;
       const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
-      const int k = Ns - 1 - m;
-      const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
-      // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
-      // flag that this block reuses must be done, also for an empty block (so that a flag only
-      // grows) ...
-      for (; complete <= m - kRing + 1; ++complete)
-        for (int b = 0; b < B; ++b)
-          if (!waitFor(complete, b)) return;
-      if (i0 < i1) {
-        // The bands depend on the grid only: computed before waiting.
-        kernels.bands(g, k, i0, i1, ylo, yhi, jlo, jend);
-        int lo = Nv, hi = 0;
-        for (int i = i0; i < i1; ++i) {
-          if (jend[i] <= jlo[i]) continue;
-          lo = std::min(lo, jlo[i]);
-          hi = std::max(hi, jend[i]);
-        }
-        // ... and the blocks of stage k + 1 that the bands read.
-        if (m > 0)
-          for (int b = lo / block; b <= (hi - 1) / block && lo < hi; ++b)
-            if (!waitFor(m - 1, b)) return;
-        kernels.rows(g, eps2, k, i0, i1, jlo, jend, vrow(k + 1), vrow(k), &policy[static_cast<size_t>(k) * uNv], buf, st);
-      }
-      flag(m, blk).store(m + 1);
+      if (!compute(w, m, blk)) return;
       if (blk == B - 1 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
-      notify();
     }
   };
   std::vector<std::thread> workers;
@@ -627,11 +663,11 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   for (auto& w : workers) w.join();
   RecursionResult r;
   r.stopped = stop.load();
-  // The stages done: ordinal m is when its flags have reached m + 1 (a larger value is a later
+  // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
   // stage's, which began only after m was done).
   int stages_done = 0;
   for (bool all = true; all && stages_done < Ns; stages_done += all ? 1 : 0)
-    for (int b = 0; b < B && all; ++b) all = flag(stages_done, b).load() > stages_done;
+    for (int b = 0; b < B && all; ++b) all = flag(stages_done, b).load() >= 2 * stages_done + 2;
   r.stages_left = Ns - stages_done;
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
