@@ -83,6 +83,10 @@ bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, d
       const double det = u.ax * v.ay - u.ay * v.ax;
       const double scale = (std::abs(u.ax) + std::abs(u.ay)) * (std::abs(v.ax) + std::abs(v.ay));
       if (!(std::abs(det) > kParallelTolerance * scale)) continue;
+      // An optimal vertex has active constraints whose normals span c with non-negative weights
+      // (c = l1 u + l2 v, l1, l2 >= 0; both signs are exact for c = (1, 0) or (0, 1)); the other
+      // vertices cannot be the maximum of the polygon, so they are skipped before any division.
+      if ((cx * v.ay - cy * v.ax) * det < 0.0 || (u.ax * cy - u.ay * cx) * det < 0.0) continue;
       const double x = (u.r * v.ay - u.ay * v.r) / det;
       const double y = (u.ax * v.r - u.r * v.ax) / det;
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
