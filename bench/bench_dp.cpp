@@ -4,9 +4,12 @@
 // over the repetitions: the growth exponent of the time in N (least squares over 100..800), the
 // 1 -> 2 thread speed-up per N (goal >= 1.7), and whether 1000 x 1000 with 2 threads takes
 // < 0.5 s (goal). Setup (problem loading) is outside the timed loop; the evaluator runs once
-// after it. The machine is shared: run it when the machine is quiet (check `uptime`; a perfectly
-// parallel loop should scale ~2x), and with --benchmark_enable_random_interleaving=true so that a
-// burst of load does not fall on one configuration only.
+// after it. Counters: envelope_ms, recursion_ms and check_ms split the solve (grid and envelope,
+// the passes with the extraction, the final check). The machine is shared: run it when the
+// machine is quiet (check `uptime`; a perfectly parallel loop should scale ~2x; the kernel
+// schedules by autogroup, so while another session is busy 2 threads get no more CPU than 1,
+// docs/method-dp.md), and with --benchmark_enable_random_interleaving=true so that a burst of
+// load does not fall on one configuration only.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
