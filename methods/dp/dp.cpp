@@ -700,7 +700,8 @@ double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, 
 Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt, const Tightening& tight) {
   const Stopwatch clock;
   Grid g;
-  const std::string why = buildGrid(problem, opt, tight, resolveThreads(opt.threads), g);
+  const int threads = std::clamp(opt.velocity_points / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+  const std::string why = buildGrid(problem, opt, tight, threads, g);
   if (!why.empty()) {
     Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
     sol.solve_time_s = clock.seconds();
@@ -714,7 +715,6 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   const size_t nodes = static_cast<size_t>(Ns) * uNv;
   const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
   std::vector<double> ring;
-  const int threads = std::clamp(Nv / kMinRowsPerThread, 1, resolveThreads(opt.threads));
 
   const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
   Solution sol;
