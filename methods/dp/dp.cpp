@@ -494,6 +494,72 @@ int resolveThreads(int requested) {
   return hc == 0 ? 1 : static_cast<int>(hc);
 }
 
+// The threads of a solve: those asked for, fewer when a stage has too few rows for them.
+int solveThreads(const DpOptions& opt) {
+  return std::clamp(opt.velocity_points / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+}
+
+// checkLimits over `threads` contiguous parts of the reading at once. The same result: each
+// interval is measured independently (the reuse of an evaluation at a shared end is only a cache),
+// and the parts are merged in order, the first largest excess winning as in one pass.
+LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<ProfileInterval>& reading, int threads,
+                               std::vector<double>* over_hi, std::vector<double>* over_lo) {
+  const int T = std::clamp(static_cast<int>(reading.size() / kMinTasksPerThread), 1, threads);
+  if (T == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo);
+  struct Part {
+    std::vector<ProfileInterval> reading;
+    std::vector<double> hi, lo;
+    LimitCheck check;
+    std::exception_ptr error;
+  };
+  std::vector<Part> parts(static_cast<size_t>(T));
+  for (int t = 0; t < T; ++t) {
+    const size_t a = reading.size() * static_cast<size_t>(t) / static_cast<size_t>(T);
+    const size_t b = reading.size() * (static_cast<size_t>(t) + 1) / static_cast<size_t>(T);
+    parts[static_cast<size_t>(t)].reading.assign(reading.begin() + static_cast<std::ptrdiff_t>(a),
+                                                 reading.begin() + static_cast<std::ptrdiff_t>(b));
+  }
+  auto run = [&](int t) {
+    Part& q = parts[static_cast<size_t>(t)];
+    try {
+      q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo);
+    } catch (...) {
+      q.error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  int started = 1;
+  for (; started < T; ++started) {
+    try {
+      helpers.emplace_back(run, started);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  run(0);
+  for (auto& h : helpers) h.join();
+  for (int t = started; t < T; ++t) run(t);  // the parts no thread could be started for
+  LimitCheck out;
+  if (over_hi) over_hi->clear();
+  if (over_lo) over_lo->clear();
+  for (const Part& q : parts) {
+    if (q.error) std::rethrow_exception(q.error);
+    if (q.check.torque > out.torque) {
+      out.torque = q.check.torque;
+      out.torque_s = q.check.torque_s;
+      out.torque_joint = q.check.torque_joint;
+    }
+    if (q.check.velocity > out.velocity) {
+      out.velocity = q.check.velocity;
+      out.velocity_s = q.check.velocity_s;
+      out.velocity_joint = q.check.velocity_joint;
+    }
+    if (over_hi) over_hi->insert(over_hi->end(), q.hi.begin(), q.hi.end());
+    if (over_lo) over_lo->insert(over_lo->end(), q.lo.begin(), q.lo.end());
+  }
+  return out;
+}
+
 class DpMethod : public Method {
  public:
   explicit DpMethod(DpOptions o) : options_(o) {}
@@ -700,7 +766,7 @@ double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, 
 Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt, const Tightening& tight) {
   const Stopwatch clock;
   Grid g;
-  const int threads = std::clamp(opt.velocity_points / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+  const int threads = solveThreads(opt);
   const std::string why = buildGrid(problem, opt, tight, threads, g);
   if (!why.empty()) {
     Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
@@ -823,7 +889,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     for (; options.final_check && hasProfile(sol.status); ++rounds) {
       const double t0 = clock.seconds();
       std::vector<double> over_hi, over_lo;
-      last = checkLimits(problem, readProfile(sol), CheckDensity{}, &over_hi, &over_lo);
+      last = checkLimitsParallel(problem, readProfile(sol), solveThreads(options), &over_hi, &over_lo);
       checked = true;
       check_time += clock.seconds() - t0;
       if (last.torque <= kCheckTarget || rounds == kMaxTightenings) break;
