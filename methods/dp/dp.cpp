@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
@@ -46,16 +46,22 @@ constexpr long long kMaxGridNodes = 400'000'000;
 constexpr double kCapMargin = 2.0;
 constexpr double kCapMinGain = 0.8;
 constexpr double kCapTouch = 0.98;
-// Rows of one stage handed to a worker at a time (dynamic split inside a stage).
-constexpr int kMinBlock = 16;
+// Path evaluations (m, c, g at a point) per thread at least when the grid is built on several.
+constexpr int kMinTasksPerThread = 64;
+// Rows of one stage handed to a worker at a time: about N_v / (kBlocksPerThread T), at least
+// kMinBlock (each block costs a few contended atomic operations).
+constexpr int kMinBlock = 32;
+constexpr int kBlocksPerThread = 4;
+// Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
+constexpr int kRing = 8;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
 
-// A thread waiting for the previous stage spins this many times before sleeping (condition
-// variable). A stage of a 100 x 100 grid takes ~10 us, less than a futex sleep and
-// wake-up, so short waits spin.
-constexpr int kWaitSpins = 4000;
+// A thread waiting for a block spins this many times (a pause each, ~10-30 us in all, several
+// times a block's work) before it computes the block itself: its owner has probably been
+// descheduled.
+constexpr int kStealSpins = 1000;
 // Tightening rounds of the final check at most (each one a full DP), and by how much more than the
 // measured excess each round moves an interval's limits inward (as ipopt's and toppra's).
 constexpr int kMaxTightenings = 2;
@@ -77,9 +83,15 @@ bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, d
       const double det = u.ax * v.ay - u.ay * v.ax;
       const double scale = (std::abs(u.ax) + std::abs(u.ay)) * (std::abs(v.ax) + std::abs(v.ay));
       if (!(std::abs(det) > kParallelTolerance * scale)) continue;
+      // An optimal vertex has active constraints whose normals span c with non-negative weights
+      // (c = l1 u + l2 v, l1, l2 >= 0; both signs are exact for c = (1, 0) or (0, 1)); the other
+      // vertices cannot be the maximum of the polygon, so they are skipped before any division.
+      if ((cx * v.ay - cy * v.ax) * det < 0.0 || (u.ax * cy - u.ay * cx) * det < 0.0) continue;
       const double x = (u.r * v.ay - u.ay * v.r) / det;
       const double y = (u.ax * v.r - u.r * v.ax) / det;
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      const double val = cx * x + cy * y;
+      if (found && !(val > best)) continue;  // cannot win: skip the feasibility test
       bool ok = true;
       for (const HalfPlane& w : hp) {
         const double sc = std::abs(w.ax * x) + std::abs(w.ay * y) + std::abs(w.r);
@@ -89,13 +101,10 @@ bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, d
         }
       }
       if (!ok) continue;
-      const double val = cx * x + cy * y;
-      if (!found || val > best) {
-        found = true;
-        best = val;
-        *bx = x;
-        *by = y;
-      }
+      found = true;
+      best = val;
+      *bx = x;
+      *by = y;
     }
   }
   return found;
@@ -119,6 +128,15 @@ struct Grid {
   std::vector<double> mvc;         // b_mvc at the stages (kHugeB when unbounded)
   std::vector<double> top, sqrt_top;  // grid top U_k and sqrt(U_k), Ns + 1
   std::vector<double> frac, sqrt_frac;  // i / (Nv - 1) and its root, Nv
+  // The band of one row as straight lines in its b = x, per interval k (kBandSlots slots from
+  // k kBandSlots): y >= lo_a + lo_b x and y <= hi_a + hi_b x for each of the nlines[k]
+  // constraints (joint limits at both stages and the middle) whose torque depends on y; one whose
+  // coefficient of y is exactly zero is a condition on x alone, lo <= xq + xp x <= hi for
+  // nchecks[k] of them (otherwise the row has no successor).
+  int slots = 0;
+  std::vector<double> lo_a, lo_b, hi_a, hi_b;
+  std::vector<double> xp, xq, xlo, xhi;
+  std::vector<int> nlines, nchecks;
   int rows(int k) const { return top[k] > 0.0 ? Nv : 1; }
   double b(int k, int i) const { return top[k] * frac[i]; }
   double sdot(int k, int i) const { return sqrt_top[k] * sqrt_frac[i]; }
@@ -131,7 +149,8 @@ struct Tightening {
 };
 
 // Fills the stage data; returns "" or why the problem cannot be gridded.
-std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Tightening& tight, Grid& g) {
+std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Tightening& tight, int threads,
+                      Grid& g) {
   const int n = problem.dof(), Ns = opt.stages, Nv = opt.velocity_points;
   const size_t un = static_cast<size_t>(n);
   g.n = n;
@@ -158,34 +177,104 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
     g.lo[o] = lim.tau_min[l] - kTorqueSlack * problem.torqueLimitScale(l, false) + in_lo;
     g.hi[o] = lim.tau_max[l] + kTorqueSlack * problem.torqueLimitScale(l, true) - in_hi;
   }
-  PathPoint p(n);
-  PathWorkspace ws(n);
-  for (int k = 0; k <= Ns; ++k) {
-    g.s[k] = (k == Ns) ? problem.length() : k * g.h;
-    problem.evaluateValues(g.s[k], p, ws);
-    const size_t o = static_cast<size_t>(k) * un;
-    for (int l = 0; l < n; ++l) {
-      g.M[o + l] = p.m[l];
-      g.C[o + l] = p.c[l];
-      g.G[o + l] = p.g[l];
+  for (int k = 0; k <= Ns; ++k) g.s[k] = (k == Ns) ? problem.length() : k * g.h;
+  // m, c, g at the stages (tasks 0..Ns) and at the middles of the intervals (tasks Ns+1..2Ns), in
+  // `threads` contiguous ranges at once.
+  auto evaluate = [&](int t0, int t1) {
+    PathPoint p(n);
+    PathWorkspace ws(n);
+    for (int t = t0; t < t1; ++t) {
+      if (t <= Ns) {
+        const int k = t;
+        problem.evaluateValues(g.s[k], p, ws);
+        const size_t o = static_cast<size_t>(k) * un;
+        for (int l = 0; l < n; ++l) {
+          g.M[o + l] = p.m[l];
+          g.C[o + l] = p.c[l];
+          g.G[o + l] = p.g[l];
+        }
+        g.mm[k] = p.m.squaredNorm();
+        g.mc[k] = p.m.dot(p.c);
+        g.mg[k] = p.m.dot(p.g);
+        g.cc[k] = p.c.squaredNorm();
+        g.cg[k] = p.c.dot(p.g);
+        g.gg[k] = p.g.squaredNorm();
+        const double mvc = problem.mvcSquared(p);
+        g.mvc[k] = std::isfinite(mvc) ? std::min(mvc, kHugeB) : kHugeB;
+      } else {
+        const int k = t - Ns - 1;
+        problem.evaluateValues(0.5 * (g.s[k] + g.s[k + 1]), p, ws);
+        for (int l = 0; l < n; ++l) {
+          const size_t o = static_cast<size_t>(k) * un + l;
+          g.AM[o] = p.m[l] * g.inv2h + 0.5 * p.c[l];
+          g.BM[o] = 0.5 * p.c[l] - p.m[l] * g.inv2h;
+          g.GM[o] = p.g[l];
+        }
+      }
     }
-    g.mm[k] = p.m.squaredNorm();
-    g.mc[k] = p.m.dot(p.c);
-    g.mg[k] = p.m.dot(p.g);
-    g.cc[k] = p.c.squaredNorm();
-    g.cg[k] = p.c.dot(p.g);
-    g.gg[k] = p.g.squaredNorm();
-    const double mvc = problem.mvcSquared(p);
-    g.mvc[k] = std::isfinite(mvc) ? std::min(mvc, kHugeB) : kHugeB;
+  };
+  const int tasks = 2 * Ns + 1;
+  const int T = std::clamp(tasks / kMinTasksPerThread, 1, threads);
+  std::vector<std::thread> helpers;
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(T));
+  auto range = [&](int t) {
+    try {
+      evaluate(static_cast<int>(static_cast<long long>(tasks) * t / T),
+               static_cast<int>(static_cast<long long>(tasks) * (t + 1) / T));
+    } catch (...) {
+      errors[static_cast<size_t>(t)] = std::current_exception();
+    }
+  };
+  int started = 1;
+  for (; started < T; ++started) {
+    try {
+      helpers.emplace_back(range, started);
+    } catch (const std::system_error&) {
+      break;
+    }
   }
-  for (int k = 0; k < Ns; ++k) {
-    problem.evaluateValues(0.5 * (g.s[k] + g.s[k + 1]), p, ws);
+  range(0);
+  for (auto& h : helpers) h.join();
+  for (int t = started; t < T; ++t) range(t);  // the ranges no thread could be started for
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (int k = 0; k < Ns; ++k)
     for (int l = 0; l < n; ++l) {
-      const size_t o = static_cast<size_t>(k) * un + l;
-      g.A2[o] = g.M[(static_cast<size_t>(k) + 1) * un + l] * g.inv2h + g.C[(static_cast<size_t>(k) + 1) * un + l];
-      g.AM[o] = p.m[l] * g.inv2h + 0.5 * p.c[l];
-      g.BM[o] = 0.5 * p.c[l] - p.m[l] * g.inv2h;
-      g.GM[o] = p.g[l];
+      const size_t o = static_cast<size_t>(k) * un + l, o1 = (static_cast<size_t>(k) + 1) * un + l;
+      g.A2[o] = g.M[o1] * g.inv2h + g.C[o1];
+    }
+  // Band lines: the joint-l torque of a transition x -> y is alpha y + beta + gamma x at each of
+  // the three points, so lo <= tau <= hi is y >= (lo - beta - gamma x)/alpha etc. for alpha > 0.
+  g.slots = 3 * n;
+  const size_t slots = static_cast<size_t>(g.slots) * static_cast<size_t>(Ns);
+  for (auto* v : {&g.lo_a, &g.lo_b, &g.hi_a, &g.hi_b, &g.xp, &g.xq, &g.xlo, &g.xhi}) v->assign(slots, 0.0);
+  g.nlines.assign(static_cast<size_t>(Ns), 0);
+  g.nchecks.assign(static_cast<size_t>(Ns), 0);
+  for (int k = 0; k < Ns; ++k) {
+    const size_t o0 = static_cast<size_t>(k) * un, o1 = o0 + un, base = static_cast<size_t>(k) * g.slots;
+    auto add = [&](double alpha, double beta, double gamma, double lo, double hi) {
+      if (alpha == 0.0) {
+        const size_t c = base + static_cast<size_t>(g.nchecks[k]++);
+        g.xp[c] = gamma;
+        g.xq[c] = beta;
+        g.xlo[c] = lo;
+        g.xhi[c] = hi;
+        return;
+      }
+      const size_t c = base + static_cast<size_t>(g.nlines[k]++);
+      const double ylo = alpha > 0.0 ? lo : hi, yhi = alpha > 0.0 ? hi : lo;
+      g.lo_a[c] = (ylo - beta) / alpha;
+      g.hi_a[c] = (yhi - beta) / alpha;
+      g.lo_b[c] = g.hi_b[c] = -gamma / alpha;
+    };
+    for (int l = 0; l < n; ++l) {
+      const double lo = g.lo[o0 + l], hi = g.hi[o0 + l];
+      // node k: tau = m_k (y - x)/(2h) + c_k x + g_k
+      add(g.M[o0 + l] * g.inv2h, g.G[o0 + l], g.C[o0 + l] - g.M[o0 + l] * g.inv2h, lo, hi);
+      // node k+1: tau = A2 y - m_{k+1} x/(2h) + g_{k+1}
+      add(g.A2[o0 + l], g.G[o1 + l], -g.M[o1 + l] * g.inv2h, lo, hi);
+      // the interval's middle: tau = AM y + BM x + GM
+      add(g.AM[o0 + l], g.GM[o0 + l], g.BM[o0 + l], lo, hi);
     }
   }
   g.frac.resize(static_cast<size_t>(Nv));
@@ -252,114 +341,147 @@ struct alignas(64) WorkerStats {
   long long transitions = 0;
 };
 
-// The recursion's work for rows [i0, i1) of stage k: best successor and cost-to-go.
-struct StageKernel {
-  const Grid& g;
-  double eps2;
-  // scratch: N_v doubles owned by the calling worker.
-  void run(int k, int i0, int i1, const double* vnext, double* vcur, int32_t* policy, double* scratch,
-           WorkerStats& stats) const {
-    const int n = g.n;
-    const size_t o0 = static_cast<size_t>(k) * n, o1 = o0 + n;
-    const double* m0 = &g.M[o0];
-    const double* c0 = &g.C[o0];
-    const double* g0 = &g.G[o0];
-    const double* m1 = &g.M[o1];
-    const double* g1 = &g.G[o1];
-    const double* a2 = &g.A2[o0];
-    const double* lo = &g.lo[o0];
-    const double* hi = &g.hi[o0];
-    const double* am = &g.AM[o0];
-    const double* bm = &g.BM[o0];
-    const double* gm = &g.GM[o0];
-    const double twoh = 2.0 * g.h, inv2h = g.inv2h;
-    const double U1 = g.top[k + 1], sU1 = g.sqrt_top[k + 1];
-    const int rows1 = g.rows(k + 1);
-    const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
-    const double mm0 = g.mm[k], mm1 = g.mm[k + 1];
-    const double mc1 = g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], cg1 = g.cg[k + 1], gg1 = g.gg[k + 1];
-    long long count = 0;
-    for (int i = i0; i < i1; ++i) {
-      const double x = g.b(k, i), sx = g.sdot(k, i);
-      // Band of admissible s'' from the torque limits at node k ...
-      double alo = -kInf, ahi = kInf;
-      bool empty = false;
-      for (int l = 0; l < n; ++l) {
-        const double r = c0[l] * x + g0[l], m = m0[l];
-        if (m > 0.0) {
-          alo = std::max(alo, (lo[l] - r) / m);
-          ahi = std::min(ahi, (hi[l] - r) / m);
-        } else if (m < 0.0) {
-          alo = std::max(alo, (hi[l] - r) / m);
-          ahi = std::min(ahi, (lo[l] - r) / m);
-        } else if (r < lo[l] || r > hi[l]) {
-          empty = true;
-        }
-      }
-      double ylo = std::max(0.0, x + twoh * alo), yhi = std::min(U1, x + twoh * ahi);
-      // ... and at node k+1, where tau = A2 y + (g_{k+1} - m_{k+1} x / (2h)) is linear in y.
-      for (int l = 0; l < n; ++l) {
-        const double alpha = a2[l], beta = g1[l] - m1[l] * x * inv2h;
-        if (alpha > 0.0) {
-          ylo = std::max(ylo, (lo[l] - beta) / alpha);
-          yhi = std::min(yhi, (hi[l] - beta) / alpha);
-        } else if (alpha < 0.0) {
-          ylo = std::max(ylo, (hi[l] - beta) / alpha);
-          yhi = std::min(yhi, (lo[l] - beta) / alpha);
-        } else if (beta < lo[l] || beta > hi[l]) {
-          empty = true;
-        }
-        // ... and at the interval's middle (b linear in s: the torque there is linear in y too),
-        // which bounds the bulge of the torque between the stages (docs/method-dp.md).
-        const double alpha_m = am[l], beta_m = gm[l] + bm[l] * x;
-        if (alpha_m > 0.0) {
-          ylo = std::max(ylo, (lo[l] - beta_m) / alpha_m);
-          yhi = std::min(yhi, (hi[l] - beta_m) / alpha_m);
-        } else if (alpha_m < 0.0) {
-          ylo = std::max(ylo, (hi[l] - beta_m) / alpha_m);
-          yhi = std::min(yhi, (lo[l] - beta_m) / alpha_m);
-        } else if (beta_m < lo[l] || beta_m > hi[l]) {
-          empty = true;
-        }
-      }
-      double best = kInf;
-      int32_t arg = -1;
-      if (!empty && ylo <= yhi) {
-        int jlo = (ylo <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo * inv_step1, 1e9)));
-        const int jhi = (yhi >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi * inv_step1));
-        if (x == 0.0) jlo = std::max(jlo, 1);  // b = 0 at both ends: the path would stop
-        // ||tau_k||^2 = mm0 a^2 + p1 a + p0 with this row's b = x
-        const double p1 = 2.0 * (g.mc[k] * x + g.mg[k]);
-        const double p0 = (g.cc[k] * x + 2.0 * g.cg[k]) * x + g.gg[k];
-        const int jend = std::min(jhi, rows1 - 1) + 1;
-        // Costs of the band into the worker's scratch row (a loop without branches, which the
-        // compiler vectorises), then the first minimum.
-        const double* fr = g.frac.data();
-        const double* sf = g.sqrt_frac.data();
-        const double half_eps2 = 0.5 * eps2;
-        for (int j = jlo; j < jend; ++j) {
-          const double y = U1 * fr[j];
-          const double a = (y - x) * inv2h;
-          const double dt = twoh / (sx + sU1 * sf[j]);
-          const double e0 = (mm0 * a + p1) * a + p0;
-          const double e1 = (mm1 * a + 2.0 * (mc1 * y + mg1)) * a + (cc1 * y + 2.0 * cg1) * y + gg1;
-          // trapezoid in time of 1 + eps2 ||tau||^2 over the transition
-          scratch[j] = dt * (1.0 + half_eps2 * std::max(e0 + e1, 0.0)) + vnext[j];
-        }
-        for (int j = jlo; j < jend; ++j) {
-          if (scratch[j] < best) {
-            best = scratch[j];
-            arg = j;
-          }
-        }
-        if (jhi >= jlo) count += std::min(jhi, rows1 - 1) - jlo + 1;
-      }
-      vcur[i] = best;
-      policy[i] = arg;
-    }
-    stats.transitions += count;
+// The band of each row i in [i0, i1) of stage k as successor indices [jlo[i], jend[i]) (empty:
+// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle. ylo,
+// yhi: N_v doubles of scratch. Line by line over the rows, so that the loops vectorise.
+#if defined(__GNUC__)
+[[gnu::always_inline]]
+#endif
+inline void stageBands(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
+  const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
+  const int nl = g.nlines[k], nx = g.nchecks[k];
+  const double U0 = g.top[k], U1 = g.top[k + 1];
+  const int rows1 = g.rows(k + 1);
+  const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
+  const double* fr = g.frac.data();
+  for (int i = i0; i < i1; ++i) {
+    ylo[i] = 0.0;
+    yhi[i] = U1;
   }
+  for (int c = 0; c < nl; ++c) {
+    const double la = g.lo_a[base + c], lb = g.lo_b[base + c], ha = g.hi_a[base + c], hb = g.hi_b[base + c];
+    for (int i = i0; i < i1; ++i) {
+      const double x = U0 * fr[i];
+      ylo[i] = std::max(ylo[i], la + lb * x);
+      yhi[i] = std::min(yhi[i], ha + hb * x);
+    }
+  }
+  for (int i = i0; i < i1; ++i) {
+    const double x = U0 * fr[i];
+    bool empty = !(ylo[i] <= yhi[i]);
+    for (int c = 0; c < nx; ++c) {
+      const size_t o = base + static_cast<size_t>(c);
+      const double t = g.xq[o] + g.xp[o] * x;
+      if (t < g.xlo[o] || t > g.xhi[o]) empty = true;
+    }
+    int lo = (ylo[i] <= 0.0) ? 0 : static_cast<int>(std::ceil(std::min(ylo[i] * inv_step1, 1e9)));
+    const int hi = (yhi[i] >= U1) ? rows1 - 1 : static_cast<int>(std::floor(yhi[i] * inv_step1));
+    if (x == 0.0) lo = std::max(lo, 1);  // b = 0 at both ends: the path would stop
+    jlo[i] = lo;
+    jend[i] = (empty || hi < lo) ? lo : std::min(hi, rows1 - 1) + 1;
+  }
+}
+
+// Lanes of the first-minimum search: independent running minima, so that the search is not one
+// chain of dependent comparisons (and the compiler can keep them in vector registers).
+constexpr int kLanes = 8;
+
+// The recursion's work for rows [i0, i1) of stage k with their bands (stageBands): best successor
+// and cost-to-go. scratch: N_v doubles owned by the calling worker. Inlined into one function per
+// instruction set (below).
+#if defined(__GNUC__)
+[[gnu::always_inline]]
+#endif
+inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
+                      const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
+  const double twoh = 2.0 * g.h, inv2h = g.inv2h, half_eps2 = 0.5 * eps2;
+  const double U0 = g.top[k], sU0 = g.sqrt_top[k];
+  const double U1 = g.top[k + 1], sU1 = g.sqrt_top[k + 1];
+  // ||tau_k||^2 + ||tau_{k+1}||^2 = (mm a + p1 + 2 mc1 y) a + p0 + (cc1 y + 2 cg1) y, with a the
+  // transition's s'', p1, p0 per row (b = x at stage k) and the rest per stage.
+  const double mm = g.mm[k] + g.mm[k + 1];
+  const double mc0 = g.mc[k], mg0 = g.mg[k], cc0 = g.cc[k], cg0 = g.cg[k], gg0 = g.gg[k];
+  const double two_mc1 = 2.0 * g.mc[k + 1], mg1 = g.mg[k + 1], cc1 = g.cc[k + 1], two_cg1 = 2.0 * g.cg[k + 1],
+               gg1 = g.gg[k + 1];
+  const double* fr = g.frac.data();
+  const double* sf = g.sqrt_frac.data();
+  long long count = 0;
+  for (int i = i0; i < i1; ++i) {
+    const double x = U0 * fr[i], sx = sU0 * sf[i];
+    const int j0 = jlo[i], j1 = jend[i];
+    double best = kInf;
+    int32_t arg = -1;
+    if (j1 > j0) {
+      const double p1 = 2.0 * (mc0 * x + mg0 + mg1);
+      const double p0 = (cc0 * x + 2.0 * cg0) * x + gg0 + gg1;
+      // Costs of the band into the worker's scratch row (a loop without branches, which the
+      // compiler vectorises): the trapezoid in time of 1 + eps2 ||tau||^2 over the transition.
+      for (int j = j0; j < j1; ++j) {
+        const double y = U1 * fr[j];
+        const double a = (y - x) * inv2h;
+        const double e = (mm * a + (p1 + two_mc1 * y)) * a + (p0 + (cc1 * y + two_cg1) * y);
+        scratch[j] = twoh / (sx + sU1 * sf[j]) * (1.0 + half_eps2 * std::max(e, 0.0)) + vnext[j];
+      }
+      // The first minimum: the smallest value from kLanes running minima (no chain of dependent
+      // comparisons; the compiler vectorises the lanes), then its first index.
+      double lv[kLanes];
+      for (int l = 0; l < kLanes; ++l) lv[l] = kInf;
+      int j = j0;
+      for (; j + kLanes <= j1; j += kLanes)
+        for (int l = 0; l < kLanes; ++l) lv[l] = std::min(lv[l], scratch[j + l]);
+      for (int l = 0; j < j1; ++j, ++l) lv[l] = std::min(lv[l], scratch[j]);
+      for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
+      if (best < kInf) {
+        arg = j0;
+        while (scratch[arg] != best) ++arg;
+      }
+      count += j1 - j0;
+    }
+    vcur[i] = best;
+    policy[i] = arg;
+  }
+  stats.transitions += count;
+}
+
+// The two kernels, compiled once per instruction set and chosen at run time (kernelsFor).
+struct Kernels {
+  void (*bands)(const Grid&, int, int, int, double*, double*, int*, int*);
+  void (*rows)(const Grid&, double, int, int, int, const int*, const int*, const double*, double*, int32_t*,
+               double*, WorkerStats&);
 };
+
+void stageBandsDefault(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
+  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+}
+void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
+                      const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
+  stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// The same code for AVX2 + FMA (4 doubles a vector instead of SSE2's 2, and a rounding
+// instruction for ceil/floor): the band's cost loop is bound by the division
+// 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time, so the binary still runs on any x86-64. FMA
+// contraction changes the costs by round-off only.
+__attribute__((target("avx2,fma"))) void stageBandsAvx2(const Grid& g, int k, int i0, int i1, double* ylo,
+                                                          double* yhi, int* jlo, int* jend) {
+  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+}
+__attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps2, int k, int i0, int i1,
+                                                         const int* jlo, const int* jend, const double* vnext,
+                                                         double* vcur, int32_t* policy, double* scratch,
+                                                         WorkerStats& stats) {
+  stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
+}
+
+Kernels kernelsFor() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return {stageBandsAvx2, stageRowsAvx2};
+  return {stageBandsDefault, stageRowsDefault};
+}
+#else
+Kernels kernelsFor() { return {stageBandsDefault, stageRowsDefault}; }
+#endif
 
 std::string gridName(const DpOptions& o) {
   return "N_s = " + std::to_string(o.stages) + " intervals x N_v = " + std::to_string(o.velocity_points) +
@@ -370,6 +492,72 @@ int resolveThreads(int requested) {
   if (requested > 0) return requested;
   const unsigned hc = std::thread::hardware_concurrency();
   return hc == 0 ? 1 : static_cast<int>(hc);
+}
+
+// The threads of a solve: those asked for, fewer when a stage has too few rows for them.
+int solveThreads(const DpOptions& opt) {
+  return std::clamp(opt.velocity_points / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+}
+
+// checkLimits over `threads` contiguous parts of the reading at once. The same result: each
+// interval is measured independently (the reuse of an evaluation at a shared end is only a cache),
+// and the parts are merged in order, the first largest excess winning as in one pass.
+LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<ProfileInterval>& reading, int threads,
+                               std::vector<double>* over_hi, std::vector<double>* over_lo) {
+  const int T = std::clamp(static_cast<int>(reading.size() / kMinTasksPerThread), 1, threads);
+  if (T == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo);
+  struct Part {
+    std::vector<ProfileInterval> reading;
+    std::vector<double> hi, lo;
+    LimitCheck check;
+    std::exception_ptr error;
+  };
+  std::vector<Part> parts(static_cast<size_t>(T));
+  for (int t = 0; t < T; ++t) {
+    const size_t a = reading.size() * static_cast<size_t>(t) / static_cast<size_t>(T);
+    const size_t b = reading.size() * (static_cast<size_t>(t) + 1) / static_cast<size_t>(T);
+    parts[static_cast<size_t>(t)].reading.assign(reading.begin() + static_cast<std::ptrdiff_t>(a),
+                                                 reading.begin() + static_cast<std::ptrdiff_t>(b));
+  }
+  auto run = [&](int t) {
+    Part& q = parts[static_cast<size_t>(t)];
+    try {
+      q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo);
+    } catch (...) {
+      q.error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  int started = 1;
+  for (; started < T; ++started) {
+    try {
+      helpers.emplace_back(run, started);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  run(0);
+  for (auto& h : helpers) h.join();
+  for (int t = started; t < T; ++t) run(t);  // the parts no thread could be started for
+  LimitCheck out;
+  if (over_hi) over_hi->clear();
+  if (over_lo) over_lo->clear();
+  for (const Part& q : parts) {
+    if (q.error) std::rethrow_exception(q.error);
+    if (q.check.torque > out.torque) {
+      out.torque = q.check.torque;
+      out.torque_s = q.check.torque_s;
+      out.torque_joint = q.check.torque_joint;
+    }
+    if (q.check.velocity > out.velocity) {
+      out.velocity = q.check.velocity;
+      out.velocity_s = q.check.velocity_s;
+      out.velocity_joint = q.check.velocity_joint;
+    }
+    if (over_hi) over_hi->insert(over_hi->end(), q.hi.begin(), q.hi.end());
+    if (over_lo) over_lo->insert(over_lo->end(), q.lo.begin(), q.lo.end());
+  }
+  return out;
 }
 
 class DpMethod : public Method {
@@ -391,64 +579,145 @@ struct RecursionResult {
   int threads = 1;
 };
 
+void cpuPause() {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  __builtin_ia32_pause();
+#endif
+}
+
 RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stopwatch& clock, double time_limit_s,
-                             std::vector<int32_t>& policy, std::vector<double>& va, std::vector<double>& vb) {
+                             int32_t* policy, std::vector<double>& ring) {
   const int Ns = g.Ns, Nv = g.Nv;
   const size_t uNv = static_cast<size_t>(Nv);
-  // Stage k writes V_k into row k % 2 and reads V_{k+1} from the other.
-  std::fill(va.begin(), va.end(), kInf);
-  std::fill(vb.begin(), vb.end(), kInf);
-  double* rows_v[2] = {va.data(), vb.data()};
-  rows_v[Ns % 2][0] = 0.0;  // cost-to-go at (s_f, b = 0)
+  // V_k lives in row k % kRing of the ring (stage k reads row (k + 1) % kRing). While the threads
+  // run, the ring is only accessed through relaxed atomics (std::atomic_ref): a thread that
+  // computes a block that another has already committed (below) may read a row being rewritten;
+  // its result is discarded, and there is no data race.
+  ring.assign(static_cast<size_t>(kRing) * uNv, kInf);
+  auto vrow = [&](int k) { return &ring[static_cast<size_t>(k % kRing) * uNv]; };
+  vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = threads;
   std::vector<WorkerStats> stats(static_cast<size_t>(T));
-  std::vector<double> scratch(static_cast<size_t>(T) * uNv);
-  const StageKernel kernel{g, eps2};
+  // Per worker: costs, ylo, yhi, V_{k+1} (copy), V_k and the policy of its block (before commit).
+  std::vector<double> scratch(5 * static_cast<size_t>(T) * uNv);
+  std::vector<int> bands(3 * static_cast<size_t>(T) * uNv);  // jlo, jend, policy
+  const Kernels kernels = kernelsFor();
   // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
-  // rows. A thread takes the next ticket, waits until the previous stage is complete, and does the
-  // block; whoever completes a stage's last block closes the stage (time check) and publishes it.
-  // There is no barrier: a descheduled thread holds up the others only while it holds a block.
-  const int block = std::max(kMinBlock, (Nv + 8 * T - 1) / (8 * T));
+  // rows, taken in order from an atomic counter. A block waits only for the blocks of the previous
+  // stage that its rows' bands read (and, before it overwrites a ring row, for the stage that read
+  // it last), not for the whole previous stage: there is no barrier. A block is computed into the
+  // worker's own buffers and then committed (copied to the ring and the policy) by the first
+  // worker that claims it. A worker that has waited kStealSpins for a block computes it itself,
+  // so a thread that the OS deschedules holds up nobody for long; the results are the same
+  // whoever computes a block.
+  const int block = std::max(kMinBlock, (Nv + kBlocksPerThread * T - 1) / (kBlocksPerThread * T));
   const int B = (Nv + block - 1) / block;
   const long long tickets = static_cast<long long>(Ns) * B;
-  // Each counter on its own cache line: the waiters' spinning on stages_done must not share a
-  // line with the tickets the other threads keep taking.
+  // Block (m, b) has flag (m % kRing, b) = 2m + 1 while it is being committed, >= 2m + 2 when
+  // done: a ring (a flag is reused kRing stages later, after every reader of its old value, by
+  // the ring check below, so its value only grows), one cache line per flag.
+  struct alignas(64) Flag {
+    std::atomic<int> v{0};
+  };
+  std::vector<Flag> done(static_cast<size_t>(kRing) * static_cast<size_t>(B));
+  auto flag = [&](int m, int b) -> std::atomic<int>& {
+    return done[static_cast<size_t>(m % kRing) * static_cast<size_t>(B) + static_cast<size_t>(b)].v;
+  };
   alignas(64) std::atomic<long long> next_ticket{0};
-  alignas(64) std::atomic<long long> blocks_done{0};
-  alignas(64) std::atomic<int> stages_done{0};
   alignas(64) std::atomic<bool> stop{false};
-  std::mutex wake_mutex;
-  std::condition_variable wake;
+
+  struct Worker {
+    double *costs, *ylo, *yhi, *vnext, *vcur;
+    int *jlo, *jend, *pol;
+    int complete = 0;  // stage ordinals [0, complete) are known to be done
+    WorkerStats* stats;
+  };
+  // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
+  std::function<bool(Worker&, int, int)> compute, ensure;
+  // Waits until block (m, b) is done, computing it after kStealSpins. *stole: it was computed here.
+  auto ensureBlock = [&](Worker& w, int m, int b, bool* stole) {
+    const std::atomic<int>& f = flag(m, b);
+    for (int spin = 0;; ++spin) {
+      const int v = f.load(std::memory_order_acquire);
+      if (v >= 2 * m + 2) return true;
+      if (stop.load(std::memory_order_relaxed)) return false;
+      if (v == 2 * m + 1 || spin < kStealSpins) {  // being committed (a short copy), or just wait
+        if (spin % 1024 == 1023) std::this_thread::yield();
+        cpuPause();
+        continue;
+      }
+      if (!compute(w, m, b)) return false;
+      *stole = true;
+    }
+  };
+  ensure = [&](Worker& w, int m, int b) {
+    bool stole = false;
+    return ensureBlock(w, m, b, &stole);
+  };
+  compute = [&](Worker& w, int m, int b) {
+    std::atomic<int>& f = flag(m, b);
+    if (f.load(std::memory_order_acquire) >= 2 * m + 1) return true;  // committed already
+    // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
+    // flag that this block reuses must be done, also for an empty block (so that a flag only
+    // grows).
+    for (; w.complete <= m - kRing + 1; ++w.complete)
+      for (int c = 0; c < B; ++c)
+        if (!ensure(w, w.complete, c)) return false;
+    const int k = Ns - 1 - m;
+    const int rows = g.rows(k), i0 = b * block, i1 = std::min(rows, i0 + block);
+    int lo = Nv, hi = 0;
+    long long count = 0;
+    if (i0 < i1) {
+      // The bands depend on the grid only: computed before waiting (and again if a wait computed
+      // another block in these buffers).
+      for (bool again = true; again;) {
+        kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
+        lo = Nv;
+        hi = 0;
+        for (int i = i0; i < i1; ++i) {
+          if (w.jend[i] <= w.jlo[i]) continue;
+          lo = std::min(lo, w.jlo[i]);
+          hi = std::max(hi, w.jend[i]);
+        }
+        // The blocks of stage k + 1 that the bands read.
+        again = false;
+        if (m > 0)
+          for (int c = lo / block; c <= (hi - 1) / block && lo < hi; ++c)
+            if (!ensureBlock(w, m - 1, c, &again)) return false;
+      }
+      const double* src = vrow(k + 1);
+      for (int j = lo; j < hi; ++j) w.vnext[j] = std::atomic_ref<const double>(src[j]).load(std::memory_order_relaxed);
+      WorkerStats local;
+      kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
+      count = local.transitions;
+    }
+    // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.
+    for (int v = f.load(std::memory_order_acquire);;) {
+      if (v >= 2 * m + 1) return true;
+      if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
+    }
+    double* dst = vrow(k);
+    int32_t* pdst = &policy[static_cast<size_t>(k) * uNv];
+    for (int i = i0; i < i1; ++i) {
+      std::atomic_ref<double>(dst[i]).store(w.vcur[i], std::memory_order_relaxed);
+      pdst[i] = w.pol[i];
+    }
+    w.stats->transitions += count;
+    f.store(2 * m + 2, std::memory_order_release);
+    return true;
+  };
   auto work = [&](int t) {
-    WorkerStats& st = stats[static_cast<size_t>(t)];
-    double* buf = &scratch[static_cast<size_t>(t) * uNv];
+    const size_t o = static_cast<size_t>(t) * uNv;
+    Worker w{&scratch[5 * o], &scratch[5 * o + uNv], &scratch[5 * o + 2 * uNv], &scratch[5 * o + 3 * uNv],
+             &scratch[5 * o + 4 * uNv], &bands[3 * o], &bands[3 * o + uNv], &bands[3 * o + 2 * uNv], 0,
+             &stats[static_cast<size_t>(t)]};
     for (;;) {
-      if (stop.load(std::memory_order_acquire)) return;
+      if (stop.load(std::memory_order_relaxed)) return;
       const long long ticket = next_ticket.fetch_add(1, std::memory_order_relaxed);
       if (ticket >= tickets) return;
       const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
-      // Wait for stage ordinal m - 1: spin, then sleep on the condition variable. (Not
-      // std::atomic::wait: libstdc++ 12's can lose a wake-up, GCC PR 104928; it hung here.)
-      for (int spin = 0; stages_done.load(std::memory_order_acquire) < m; ++spin) {
-        if (stop.load(std::memory_order_acquire)) return;
-        if (spin >= kWaitSpins) {
-          std::unique_lock<std::mutex> lock(wake_mutex);
-          wake.wait(lock, [&] {
-            return stages_done.load(std::memory_order_acquire) >= m || stop.load(std::memory_order_acquire);
-          });
-        }
-      }
-      const int k = Ns - 1 - m;
-      const int rows = g.rows(k), i0 = blk * block, i1 = std::min(rows, i0 + block);
-      if (i0 < i1)
-        kernel.run(k, i0, i1, rows_v[(k + 1) % 2], rows_v[k % 2], &policy[static_cast<size_t>(k) * uNv], buf, st);
-      if (blocks_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<long long>(m + 1) * B) {
-        if (m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true, std::memory_order_release);
-        stages_done.store(m + 1, std::memory_order_release);
-        // Taking the mutex orders the store before any sleeper's predicate check: no lost wake-up.
-        { const std::lock_guard<std::mutex> lock(wake_mutex); }
-        wake.notify_all();
-      }
+      if (!compute(w, m, blk)) return;
+      if (blk == B - 1 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
     }
   };
   std::vector<std::thread> workers;
@@ -464,15 +733,20 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   for (auto& w : workers) w.join();
   RecursionResult r;
   r.stopped = stop.load();
-  r.stages_left = Ns - stages_done.load();
-  r.v0 = rows_v[0][0];
+  // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
+  // stage's, which began only after m was done).
+  int stages_done = 0;
+  for (bool all = true; all && stages_done < Ns; stages_done += all ? 1 : 0)
+    for (int b = 0; b < B && all; ++b) all = flag(stages_done, b).load() >= 2 * stages_done + 2;
+  r.stages_left = Ns - stages_done;
+  r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
   r.threads = static_cast<int>(workers.size()) + 1;
   return r;
 }
 
 // Forward extraction from (0, 0) along the policy; returns the motion time and the peak b.
-double extract(const Grid& g, const std::vector<int32_t>& policy, std::vector<double>& sdot, double* peak_b) {
+double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, double* peak_b) {
   const size_t uNv = static_cast<size_t>(g.Nv);
   sdot.resize(g.s.size());
   int i = 0;
@@ -492,7 +766,8 @@ double extract(const Grid& g, const std::vector<int32_t>& policy, std::vector<do
 Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt, const Tightening& tight) {
   const Stopwatch clock;
   Grid g;
-  const std::string why = buildGrid(problem, opt, tight, g);
+  const int threads = solveThreads(opt);
+  const std::string why = buildGrid(problem, opt, tight, threads, g);
   if (!why.empty()) {
     Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
     sol.solve_time_s = clock.seconds();
@@ -501,18 +776,20 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   const double envelope_time = clock.seconds();
   const int Ns = opt.stages, Nv = opt.velocity_points;
   const size_t uNv = static_cast<size_t>(Nv);
-  std::vector<int32_t> policy(static_cast<size_t>(Ns) * uNv, -1);
-  std::vector<double> va(uNv), vb(uNv);
-  const int threads = std::clamp(Nv / kMinRowsPerThread, 1, resolveThreads(opt.threads));
+  // Every row that the extraction can reach is written by the recursion: no initialisation (the
+  // pages are first touched by the workers).
+  const size_t nodes = static_cast<size_t>(Ns) * uNv;
+  const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
+  std::vector<double> ring;
 
-  const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy, va, vb);
+  const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
   num["velocity_points"] = Nv;
   num["threads"] = r1.threads;
   num["transitions"] = static_cast<double>(r1.transitions);
-  num["policy_bytes"] = static_cast<double>(policy.size() * sizeof(int32_t));
+  num["policy_bytes"] = static_cast<double>(nodes * sizeof(int32_t));
   num["envelope_time_s"] = envelope_time;
   sol.details.series["grid_top_sdot"] = g.sqrt_top;
   if (r1.stopped) {
@@ -534,7 +811,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   sol.s = g.s;
   sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;  // one s'' per transition
   double peak_b = 0.0;
-  sol.motion_time = extract(g, policy, sol.sdot, &peak_b);
+  sol.motion_time = extract(g, policy.get(), sol.sdot, &peak_b);
   sol.cost = r1.v0;
   sol.status = Status::kSolved;
   sol.message = "dp (" + gridName(opt) + "): optimal on the grid";
@@ -551,7 +828,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
       g.top[k] = std::min(g.top[k], cap);
       g.sqrt_top[k] = std::sqrt(g.top[k]);
     }
-    const RecursionResult r2 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy, va, vb);
+    const RecursionResult r2 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
     num["transitions"] += static_cast<double>(r2.transitions);
     num["cap_b"] = cap;
     if (r2.stopped) {
@@ -559,7 +836,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     } else if (r2.v0 < r1.v0) {
       // The capped grid is a different grid: keep whichever profile is cheaper.
       double peak2 = 0.0;
-      sol.motion_time = extract(g, policy, sol.sdot, &peak2);
+      sol.motion_time = extract(g, policy.get(), sol.sdot, &peak2);
       sol.cost = r2.v0;
       sol.iterations = 2;
       sol.details.series["grid_top_sdot"] = g.sqrt_top;
@@ -612,7 +889,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     for (; options.final_check && hasProfile(sol.status); ++rounds) {
       const double t0 = clock.seconds();
       std::vector<double> over_hi, over_lo;
-      last = checkLimits(problem, readProfile(sol), CheckDensity{}, &over_hi, &over_lo);
+      last = checkLimitsParallel(problem, readProfile(sol), solveThreads(options), &over_hi, &over_lo);
       checked = true;
       check_time += clock.seconds() - t0;
       if (last.torque <= kCheckTarget || rounds == kMaxTightenings) break;
