@@ -134,7 +134,7 @@ void fillCommon(const std::string& method, NlpT& nlp, const IpoptRun& run, doubl
 bool limitsHold(const PathProblem& problem, Solution& sol) {
   if (!hasProfile(sol.status)) return true;
   const ipopt_detail::LimitCheck c =
-      ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions);
+      ipopt_detail::checkLimits(problem, sol, ipopt_detail::kCheckSubdivisions);
   sol.details.numbers["checked_torque_violation"] = c.torque;
   sol.details.numbers["checked_velocity_violation"] = c.velocity;
   return c.worst() <= ipopt_detail::kCheckTarget;
@@ -144,7 +144,7 @@ bool limitsHold(const PathProblem& problem, Solution& sol) {
 void flagViolation(const std::string& method, const PathProblem& problem, Solution& sol,
                    const std::string& why) {
   const ipopt_detail::LimitCheck c =
-      ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions);
+      ipopt_detail::checkLimits(problem, sol, ipopt_detail::kCheckSubdivisions);
   std::ostringstream os;
   os << method << ": the optimum of the transcription exceeds the limits by " << c.worst()
      << " (relative; torque " << c.torque << " on joint " << c.torque_joint + 1 << " at s = " << c.torque_s
@@ -154,6 +154,8 @@ void flagViolation(const std::string& method, const PathProblem& problem, Soluti
   sol.message = os.str();
   sol.s.clear();
   sol.sdot.clear();
+  sol.sddot.clear();
+  sol.sddot_breaks.clear();
   sol.motion_time = sol.cost = std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -166,14 +168,16 @@ template <class NlpT, class Tighten>
 std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathProblem& problem, double setup_s,
                                const Settings& st, const char* grid_key, const std::vector<double>& eps2,
                                Tighten tighten, PrimalDual warm = {}, PrimalDual* last = nullptr,
-                               const SolutionObserver& done = {}) {
+                               const SolutionObserver& done = {}, IpoptRun* first = nullptr) {
   std::vector<Solution> out;
   for (double e : eps2) {
     Stopwatch w;
     nlp.clearMargins();
     nlp.setEps2(e);
     const bool warm_started = !warm.empty();
-    IpoptRun run = ipopt_detail::runIpopt(nlp, st.ipopt, warm);
+    // `first`: the first eps2's solve, already done by the caller on this nlp.
+    IpoptRun run = first ? std::move(*first) : ipopt_detail::runIpopt(nlp, st.ipopt, warm);
+    first = nullptr;
     Solution sol;
     fillCommon(method, nlp, run, e, sol);
     int iterations = std::max(run.iterations, 0), rounds = 0;
@@ -181,7 +185,11 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     while (st.final_check && !holds && rounds < ipopt_detail::kMaxTightenings) {
       tighten(nlp, run, sol);
       ++rounds;
-      IpoptRun again = ipopt_detail::runIpopt(nlp, st.ipopt, run.solution);
+      // The same NLP with moved bounds: the last primal-dual point is a close start (ipopt-time
+      // warm-starts only the primal point across eps2, IpoptSettings::warm_start_duals).
+      IpoptSettings again_st = st.ipopt;
+      again_st.warm_start_duals = true;
+      IpoptRun again = ipopt_detail::runIpopt(nlp, again_st, run.solution);
       iterations += std::max(again.iterations, 0);
       run = std::move(again);
       sol = Solution();
@@ -258,16 +266,21 @@ Capabilities ipoptTimeCapabilities() {
   return c;
 }
 
-// Intervals of the s-domain solve that starts `ipopt-time` (a tenth of its N = 1000 default
-// run time; the collocation only needs a starting point near the optimum).
-constexpr int kStartIntervals = 400;
+// Intervals of the s-domain solve that starts `ipopt-time`: the collocation only needs a starting
+// point near the optimum. 400 gave the same answers on random seeds 0-29 at N = 30 and cost ~40 %
+// more CPU per answer.
+constexpr int kStartIntervals = 100;
 
-// The starting point of `ipopt-time` at eps2: the s-domain optimum (midpoint rows, no final
-// check) mapped to time. On each interval of that solution s'' = a is constant, so
-// t(s), s(t), s'(t) are exact: s = s_k + v_k tau + a tau^2 / 2, s' = v_k + a tau, s'' = a.
-// Empty (the NLP's own accelerate/decelerate guess is used) when the s-domain solve fails.
-PrimalDual pathStart(const PathProblem& problem, const TimeNlp& tnlp, double eps2) {
-  PrimalDual start;
+// The s-domain optimum that starts `ipopt-time` at eps2 (midpoint rows, no final check): its
+// samples s_k, s'_k, the constant s'' = a_k of each interval and the sample times t_k (exact for
+// constant s''). Empty when the s-domain solve fails.
+struct PathStart {
+  std::vector<double> s, v, a, t;
+  bool empty() const { return s.empty(); }
+};
+
+PathStart pathStartProfile(const PathProblem& problem, double eps2) {
+  PathStart p;
   PathNlp pnlp(problem, kStartIntervals, ipopt_detail::TorquePoints::kMidpoint);
   pnlp.setEps2(eps2);
   IpoptSettings st;
@@ -275,24 +288,35 @@ PrimalDual pathStart(const PathProblem& problem, const TimeNlp& tnlp, double eps
   st.mu_strategy = "monotone";
   st.mumps_pivot_order = 6;
   const IpoptRun run = ipopt_detail::runIpopt(pnlp, st, {});
-  if (!hasProfile(run.status)) return start;
+  if (!hasProfile(run.status)) return p;
   Solution path_solution;
   pnlp.profile(run.solution.x.data(), path_solution);
-  const std::vector<double>& s = path_solution.s;
-  const std::vector<double>& v = path_solution.sdot;
-  const size_t K = s.size() - 1;
-  std::vector<double> t(K + 1, 0.0), a(K);
+  p.s = path_solution.s;
+  p.v = path_solution.sdot;
+  const size_t K = p.s.size() - 1;
+  p.t.assign(K + 1, 0.0);
+  p.a.assign(K, 0.0);
   for (size_t k = 0; k < K; ++k) {
-    const double ds = s[k + 1] - s[k];
-    a[k] = (v[k + 1] * v[k + 1] - v[k] * v[k]) / (2.0 * ds);
-    t[k + 1] = t[k] + 2.0 * ds / (v[k] + v[k + 1]);
+    const double ds = p.s[k + 1] - p.s[k];
+    p.a[k] = (p.v[k + 1] * p.v[k + 1] - p.v[k] * p.v[k]) / (2.0 * ds);
+    p.t[k + 1] = p.t[k] + 2.0 * ds / (p.v[k] + p.v[k + 1]);
   }
+  return p;
+}
+
+// That profile mapped to the collocation times t_j of `tnlp` (T the s-domain motion time): on
+// each interval s = s_k + v_k tau + a tau^2 / 2, s' = v_k + a tau, s'' = a, tau = t - t_k.
+PrimalDual pathStart(const PathProblem& problem, const TimeNlp& tnlp, const PathStart& p) {
+  PrimalDual start;
+  if (p.empty()) return start;
+  const std::vector<double>&s = p.s, &v = p.v, &a = p.a, &t = p.t;
+  const size_t K = s.size() - 1;
   const double T = t[K];
   const int P = 2 * tnlp.segments() + 1;
   start.x.assign(static_cast<size_t>(3 * P + 1), 0.0);
   size_t k = 0;
   for (int j = 0; j < P; ++j) {
-    const double tj = T * j / (P - 1);
+    const double tj = T * tnlp.pointTime(j);
     while (k + 1 < K && t[k + 1] <= tj) ++k;
     const double tau = std::clamp(tj - t[k], 0.0, t[k + 1] - t[k]);
     start.x[3 * j] = std::clamp(s[k] + v[k] * tau + 0.5 * a[k] * tau * tau, 0.0, problem.length());
@@ -307,6 +331,111 @@ PrimalDual pathStart(const PathProblem& problem, const TimeNlp& tnlp, double eps
   start.z_u.assign(start.x.size(), 0.0);
   start.lambda.assign(static_cast<size_t>(tnlp.numConstraints()), 0.0);
   return start;
+}
+
+// Where the profile, read as the evaluator reads it, is at rest inside the path ("" if nowhere):
+// an interior sample with s' = 0, a rest end that the reading never leaves (s'' of the wrong
+// sign there), or b <= 0 between samples (the cubic reading undershooting), sampled at the final
+// check's points. The evaluator cannot time such a profile; the collocation only produces one
+// when an interior point's s' sits at its bound 0.
+std::string restInside(const Solution& sol) {
+  const std::vector<ProfileInterval> r = readProfile(sol);
+  std::ostringstream os;
+  for (size_t k = 0; k < r.size(); ++k) {
+    const ProfileInterval& q = r[k];
+    const bool first = k == 0, last = k + 1 == r.size();
+    if ((!first && !(q.b0 > 0.0)) || (first && !(q.d0 > 0.0))) {
+      os << "s' = 0 at s = " << q.s0 << (first ? " with s'' <= 0 on its right" : "");
+      return os.str();
+    }
+    if (last && !(q.d1 < 0.0) && !(q.b1 > 0.0)) {
+      os << "s' = 0 at s = " << q.s1 << " with s'' >= 0 on its left";
+      return os.str();
+    }
+    for (int j = 1; j < ipopt_detail::kCheckSubdivisions; ++j) {
+      const double x = q.h * j / ipopt_detail::kCheckSubdivisions;
+      if (!(q.b(x) > 0.0)) {
+        os << "b = s'^2 = " << q.b(x) << " at s = " << q.s0 + x << " between samples";
+        return os.str();
+      }
+    }
+  }
+  return "";
+}
+
+// Mesh refinement of `ipopt-time` (docs/method-ipopt.md, "Mesh refinement"): after a solve, every
+// segment under a profile interval whose measured excess is above kRefineExcess (relative) is
+// split in two, and the NLP is re-solved on the finer mesh from the solution interpolated onto
+// it, at most kMaxRefinements times. What the refinement leaves is removed by the row tightening.
+// The large excesses sit on the segments that straddle a switch of s'' (the collocation's
+// polynomial cannot follow the jump; up to ~50 % at N = 30); the smooth arcs' O(h^4) excess stays
+// below 1e-3 and is cheaper to tighten than to refine.
+constexpr double kRefineExcess = 1e-3;
+constexpr int kMaxRefinements = 3;
+
+// The segments to split: those under a profile interval (points from[q] .. from[q + 1]) whose
+// excess exceeds kRefineExcess. Empty when none.
+std::vector<bool> segmentsToSplit(const PathProblem& problem, const TimeNlp& nlp, const std::vector<double>& x) {
+  Solution sol;
+  nlp.profile(x.data(), sol);
+  std::vector<double> s, sdot;
+  std::vector<int> from;
+  nlp.profile(x.data(), s, sdot, &from);
+  std::vector<IntervalPeak> peaks;
+  checkLimits(problem, readProfile(sol), CheckDensity{ipopt_detail::kCheckSubdivisions, 0}, nullptr, nullptr, &peaks);
+  std::vector<bool> split(static_cast<size_t>(nlp.segments()), false);
+  bool any = false;
+  for (const IntervalPeak& p : peaks) {
+    if (!(p.excess > kRefineExcess) || p.interval + 1 >= from.size()) continue;
+    const int k0 = from[p.interval] / 2, k1 = std::max(k0, (from[p.interval + 1] - 1) / 2);
+    for (int k = k0; k <= k1 && k < nlp.segments(); ++k) split[static_cast<size_t>(k)] = any = true;
+  }
+  if (!any) split.clear();
+  return split;
+}
+
+// The fractions with every marked segment halved, and x (on `nlp`) interpolated onto the new
+// mesh as the primal part of `start` (the caller sizes the multipliers): a split segment's old
+// midpoint becomes a node, its new midpoints (at 1/4 and 3/4) take the segment's collocation
+// polynomials (s and s' cubic Hermite, s'' quadratic).
+std::vector<double> refine(const TimeNlp& nlp, const std::vector<bool>& split, const std::vector<double>& x,
+                           PrimalDual& start) {
+  std::vector<double> fr;
+  std::vector<double> nx;
+  auto push = [&nx](double s, double v, double u) { nx.push_back(s), nx.push_back(v), nx.push_back(u); };
+  const double T = nlp.motionTime(x.data());
+  push(x[0], x[1], x[2]);
+  for (int k = 0; k < nlp.segments(); ++k) {
+    const double* a = x.data() + 3 * (2 * k);
+    const double *m = a + 3, *c = a + 6;
+    const double f = nlp.fractions()[static_cast<size_t>(k)];
+    if (!split[static_cast<size_t>(k)]) {
+      fr.push_back(f);
+      push(m[0], m[1], m[2]);
+      push(c[0], c[1], c[2]);
+      continue;
+    }
+    const double h = f * T;
+    auto herm = [h](double y0, double d0, double y1, double d1, double th) {
+      const double u = 1.0 - th;
+      return u * u * (1.0 + 2.0 * th) * y0 + th * u * u * h * d0 + th * th * (3.0 - 2.0 * th) * y1 - th * th * u * h * d1;
+    };
+    auto quad = [](double u0, double um, double u1, double th) {
+      return u0 * (1.0 - th) * (1.0 - 2.0 * th) + um * 4.0 * th * (1.0 - th) + u1 * th * (2.0 * th - 1.0);
+    };
+    for (double th : {0.25, 0.75}) {
+      push(herm(a[0], a[1], c[0], c[1], th), std::max(herm(a[1], a[2], c[1], c[2], th), 0.0), quad(a[2], m[2], c[2], th));
+      if (th == 0.25) push(m[0], m[1], m[2]);
+    }
+    push(c[0], c[1], c[2]);
+    fr.push_back(0.5 * f);
+    fr.push_back(0.5 * f);
+  }
+  nx.push_back(T);
+  start.x = std::move(nx);
+  start.z_l.assign(start.x.size(), 0.0);
+  start.z_u.assign(start.x.size(), 0.0);
+  return fr;
 }
 
 class IpoptTimeMethod final : public Method {
@@ -329,12 +458,14 @@ class IpoptTimeMethod final : public Method {
     }
     if (applicable.empty()) return out;
     Stopwatch setup;
-    TimeNlp nlp(problem, s_.grid);
-    auto tighten = [&problem](TimeNlp& n, const IpoptRun& run, const Solution&) {
+    std::vector<double> fractions(static_cast<size_t>(s_.grid), 1.0 / s_.grid);
+    // The solution's samples are the collocation points `from` (points that do not advance in s
+    // dropped): profile interval q spans points from[q] .. from[q + 1].
+    auto tighten = [&problem](TimeNlp& n, const IpoptRun& run, const Solution& sol) {
       std::vector<double> s, sdot, hi, lo;
       std::vector<int> from;
       n.profile(run.solution.x.data(), s, sdot, &from);
-      ipopt_detail::checkLimits(problem, s, sdot, ipopt_detail::kCheckSubdivisions, &hi, &lo);
+      ipopt_detail::checkLimits(problem, sol, ipopt_detail::kCheckSubdivisions, &hi, &lo);
       n.tighten(from, hi, lo);
     };
     PrimalDual previous;
@@ -345,14 +476,47 @@ class IpoptTimeMethod final : public Method {
       // Start from the s-domain optimum at the same eps2 mapped to time, unless warm starts are
       // on and a previous optimum exists.
       Stopwatch w;
-      PrimalDual start = (s_.ipopt.warm_start && !previous.empty()) ? previous : pathStart(problem, nlp, e);
+      const bool warm = s_.ipopt.warm_start && !previous.empty();
+      if (!warm) fractions.assign(static_cast<size_t>(s_.grid), 1.0 / s_.grid);
+      auto nlp = std::make_unique<TimeNlp>(problem, fractions);
+      nlp->setEps2(e);
+      PrimalDual start = warm ? previous : pathStart(problem, *nlp, pathStartProfile(problem, e));
       Settings one = s_;
       one.ipopt.warm_start = false;
-      const bool warm = s_.ipopt.warm_start && !previous.empty();
-      Solution sol = sweepNlp(name(), nlp, problem, setup_s + w.seconds(), one, "grid_segments", {e}, tighten,
-                              start, &previous).front();
+      // Mesh refinement (none with final_check = false: the transcription's own optimum on the
+      // uniform mesh).
+      IpoptRun run = ipopt_detail::runIpopt(*nlp, one.ipopt, start);
+      int refinements = 0, refine_iterations = 0;
+      while (s_.final_check && refinements < kMaxRefinements && hasProfile(run.status)) {
+        const std::vector<bool> split = segmentsToSplit(problem, *nlp, run.solution.x);
+        if (split.empty()) break;
+        PrimalDual next;
+        fractions = refine(*nlp, split, run.solution.x, next);
+        refine_iterations += std::max(run.iterations, 0);
+        ++refinements;
+        nlp = std::make_unique<TimeNlp>(problem, fractions);
+        nlp->setEps2(e);
+        next.lambda.assign(static_cast<size_t>(nlp->numConstraints()), 0.0);
+        run = ipopt_detail::runIpopt(*nlp, one.ipopt, next);
+      }
+      Solution sol = sweepNlp(name(), *nlp, problem, setup_s + w.seconds(), one, "grid_segments", {e}, tighten,
+                              start, &previous, {}, &run).front();
+      sol.iterations += refine_iterations;
+      sol.details.numbers["ipopt_iterations"] = sol.iterations;
+      sol.details.numbers["refinement_rounds"] = refinements;
+      sol.details.numbers["grid_segments"] = nlp->segments();
       sol.details.numbers["warm_started"] = warm ? 1.0 : 0.0;
       sol.details.numbers["started_from_path_solution"] = (!warm && !start.empty()) ? 1.0 : 0.0;
+      if (hasProfile(sol.status)) {
+        const std::string stop = restInside(sol);
+        if (!stop.empty()) {
+          sol.status = Status::kNumericalFailure;
+          sol.message = name() + ": the optimum of the transcription stops inside the path (" + stop +
+                        "): no profile the evaluator can time (" + sol.message + ")";
+          sol.s.clear(), sol.sdot.clear(), sol.sddot.clear();
+          sol.motion_time = sol.cost = std::numeric_limits<double>::quiet_NaN();
+        }
+      }
       setup_s = 0.0;
       out[k] = std::move(sol);
       notify(k, out[k]);

@@ -11,4 +11,9 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<double>& s,
   return tebench::checkLimits(problem, readLinearProfile(s, sdot), CheckDensity{sub, 0}, over_hi, over_lo);
 }
 
+LimitCheck checkLimits(const PathProblem& problem, const Solution& sol, int sub, std::vector<double>* over_hi,
+                       std::vector<double>* over_lo) {
+  return tebench::checkLimits(problem, readProfile(sol), CheckDensity{sub, 0}, over_hi, over_lo);
+}
+
 }  // namespace tebench::ipopt_detail

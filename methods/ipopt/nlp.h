@@ -60,6 +60,9 @@ using tebench::LimitCheck;
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<double>& s,
                        const std::vector<double>& sdot, int sub, std::vector<double>* over_hi = nullptr,
                        std::vector<double>* over_lo = nullptr);
+// The same for a solution's profile read as its profile_kind declares (`ipopt-time`: smooth arcs).
+LimitCheck checkLimits(const PathProblem& problem, const Solution& sol, int sub, std::vector<double>* over_hi = nullptr,
+                       std::vector<double>* over_lo = nullptr);
 // How often the final check tightens the torque rows and re-solves before the answer is flagged,
 // and by how much more than the measured excess each round tightens (a hedge against the shift
 // of the optimum that the tightening itself causes).
@@ -155,17 +158,21 @@ class PathNlp final : public Nlp {
 };
 
 // ---------------------------------------------------------------------------------------------
-// `ipopt-time`: N segments of length h = T / N; collocation points j = 0 .. 2N (even: nodes, odd:
+// `ipopt-time`: N segments, segment k of length h_k = f_k T (fractions f_k summing to 1; uniform:
+// f_k = 1/N; the mesh refinement splits segments); collocation points j = 0 .. 2N (even: nodes, odd:
 // segment midpoints), variables (s_j, v_j, u_j) at index 3j (v = s', u = s'') and T last.
 // Hermite-Simpson (separated form) per segment with nodes 0, 1 and midpoint m:
 //   s_m = (s_0 + s_1)/2 + h (v_0 - v_1)/8,   v_m = (v_0 + v_1)/2 + h (u_0 - u_1)/8,
 //   s_1 - s_0 = h (v_0 + 4 v_m + v_1)/6,     v_1 - v_0 = h (u_0 + 4 u_m + u_1)/6,
 // torque rows tau(s_j, v_j, u_j) = m(s_j) u_j + c(s_j) v_j^2 + g(s_j) at every point, and the
-// Simpson cost T + eps2 (h/6) sum_j w_j |tau_j|^2 (w = 1, 4, 2, 4, ..., 4, 1).
+// Simpson cost T + eps2 T sum_j W_j |tau_j|^2, W_j the point's Simpson weight sum_k f_k (1, 4, 1)/6
+// over its segments (uniform: (1, 4, 2, 4, ..., 4, 1) / (6N)).
 // The Hessian needs m'', c'', g'': central differences of the exact m', c', g'.
 class TimeNlp final : public Nlp {
  public:
   TimeNlp(const PathProblem& problem, int segments);
+  // Segment k lasting fractions[k] / sum(fractions) of T.
+  TimeNlp(const PathProblem& problem, std::vector<double> fractions);
   void setEps2(double eps2) { eps2_ = eps2; }
 
   int numVariables() const override { return 3 * P_ + 1; }
@@ -181,11 +188,14 @@ class TimeNlp final : public Nlp {
   bool hessian(const double* x, double obj_factor, const double* lambda, double* values) override;
 
   int segments() const { return N_; }
+  const std::vector<double>& fractions() const { return f_; }
+  // Time of collocation point j (2k: node k, 2k + 1: midpoint of segment k) as a fraction of T.
+  double pointTime(int j) const { return time_[static_cast<size_t>(j)]; }
   double motionTime(const double* x) const { return x[Tidx()]; }
   // The profile (s_j, v_j), dropping points that do not advance in s; `from` (if given) receives
   // the collocation point of each sample.
   void profile(const double* x, std::vector<double>& s, std::vector<double>& sdot,
-               std::vector<int>* from = nullptr) const;
+               std::vector<int>* from = nullptr, std::vector<double>* sddot = nullptr) const;
   // As PathNlp::tighten, for the excess measured on the profile's interval q (index q n + i):
   // applied to the rows of every collocation point from from[q] to from[q + 1].
   void tighten(const std::vector<int>& from, const std::vector<double>& over_hi,
@@ -201,13 +211,13 @@ class TimeNlp final : public Nlp {
 
  private:
   int Tidx() const { return 3 * P_; }
-  double weight(int j) const { return (j == 0 || j == 2 * N_) ? 1.0 : (j % 2 ? 4.0 : 2.0); }
   // Fills m, c, g and first derivatives at every point's s (and second derivatives if asked).
   bool update(const double* x, bool second);
 
   const PathProblem& problem_;
   int N_, n_, P_;
   double sf_, eps2_ = 0.0, a_safe_;
+  std::vector<double> f_, W_, time_;  // segment fractions, points' Simpson weights and times (/T)
   VectorXd tau_min_, tau_max_;
   std::vector<double> margin_hi_, margin_lo_;  // per point and joint (j n + i)
   Triplets jac_, hess_;

@@ -18,11 +18,19 @@ constexpr int kHessPerPoint = 9;
 constexpr double kOutsideMarginRel = 1e-4;
 }  // namespace
 
-TimeNlp::TimeNlp(const PathProblem& problem, int segments)
+namespace {
+std::vector<double> uniformFractions(int segments) {
+  return std::vector<double>(static_cast<size_t>(std::max(segments, 1)), 1.0 / std::max(segments, 1));
+}
+}  // namespace
+
+TimeNlp::TimeNlp(const PathProblem& problem, int segments) : TimeNlp(problem, uniformFractions(segments)) {}
+
+TimeNlp::TimeNlp(const PathProblem& problem, std::vector<double> fractions)
     : problem_(problem),
-      N_(segments),
+      N_(static_cast<int>(fractions.size())),
       n_(problem.dof()),
-      P_(2 * segments + 1),
+      P_(2 * N_ + 1),
       sf_(problem.length()),
       a_safe_(safeAcceleration(problem, 1000)),
       tau_min_(problem.limits().tau_min),
@@ -33,6 +41,19 @@ TimeNlp::TimeNlp(const PathProblem& problem, int segments)
       M_(n_, P_), C_(n_, P_), G_(n_, P_), dM_(n_, P_), dC_(n_, P_), dG_(n_, P_),
       d2M_(n_, P_), d2C_(n_, P_), d2G_(n_, P_),
       p_(n_), pp_(n_), pm_(n_), ws_(n_), tau_(n_), ts_(n_), tv_(n_) {
+  // Normalised to sum 1: segment k lasts f_k T.
+  double total = 0.0;
+  for (double f : fractions) total += f;
+  f_ = std::move(fractions);
+  for (double& f : f_) f /= total;
+  W_.assign(static_cast<size_t>(P_), 0.0);
+  time_.assign(static_cast<size_t>(P_), 0.0);
+  for (int k = 0; k < N_; ++k) {
+    W_[2 * k] += f_[k] / 6.0, W_[2 * k + 1] += 4.0 * f_[k] / 6.0, W_[2 * k + 2] += f_[k] / 6.0;
+    time_[2 * k + 1] = time_[2 * k] + 0.5 * f_[k];
+    time_[2 * k + 2] = time_[2 * k] + f_[k];
+  }
+  time_[P_ - 1] = 1.0;
   const int T = Tidx();
   for (int k = 0; k < N_; ++k) {
     const int j0 = 2 * k, jm = j0 + 1, j1 = j0 + 2;
@@ -94,7 +115,7 @@ void TimeNlp::initialPoint(double* x) const {
   // Accelerate at a_safe to the middle, decelerate to the end (times T0/2 each).
   const double T0 = 2.0 * std::sqrt(sf_ / a_safe_);
   for (int j = 0; j < P_; ++j) {
-    const double t = T0 * j / (P_ - 1);
+    const double t = T0 * time_[j];
     double s, v, u;
     if (2.0 * t <= T0) {
       s = 0.5 * a_safe_ * t * t, v = a_safe_ * t, u = a_safe_;
@@ -152,9 +173,9 @@ bool TimeNlp::objective(const double* x, double* f) {
   for (int j = 0; j < P_; ++j) {
     const double v = x[3 * j + 1], u = x[3 * j + 2];
     tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
-    e += weight(j) * tau_.squaredNorm();
+    e += W_[j] * tau_.squaredNorm();
   }
-  *f = T + eps2_ * T / (6.0 * N_) * e;
+  *f = T + eps2_ * T * e;
   return std::isfinite(*f);
 }
 
@@ -166,21 +187,22 @@ bool TimeNlp::gradient(const double* x, double* grad) {
     const double v = x[3 * j + 1], u = x[3 * j + 2];
     tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
     ts_ = dM_.col(j) * u + dC_.col(j) * (v * v) + dG_.col(j);
-    const double w = weight(j);
+    const double w = W_[j];
     e += w * tau_.squaredNorm();
-    const double K = 2.0 * eps2_ * w * T / (6.0 * N_);
+    const double K = 2.0 * eps2_ * w * T;
     grad[3 * j] = K * tau_.dot(ts_);
     grad[3 * j + 1] = K * 2.0 * v * tau_.dot(C_.col(j));
     grad[3 * j + 2] = K * tau_.dot(M_.col(j));
   }
-  grad[Tidx()] = 1.0 + eps2_ * e / (6.0 * N_);
+  grad[Tidx()] = 1.0 + eps2_ * e;
   return true;
 }
 
 bool TimeNlp::constraints(const double* x, double* g) {
   if (!update(x, false)) return false;
-  const double T = x[Tidx()], h8 = T / (8.0 * N_), h6 = T / (6.0 * N_);
+  const double T = x[Tidx()];
   for (int k = 0; k < N_; ++k) {
+    const double h8 = T * f_[k] / 8.0, h6 = T * f_[k] / 6.0;
     const double* a = x + 3 * (2 * k);  // node 0: s, v, u; midpoint at a + 3, node 1 at a + 6
     const double *m = a + 3, *c = a + 6;
     g[4 * k] = m[0] - 0.5 * (a[0] + c[0]) - h8 * (a[1] - c[1]);
@@ -198,20 +220,21 @@ bool TimeNlp::constraints(const double* x, double* g) {
 
 bool TimeNlp::jacobian(const double* x, double* values) {
   if (!update(x, false)) return false;
-  const double T = x[Tidx()], h8 = T / (8.0 * N_), h6 = T / (6.0 * N_);
+  const double T = x[Tidx()];
   double* out = values;
   for (int k = 0; k < N_; ++k) {
+    const double i8 = f_[k] / 8.0, i6 = f_[k] / 6.0, h8 = T * i8, h6 = T * i6;
     const double* a = x + 3 * (2 * k);
     const double *m = a + 3, *c = a + 6;
     // order as in the constructor
     *out++ = 1.0, *out++ = -0.5, *out++ = -0.5, *out++ = -h8, *out++ = h8;
-    *out++ = -(a[1] - c[1]) / (8.0 * N_);
+    *out++ = -(a[1] - c[1]) * i8;
     *out++ = 1.0, *out++ = -0.5, *out++ = -0.5, *out++ = -h8, *out++ = h8;
-    *out++ = -(a[2] - c[2]) / (8.0 * N_);
+    *out++ = -(a[2] - c[2]) * i8;
     *out++ = 1.0, *out++ = -1.0, *out++ = -h6, *out++ = -4.0 * h6, *out++ = -h6;
-    *out++ = -(a[1] + 4.0 * m[1] + c[1]) / (6.0 * N_);
+    *out++ = -(a[1] + 4.0 * m[1] + c[1]) * i6;
     *out++ = 1.0, *out++ = -1.0, *out++ = -h6, *out++ = -4.0 * h6, *out++ = -h6;
-    *out++ = -(a[2] + 4.0 * m[2] + c[2]) / (6.0 * N_);
+    *out++ = -(a[2] + 4.0 * m[2] + c[2]) * i6;
   }
   for (int j = 0; j < P_; ++j) {
     const double v = x[3 * j + 1], u = x[3 * j + 2];
@@ -230,7 +253,7 @@ bool TimeNlp::hessian(const double* x, double obj_factor, const double* lambda, 
   std::fill(values, values + hess_.size(), 0.0);
   for (int j = 0; j < P_; ++j) {
     const double v = x[3 * j + 1], u = x[3 * j + 2];
-    const double alpha = eps2_ * weight(j) / (6.0 * N_);
+    const double alpha = eps2_ * W_[j];
     const double K = 2.0 * alpha * T * obj_factor;
     tau_ = M_.col(j) * u + C_.col(j) * (v * v) + G_.col(j);
     ts_ = dM_.col(j) * u + dC_.col(j) * (v * v) + dG_.col(j);
@@ -258,8 +281,8 @@ bool TimeNlp::hessian(const double* x, double obj_factor, const double* lambda, 
     H[8] += KT * tau_.dot(M_.col(j));
   }
   // Collocation rows are bilinear in T and (v, u).
-  const double i8 = 1.0 / (8.0 * N_), i6 = 1.0 / (6.0 * N_);
   for (int k = 0; k < N_; ++k) {
+    const double i8 = f_[k] / 8.0, i6 = f_[k] / 6.0;
     const int j0 = 2 * k, jm = j0 + 1, j1 = j0 + 2;
     const double l1 = lambda[4 * k], l2 = lambda[4 * k + 1], l3 = lambda[4 * k + 2],
                  l4 = lambda[4 * k + 3];
@@ -299,10 +322,11 @@ void TimeNlp::clearMargins() {
 }
 
 void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<double>& sdot,
-                      std::vector<int>* from) const {
+                      std::vector<int>* from, std::vector<double>* sddot) const {
   s.clear();
   sdot.clear();
   if (from) from->clear();
+  if (sddot) sddot->clear();
   // Relative spacing under which a collocation point repeats the previous one in s (the evaluator
   // needs s strictly increasing).
   constexpr double kMinSpacingRel = 1e-12;
@@ -314,6 +338,7 @@ void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<doubl
       while (!s.empty() && s.back() >= sf_ - kMinSpacingRel * sf_) {
         s.pop_back(), sdot.pop_back();
         if (from) from->pop_back();
+        if (sddot) sddot->pop_back();
       }
     } else if (!s.empty() && sj <= s.back() + kMinSpacingRel * sf_) {
       continue;
@@ -321,17 +346,52 @@ void TimeNlp::profile(const double* x, std::vector<double>& s, std::vector<doubl
     s.push_back(j == 0 ? 0.0 : sj);
     sdot.push_back(j == 0 || j == P_ - 1 ? 0.0 : vj);
     if (from) from->push_back(j);
+    if (sddot) sddot->push_back(x[3 * j + 2]);
   }
 }
 
 void TimeNlp::profile(const double* x, Solution& sol) const {
-  // Read as b linear in s between the collocation points (constant s'' per interval): the final
-  // feasibility check (limit_check.cpp) measures the profile that way, so the evaluator must
-  // read it the same way for the check to mean what it says.
-  sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;
-  sol.sddot.clear();
+  // Smooth arcs: b = s'^2 on each interval between collocation points read as the cubic Hermite
+  // interpolant in s with db/ds = 2 u_j at both ends (the reading the collocation implies), or as
+  // the linear one (constant s'' = the chord's), whichever exceeds the limits less there. Both
+  // interpolate the same samples; the choice only matters on intervals that straddle a switch of
+  // s'', where the cubic overshoots (docs/method-ipopt.md, "The profile"). A linear interval's
+  // constant s'' is given as a break at its ends. The final check (limit_check.cpp) measures the
+  // same reading.
+  std::vector<double> u;
+  profile(x, sol.s, sol.sdot, nullptr, &u);
+  sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
   sol.sddot_breaks.clear();
-  profile(x, sol.s, sol.sdot);
+  sol.sddot = u;
+  const size_t n = sol.s.size();
+  if (n < 2) return;
+  const std::vector<ProfileInterval> cubic = readProfile(sol), linear = readLinearProfile(sol.s, sol.sdot);
+  const CheckDensity density{kCheckSubdivisions, 0};
+  std::vector<double> ch, cl, lh, ll;
+  tebench::checkLimits(problem_, cubic, density, &ch, &cl);
+  tebench::checkLimits(problem_, linear, density, &lh, &ll);
+  auto excess = [&](const std::vector<double>& hi, const std::vector<double>& lo, size_t q) {
+    double e = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const size_t c = q * static_cast<size_t>(n_) + static_cast<size_t>(i);
+      e = std::max({e, problem_.torqueViolation(i, tau_max_[i] + hi[c]), problem_.torqueViolation(i, tau_min_[i] - lo[c])});
+    }
+    return e;
+  };
+  std::vector<double> left(n), right(u);
+  left[0] = u[0];
+  for (size_t q = 0; q + 1 < n; ++q) {
+    left[q + 1] = u[q + 1];
+    if (excess(lh, ll, q) < excess(ch, cl, q)) {
+      const double a = 0.5 * (linear[q].b1 - linear[q].b0) / linear[q].h;
+      right[q] = a;
+      left[q + 1] = a;
+    }
+  }
+  for (size_t k = 0; k < n; ++k) {
+    sol.sddot[k] = k + 1 == n ? left[k] : right[k];
+    if (k > 0 && k + 1 < n && left[k] != right[k]) sol.sddot_breaks.push_back({k, left[k]});
+  }
 }
 
 void TimeNlp::multipliers(const double* x, const double* lambda, Details& details) {
@@ -341,7 +401,7 @@ void TimeNlp::multipliers(const double* x, const double* lambda, Details& detail
   const double T = x[Tidx()];
   for (int j = 0; j < P_; ++j) {
     ms[j] = x[3 * j];
-    const double dt = T * weight(j) / (6.0 * N_);  // Simpson weight of point j in time
+    const double dt = T * W_[j];  // Simpson weight of point j in time
     for (int i = 0; i < n_; ++i) {
       const double l = lambda[4 * N_ + j * n_ + i];
       raw[i][j] = l;
