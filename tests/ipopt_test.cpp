@@ -207,7 +207,31 @@ TEST(IpoptDerivatives, TimeTranscriptionMatchesFiniteDifferences) {
     TimeNlp nlp(problem, 6);
     nlp.setEps2(eps2);
     checkDerivatives(nlp, perturbedStart(nlp, 0.1), "ipopt-time, eps2 = " + std::to_string(eps2));
+    // A refined mesh: segments of unequal length (fractions normalised to sum 1).
+    TimeNlp refined(problem, std::vector<double>{1.0, 0.5, 0.5, 2.0, 0.25, 0.25, 1.5});
+    refined.setEps2(eps2);
+    EXPECT_EQ(refined.segments(), 7);
+    EXPECT_NEAR(refined.pointTime(2 * 3 + 1), (1.0 + 0.5 + 0.5 + 1.0) / 6.0, 1e-15);
+    checkDerivatives(refined, perturbedStart(refined, 0.1), "ipopt-time refined, eps2 = " + std::to_string(eps2));
   }
+}
+
+// The refinement reproduces the uniform transcription when nothing is split, and the cost of a
+// refined mesh's Simpson rule is exact for a constant torque: T + eps2 T |tau|^2.
+TEST(IpoptTimeMesh, UniformFractionsAreTheUniformMesh) {
+  const PathProblem problem = loadProblem("two-link-line");
+  TimeNlp a(problem, 5), b(problem, std::vector<double>(5, 3.0));
+  a.setEps2(0.1);
+  b.setEps2(0.1);
+  const std::vector<double> x = perturbedStart(a, 0.1);
+  double fa = 0.0, fb = 0.0;
+  ASSERT_TRUE(a.objective(x.data(), &fa));
+  ASSERT_TRUE(b.objective(x.data(), &fb));
+  EXPECT_NEAR(fa, fb, 1e-14 * std::abs(fa));
+  std::vector<double> ga(static_cast<size_t>(a.numConstraints())), gb(ga.size());
+  ASSERT_TRUE(a.constraints(x.data(), ga.data()));
+  ASSERT_TRUE(b.constraints(x.data(), gb.data()));
+  for (size_t r = 0; r < ga.size(); ++r) EXPECT_NEAR(ga[r], gb[r], 1e-12 * (1.0 + std::abs(ga[r]))) << r;
 }
 
 TEST(IpoptDerivatives, IpoptsCheckerReportsNoErrors) {
@@ -654,12 +678,12 @@ double independentViolation(const PathProblem& p, const Solution& sol) {
   MatrixXd M(n, n);
   VectorXd h(n), g(n);
   double worst = 0.0;
-  for (size_t k = 0; k + 1 < sol.s.size(); ++k) {
-    const double ds = sol.s[k + 1] - sol.s[k];
-    const double b0 = sol.sdot[k] * sol.sdot[k], b1 = sol.sdot[k + 1] * sol.sdot[k + 1];
-    const double a = (b1 - b0) / (2.0 * ds);
+  // b and s'' between the samples as the profile declares them (b linear for `ipopt`, the
+  // smooth-arc cubic for `ipopt-time`); the torques from the robot model.
+  const std::vector<ProfileInterval> reading = readProfile(sol);
+  for (const ProfileInterval& q : reading) {
     for (int j = 0; j <= 32; ++j) {
-      const double w = j / 32.0, s = sol.s[k] + w * ds, b = (1 - w) * b0 + w * b1;
+      const double x = q.h * j / 32.0, s = q.sAt(x), b = q.b(x), a = 0.5 * q.db(x);
       p.path().evaluate(s, d);
       const VectorXd qd = d.dq * std::sqrt(std::max(b, 0.0)), qdd = d.dq * a + d.ddq * b;
       p.robot().inertia(d.q, M);
@@ -790,7 +814,7 @@ TEST(IpoptRandom, TimeDomainSolvedAnswersAreFeasible) {
       const Solution sol = make("ipopt-time", {{"N", "100"}})->solve(*p, 1e-2);
       ++cases;
       SCOPED_TRACE("seed " + std::to_string(seed) + ", family " + std::to_string(family));
-      if (sol.status != Status::kSolved) {
+      if (!hasProfile(sol.status)) {
         EXPECT_TRUE(sol.s.empty()) << "a flagged answer carries no profile";
         continue;
       }
@@ -817,4 +841,46 @@ TEST(IpoptFinalCheck, MidpointRowsAreTightenedUntilFeasible) {
 }
 
 }  // namespace
+// At N = 30 (the random regression's setting) the segments that straddle the switches of s'' are
+// refined and the profile is the smooth-arc reading of the collocation: feasible, and the time
+// within 2e-3 of bangbang's (it was 1.2 % above the optimum before on random seed 0).
+TEST(IpoptTimeMesh, CoarseMeshIsRefinedAtTheSwitches) {
+  const PathProblem problem = loadProblem("two-link-line");
+  const Solution sol = make("ipopt-time", {{"N", "30"}})->solve(problem, 0.0);
+  ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+  EXPECT_EQ(sol.profile_kind, Solution::ProfileKind::kSmoothArcs);
+  EXPECT_GE(sol.details.numbers.at("refinement_rounds"), 1.0);
+  EXPECT_GT(sol.details.numbers.at("grid_segments"), 30.0);
+  const Metrics m = evaluate(problem, sol, 0.0);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LE(m.max_torque_violation, ipopt_detail::kFeasibilityTol);
+  EXPECT_LE(independentViolation(problem, sol), ipopt_detail::kFeasibilityTol);
+  const Solution bb = make("bangbang", {})->solve(problem, 0.0);
+  ASSERT_EQ(bb.status, Status::kSolved) << bb.message;
+  const double t_ref = evaluate(problem, bb, 0.0).motion_time;
+  std::printf("two-link-line eps2 = 0, N = 30: T = %.8f against bangbang %.8f (%.2e), %g segments, %g refinements\n",
+              m.motion_time, t_ref, (m.motion_time - t_ref) / t_ref, sol.details.numbers.at("grid_segments"),
+              sol.details.numbers.at("refinement_rounds"));
+  EXPECT_LE(m.motion_time, t_ref * (1.0 + 2e-3));
+  EXPECT_GE(m.motion_time, t_ref * (1.0 - 1e-6));  // feasible: never below the optimum
+}
+
+// A joint spline through CSV waypoints: m', c', g' jump at the knots, and Ipopt cycled with the
+// dual infeasibility stalled at 6.5e-3 (3000 iterations, 95 s, iteration_limit). The acceptable
+// termination ends such a stall; the answer is feasible and near the stored reference.
+TEST(IpoptTimeKnots, CsvSplineStallEndsAcceptable) {
+  TEBENCH_RELEASE_PASS_ONLY();
+  const PathProblem problem = loadProblem("planar3r-csv-spline");
+  const Solution sol = make("ipopt-time", {})->solve(problem, 1e-3);
+  ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+  const Metrics m = evaluate(problem, sol, 1e-3);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LE(m.max_torque_violation, ipopt_detail::kFeasibilityTol);
+  const double ref = 2.5856603035500374;  // problems/catalogue/planar3r-csv-spline.reference.json
+  std::printf("planar3r-csv-spline eps2 = 1e-3: %s, J = %.8f (reference %.8f, %.2e), %d iterations\n",
+              toString(sol.status), m.cost, ref, (m.cost - ref) / ref, sol.iterations);
+  EXPECT_NEAR(m.cost, ref, 1e-5 * ref);
+  EXPECT_LT(sol.iterations, 1000);
+}
+
 }  // namespace tebench

@@ -574,6 +574,15 @@ MethodInfo ipoptTimeMethodInfo() {
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     Settings s = readSettings(o, "ipopt-time", kDefaultSegments, false);
     s.ipopt.warm_start_duals = false;  // dual warm starts doubled the sweep's iterations
+    // On joint splines m', c', g' jump at the knots and the NLP is not smooth where a point sits on
+    // one: Ipopt then cycles with the dual infeasibility stalled (planar3r-csv-spline, eps2 = 1e-3:
+    // 6.5e-3, objective changing by 2e-6 relative, 3000 iterations). Such a stall ends as
+    // `acceptable` after 15 iterates that are feasible to 1e-8 with the objective still to 1e-5;
+    // the final check then measures the profile as for any answer.
+    s.ipopt.acceptable_tol = 1e-2;
+    s.ipopt.acceptable_constr_viol_tol = 1e-8;
+    s.ipopt.acceptable_compl_inf_tol = 1e-6;
+    s.ipopt.acceptable_obj_change_tol = 1e-5;
     return std::make_unique<IpoptTimeMethod>(std::move(s));
   };
   return info;

@@ -187,6 +187,11 @@ IpoptRun runIpopt(Nlp& nlp, const IpoptSettings& st, const PrimalDual& warm) {
     o->SetNumericValue("bound_push", st.bound_push);
     o->SetNumericValue("bound_frac", st.bound_push);
     o->SetStringValue("mu_strategy", st.mu_strategy);
+    o->SetNumericValue("acceptable_tol", st.acceptable_tol);
+    o->SetNumericValue("acceptable_constr_viol_tol", st.acceptable_constr_viol_tol);
+    o->SetNumericValue("acceptable_compl_inf_tol", st.acceptable_compl_inf_tol);
+    o->SetNumericValue("acceptable_obj_change_tol", st.acceptable_obj_change_tol);
+    o->SetIntegerValue("acceptable_iter", st.acceptable_iter);
     // No iterative refinement unless the residual asks for it: one back-solve less per
     // iteration (MUMPS dominates the run time; measured -10% on two-link-line, N = 1000).
     o->SetIntegerValue("min_refinement_steps", 0);

@@ -254,6 +254,15 @@ struct IpoptSettings {
   // the graded `ipopt` grid (b ~ 2 a d, d down to ~5 s_f / N^2) to 1e-2: the start then violates
   // the torque rows by ~300 (two-link-line, N = 600) and takes 2 more iterations; `ipopt` uses 1e-6.
   double bound_push = 1e-2;
+  // Ipopt's "acceptable" termination (its defaults here): after acceptable_iter consecutive
+  // iterates with the scaled KKT error below acceptable_tol, constraint violation below
+  // acceptable_constr_viol_tol, complementarity below acceptable_compl_inf_tol and relative
+  // objective change below acceptable_obj_change_tol, stop with Solved_To_Acceptable_Level.
+  double acceptable_tol = 1e-6;
+  double acceptable_constr_viol_tol = 1e-2;
+  double acceptable_compl_inf_tol = 1e-2;
+  double acceptable_obj_change_tol = 1e20;
+  int acceptable_iter = 15;
 };
 
 struct PrimalDual {
