@@ -79,7 +79,12 @@ const std::map<std::string, MethodSetup>& setups() {
       // issue 12): 1.15e-2, 1.39e-2, 2.68e-2 (uniform grid: 1.26e-2, 2.15e-2, 4.49e-2, for which
       // 0.1 was allowed): 5e-2, about twice the worst seen.
       {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 5e-2}},
-      // 30 Hermite-Simpson segments: fourth order where smooth, first order across switches.
+      // 30 Hermite-Simpson segments, refined where a segment straddles a switch of s'' (at most 3
+      // halvings, docs/method-ipopt.md, "Mesh refinement"), the rows tightened for what is left:
+      // the residual is first order in the refined segments' length. Measured on seeds 0-99 (107
+      // feasible answers of 118 applicable): none above 1e-2 of the best other method (before the
+      // smooth-arc profile and the refinement: 32 answers 1-3.3 % above it); against ipopt at
+      // N = 2000 the median error -6.8e-6, the largest 2.7e-3: 1e-2, ~3.7x the worst seen.
       {"ipopt-time", {{{"N", "30"}, {"time_limit_s", "5"}}, 1e-2}},
       // Shooting to a 1e-9 miss: integration accuracy (docs/method-pmp.md); reference error as
       // for bangbang.
@@ -134,8 +139,6 @@ struct KnownIssue {
 const std::vector<KnownIssue>& knownIssues() {
   static const std::vector<KnownIssue> k = {
       {"ipopt-time", kViolation, "any case (bounds only at collocation points)", [](const CaseTags&) { return true; }, 12},
-      {"ipopt-time", kInaccurate, "any case (feasible since the final check, but 1-2 % above the best on 30 segments: 306 of 2000 answers in one 1000-case run)",
-       [](const CaseTags&) { return true; }, 12},
       {"ipopt", kViolation, "any case (torque rows at interval midpoints only)", [](const CaseTags&) { return true; }, 12},
       // (bangbang, pmp, dp, toppra and nlopt check their profile as the evaluator reads it and
       // flag what exceeds the tolerance, methods/common/limit_check.h: no kViolation entries.)
@@ -143,10 +146,9 @@ const std::vector<KnownIssue>& knownIssues() {
       // of ~1e-9 s_f short of s_f.
       {"pmp", kUnmeasurable, "any case (profile stops short of s_f by the shooting miss)",
        [](const CaseTags&) { return true; }, 12},
-      // Issue 12 item 4: an ipopt-time profile whose collocation points read with b linear
-      // reach s' = 0 inside the path (seed 48 of the 60-case run).
-      {"ipopt-time", kUnmeasurable, "any case (profile reaches s' = 0 inside the path)",
-       [](const CaseTags&) { return true; }, 12},
+      // (ipopt-time: a profile at rest inside the path is flagged numerical_failure by the method,
+      // and its answers within 1e-2 since the mesh refinement: no kInaccurate or kUnmeasurable
+      // entries.)
   };
   return k;
 }
