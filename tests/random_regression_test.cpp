@@ -84,7 +84,7 @@ const std::map<std::string, MethodSetup>& setups() {
       // the residual is first order in the refined segments' length. Measured on seeds 0-99 (107
       // feasible answers of 118 applicable): none above 1e-2 of the best other method (before the
       // smooth-arc profile and the refinement: 32 answers 1-3.3 % above it); against ipopt at
-      // N = 2000 the median error -6.8e-6, the largest 2.7e-3: 1e-2, ~3.7x the worst seen.
+      // N = 2000 the median error 3.0e-6, the largest 2.7e-3: 1e-2, ~3.7x the worst seen.
       {"ipopt-time", {{{"N", "30"}, {"time_limit_s", "5"}}, 1e-2}},
       // Shooting to a 1e-9 miss: integration accuracy (docs/method-pmp.md); reference error as
       // for bangbang.
