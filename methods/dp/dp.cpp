@@ -21,6 +21,23 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Runs f(0), ..., f(T - 1): each f(t), t >= 1, on a thread of its own where one can be started,
+// f(0) and those no thread could be started for on the calling thread. f handles its exceptions.
+void runOnThreads(int T, const std::function<void(int)>& f) {
+  std::vector<std::thread> helpers;
+  int started = 1;
+  for (; started < T; ++started) {
+    try {
+      helpers.emplace_back(f, started);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  f(0);
+  for (auto& h : helpers) h.join();
+  for (int t = started; t < T; ++t) f(t);
+}
+
 // Admissibility slack on every torque limit, as a torque violation (PathProblem::torqueViolation,
 // relative to the limit's scale). Transitions exactly on a bound (the bang arcs along the grid
 // top, which the envelope pass puts there by construction) must not be lost to rounding. 2e-9 is
@@ -215,7 +232,6 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   };
   const int tasks = 2 * Ns + 1;
   const int T = std::clamp(tasks / kMinTasksPerThread, 1, threads);
-  std::vector<std::thread> helpers;
   std::vector<std::exception_ptr> errors(static_cast<size_t>(T));
   auto range = [&](int t) {
     try {
@@ -225,17 +241,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
       errors[static_cast<size_t>(t)] = std::current_exception();
     }
   };
-  int started = 1;
-  for (; started < T; ++started) {
-    try {
-      helpers.emplace_back(range, started);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  range(0);
-  for (auto& h : helpers) h.join();
-  for (int t = started; t < T; ++t) range(t);  // the ranges no thread could be started for
+  runOnThreads(T, range);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   for (int k = 0; k < Ns; ++k)
@@ -527,18 +533,7 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
       q.error = std::current_exception();
     }
   };
-  std::vector<std::thread> helpers;
-  int started = 1;
-  for (; started < T; ++started) {
-    try {
-      helpers.emplace_back(run, started);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  run(0);
-  for (auto& h : helpers) h.join();
-  for (int t = started; t < T; ++t) run(t);  // the parts no thread could be started for
+  runOnThreads(T, run);
   LimitCheck out;
   if (over_hi) over_hi->clear();
   if (over_lo) over_lo->clear();
