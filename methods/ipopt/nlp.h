@@ -70,9 +70,12 @@ constexpr int kMaxTightenings = 6;
 constexpr double kTightenFactor = 1.2;
 // Largest relative violation a `solved` answer may have (the evaluator's feasibility tolerance).
 using tebench::kFeasibilityTol;
-// Points per interval of the final check; the checks aim at half the tolerance, leaving the
-// other half for peaks between the check points (excess O((h / sub)^2) there). 8 missed a peak
-// of 3.6e-6 on a random joint spline with gravity (seed 12110 in ipopt_test) that 32 found.
+// Points per interval of the final check, at least: the checks aim at half the tolerance, leaving
+// the other half for peaks between the check points (excess O((h / sub)^2) there). 8 missed a
+// peak of 3.6e-6 on a random joint spline with gravity (seed 12110 in ipopt_test) that 32 found.
+// Both checks also sample at least as densely as the shared default (CheckDensity::pieces over
+// the path, twice the evaluator's): 32 per interval on ipopt-time's ~100 smooth-arc intervals
+// missed a peak the evaluator read at 1.76e-6 (random regression seed 694, spatial3r-spline).
 constexpr int kCheckSubdivisions = 32;
 using tebench::kCheckTarget;
 
