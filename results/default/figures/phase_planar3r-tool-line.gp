@@ -3,10 +3,10 @@ set output 'phase_planar3r-tool-line.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'planar3r-tool-line: phase plane, method nlopt' noenhanced
+set title 'planar3r-tool-line: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:10.9039]
+set yrange [0:11.0037]
 set key top right
 plot 'data/phase_planar3r-tool-line_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_planar3r-tool-line_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -3,10 +3,10 @@ set output 'phase_point-mass.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'point-mass: phase plane, method ipopt' noenhanced
+set title 'point-mass: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:3.5602]
+set yrange [0:3.5577]
 set key top right
 plot 'data/phase_point-mass_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \
   'data/phase_point-mass_1e-06.dat' w l lw 1.5 lc rgb '#1f77b4' t 'ε²=1e-06', \

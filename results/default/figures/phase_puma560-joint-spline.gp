@@ -3,10 +3,10 @@ set output 'phase_puma560-joint-spline.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'puma560-joint-spline: phase plane, method nlopt' noenhanced
+set title 'puma560-joint-spline: phase plane, method ipopt-time' noenhanced
 set xlabel 's [rad]'
 set ylabel 'ds/dt [rad/s]'
-set yrange [0:20.2818]
+set yrange [0:20.4727]
 set key top right
 plot 'data/phase_puma560-joint-spline_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_puma560-joint-spline_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

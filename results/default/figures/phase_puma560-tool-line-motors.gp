@@ -3,10 +3,10 @@ set output 'phase_puma560-tool-line-motors.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'puma560-tool-line-motors: phase plane, method nlopt' noenhanced
+set title 'puma560-tool-line-motors: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:4.23353]
+set yrange [0:4.26522]
 set key top right
 plot 'data/phase_puma560-tool-line-motors_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_puma560-tool-line-motors_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -3,7 +3,7 @@ set output 'phase_puma560-tool-line.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'puma560-tool-line: phase plane, method nlopt' noenhanced
+set title 'puma560-tool-line: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
 set yrange [0:6.52477]

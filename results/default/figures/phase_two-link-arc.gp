@@ -3,10 +3,10 @@ set output 'phase_two-link-arc.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'two-link-arc: phase plane, method ipopt' noenhanced
+set title 'two-link-arc: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:6.39979]
+set yrange [0:6.40265]
 set key top right
 plot 'data/phase_two-link-arc_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_two-link-arc_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -3,7 +3,7 @@ set output 'phase_two-link-asymmetric.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'two-link-asymmetric: phase plane, method nlopt' noenhanced
+set title 'two-link-asymmetric: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
 set yrange [0:9.69403]
