@@ -3,7 +3,7 @@ set output 'phase_two-link-line.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'two-link-line: phase plane, method nlopt coefficients=80' noenhanced
+set title 'two-link-line: phase plane, method ipopt-time N=400' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
 set yrange [0:11.2101]

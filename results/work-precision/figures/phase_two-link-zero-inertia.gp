@@ -3,10 +3,10 @@ set output 'phase_two-link-zero-inertia.png'
 set datafile missing 'NaN'
 set grid lc rgb '#dddddd'
 set key box opaque
-set title 'two-link-zero-inertia: phase plane, method ipopt N=1600' noenhanced
+set title 'two-link-zero-inertia: phase plane, method ipopt-time N=400' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:9.32923]
+set yrange [0:9.32986]
 set key top right
 plot 'data/phase_two-link-zero-inertia_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_two-link-zero-inertia_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -10,9 +10,9 @@ set key outside right
 set yrange [-48:48]
 set title 'ε² = 0 (time-optimal), bangbang rtol=1e-10' noenhanced
 plot 'data/torques_two-link-zero-inertia_0.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_two-link-zero-inertia_0.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 40 w l dt 2 lc 1 notitle, -40 w l dt 2 lc 1 notitle, 20 w l dt 2 lc 2 notitle, -20 w l dt 2 lc 2 notitle
-set title 'ε² = 1e-05, ipopt N=1600' noenhanced
+set title 'ε² = 1e-05, ipopt-time N=400' noenhanced
 plot 'data/torques_two-link-zero-inertia_1e-05.dat' u 1:2 w l lw 2 lc 1 t 'τ_1', 'data/torques_two-link-zero-inertia_1e-05.dat' u 1:3 w l lw 2 lc 2 t 'τ_2', 40 w l dt 2 lc 1 notitle, -40 w l dt 2 lc 1 notitle, 20 w l dt 2 lc 2 notitle, -20 w l dt 2 lc 2 notitle
-set title 'bound multiplier μ, ε² = 1e-05, ipopt N=1600' noenhanced
+set title 'bound multiplier μ, ε² = 1e-05, ipopt-time N=400' noenhanced
 set ylabel 'μ'
 set yrange [*:*]
 plot 'data/torques_two-link-zero-inertia_mu1_upper.dat' w l lw 2 t 'μ1 (s̈ upper)' noenhanced, 'data/torques_two-link-zero-inertia_mu2_lower.dat' w l lw 2 t 'μ2 (s̈ lower)' noenhanced
