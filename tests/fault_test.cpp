@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -79,6 +80,15 @@ int waitExit(pid_t pid) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
+}
+
+// The number of cases a run's log announces: "... N cases (...".
+int casesOf(const std::string& log) {
+  const size_t at = log.find(" cases (");
+  if (at == std::string::npos) return 0;
+  size_t from = at;
+  while (from > 0 && std::isdigit(static_cast<unsigned char>(log[from - 1]))) --from;
+  return from == at ? 0 : std::stoi(log.substr(from, at - from));
 }
 
 class FaultTest : public ::testing::Test {
@@ -227,15 +237,19 @@ TEST_F(FaultTest, SigintAndSigtermStopCleanlyThenResume) {
   for (const int sig : {SIGINT, SIGTERM}) {
     const std::string tag = sig == SIGINT ? "sigint" : "sigterm";
     SCOPED_TRACE(tag);
-    const double delay = std::uniform_real_distribution<double>(0.2, 0.5)(rng) * reference_seconds_;
+    // The moment is drawn as a number of finished cases, k of the run's total (at least 3 left):
+    // the signal must find the run under way, its handlers installed and its folder written. A
+    // delay drawn from the reference run's time found the run finished in the sanitizer build,
+    // whose start-up and load-dependent pace make the time after the first case a poor guide.
+    const int total = casesOf(slurp(root_ / "reference.log"));
+    ASSERT_GT(total, 0) << slurp(root_ / "reference.log");
+    const int k = std::uniform_int_distribution<int>(1, std::max(1, total - 3))(rng);
+    const std::string mark = "[" + std::to_string(k) + "/";
     const pid_t pid = startRun(sweep_, out, root_ / (tag + ".log"), true);
-    // The signal must find the run under way (its handlers installed, its folder written): wait
-    // for its first finished case before the seeded delay. Under the sanitizers start-up alone
-    // can outlast a delay drawn from the reference run's time.
     const auto started = std::chrono::steady_clock::now();
-    while (slurp(root_ / (tag + ".log")).find("[1/") == std::string::npos && seconds(started) < 60.0)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    while (slurp(root_ / (tag + ".log")).find(mark) == std::string::npos && seconds(started) < 60.0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const double delay = seconds(started);
     const std::vector<pid_t> workers = tebench::testing::childrenOf(pid);
     ASSERT_EQ(::kill(sig == SIGINT ? -pid : pid, sig), 0);  // the group we made, or our child
     const auto t0 = std::chrono::steady_clock::now();
@@ -261,7 +275,7 @@ TEST_F(FaultTest, SigintAndSigtermStopCleanlyThenResume) {
         << prov["notes"];
     for (const json& r : tebench::readResults(run.string()))
       EXPECT_NE(r["status"], "crashed") << "a worker stopped by the signal was recorded crashed: " << r.dump();
-    std::cout << "[ fault    ] " << tag << " at " << delay << " s: stopped with "
+    std::cout << "[ fault    ] " << tag << " after case " << k << " of " << total << " (" << delay << " s): stopped with "
               << tebench::readResults(run.string()).size() << " case(s) kept\n";
   }
   resumeAndCompare(out, "interrupt");
