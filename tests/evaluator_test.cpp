@@ -14,6 +14,7 @@
 #include "methods/pmp/pmp.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/same_check.h"
 
 namespace tebench {
 namespace {
@@ -317,12 +318,7 @@ TEST(Evaluator, FinalCheckGivesThePlainChecksNumbers) {
         std::vector<double> hi, lo, plain_hi, plain_lo;
         const LimitCheck c = checkLimits(p, reading, CheckDensity{}, &hi, &lo);
         const LimitCheck r = plainCheck(p, reading, CheckDensity{}, plain_hi, plain_lo);
-        EXPECT_EQ(c.torque, r.torque);
-        EXPECT_EQ(c.torque_s, r.torque_s);
-        EXPECT_EQ(c.torque_joint, r.torque_joint);
-        EXPECT_EQ(c.velocity, r.velocity);
-        EXPECT_EQ(c.velocity_s, r.velocity_s);
-        EXPECT_EQ(c.velocity_joint, r.velocity_joint);
+        testing::expectSameCheck(c, r);
         EXPECT_EQ(hi, plain_hi);
         EXPECT_EQ(lo, plain_lo);
         if (scale > 1.0) {

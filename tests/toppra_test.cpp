@@ -25,6 +25,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "tests/testing/closed_forms.h"
+#include "tests/testing/same_check.h"
 #include "tests/testing/test_size.h"
 
 namespace tebench {
@@ -353,12 +354,7 @@ TEST(Toppra, CheckWithKnownGridValuesIsIdentical) {
     const std::vector<ProfileInterval> reading = readProfile(sol);
     const LimitCheck a = checkLimits(c.problem, reading, CheckDensity{}, &hi0, &lo0, &pk0);
     const LimitCheck b = checkLimits(c.problem, reading, CheckDensity{}, &hi1, &lo1, &pk1, &known);
-    EXPECT_EQ(a.torque, b.torque) << c.problem.name();
-    EXPECT_EQ(a.velocity, b.velocity) << c.problem.name();
-    EXPECT_EQ(a.torque_s, b.torque_s);
-    EXPECT_EQ(a.velocity_s, b.velocity_s);
-    EXPECT_EQ(a.torque_joint, b.torque_joint);
-    EXPECT_EQ(a.velocity_joint, b.velocity_joint);
+    testing::expectSameCheck(a, b, c.problem.name());
     EXPECT_EQ(hi0, hi1);
     EXPECT_EQ(lo0, lo1);
     ASSERT_EQ(pk0.size(), pk1.size());
