@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -134,33 +135,59 @@ Planar2RLinePath::Planar2RLinePath(double l1, double l2, Eigen::Vector2d p0, Eig
   }
 }
 
-void Planar2RLinePath::evaluate(double s, PathDerivatives& out) const {
+// q1 = atan2(y, x) - atan2(wy, wx) with one atan2: the angle psi of p conj(w) is q1 up to a turn,
+// psi in (-pi, pi]. The difference of the two atan2 lies in (-2 pi, 2 pi); with the elbow up
+// (wy >= 0, atan2(wy, wx) in [0, pi)) it is psi - 2 pi exactly when atan2(y, x) < 0 and psi >= 0,
+// with the elbow down (by the mirror image) psi + 2 pi when atan2(y, x) > 0 and psi < 0. The signs
+// decide the turn except when psi is near 0 with the arm near a singularity (atan2(wy, wx) near
+// 0 or pi); there, |psi| < kAmbiguous, the two atan2 are taken as written.
+double Planar2RLinePath::q1Of(double x, double y, double wx, double wy) const {
+  constexpr double kAmbiguous = 1e-9, kTurn = 2.0 * std::numbers::pi;
+  const double psi = std::atan2(wx * y - wy * x, wx * x + wy * y);
+  if (std::abs(psi) < kAmbiguous) return std::atan2(y, x) - std::atan2(wy, wx);
+  if (elbow_ > 0) return std::signbit(y) && psi >= 0.0 ? psi - kTurn : psi;
+  return !std::signbit(y) && psi < 0.0 ? psi + kTurn : psi;
+}
+
+void Planar2RLinePath::evaluate(double s, PathDerivatives& out) const { evaluateAt(s, out, true); }
+
+void Planar2RLinePath::evaluateSecondOrder(double s, PathDerivatives& out) const { evaluateAt(s, out, false); }
+
+void Planar2RLinePath::evaluateAt(double s, PathDerivatives& out, bool third) const {
   const Eigen::Vector2d p = p0_ + s * u_;
   const double c2 = std::clamp((p.squaredNorm() - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_), -1.0, 1.0);
   const double q2 = elbow_ * std::acos(c2);
-  const double q1 = std::atan2(p.y(), p.x()) - std::atan2(l2_ * std::sin(q2), l1_ + l2_ * std::cos(q2));
-  out.q << q1, q2;
+  // sin q2 and cos q2 from c2 itself ((1 - c2)(1 + c2) keeps its precision near |c2| = 1).
+  const double cos_q2 = c2, sin_q2 = elbow_ * std::sqrt((1.0 - c2) * (1.0 + c2));
+  const double wx = l1_ + l2_ * cos_q2, wy = l2_ * sin_q2;  // w = l1 + l2 e^{i q2}
+  out.q << q1Of(p.x(), p.y(), wx, wy), q2;
   // Forward kinematics z = sum_k L_k e^{i th_k}, th_1 = q1, th_2 = q1 + q2. Differentiating in s
   //   z'   = sum L_k (i th_k') e_k
   //   z''  = sum L_k (i th_k'' - th_k'^2) e_k
   //   z''' = sum L_k (i th_k''' - 3 th_k' th_k'' - i th_k'^3) e_k
   // and the line gives z' = u, z'' = z''' = 0. At each order the unknown th^(j) enters through
   // the same 2x2 real system  sum_k L_k i e_k th_k^(j) = rhs_j, solved below.
+  // The link vectors e_k = L_k e^{i th_k} without further trigonometry: z = p = e^{i q1} w with
+  // w = l1 + l2 e^{i q2}, so e_1 = l1 p / w and e_2 = p - e_1.
   using C = std::complex<double>;
   const C I(0.0, 1.0);
-  const C e1 = std::polar(l1_, q1), e2 = std::polar(l2_, q1 + q2);
+  const C z(p.x(), p.y());
+  const C w(wx, wy);
+  const C e1 = (l1_ / std::norm(w)) * (z * std::conj(w)), e2 = z - e1;
   const C a1 = I * e1, a2 = I * e2;  // columns of the Jacobian in complex form
   const double det = a1.real() * a2.imag() - a2.real() * a1.imag();  // = l1 l2 sin q2
   auto solve = [&](C rhs, double& t1, double& t2) {
     t1 = (rhs.real() * a2.imag() - a2.real() * rhs.imag()) / det;
     t2 = (a1.real() * rhs.imag() - rhs.real() * a1.imag()) / det;
   };
-  double d1, d2, dd1, dd2, ddd1, ddd2;
+  double d1, d2, dd1, dd2;
   solve(C(u_.x(), u_.y()), d1, d2);
   solve(d1 * d1 * e1 + d2 * d2 * e2, dd1, dd2);
-  solve((3.0 * d1 * dd1 + I * d1 * d1 * d1) * e1 + (3.0 * d2 * dd2 + I * d2 * d2 * d2) * e2, ddd1, ddd2);
   out.dq << d1, d2 - d1;
   out.ddq << dd1, dd2 - dd1;
+  if (!third) return;
+  double ddd1, ddd2;
+  solve((3.0 * d1 * dd1 + I * d1 * d1 * d1) * e1 + (3.0 * d2 * dd2 + I * d2 * d2 * d2) * e2, ddd1, ddd2);
   out.dddq << ddd1, ddd2 - ddd1;
 }
 

@@ -109,8 +109,12 @@ class Planar2RLinePath final : public Path {
   std::string parameterUnit() const override { return "m"; }
   std::string parameterMeaning() const override { return "s = arc length of the arm's tip"; }
   void evaluate(double s, PathDerivatives& out) const override;
+  void evaluateSecondOrder(double s, PathDerivatives& out) const override;  // no q'''
 
  private:
+  void evaluateAt(double s, PathDerivatives& out, bool third) const;
+  // q1 from the tip (x, y) and w = l1 + l2 e^{i q2}, the value of the two-atan2 formula above.
+  double q1Of(double x, double y, double wx, double wy) const;
   double l1_, l2_;
   Eigen::Vector2d p0_, u_;
   double length_;

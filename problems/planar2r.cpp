@@ -1,6 +1,7 @@
 #include "problems/planar2r.h"
 
 #include <cmath>
+#include <limits>
 
 namespace tebench {
 
@@ -10,7 +11,7 @@ namespace tebench {
 //   M12 = I2 + m2 lc2^2 + k cos q2,   M22 = I2 + m2 lc2^2
 //   h   = k sin q2 [ -(2 v1 v2 + v2^2),  v1^2 ]
 //   g   = gravity [ (m1 lc1 + m2 l1) cos q1 + m2 lc2 cos(q1+q2),  m2 lc2 cos(q1+q2) ]
-// tests/problems_test.cc checks these against an independent kinetic-energy construction.
+// tests/problems_test.cpp checks these against an independent kinetic-energy construction.
 void Planar2R::inertia(const VectorXd& q, MatrixXd& M) const {
   const double k = p_.m2 * p_.l1 * p_.lc2;
   const double c2 = std::cos(q[1]);
@@ -49,6 +50,73 @@ void Planar2R::derivativesAlong(const VectorXd& q, const VectorXd& v, const Vect
   const double d12 = dq[0] + dq[1];
   dg[0] = -p_.gravity * ((p_.m1 * p_.lc1 + p_.m2 * p_.l1) * s1 * dq[0] + p_.m2 * p_.lc2 * s12 * d12);
   dg[1] = -p_.gravity * p_.m2 * p_.lc2 * s12 * d12;
+}
+
+// Along the path (q, d = q', dd = q'', ddd = q'''), with c2, s2 = cos q2, sin q2, k = m2 l1 lc2,
+// M = [a + 2k c2, m22 + k c2; m22 + k c2, m22] and h(v) = k s2 H(v), H(v) = [-(2 v1 v2 + v2^2), v1^2]:
+//   m  = M d,               c  = M dd + k s2 H(d)
+//   m' = M' d + M dd,       c' = M' dd + M ddd + k c2 d2 H(d) + k s2 DH(d)[dd]
+// with M' = -k s2 d2 [2, 1; 1, 0] and DH(d)[dd] = [-2 (dd1 d2 + d1 dd2 + d2 dd2), 2 d1 dd1], the
+// derivative of H at d along dd. g and g' as in gravity() and derivativesAlong(); zero without
+// gravity. tests/problems_test.cpp checks both against the generic matrix route.
+namespace {
+struct Planar2RTerms {
+  double a, m22, k;  // constant part of M11, M22, m2 l1 lc2
+  explicit Planar2RTerms(const Planar2RParams& p)
+      : a(p.I1 + p.I2 + p.m1 * p.lc1 * p.lc1 + p.m2 * (p.l1 * p.l1 + p.lc2 * p.lc2)),
+        m22(p.I2 + p.m2 * p.lc2 * p.lc2),
+        k(p.m2 * p.l1 * p.lc2) {}
+};
+
+// m and c, shared by pathValues and pathCoefficients so that both give the same numbers bit for bit.
+void valuesAlong(const Planar2RTerms& t, double c2, double s2, const PathDerivatives& d, PathCoefficients& out) {
+  const double M11 = t.a + 2.0 * t.k * c2, M12 = t.m22 + t.k * c2, M22 = t.m22;
+  const double d1 = d.dq[0], d2 = d.dq[1], dd1 = d.ddq[0], dd2 = d.ddq[1];
+  const double ks = t.k * s2;
+  out.m[0] = M11 * d1 + M12 * d2;
+  out.m[1] = M12 * d1 + M22 * d2;
+  out.c[0] = M11 * dd1 + M12 * dd2 - ks * (2.0 * d1 * d2 + d2 * d2);
+  out.c[1] = M12 * dd1 + M22 * dd2 + ks * d1 * d1;
+}
+}  // namespace
+
+void Planar2R::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& /*ws*/) const {
+  valuesAlong(Planar2RTerms(p_), std::cos(d.q[1]), std::sin(d.q[1]), d, out);
+  if (p_.gravity != 0.0) {
+    gravity(d.q, out.g);
+  } else {
+    out.g.setZero();
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.dm.setConstant(nan);
+  out.dc.setConstant(nan);
+  out.dg.setConstant(nan);
+}
+
+void Planar2R::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& /*ws*/) const {
+  const Planar2RTerms t(p_);
+  const double c2 = std::cos(d.q[1]), s2 = std::sin(d.q[1]);
+  valuesAlong(t, c2, s2, d, out);
+  const double M11 = t.a + 2.0 * t.k * c2, M12 = t.m22 + t.k * c2, M22 = t.m22;
+  const double d1 = d.dq[0], d2 = d.dq[1], dd1 = d.ddq[0], dd2 = d.ddq[1], ddd1 = d.dddq[0], ddd2 = d.dddq[1];
+  const double ks = t.k * s2, kc = t.k * c2;
+  const double H1 = -(2.0 * d1 * d2 + d2 * d2), H2 = d1 * d1;
+  const double DH1 = -2.0 * (dd1 * d2 + d1 * dd2 + d2 * dd2), DH2 = 2.0 * d1 * dd1;
+  const double w = -ks * d2;  // M' = w [2, 1; 1, 0]
+  out.dm[0] = w * (2.0 * d1 + d2) + M11 * dd1 + M12 * dd2;
+  out.dm[1] = w * d1 + M12 * dd1 + M22 * dd2;
+  out.dc[0] = w * (2.0 * dd1 + dd2) + M11 * ddd1 + M12 * ddd2 + kc * d2 * H1 + ks * DH1;
+  out.dc[1] = w * dd1 + M12 * ddd1 + M22 * ddd2 + kc * d2 * H2 + ks * DH2;
+  if (p_.gravity != 0.0) {
+    gravity(d.q, out.g);
+    const double gs1 = p_.gravity * (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * std::sin(d.q[0]);
+    const double gs12 = p_.gravity * p_.m2 * p_.lc2 * std::sin(d.q[0] + d.q[1]) * (d1 + d2);
+    out.dg[0] = -(gs1 * d1 + gs12);
+    out.dg[1] = -gs12;
+  } else {
+    out.g.setZero();
+    out.dg.setZero();
+  }
 }
 
 }  // namespace tebench

@@ -32,6 +32,11 @@ class Planar2R final : public RobotModel, public Kinematics {
   void gravity(const VectorXd& q, VectorXd& g) const override;
   void derivativesAlong(const VectorXd& q, const VectorXd& v, const VectorXd& dq, MatrixXd& dM,
                         VectorXd& dh, VectorXd& dg) const override;
+  // m, c, g (and their s-derivatives) in closed form from one sin and cos of q2 (and, with
+  // gravity, of q1 and q1 + q2): the generic matrix route's numbers to rounding, without its
+  // workspace (ws is not read).
+  void pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
+  void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
   const Kinematics* kinematics() const override { return this; }
 
   // Kinematics: the tip (x, y) in the plane.

@@ -4,7 +4,9 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "problems/cartesian_paths.h"
@@ -193,6 +195,44 @@ void checkKinematicsAgainstFiniteDifferences(const Kinematics& kin, unsigned see
     // x' = J q' (the identity the Cartesian paths rest on)
     EXPECT_LT((J.topRows<3>() * d0.dq - jet.dp).norm(), 1e-12);
     EXPECT_LT((J.bottomRows<3>() * d0.dq - jet.w).norm(), 1e-12);
+  }
+}
+
+// The closed-form path coefficients (Planar2R::pathCoefficients/pathValues) against the generic
+// matrix route (RobotModel's, from inertia, velocityProduct, gravity and derivativesAlong, which
+// the test above checks against finite differences), over random arms and path states.
+TEST(Planar2R, ClosedFormPathCoefficientsMatchTheMatrixRoute) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(-2.0, 2.0), P(0.2, 1.5);
+  for (int trial = 0; trial < 200; ++trial) {
+    Planar2RParams p;
+    p.l1 = P(rng); p.l2 = P(rng); p.lc1 = P(rng) * p.l1 / 1.5; p.lc2 = P(rng) * p.l2 / 1.5;
+    p.m1 = P(rng); p.m2 = P(rng); p.I1 = 0.1 * P(rng); p.I2 = 0.1 * P(rng);
+    p.gravity = trial % 2 == 0 ? 0.0 : 9.81;
+    const Planar2R arm(p);
+    PathDerivatives d(2);
+    d.q << 3.0 * U(rng), 3.0 * U(rng);
+    d.dq << U(rng), U(rng);
+    d.ddq << U(rng), U(rng);
+    d.dddq << U(rng), U(rng);
+    auto ws = arm.makeWorkspace();
+    PathCoefficients closed(2), generic(2), values(2);
+    arm.pathCoefficients(d, closed, *ws);
+    arm.RobotModel::pathCoefficients(d, generic, *ws);
+    arm.pathValues(d, values, *ws);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const double scale = 1.0 + generic.m.norm() + generic.c.norm() + generic.g.norm() + generic.dm.norm() +
+                         generic.dc.norm() + generic.dg.norm();
+    for (auto [a, b] : {std::pair{&closed.m, &generic.m}, {&closed.c, &generic.c}, {&closed.g, &generic.g},
+                        {&closed.dm, &generic.dm}, {&closed.dc, &generic.dc}, {&closed.dg, &generic.dg}})
+      EXPECT_LT((*a - *b).norm(), 1e-14 * scale);
+    // pathValues: the same m, c, g bit for bit, and NaN for what it does not compute
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(values.m[i], closed.m[i]);
+      EXPECT_EQ(values.c[i], closed.c[i]);
+      EXPECT_EQ(values.g[i], closed.g[i]);
+      EXPECT_TRUE(std::isnan(values.dm[i]) && std::isnan(values.dc[i]) && std::isnan(values.dg[i]));
+    }
   }
 }
 
@@ -578,6 +618,67 @@ TEST(Paths, DerivativesMatchFiniteDifferences) {
       EXPECT_LT((d.dddq - (dp.ddq - dm.ddq) / (2 * h)).norm(), 1e-5);
     }
   }
+}
+
+// evaluateSecondOrder of the closed-form tip line: evaluate's q, q', q'' bit for bit, and the
+// link vectors taken from the tip (no trigonometry) agree with the joint angles to rounding.
+TEST(Paths, TipLineSecondOrderIsEvaluateWithoutTheThirdDerivative) {
+  const Planar2RParams p = someArm(0.0);
+  for (int elbow : {1, -1}) {
+    const Planar2RLinePath path(p.l1, p.l2, Eigen::Vector2d(1.2, 0.3), Eigen::Vector2d(-0.6, 1.1), elbow);
+    PathDerivatives full(2), second(2);
+    for (int k = 0; k <= 50; ++k) {
+      const double s = path.length() * k / 50.0;
+      path.evaluate(s, full);
+      second.dddq.setConstant(7.0);
+      path.evaluateSecondOrder(s, second);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_EQ(second.q[i], full.q[i]);
+        EXPECT_EQ(second.dq[i], full.dq[i]);
+        EXPECT_EQ(second.ddq[i], full.ddq[i]);
+        EXPECT_EQ(second.dddq[i], 7.0);  // not written
+      }
+      EXPECT_EQ(full.q[1] > 0.0, elbow > 0);
+    }
+  }
+}
+
+// q1 comes from one atan2 (of p conj(w)) and the turn is chosen by signs: it must be the value of
+// the documented two-atan2 formula, branch included, over random lines in every quadrant (many
+// cross the negative x axis, where atan2(y, x) jumps by 2 pi) and both elbows.
+TEST(Paths, TipLineJointAngleIsTheTwoAtan2Formula) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> R(0.0, 1.0), A(-M_PI, M_PI);
+  int lines = 0, crossings = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double l1 = 0.5 + R(rng), l2 = 0.5 + R(rng);
+    const double lo = std::abs(l1 - l2), hi = l1 + l2;
+    auto point = [&]() {
+      const double r = lo + (hi - lo) * (0.05 + 0.9 * R(rng)), a = A(rng);
+      return Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+    };
+    const Eigen::Vector2d a = point(), b = point();
+    const int elbow = trial % 2 == 0 ? 1 : -1;
+    std::unique_ptr<Planar2RLinePath> path;
+    try {
+      path = std::make_unique<Planar2RLinePath>(l1, l2, a, b, elbow);
+    } catch (const std::invalid_argument&) {
+      continue;  // leaves the workspace or passes a singularity
+    }
+    ++lines;
+    if ((a.y() > 0) != (b.y() > 0) && a.x() + (b.x() - a.x()) * (-a.y() / (b.y() - a.y())) < 0) ++crossings;
+    PathDerivatives d(2);
+    for (int k = 0; k <= 64; ++k) {
+      const double s = path->length() * k / 64.0;
+      path->evaluate(s, d);
+      const Eigen::Vector2d p = a + s * (b - a).normalized();
+      const double q2 = d.q[1];
+      const double q1 = std::atan2(p.y(), p.x()) - std::atan2(l2 * std::sin(q2), l1 + l2 * std::cos(q2));
+      ASSERT_NEAR(d.q[0], q1, 1e-13) << "trial " << trial << " s = " << s;
+    }
+  }
+  EXPECT_GT(lines, 100);
+  EXPECT_GT(crossings, 10);
 }
 
 TEST(Paths, TipLineFollowsTheLineAtUnitSpeed) {
