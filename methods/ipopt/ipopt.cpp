@@ -35,6 +35,7 @@ struct Settings {
   IpoptSettings ipopt;
   int grid = 0;
   bool final_check = true;
+  bool row_screening = true;  // `ipopt` only
   ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kEndsMidpoint;
   ipopt_detail::PathGrid path_grid = ipopt_detail::PathGrid::kGraded;
   std::string grid_name;  // `ipopt`: the grid option's value, reported as details.text.grid
@@ -62,6 +63,7 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
                                          : ipopt_detail::TorquePoints::kEndsMidpoint;
     s.grid_name = r.getString("grid", "graded", {"graded", "uniform"});
     s.path_grid = s.grid_name == "uniform" ? ipopt_detail::PathGrid::kUniform : ipopt_detail::PathGrid::kGraded;
+    s.row_screening = r.getBool("row_screening", true);
   }
   const std::string ls = r.getString("linear_solver", "mumps");
   if (ls != "mumps")
@@ -164,19 +166,23 @@ void flagViolation(const std::string& method, const PathProblem& problem, Soluti
 // profile; while it exceeds the target, `tighten` moves the violated torque rows inward by the
 // measured excess and Ipopt re-solves from the last iterate (kMaxTightenings rounds at most),
 // then an answer still above the tolerance is flagged.
-template <class NlpT, class Tighten>
+// `run(nlp, settings, start)` solves nlp (ipopt_detail::runIpopt, or `ipopt`'s screened solve);
+// `prepare(nlp, start)` is called before each eps2's first solve.
+template <class NlpT, class Tighten, class Run, class Prepare>
 std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathProblem& problem, double setup_s,
                                const Settings& st, const char* grid_key, const std::vector<double>& eps2,
-                               Tighten tighten, PrimalDual warm = {}, PrimalDual* last = nullptr,
-                               const SolutionObserver& done = {}, IpoptRun* first = nullptr) {
+                               Tighten tighten, Run run_nlp, Prepare prepare, PrimalDual warm = {},
+                               PrimalDual* last = nullptr, const SolutionObserver& done = {},
+                               IpoptRun* first = nullptr) {
   std::vector<Solution> out;
   for (double e : eps2) {
     Stopwatch w;
     nlp.clearMargins();
     nlp.setEps2(e);
     const bool warm_started = !warm.empty();
+    if (!first) prepare(nlp, warm);
     // `first`: the first eps2's solve, already done by the caller on this nlp.
-    IpoptRun run = first ? std::move(*first) : ipopt_detail::runIpopt(nlp, st.ipopt, warm);
+    IpoptRun run = first ? std::move(*first) : run_nlp(nlp, st.ipopt, warm);
     first = nullptr;
     Solution sol;
     fillCommon(method, nlp, run, e, sol);
@@ -189,7 +195,7 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
       // warm-starts only the primal point across eps2, IpoptSettings::warm_start_duals).
       IpoptSettings again_st = st.ipopt;
       again_st.warm_start_duals = true;
-      IpoptRun again = ipopt_detail::runIpopt(nlp, again_st, run.solution);
+      IpoptRun again = run_nlp(nlp, again_st, run.solution);
       iterations += std::max(again.iterations, 0);
       run = std::move(again);
       sol = Solution();
@@ -232,6 +238,46 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
   return out;
 }
 
+// Row screening of `ipopt` (docs/method-ipopt.md, "Row screening"): Ipopt sees only the torque
+// rows within kScreenMargin of a bound (relative to the limit range) at the starting point; after
+// each solve the disabled rows near a bound at the optimum are enabled and Ipopt re-solves from
+// it, until none is left (the optimum is then that of all rows), at most kMaxScreenRounds rounds
+// before all rows are enabled.
+constexpr double kScreenMargin = 0.05;
+constexpr int kMaxScreenRounds = 4;
+
+// One solve of the path NLP with screening; `start` and the result carry multipliers of the full
+// row set. A failed solve on a subset is repeated with all rows from `start`.
+IpoptRun screenedRun(PathNlp& nlp, const IpoptSettings& st, const PrimalDual& start) {
+  auto toIpopt = [&nlp](const PrimalDual& full) {
+    PrimalDual w = full;
+    if (!w.empty()) w.lambda = nlp.compress(full.lambda);
+    return w;
+  };
+  int iterations = 0;
+  PrimalDual from = start;
+  IpoptSettings s = st;
+  for (int round = 1;; ++round) {
+    const bool all = nlp.numConstraints() == nlp.fullRows();
+    IpoptRun run = ipopt_detail::runIpopt(nlp, s, toIpopt(from));
+    iterations += std::max(run.iterations, 0);
+    run.iterations = iterations;
+    if (!run.solution.x.empty()) run.solution.lambda = nlp.expand(run.solution.lambda);
+    if (all) return run;
+    if (!hasProfile(run.status)) {
+      nlp.enableAllRows();
+      from = start;
+      s = st;
+      continue;
+    }
+    if (nlp.enableViolatedRows(run.solution.x.data(), kScreenMargin) == 0) return run;
+    if (round >= kMaxScreenRounds) nlp.enableAllRows();
+    // The same NLP with more rows: its last primal-dual point is a close start.
+    from = run.solution;
+    s.warm_start_duals = true;
+  }
+}
+
 class IpoptPathMethod final : public Method {
  public:
   explicit IpoptPathMethod(Settings s) : s_(std::move(s)) {}
@@ -250,8 +296,22 @@ class IpoptPathMethod final : public Method {
       ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions, &hi, &lo);
       n.tighten(hi, lo);
     };
-    return sweepNlp(name(), nlp, problem, setup.seconds(), s_, "grid_intervals", eps2, tighten, {}, nullptr,
-                    observer());
+    // The rows Ipopt starts with: all at eps2 = 0 (time alone is unbounded without them, and a
+    // bound is active at every s there) or with screening off; else those near a bound at the
+    // starting point.
+    const bool screening = s_.row_screening;
+    auto prepare = [screening](PathNlp& n, const PrimalDual& warm) {
+      if (!screening || n.eps2() == 0.0) {
+        n.enableAllRows();
+        return;
+      }
+      std::vector<double> x(static_cast<size_t>(n.numVariables()));
+      if (warm.empty()) n.initialPoint(x.data());
+      else x = warm.x;
+      n.enableNearRows(x.data(), kScreenMargin);
+    };
+    return sweepNlp(name(), nlp, problem, setup.seconds(), s_, "grid_intervals", eps2, tighten, screenedRun, prepare,
+                    {}, nullptr, observer());
   }
 
  private:
@@ -505,8 +565,12 @@ class IpoptTimeMethod final : public Method {
         next.lambda.assign(static_cast<size_t>(nlp->numConstraints()), 0.0);
         run = ipopt_detail::runIpopt(*nlp, one.ipopt, next);
       }
+      auto run_nlp = [](TimeNlp& n, const IpoptSettings& st, const PrimalDual& from) {
+        return ipopt_detail::runIpopt(n, st, from);
+      };
       Solution sol = sweepNlp(name(), *nlp, problem, setup_s + w.seconds(), one, "grid_segments", {e}, tighten,
-                              start, &previous, {}, &run).front();
+                              run_nlp, [](TimeNlp&, const PrimalDual&) {}, start, &previous, {}, &run)
+                         .front();
       sol.iterations += refine_iterations;
       sol.details.numbers["ipopt_iterations"] = sol.iterations;
       sol.details.numbers["refinement_rounds"] = refinements;
@@ -556,6 +620,10 @@ MethodInfo ipoptMethodInfo() {
   info.options.push_back({"grid", "graded",
                           "the nodes in s: graded (spacing ~ sqrt of the distance to the nearer rest end "
                           "there, where s' ~ sqrt(s): second order in cost) or uniform (order 1.5)"});
+  info.options.push_back({"row_screening", "true",
+                          "hand Ipopt only the torque rows near a bound (at the start, then at each "
+                          "optimum until every other row holds with a margin): the same optimum, a "
+                          "smaller KKT system; false: all rows in every solve"});
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy

@@ -109,9 +109,11 @@ class PathNlp final : public Nlp {
   // On the given nodes (strictly increasing from 0 to the path length, at least 2 intervals).
   PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePoints points);
   void setEps2(double eps2) { eps2_ = eps2; }
+  double eps2() const { return eps2_; }
 
   int numVariables() const override { return N_ - 1; }
-  int numConstraints() const override { return E_ * N_ * n_; }
+  // The rows handed to Ipopt: the enabled subset of the E N n torque rows (all by default).
+  int numConstraints() const override { return static_cast<int>(rows_.size()); }
   void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override;
   void initialPoint(double* x) const override;
   bool objective(const double* x, double* f) override;
@@ -124,6 +126,22 @@ class PathNlp final : public Nlp {
   bool constraintsLinear() const override { return true; }
 
   int intervals() const { return N_; }
+
+  // Row screening (docs/method-ipopt.md, "Row screening"). Ipopt sees only the enabled torque
+  // rows; constraint index j of the NLP is row rows()[j] of the full set (row (E k + e) n + i).
+  // The multipliers outside (PrimalDual::lambda of a run, multipliers()) are indexed by the full
+  // set; compress/expand convert. Convexity makes the screening exact: when every disabled row
+  // holds at the optimum with the enabled ones, that optimum is the one with all rows.
+  int fullRows() const { return E_ * N_ * n_; }
+  const std::vector<int>& rows() const { return rows_; }
+  void enableAllRows();
+  // Enables exactly the rows whose value at x lies within `margin` (relative to the row's limit
+  // range tau_max - tau_min) of a bound or beyond it, plus `keep` (full indices) if given.
+  void enableNearRows(const double* x, double margin, const std::vector<int>* keep = nullptr);
+  // Enables the disabled rows near a bound at x (as above); returns how many.
+  int enableViolatedRows(const double* x, double margin);
+  std::vector<double> compress(const std::vector<double>& full_lambda) const;
+  std::vector<double> expand(const std::vector<double>& lambda) const;
   // Moves the torque rows of interval k and joint i inward by kTightenFactor times the excess
   // measured on that interval (index k n + i, as checkLimits reports it on this profile), on top
   // of earlier tightenings; clearMargins() restores the limits.
@@ -132,8 +150,8 @@ class PathNlp final : public Nlp {
   double motionTime(const double* x) const;
   // s, s' and the profile kind: b linear in s per interval (s'' is constant there).
   void profile(const double* x, Solution& sol) const;
-  // The paper's mu from the torque-row multipliers, and the rows' multipliers per joint
-  // (summed over the interval's points), all per interval.
+  // The paper's mu from the torque-row multipliers (`lambda` indexed by the full row set), and
+  // the rows' multipliers per joint (summed over the interval's points), all per interval.
   void multipliers(const double* x, const double* lambda, Details& details) const;
 
   // Lower bound on interior b, relative to the b scale of the initial point: keeps sqrt(b) and
@@ -145,6 +163,12 @@ class PathNlp final : public Nlp {
   int var(int k) const { return (k == 0 || k == N_) ? -1 : k - 1; }
   // Q = sum_e w_e |tau_e|^2 of interval k and its derivatives with respect to b_k, b_{k+1}.
   void torqueTerms(int k, double b0, double b1, double& Q, double& dQ0, double& dQ1) const;
+  // Full row r = (E k + e) n + i: its value A0 b_k + A1 b_{k+1} and bounds (margins included).
+  double rowValue(const double* x, int r) const;
+  void rowBounds(int r, double& lo, double& hi) const;
+  bool nearBound(const double* x, int r, double margin) const;
+  // Rebuilds rows_ and the Jacobian triplets from row_on_.
+  void buildRows();
 
   int N_, n_, E_;
   double sf_, eps2_ = 0.0, b_floor_ = 0.0;
@@ -156,6 +180,8 @@ class PathNlp final : public Nlp {
   std::vector<double> Q00_, Q01_, Q11_;
   VectorXd tau_min_, tau_max_;
   std::vector<double> margin_hi_, margin_lo_;  // per interval and joint (k n + i)
+  std::vector<char> row_on_;                   // per full row
+  std::vector<int> rows_;                      // the enabled full rows, increasing
   Triplets jac_, hess_;
   std::vector<double> jac_values_;
 };

@@ -176,24 +176,8 @@ PathNlp::PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePo
     }
   }
 
-  // Jacobian: constant; row (E k + e) n + i depends on b_k and b_{k+1}.
-  for (int k = 0; k < N; ++k) {
-    for (int e = 0; e < E; ++e) {
-      for (int i = 0; i < n; ++i) {
-        const int row = (E * k + e) * n + i;
-        if (var(k) >= 0) {
-          jac_.row.push_back(row);
-          jac_.col.push_back(var(k));
-          jac_values_.push_back(A0_[e](i, k));
-        }
-        if (var(k + 1) >= 0) {
-          jac_.row.push_back(row);
-          jac_.col.push_back(var(k + 1));
-          jac_values_.push_back(A1_[e](i, k));
-        }
-      }
-    }
-  }
+  row_on_.assign(static_cast<size_t>(fullRows()), 1);
+  buildRows();
   // Hessian: tridiagonal in b. Entries 0..N-2: diagonal; N-1..2N-4: (v+1, v).
   for (int v = 0; v < N - 1; ++v) {
     hess_.row.push_back(v);
@@ -220,6 +204,86 @@ PathNlp::PathNlp(const PathProblem& problem, std::vector<double> nodes, TorquePo
   for (int k = 1; k < N; ++k) b_init_[k] = std::max(b_init_[k], 1e3 * b_floor_);
 }
 
+void PathNlp::buildRows() {
+  rows_.clear();
+  jac_ = Triplets();
+  jac_values_.clear();
+  // Jacobian: constant; row (E k + e) n + i depends on b_k and b_{k+1}.
+  for (int r = 0; r < fullRows(); ++r) {
+    if (!row_on_[static_cast<size_t>(r)]) continue;
+    const int j = static_cast<int>(rows_.size());
+    rows_.push_back(r);
+    const int k = r / (E_ * n_), e = (r / n_) % E_, i = r % n_;
+    if (var(k) >= 0) {
+      jac_.row.push_back(j);
+      jac_.col.push_back(var(k));
+      jac_values_.push_back(A0_[e](i, k));
+    }
+    if (var(k + 1) >= 0) {
+      jac_.row.push_back(j);
+      jac_.col.push_back(var(k + 1));
+      jac_values_.push_back(A1_[e](i, k));
+    }
+  }
+}
+
+double PathNlp::rowValue(const double* x, int r) const {
+  const int k = r / (E_ * n_), e = (r / n_) % E_, i = r % n_;
+  return A0_[e](i, k) * b(x, k) + A1_[e](i, k) * b(x, k + 1);
+}
+
+void PathNlp::rowBounds(int r, double& lo, double& hi) const {
+  const int k = r / (E_ * n_), e = (r / n_) % E_, i = r % n_;
+  const size_t c = static_cast<size_t>(k * n_ + i);
+  lo = tau_min_[i] + margin_lo_[c] - G_[e](i, k);
+  hi = tau_max_[i] - margin_hi_[c] - G_[e](i, k);
+}
+
+bool PathNlp::nearBound(const double* x, int r, double margin) const {
+  double lo, hi;
+  rowBounds(r, lo, hi);
+  const int i = r % n_;
+  const double d = margin * (tau_max_[i] - tau_min_[i]), v = rowValue(x, r);
+  return !(v < hi - d && v > lo + d);  // NaN counts as near
+}
+
+void PathNlp::enableAllRows() {
+  if (static_cast<int>(rows_.size()) == fullRows()) return;
+  std::fill(row_on_.begin(), row_on_.end(), 1);
+  buildRows();
+}
+
+void PathNlp::enableNearRows(const double* x, double margin, const std::vector<int>* keep) {
+  for (int r = 0; r < fullRows(); ++r) row_on_[static_cast<size_t>(r)] = nearBound(x, r, margin) ? 1 : 0;
+  if (keep)
+    for (int r : *keep) row_on_[static_cast<size_t>(r)] = 1;
+  buildRows();
+}
+
+int PathNlp::enableViolatedRows(const double* x, double margin) {
+  int added = 0;
+  for (int r = 0; r < fullRows(); ++r) {
+    if (row_on_[static_cast<size_t>(r)] || !nearBound(x, r, margin)) continue;
+    row_on_[static_cast<size_t>(r)] = 1;
+    ++added;
+  }
+  if (added > 0) buildRows();
+  return added;
+}
+
+std::vector<double> PathNlp::compress(const std::vector<double>& full_lambda) const {
+  std::vector<double> l(rows_.size(), 0.0);
+  if (static_cast<int>(full_lambda.size()) != fullRows()) return l;
+  for (size_t j = 0; j < rows_.size(); ++j) l[j] = full_lambda[static_cast<size_t>(rows_[j])];
+  return l;
+}
+
+std::vector<double> PathNlp::expand(const std::vector<double>& lambda) const {
+  std::vector<double> full(static_cast<size_t>(fullRows()), 0.0);
+  for (size_t j = 0; j < rows_.size() && j < lambda.size(); ++j) full[static_cast<size_t>(rows_[j])] = lambda[j];
+  return full;
+}
+
 void PathNlp::torqueTerms(int k, double b0, double b1, double& Q, double& dQ0, double& dQ1) const {
   Q = dQ0 = dQ1 = 0.0;
   for (int e = 0; e < E_; ++e) {
@@ -239,21 +303,25 @@ void PathNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
     x_l[k - 1] = b_floor_;
     x_u[k - 1] = b_max_[k];
   }
-  for (int k = 0; k < N_; ++k)
-    for (int e = 0; e < E_; ++e)
-      for (int i = 0; i < n_; ++i) {
-        const int r = (E_ * k + e) * n_ + i;
-        const size_t c = static_cast<size_t>(k * n_ + i);
-        g_l[r] = tau_min_[i] + margin_lo_[c] - G_[e](i, k);
-        g_u[r] = tau_max_[i] - margin_hi_[c] - G_[e](i, k);
-      }
+  for (size_t j = 0; j < rows_.size(); ++j) rowBounds(rows_[j], g_l[j], g_u[j]);
 }
 
 void PathNlp::tighten(const std::vector<double>& over_hi, const std::vector<double>& over_lo) {
+  bool enabled = false;
   for (size_t c = 0; c < margin_hi_.size() && c < over_hi.size(); ++c) {
     if (over_hi[c] > 0.0) margin_hi_[c] += kTightenFactor * over_hi[c];
     if (over_lo[c] > 0.0) margin_lo_[c] += kTightenFactor * over_lo[c];
+    if (over_hi[c] > 0.0 || over_lo[c] > 0.0) {
+      // The tightened rows of interval k, joint i take part from now on.
+      const int k = static_cast<int>(c) / n_, i = static_cast<int>(c) % n_;
+      for (int e = 0; e < E_; ++e) {
+        char& on = row_on_[static_cast<size_t>((E_ * k + e) * n_ + i)];
+        enabled = enabled || !on;
+        on = 1;
+      }
+    }
   }
+  if (enabled) buildRows();
 }
 
 void PathNlp::clearMargins() {
@@ -306,12 +374,7 @@ bool PathNlp::gradient(const double* x, double* grad) {
 }
 
 bool PathNlp::constraints(const double* x, double* g) {
-  for (int k = 0; k < N_; ++k) {
-    const double b0 = b(x, k), b1 = b(x, k + 1);
-    for (int e = 0; e < E_; ++e)
-      for (int i = 0; i < n_; ++i)
-        g[(E_ * k + e) * n_ + i] = A0_[e](i, k) * b0 + A1_[e](i, k) * b1;
-  }
+  for (size_t j = 0; j < rows_.size(); ++j) g[j] = rowValue(x, rows_[j]);
   return true;
 }
 
