@@ -568,6 +568,73 @@ TEST(IpoptSweep, WarmStartSavesIterationsAndChangesNothing) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Row screening and the coarse start (docs/method-ipopt.md, "Speed at accuracy"). Screening is
+// exact by convexity (a subset's optimum that satisfies every other row is the optimum of all
+// rows), so with and without it the answers agree up to Ipopt's termination (tol = 1e-10: the
+// objective within ~rows x tol / 10). The cases: no bound active (two-link-line, eps2 = 1e-3: no
+// row left), bounds active on arcs (eps2 = 1e-5), gravity (two-link-vertical, eps2 = 1e-3).
+// Measured agreement: <= 2e-10 relative in cost.
+constexpr double kScreeningCostTol = 1e-8;
+
+TEST(IpoptScreening, SameOptimumWithFewerRows) {
+  struct Case {
+    std::string problem;
+    double eps2;
+  };
+  for (const Case& c : std::vector<Case>{{"two-link-line", 1e-3}, {"two-link-line", 1e-5}, {"two-link-vertical", 1e-3}}) {
+    const PathProblem problem = loadProblem(c.problem);
+    const Solution full =
+        make("ipopt", {{"N", "200"}, {"row_screening", "false"}, {"coarse_start", "false"}})->solve(problem, c.eps2);
+    const Solution screened = make("ipopt", {{"N", "200"}, {"coarse_start", "false"}})->solve(problem, c.eps2);
+    ASSERT_EQ(full.status, Status::kSolved) << full.message;
+    ASSERT_EQ(screened.status, Status::kSolved) << screened.message;
+    EXPECT_EQ(full.details.nlp.constraints, 200 * 2 * 3);
+    EXPECT_LT(screened.details.nlp.constraints, full.details.nlp.constraints) << c.problem << " eps2 = " << c.eps2;
+    EXPECT_NEAR(screened.cost / full.cost, 1.0, kScreeningCostTol) << c.problem << " eps2 = " << c.eps2;
+    const Metrics m = evaluate(problem, screened, c.eps2);
+    ASSERT_TRUE(m.valid) << m.error;
+    EXPECT_LE(m.max_torque_violation, ipopt_detail::kFeasibilityTol);
+    std::printf("%s eps2 = %g: rows %d of %d, cost ratio - 1 = %.2e, iterations %d (all rows: %d)\n",
+                c.problem.c_str(), c.eps2, screened.details.nlp.constraints, full.details.nlp.constraints,
+                screened.cost / full.cost - 1.0, screened.iterations, full.iterations);
+  }
+  // No bound is active on two-link-line at eps2 = 1e-3: Ipopt needs no torque row at all.
+  const Solution s = make("ipopt", {{"N", "200"}})->solve(loadProblem("two-link-line"), 1e-3);
+  EXPECT_EQ(s.details.nlp.constraints, 0);
+  // At eps2 = 0 time alone is unbounded without rows: all of them, as before.
+  const Solution t = make("ipopt", {{"N", "200"}})->solve(loadProblem("two-link-line"), 0.0);
+  EXPECT_EQ(t.details.nlp.constraints, 200 * 2 * 3);
+}
+
+// Issue 17's ipopt goal at its accuracy: two-link-line, eps2 = 1e-3, N = 600 on the graded grid,
+// cost within 1e-6 of the stored reference (measured 9.35e-7), with the coarse start cutting
+// the fine solve's iterations (measured 5 after 7 on the coarse grid, against 17 cold) and not
+// changing the answer (measured 1e-12 apart). Iteration counts, not time: deterministic.
+TEST(IpoptCoarseStart, GoalAccuracyInAThirdOfTheFineIterations) {
+  const PathProblem problem = loadProblem("two-link-line");
+  const ReferenceSet refs = loadReferences(referenceFileFor(problemFileOf("two-link-line")));
+  const ReferenceValue* r = refs.find(1e-3);
+  ASSERT_NE(r, nullptr);
+  const Solution warm = make("ipopt", {{"N", "600"}})->solve(problem, 1e-3);
+  const Solution cold = make("ipopt", {{"N", "600"}, {"coarse_start", "false"}})->solve(problem, 1e-3);
+  ASSERT_EQ(warm.status, Status::kSolved) << warm.message;
+  ASSERT_EQ(cold.status, Status::kSolved) << cold.message;
+  ASSERT_TRUE(warm.details.numbers.count("start_iterations"));
+  EXPECT_FALSE(cold.details.numbers.count("start_iterations"));
+  const int start = static_cast<int>(warm.details.numbers.at("start_iterations"));
+  const int fine = warm.iterations - start;
+  EXPECT_GT(start, 0);
+  EXPECT_LE(3 * fine, cold.iterations) << "fine " << fine << " after " << start << ", cold " << cold.iterations;
+  EXPECT_NEAR(warm.cost / cold.cost, 1.0, kScreeningCostTol);
+  const Metrics m = evaluate(problem, warm, 1e-3);
+  ASSERT_TRUE(m.valid) << m.error;
+  EXPECT_LE(m.max_torque_violation, ipopt_detail::kFeasibilityTol);
+  EXPECT_LT(std::abs(m.cost / r->cost - 1.0), 1e-6);
+  std::printf("N = 600: error %.3e, iterations %d + %d (cold %d)\n", m.cost / r->cost - 1.0, start, fine,
+              cold.iterations);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Details, statuses, options, lock.
 
 TEST(IpoptDetails, SizesIterationsAndMultipliers) {

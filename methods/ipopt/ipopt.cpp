@@ -36,6 +36,7 @@ struct Settings {
   int grid = 0;
   bool final_check = true;
   bool row_screening = true;  // `ipopt` only
+  bool coarse_start = true;   // `ipopt` only
   ipopt_detail::TorquePoints torque_points = ipopt_detail::TorquePoints::kEndsMidpoint;
   ipopt_detail::PathGrid path_grid = ipopt_detail::PathGrid::kGraded;
   std::string grid_name;  // `ipopt`: the grid option's value, reported as details.text.grid
@@ -64,6 +65,7 @@ Settings readSettings(const OptionMap& options, const std::string& method, int d
     s.grid_name = r.getString("grid", "graded", {"graded", "uniform"});
     s.path_grid = s.grid_name == "uniform" ? ipopt_detail::PathGrid::kUniform : ipopt_detail::PathGrid::kGraded;
     s.row_screening = r.getBool("row_screening", true);
+    s.coarse_start = r.getBool("coarse_start", true);
   }
   const std::string ls = r.getString("linear_solver", "mumps");
   if (ls != "mumps")
@@ -167,7 +169,8 @@ void flagViolation(const std::string& method, const PathProblem& problem, Soluti
 // measured excess and Ipopt re-solves from the last iterate (kMaxTightenings rounds at most),
 // then an answer still above the tolerance is flagged.
 // `run(nlp, settings, start)` solves nlp (ipopt_detail::runIpopt, or `ipopt`'s screened solve);
-// `prepare(nlp, start)` is called before each eps2's first solve.
+// `prepare(nlp, warm, extra)` is called before each eps2's first solve and returns its starting
+// point (`warm`, or one it computed with `extra` Ipopt iterations).
 template <class NlpT, class Tighten, class Run, class Prepare>
 std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathProblem& problem, double setup_s,
                                const Settings& st, const char* grid_key, const std::vector<double>& eps2,
@@ -180,13 +183,13 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     nlp.clearMargins();
     nlp.setEps2(e);
     const bool warm_started = !warm.empty();
-    if (!first) prepare(nlp, warm);
+    int start_iterations = 0;
     // `first`: the first eps2's solve, already done by the caller on this nlp.
-    IpoptRun run = first ? std::move(*first) : run_nlp(nlp, st.ipopt, warm);
+    IpoptRun run = first ? std::move(*first) : run_nlp(nlp, st.ipopt, prepare(nlp, warm, start_iterations));
     first = nullptr;
     Solution sol;
     fillCommon(method, nlp, run, e, sol);
-    int iterations = std::max(run.iterations, 0), rounds = 0;
+    int iterations = std::max(run.iterations, 0) + start_iterations, rounds = 0;
     bool holds = limitsHold(problem, sol);
     while (st.final_check && !holds && rounds < ipopt_detail::kMaxTightenings) {
       tighten(nlp, run, sol);
@@ -204,6 +207,7 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
     }
     sol.iterations = iterations;
     sol.details.numbers["ipopt_iterations"] = iterations;
+    if (start_iterations > 0) sol.details.numbers["start_iterations"] = start_iterations;
     sol.details.numbers["tightening_rounds"] = rounds;
     if (rounds > 0) sol.message += " (total over " + std::to_string(rounds + 1) + " solves, rows tightened)";
     // The rounds aim at kCheckTarget (half the tolerance); an answer they leave between the target
@@ -278,6 +282,83 @@ IpoptRun screenedRun(PathNlp& nlp, const IpoptSettings& st, const PrimalDual& st
   }
 }
 
+// The rows Ipopt starts with: all at eps2 = 0 (time alone is unbounded without them, and a bound
+// is active at every s there) or with screening off; else those near a bound at the starting
+// point (`start`, or the NLP's own initial point).
+void selectRows(PathNlp& n, const PrimalDual& start, bool screening, const std::vector<int>* keep = nullptr) {
+  if (!screening || n.eps2() == 0.0) {
+    n.enableAllRows();
+    return;
+  }
+  std::vector<double> x(static_cast<size_t>(n.numVariables()));
+  if (start.empty()) n.initialPoint(x.data());
+  else x = start.x;
+  n.enableNearRows(x.data(), kScreenMargin, keep);
+}
+
+// The coarse start of a cold `ipopt` solve at eps2 > 0 (docs/method-ipopt.md, "Coarse start"):
+// the same transcription on kCoarseIntervals intervals of the same kind of grid, solved to
+// kCoarseTol, its b = s'^2 interpolated linearly in s onto the fine nodes (inside their bounds),
+// multipliers zero. Ipopt then starts there with a small barrier parameter (warm_start_init_point)
+// and needs a third of a cold start's iterations (two-link-line, N = 600: 5 against 17). Empty
+// when the coarse solve fails (the fine one then starts cold); `iterations` gets its count.
+// `keep` receives the fine rows to enable besides those near a bound at the start: the rows of
+// every joint whose coarse rows are near a bound on the fine interval's coarse interval or its
+// neighbours (the arcs where a bound is active, widened by a coarse interval for the shift of
+// their ends under refinement).
+constexpr int kCoarseIntervals = 40;
+constexpr int kCoarseMinRatio = 4;  // only from N = 160: below, the coarse solve costs about as much
+constexpr double kCoarseTol = 1e-6;
+
+PrimalDual coarseStart(const PathProblem& problem, const PathNlp& fine, const Settings& st, int& iterations,
+                       std::vector<int>& keep) {
+  PathNlp coarse(problem, ipopt_detail::pathGrid(problem.length(), kCoarseIntervals, st.path_grid), st.torque_points);
+  coarse.setEps2(fine.eps2());
+  selectRows(coarse, {}, st.row_screening);
+  IpoptSettings cs = st.ipopt;
+  cs.tol = std::max(cs.tol, kCoarseTol);
+  const IpoptRun run = screenedRun(coarse, cs, {});
+  iterations = std::max(run.iterations, 0);
+  PrimalDual start;
+  if (!hasProfile(run.status)) return start;
+  const int nv = fine.numVariables();
+  std::vector<double> xl(static_cast<size_t>(nv)), xu(xl.size()), gl(static_cast<size_t>(fine.numConstraints())),
+      gu(gl.size());
+  fine.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  const std::vector<double>& sc = coarse.nodes();
+  const std::vector<double>& sf = fine.nodes();
+  auto bc = [&run, &sc](size_t k) { return k == 0 || k + 1 == sc.size() ? 0.0 : run.solution.x[k - 1]; };
+  start.x.resize(static_cast<size_t>(nv));
+  size_t j = 0;
+  for (int k = 1; k <= nv; ++k) {
+    const double s = sf[static_cast<size_t>(k)];
+    while (j + 2 < sc.size() && sc[j + 1] < s) ++j;
+    const double th = std::clamp((s - sc[j]) / (sc[j + 1] - sc[j]), 0.0, 1.0);
+    const double b = (1.0 - th) * bc(j) + th * bc(j + 1);
+    const size_t v = static_cast<size_t>(k - 1);
+    start.x[v] = std::clamp(b, xl[v], xu[v]);
+  }
+  start.z_l.assign(start.x.size(), 0.0);
+  start.z_u.assign(start.x.size(), 0.0);
+  start.lambda.assign(static_cast<size_t>(fine.fullRows()), 0.0);
+  keep.clear();
+  const std::vector<char> near = coarse.nearIntervals(run.solution.x.data(), kScreenMargin);
+  const int n = fine.dof(), E = fine.pointsPerInterval(), Nc = coarse.intervals();
+  j = 0;
+  for (int k = 0; k < fine.intervals(); ++k) {
+    const double mid = 0.5 * (sf[static_cast<size_t>(k)] + sf[static_cast<size_t>(k) + 1]);
+    while (j + 2 < sc.size() && sc[j + 1] < mid) ++j;
+    for (int i = 0; i < n; ++i) {
+      bool on = false;
+      for (int c = std::max(static_cast<int>(j) - 1, 0); c <= std::min(static_cast<int>(j) + 1, Nc - 1); ++c)
+        on = on || near[static_cast<size_t>(c * n + i)];
+      if (on)
+        for (int e = 0; e < E; ++e) keep.push_back((E * k + e) * n + i);
+    }
+  }
+  return start;
+}
+
 class IpoptPathMethod final : public Method {
  public:
   explicit IpoptPathMethod(Settings s) : s_(std::move(s)) {}
@@ -296,19 +377,14 @@ class IpoptPathMethod final : public Method {
       ipopt_detail::checkLimits(problem, sol.s, sol.sdot, ipopt_detail::kCheckSubdivisions, &hi, &lo);
       n.tighten(hi, lo);
     };
-    // The rows Ipopt starts with: all at eps2 = 0 (time alone is unbounded without them, and a
-    // bound is active at every s there) or with screening off; else those near a bound at the
-    // starting point.
-    const bool screening = s_.row_screening;
-    auto prepare = [screening](PathNlp& n, const PrimalDual& warm) {
-      if (!screening || n.eps2() == 0.0) {
-        n.enableAllRows();
-        return;
-      }
-      std::vector<double> x(static_cast<size_t>(n.numVariables()));
-      if (warm.empty()) n.initialPoint(x.data());
-      else x = warm.x;
-      n.enableNearRows(x.data(), kScreenMargin);
+    const Settings& st = s_;
+    auto prepare = [&problem, &st](PathNlp& n, const PrimalDual& warm, int& extra) {
+      PrimalDual start = warm;
+      std::vector<int> keep;
+      if (start.empty() && st.coarse_start && n.eps2() > 0.0 && n.intervals() >= kCoarseMinRatio * kCoarseIntervals)
+        start = coarseStart(problem, n, st, extra, keep);
+      selectRows(n, start, st.row_screening, &keep);
+      return start;
     };
     return sweepNlp(name(), nlp, problem, setup.seconds(), s_, "grid_intervals", eps2, tighten, screenedRun, prepare,
                     {}, nullptr, observer());
@@ -569,7 +645,8 @@ class IpoptTimeMethod final : public Method {
         return ipopt_detail::runIpopt(n, st, from);
       };
       Solution sol = sweepNlp(name(), *nlp, problem, setup_s + w.seconds(), one, "grid_segments", {e}, tighten,
-                              run_nlp, [](TimeNlp&, const PrimalDual&) {}, start, &previous, {}, &run)
+                              run_nlp, [](TimeNlp&, const PrimalDual& from, int&) { return from; }, start, &previous, {},
+                              &run)
                          .front();
       sol.iterations += refine_iterations;
       sol.details.numbers["ipopt_iterations"] = sol.iterations;
@@ -624,6 +701,9 @@ MethodInfo ipoptMethodInfo() {
                           "hand Ipopt only the torque rows near a bound (at the start, then at each "
                           "optimum until every other row holds with a margin): the same optimum, a "
                           "smaller KKT system; false: all rows in every solve"});
+  info.options.push_back({"coarse_start", "true",
+                          "start a cold solve at eps2 > 0 (N >= 160) from the solution on 40 intervals, "
+                          "interpolated, with a small barrier parameter; false: Ipopt's cold start"});
   info.make = [](const OptionMap& o) -> std::unique_ptr<Method> {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy

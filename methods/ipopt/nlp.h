@@ -126,6 +126,7 @@ class PathNlp final : public Nlp {
   bool constraintsLinear() const override { return true; }
 
   int intervals() const { return N_; }
+  const std::vector<double>& nodes() const { return s_; }
 
   // Row screening (docs/method-ipopt.md, "Row screening"). Ipopt sees only the enabled torque
   // rows; constraint index j of the NLP is row rows()[j] of the full set (row (E k + e) n + i).
@@ -138,6 +139,11 @@ class PathNlp final : public Nlp {
   // Enables exactly the rows whose value at x lies within `margin` (relative to the row's limit
   // range tau_max - tau_min) of a bound or beyond it, plus `keep` (full indices) if given.
   void enableNearRows(const double* x, double margin, const std::vector<int>* keep = nullptr);
+  // Per interval k and joint i (index k n + i): whether a row of that joint on interval k is near
+  // a bound at x (as above).
+  std::vector<char> nearIntervals(const double* x, double margin) const;
+  int dof() const { return n_; }
+  int pointsPerInterval() const { return E_; }
   // Enables the disabled rows near a bound at x (as above); returns how many.
   int enableViolatedRows(const double* x, double margin);
   std::vector<double> compress(const std::vector<double>& full_lambda) const;

@@ -260,6 +260,13 @@ void PathNlp::enableNearRows(const double* x, double margin, const std::vector<i
   buildRows();
 }
 
+std::vector<char> PathNlp::nearIntervals(const double* x, double margin) const {
+  std::vector<char> near(static_cast<size_t>(N_) * n_, 0);
+  for (int r = 0; r < fullRows(); ++r)
+    if (nearBound(x, r, margin)) near[static_cast<size_t>((r / (E_ * n_)) * n_ + r % n_)] = 1;
+  return near;
+}
+
 int PathNlp::enableViolatedRows(const double* x, double margin) {
   int added = 0;
   for (int r = 0; r < fullRows(); ++r) {
