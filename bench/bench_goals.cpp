@@ -206,12 +206,16 @@ int main(int argc, char** argv) {
           "bangbang", {{"rtol", rtol}, {"atol", atol}}, name, 0.0, benchmark::kMicrosecond);
   // ipopt on its default graded grid (second order: 1e-6 from N ~ 550) and on the uniform one
   // (order 1.5: N ~ 2700); the time to 1e-6 is the fastest row of each grid that meets the accuracy.
+  // The "before" row: N = 600 with every torque row in every solve and Ipopt's cold start (the
+  // defaults before row screening and the coarse start), for the ratio in the same run.
+  const Goal ipopt_goal = {"cost within 1e-6 of the reference in <= 20 ms", 20e-3, 1e-6};
   for (const auto& [grid, ns] : std::vector<std::pair<std::string, std::vector<int>>>{
            {"graded", {250, 500, 600, 1000}}, {"uniform", {1000, 3000}}})
     for (int n : ns)
-      add("ipopt/two-link-line/eps2:1e-3/grid:" + grid + "/N:" + std::to_string(n),
-          {"cost within 1e-6 of the reference in <= 20 ms", 20e-3, 1e-6}, "ipopt",
+      add("ipopt/two-link-line/eps2:1e-3/grid:" + grid + "/N:" + std::to_string(n), ipopt_goal, "ipopt",
           {{"N", std::to_string(n)}, {"grid", grid}}, "two-link-line", 1e-3);
+  add("ipopt/two-link-line/eps2:1e-3/before:all-rows,cold/N:600", ipopt_goal, "ipopt",
+      {{"N", "600"}, {"row_screening", "false"}, {"coarse_start", "false"}}, "two-link-line", 1e-3);
   add("pmp/two-link-line/eps2:1e-3/warm", {"<= 3 ms per warm eps2, cost error <= 1e-8", 3e-3, 1e-8}, "pmp",
       {{"lambda1_guess", pmpLambda("two-link-line", 1e-3)}}, "two-link-line", 1e-3);
   add("pmp/puma560-joint-spline/eps2:1e-3/warm", {"<= 10 ms per warm eps2 on the PUMA 560", 10e-3, NAN}, "pmp",

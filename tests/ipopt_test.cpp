@@ -573,7 +573,7 @@ TEST(IpoptSweep, WarmStartSavesIterationsAndChangesNothing) {
 // rows), so with and without it the answers agree up to Ipopt's termination (tol = 1e-10: the
 // objective within ~rows x tol / 10). The cases: no bound active (two-link-line, eps2 = 1e-3: no
 // row left), bounds active on arcs (eps2 = 1e-5), gravity (two-link-vertical, eps2 = 1e-3).
-// Measured agreement: <= 2e-10 relative in cost.
+// Measured agreement: <= 1.1e-12 relative in cost.
 constexpr double kScreeningCostTol = 1e-8;
 
 TEST(IpoptScreening, SameOptimumWithFewerRows) {
@@ -608,7 +608,7 @@ TEST(IpoptScreening, SameOptimumWithFewerRows) {
 
 // Issue 17's ipopt goal at its accuracy: two-link-line, eps2 = 1e-3, N = 600 on the graded grid,
 // cost within 1e-6 of the stored reference (measured 9.35e-7), with the coarse start cutting
-// the fine solve's iterations (measured 5 after 7 on the coarse grid, against 17 cold) and not
+// the fine solve's iterations (measured 5 after 6 on the coarse grid, against 17 cold) and not
 // changing the answer (measured 1e-12 apart). Iteration counts, not time: deterministic.
 TEST(IpoptCoarseStart, GoalAccuracyInAThirdOfTheFineIterations) {
   const PathProblem problem = loadProblem("two-link-line");

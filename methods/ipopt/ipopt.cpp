@@ -308,7 +308,7 @@ void selectRows(PathNlp& n, const PrimalDual& start, bool screening, const std::
 // their ends under refinement).
 constexpr int kCoarseIntervals = 40;
 constexpr int kCoarseMinRatio = 4;  // only from N = 160: below, the coarse solve costs about as much
-constexpr double kCoarseTol = 1e-6;
+constexpr double kCoarseTol = 1e-4;  // the start needs ~1e-3 in b; 1e-6 took one more coarse iteration
 
 PrimalDual coarseStart(const PathProblem& problem, const PathNlp& fine, const Settings& st, int& iterations,
                        std::vector<int>& keep) {
@@ -708,6 +708,7 @@ MethodInfo ipoptMethodInfo() {
     Settings s = readSettings(o, "ipopt", kDefaultIntervals, true);
     s.ipopt.mu_strategy = "monotone";  // see IpoptSettings::mu_strategy
     s.ipopt.mumps_pivot_order = 6;      // QAMD, see IpoptSettings::mumps_pivot_order
+    s.ipopt.mumps_mem_percent = 100;    // see IpoptSettings::mumps_mem_percent
     s.ipopt.bound_push = 1e-6;          // the small b at the rest ends, see IpoptSettings::bound_push
     return std::make_unique<IpoptPathMethod>(std::move(s));
   };

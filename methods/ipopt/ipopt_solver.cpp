@@ -182,6 +182,7 @@ IpoptRun runIpopt(Nlp& nlp, const IpoptSettings& st, const PrimalDual& warm) {
     o->SetNumericValue("max_cpu_time", st.time_limit_s);
     o->SetStringValue("linear_solver", "mumps");
     o->SetIntegerValue("mumps_pivot_order", st.mumps_pivot_order);
+    o->SetIntegerValue("mumps_mem_percent", st.mumps_mem_percent);
     // Bounds are not relaxed: interior b (ipopt) and s in [0, s_f] (ipopt-time) must stay inside.
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetNumericValue("bound_push", st.bound_push);

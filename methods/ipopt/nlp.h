@@ -284,6 +284,11 @@ struct IpoptSettings {
   // MUMPS fill-reducing ordering (ICNTL(7)): 7 = MUMPS's automatic choice; 6 = QAMD was 20%
   // faster on the banded `ipopt` KKT (N = 1000 and 4000) and 30% slower on `ipopt-time`.
   int mumps_pivot_order = 7;
+  // Ipopt's mumps_mem_percent: MUMPS's working space beyond its estimate, in percent (Ipopt
+  // doubles it and refactorises when MUMPS asks for more). Ipopt's default 1000 makes every
+  // factorisation allocate and touch ~10x what it needs: on `ipopt`'s small screened KKT systems
+  // 100 was ~25 % faster per solve (two-link-line, N = 600, eps2 = 1e-3: 31 against 41 ms, load ~6).
+  int mumps_mem_percent = 1000;
   // Ipopt's bound_push and bound_frac: how far a cold initial point is moved inside its bounds
   // (absolutely, for bounds near 0). Ipopt's default 1e-2 lifts the small b near the rest ends of
   // the graded `ipopt` grid (b ~ 2 a d, d down to ~5 s_f / N^2) to 1e-2: the start then violates
