@@ -242,7 +242,7 @@ std::vector<Solution> sweepNlp(const std::string& method, NlpT& nlp, const PathP
   return out;
 }
 
-// Row screening of `ipopt` (docs/method-ipopt.md, "Row screening"): Ipopt sees only the torque
+// Row screening of `ipopt` (docs/method-ipopt.md, "Speed at accuracy"): Ipopt sees only the torque
 // rows within kScreenMargin of a bound (relative to the limit range) at the starting point; after
 // each solve the disabled rows near a bound at the optimum are enabled and Ipopt re-solves from
 // it, until none is left (the optimum is then that of all rows), at most kMaxScreenRounds rounds
@@ -296,7 +296,7 @@ void selectRows(PathNlp& n, const PrimalDual& start, bool screening, const std::
   n.enableNearRows(x.data(), kScreenMargin, keep);
 }
 
-// The coarse start of a cold `ipopt` solve at eps2 > 0 (docs/method-ipopt.md, "Coarse start"):
+// The coarse start of a cold `ipopt` solve at eps2 > 0 (docs/method-ipopt.md, "Speed at accuracy"):
 // the same transcription on kCoarseIntervals intervals of the same kind of grid, solved to
 // kCoarseTol, its b = s'^2 interpolated linearly in s onto the fine nodes (inside their bounds),
 // multipliers zero. Ipopt then starts there with a small barrier parameter (warm_start_init_point)

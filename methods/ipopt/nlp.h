@@ -128,13 +128,12 @@ class PathNlp final : public Nlp {
   int intervals() const { return N_; }
   const std::vector<double>& nodes() const { return s_; }
 
-  // Row screening (docs/method-ipopt.md, "Row screening"). Ipopt sees only the enabled torque
-  // rows; constraint index j of the NLP is row rows()[j] of the full set (row (E k + e) n + i).
+  // Row screening (docs/method-ipopt.md, "Speed at accuracy"). Ipopt sees only the enabled torque
+  // rows; constraint index j of the NLP is the j-th enabled row of the full set (row (E k + e) n + i).
   // The multipliers outside (PrimalDual::lambda of a run, multipliers()) are indexed by the full
   // set; compress/expand convert. Convexity makes the screening exact: when every disabled row
   // holds at the optimum with the enabled ones, that optimum is the one with all rows.
   int fullRows() const { return E_ * N_ * n_; }
-  const std::vector<int>& rows() const { return rows_; }
   void enableAllRows();
   // Enables exactly the rows whose value at x lies within `margin` (relative to the row's limit
   // range tau_max - tau_min) of a bound or beyond it, plus `keep` (full indices) if given.
