@@ -4,6 +4,7 @@
 // Armstrong, Khatib & Burdick (1986).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
@@ -50,6 +51,13 @@ SerialChainSpec randomSpec(int n, unsigned seed, bool prismatic = true, bool mot
   spec.gravity = Vector3d(0.3, -1.2, -9.81);
   spec.tool_R = randomRotation(rng);
   spec.tool_p = Vector3d(0.1, -0.2, 0.3);
+  return spec;
+}
+
+// The same chain with every axis along z (the DH convention): the path route has its own
+// branch for z axes (problems/serial_chain.cpp, pathPasses).
+SerialChainSpec withZAxes(SerialChainSpec spec) {
+  for (SerialJoint& j : spec.joints) j.axis = Vector3d::UnitZ();
   return spec;
 }
 
@@ -245,8 +253,11 @@ PathCoefficients coefficientsAt(const RobotModel& robot, const Path& path, doubl
 }
 
 TEST(SerialChain, PathCoefficientsMatchTheMatrixRouteAndFiniteDifferences) {
-  for (int n : {1, 2, 3, 6, 7}) {
-    const SerialChain chain(randomSpec(n, 100u + static_cast<unsigned>(n)));
+  for (int k = 0; k < 10; ++k) {
+    const int n = std::array{1, 2, 3, 6, 7}[static_cast<size_t>(k % 5)];
+    const bool z = k >= 5;  // the second round with every axis along z
+    const SerialChainSpec spec = randomSpec(n, 100u + static_cast<unsigned>(n));
+    const SerialChain chain(z ? withZAxes(spec) : spec);
     const SinePath path(n, 7u * static_cast<unsigned>(n));
     PathDerivatives d(n);
     PathCoefficients rnea(n), matrix(n);
@@ -276,10 +287,14 @@ TEST(SerialChain, PathCoefficientsMatchTheMatrixRouteAndFiniteDifferences) {
 }
 
 // pathValues (plain doubles, or the matrix route without derivativesAlong) gives pathCoefficients'
-// m, c, g and marks the derivatives as not computed, for the chain and for the default route.
+// m, c, g (the chain's bit for bit, with general and with z axes) and marks the derivatives as not
+// computed, for the chain and for the default route.
 TEST(SerialChain, PathValuesAreThePathCoefficientsWithoutDerivatives) {
-  for (int n : {1, 2, 3, 6, 7}) {
-    const SerialChain chain(randomSpec(n, 500u + static_cast<unsigned>(n)));
+  for (int k = 0; k < 10; ++k) {
+    const int n = std::array{1, 2, 3, 6, 7}[static_cast<size_t>(k % 5)];
+    const bool z = k >= 5;  // the second round with every axis along z
+    const SerialChainSpec spec = randomSpec(n, 500u + static_cast<unsigned>(n));
+    const SerialChain chain(z ? withZAxes(spec) : spec);
     const SinePath path(n, 13u * static_cast<unsigned>(n));
     PathDerivatives d(n);
     PathCoefficients full(n), values(n), matrix(n), matrix_values(n);
@@ -292,9 +307,12 @@ TEST(SerialChain, PathValuesAreThePathCoefficientsWithoutDerivatives) {
       chain.RobotModel::pathCoefficients(d, matrix, *mws);
       chain.RobotModel::pathValues(d, matrix_values, *mws);
       const double scale = 1.0 + full.m.norm() + full.c.norm() + full.g.norm();
-      // The same operations on the value parts of the dual numbers: equal up to rounding.
-      for (const auto& [a, b] : {std::pair{&values.m, &full.m}, {&values.c, &full.c}, {&values.g, &full.g},
-                                 {&matrix_values.m, &matrix.m}, {&matrix_values.c, &matrix.c},
+      // The chain runs one template on doubles and on dual numbers: the value parts bit for bit.
+      for (const auto& [a, b] : {std::pair{&values.m, &full.m}, {&values.c, &full.c}, {&values.g, &full.g}})
+        for (int i = 0; i < a->size(); ++i)
+          EXPECT_EQ((*a)[i], (*b)[i]) << "n = " << n << " z = " << z << " s = " << s;
+      // The matrix route's values come from other operations: equal up to rounding.
+      for (const auto& [a, b] : {std::pair{&matrix_values.m, &matrix.m}, {&matrix_values.c, &matrix.c},
                                  {&matrix_values.g, &matrix.g}})
         EXPECT_LE((*a - *b).norm(), 1e-14 * scale) << "n = " << n << " s = " << s;
       for (const VectorXd* v : {&values.dm, &values.dc, &values.dg, &matrix_values.dm, &matrix_values.dc,
