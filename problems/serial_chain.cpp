@@ -440,7 +440,16 @@ void forwardKinematics(const SerialChainSpec& spec, const T* q, std::vector<M3<T
     if (j.type == SerialJoint::Type::kRevolute) {
       T s, c;
       sincos(q[i], s, c);
-      R = mul(R, rotation(j.axis, s, c));
+      if (j.axis.x() == 0.0 && j.axis.y() == 0.0 && j.axis.z() == 1.0) {
+        // R Rz(q): the first two columns mixed, the third kept.
+        for (int r = 0; r < 3; ++r) {
+          const T r0 = R(r, 0), r1 = R(r, 1);
+          R(r, 0) = r0 * c + r1 * s;
+          R(r, 1) = r1 * c - r0 * s;
+        }
+      } else {
+        R = mul(R, rotation(j.axis, s, c));
+      }
     } else {
       p = p + q[i] * mul(R, j.axis);
     }
