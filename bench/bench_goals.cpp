@@ -214,8 +214,12 @@ int main(int argc, char** argv) {
           {{"N", std::to_string(n)}, {"grid", grid}}, "two-link-line", 1e-3);
   add("pmp/two-link-line/eps2:1e-3/warm", {"<= 3 ms per warm eps2, cost error <= 1e-8", 3e-3, 1e-8}, "pmp",
       {{"lambda1_guess", pmpLambda("two-link-line", 1e-3)}}, "two-link-line", 1e-3);
-  add("pmp/puma560-joint-spline/eps2:1e-3/warm", {"<= 10 ms per warm eps2 on the PUMA 560", 10e-3, NAN}, "pmp",
-      {{"lambda1_guess", pmpLambda("puma560-joint-spline", 1e-3)}}, "puma560-joint-spline", 1e-3);
+  // The PUMA 560 in joint space (DH, and with motor inertia) and along tool paths (each evaluation
+  // of a tool path solves the inverse kinematics).
+  for (const std::string name : {"puma560-joint-spline", "puma560-joint-spline-motors", "puma560-tool-line",
+                                 "puma560-tool-arc"})
+    add("pmp/" + name + "/eps2:1e-3/warm", {"<= 10 ms per warm eps2 on the PUMA 560", 10e-3, NAN}, "pmp",
+        {{"lambda1_guess", pmpLambda(name, 1e-3)}}, name, 1e-3);
   add("dp/two-link-line/1000x1000/single-pass", {"1000 x 1000 single pass <= 40 ms", 40e-3, NAN}, "dp",
       {{"stages", "1000"}, {"velocity_points", "1000"}, {"cap_pass", "false"}}, "two-link-line", 1e-3);
   for (int g : {400, 1000}) {
