@@ -131,6 +131,10 @@ template <class T>
 //   R v = c v + s (a x v) + (1 - c)(a . v) a;  R^T v is the same with s -> -s.
 template <class T>
 [[gnu::always_inline]] inline V3<T> rodrigues(const Eigen::Vector3d& a, const T& s, const T& c, const V3<T>& v) {
+  // About z (every DH joint) the formula's terms with a zero factor are exact zeros: left out,
+  // the result is the same bit for bit (a x v = (-v_y, v_x, 0), a . v = v_z).
+  if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0)
+    return {c * v.x - s * v.y, c * v.y + s * v.x, c * v.z + (T(1.0) - c) * v.z};
   const T k = (T(1.0) - c) * dot(a, v);
   const V3<T> axv = cross(a, v);
   return {c * v.x + s * axv.x + k * a.x(), c * v.y + s * axv.y + k * a.y(), c * v.z + s * axv.z + k * a.z()};
@@ -145,14 +149,14 @@ struct BodyState {
   V3<T> f, n;               // force and moment body i receives from body i-1, about J_i's origin (J_i)
 };
 
-// Maps a J_i vector into J_{i-1}, and back.
-template <class T>
-V3<T> toParent(const SerialJoint& j, const BodyState<T>& b, const V3<T>& v) {
+// Maps a J_i vector into J_{i-1}, and back (b: a body state with the joint's sin s and cos c).
+template <class T, class B>
+V3<T> toParent(const SerialJoint& j, const B& b, const V3<T>& v) {
   if (j.type == SerialJoint::Type::kRevolute) return mul(j.pre_R, rodrigues(j.axis, b.s, b.c, v));
   return mul(j.pre_R, v);
 }
-template <class T>
-V3<T> toChild(const SerialJoint& j, const BodyState<T>& b, const V3<T>& v) {
+template <class T, class B>
+V3<T> toChild(const SerialJoint& j, const B& b, const V3<T>& v) {
   const V3<T> u = mulT(j.pre_R, v);
   if (j.type == SerialJoint::Type::kRevolute) return rodrigues(j.axis, -b.s, b.c, u);
   return u;
@@ -291,40 +295,21 @@ M3<T> rotation(const Eigen::Vector3d& a, const T& s, const T& c) {
 }
 
 // The path route's three RNEA passes (g = ID(q, 0, 0), m = ID(q, 0, q') and c = ID(q, q', q''),
-// m and c without gravity) in one sweep over the chain. They share q, so each joint's rotation
-// P_i = pre_R_i Rot(axis_i, q_i) (J_i -> J_{i-1}) is formed once, from one sincos, and every frame
-// change is one 3x3 product with P_i or P_i^T instead of Rodrigues' formula per vector and pass.
-// The passes' known zeros are left out: the g pass has w = w' = 0 everywhere (only the base
-// acceleration -gravity propagates), the m pass w = 0 (v = 0). The same template serves
-// pathValues (T = double) and pathCoefficients (T = Dual), so the values are the value parts of
-// the coefficients bit for bit (a dual operation's value part is the plain operation).
+// m and c without gravity) in one sweep over the chain: each joint's sincos is taken once for
+// the three, and the passes' known zeros are left out (the g pass has w = w' = 0 everywhere, only
+// the base acceleration -gravity propagates; the m pass has w = 0). Every other operation is
+// rnea()'s, in its order, so the results are rnea()'s bit for bit (a dropped term is an exact
+// zero added: at most the sign of a zero result differs). The same template serves pathValues
+// (T = double) and pathCoefficients (T = Dual), so the values are the value parts of the
+// coefficients bit for bit (a dual operation's value part is the plain operation).
 template <class T>
 struct PathBody {
-  M3<T> P;                    // J_i -> J_{i-1}
+  T s = 0.0, c = 1.0;         // sin, cos of a revolute joint's angle (toChild, toParent)
   V3<T> r;                    // origin of J_i in J_{i-1}
   V3<T> ga, gf, gn;           // g pass: acceleration of J_i's origin, force, moment (J_i)
   V3<T> mdw, ma, mf, mn;      // m pass: angular acceleration, and as above
   V3<T> cw, cdw, ca, cf, cn;  // c pass: angular velocity, and as above
 };
-template <class T>
-[[gnu::always_inline]] inline V3<T> mulTr(const M3<T>& A, const V3<T>& v) {  // A^T v
-  return {A(0, 0) * v.x + A(1, 0) * v.y + A(2, 0) * v.z, A(0, 1) * v.x + A(1, 1) * v.y + A(2, 1) * v.z,
-          A(0, 2) * v.x + A(1, 2) * v.y + A(2, 2) * v.z};
-}
-template <class T>
-M3<T> leftMul(const Eigen::Matrix3d& A, const M3<T>& B) {  // A B
-  M3<T> R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = A(r, 0) * B(0, c) + A(r, 1) * B(1, c) + A(r, 2) * B(2, c);
-  return R;
-}
-template <class T>
-M3<T> liftMatrix(const Eigen::Matrix3d& A) {
-  M3<T> R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = T(A(r, c));
-  return R;
-}
 
 // q, dq (= q'), ddq (= q'') per joint in; g, m, c per joint out.
 template <class T>
@@ -338,34 +323,26 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     const V3<T> ax = lift<T>(j.axis), com = lift<T>(j.com);
     if (rev) {
-      T sn, cs;
-      sincos(q[i], sn, cs);
-      if (j.axis.x() == 0.0 && j.axis.y() == 0.0 && j.axis.z() == 1.0) {
-        // About z (every DH joint): pre_R Rz(q) mixes pre_R's first two columns and keeps the third.
-        for (int r = 0; r < 3; ++r) {
-          b.P(r, 0) = j.pre_R(r, 0) * cs + j.pre_R(r, 1) * sn;
-          b.P(r, 1) = j.pre_R(r, 1) * cs - j.pre_R(r, 0) * sn;
-          b.P(r, 2) = T(j.pre_R(r, 2));
-        }
-      } else {
-        b.P = leftMul(j.pre_R, rotation(j.axis, sn, cs));
-      }
+      sincos(q[i], b.s, b.c);
       b.r = lift<T>(j.pre_p);
     } else {
-      b.P = liftMatrix<T>(j.pre_R);
       b.r = lift<T>(j.pre_p) + q[i] * mul(j.pre_R, ax);
     }
     const PathBody<T>* pb = i ? &body[i - 1] : nullptr;
-    // g pass: the origin's acceleration is the parent's, turned into J_i; n = com x f.
-    b.ga = mulTr(b.P, pb ? pb->ga : a0);
+    // g pass: the origin's acceleration is the parent's, in J_i; acom = a; n = com x f.
+    b.ga = toChild(j, b, pb ? pb->ga : a0);
     b.gf = scale(j.mass, b.ga);
     b.gn = cross(com, b.gf);
     {  // m pass (w = 0)
       const V3<T>& dwp = pb ? pb->mdw : zero;
-      b.mdw = mulTr(b.P, dwp);
-      b.ma = mulTr(b.P, (pb ? pb->ma : zero) + cross(dwp, b.r));
-      if (rev) b.mdw = b.mdw + dq[i] * ax;
-      else b.ma = b.ma + dq[i] * ax;
+      const V3<T> a_origin = (pb ? pb->ma : zero) + cross(dwp, b.r);
+      if (rev) {
+        b.mdw = toChild(j, b, dwp) + dq[i] * ax;
+        b.ma = toChild(j, b, a_origin);
+      } else {
+        b.mdw = toChild(j, b, dwp);
+        b.ma = toChild(j, b, a_origin) + dq[i] * ax;
+      }
       b.mf = scale(j.mass, b.ma + cross(b.mdw, com));
       b.mn = mul(j.inertia, b.mdw) + cross(com, b.mf);
     }
@@ -373,16 +350,15 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T>& wp = pb ? pb->cw : zero;
       const V3<T>& dwp = pb ? pb->cdw : zero;
       const V3<T> a_origin = (pb ? pb->ca : zero) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
-      const V3<T> wpc = mulTr(b.P, wp);
+      const V3<T> wpc = toChild(j, b, wp);
       if (rev) {
-        const V3<T> vax = dq[i] * ax;
-        b.cw = wpc + vax;
-        b.cdw = mulTr(b.P, dwp) + ddq[i] * ax + cross(wpc, vax);
-        b.ca = mulTr(b.P, a_origin);
+        b.cw = wpc + dq[i] * ax;
+        b.cdw = toChild(j, b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
+        b.ca = toChild(j, b, a_origin);
       } else {
         b.cw = wpc;
-        b.cdw = mulTr(b.P, dwp);
-        b.ca = mulTr(b.P, a_origin) + ddq[i] * ax + cross(b.cw, scale(2.0, dq[i] * ax));
+        b.cdw = toChild(j, b, dwp);
+        b.ca = toChild(j, b, a_origin) + ddq[i] * ax + cross(b.cw, scale(2.0, dq[i] * ax));
       }
       const V3<T> acom = b.ca + cross(b.cdw, com) + cross(b.cw, cross(b.cw, com));
       b.cf = scale(j.mass, acom);
@@ -393,14 +369,15 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
     if (i + 1 < n) {
+      const SerialJoint& jc = spec.joints[static_cast<size_t>(i + 1)];
       const PathBody<T>& bc = body[i + 1];
-      const V3<T> gfc = mul(bc.P, bc.gf), mfc = mul(bc.P, bc.mf), cfc = mul(bc.P, bc.cf);
-      b.gn = b.gn + mul(bc.P, bc.gn) + cross(bc.r, gfc);
+      const V3<T> gfc = toParent(jc, bc, bc.gf), mfc = toParent(jc, bc, bc.mf), cfc = toParent(jc, bc, bc.cf);
       b.gf = b.gf + gfc;
-      b.mn = b.mn + mul(bc.P, bc.mn) + cross(bc.r, mfc);
+      b.gn = b.gn + toParent(jc, bc, bc.gn) + cross(bc.r, gfc);
       b.mf = b.mf + mfc;
-      b.cn = b.cn + mul(bc.P, bc.cn) + cross(bc.r, cfc);
+      b.mn = b.mn + toParent(jc, bc, bc.mn) + cross(bc.r, mfc);
       b.cf = b.cf + cfc;
+      b.cn = b.cn + toParent(jc, bc, bc.cn) + cross(bc.r, cfc);
     }
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     g[i] = dot(j.axis, rev ? b.gn : b.gf);
@@ -440,16 +417,7 @@ void forwardKinematics(const SerialChainSpec& spec, const T* q, std::vector<M3<T
     if (j.type == SerialJoint::Type::kRevolute) {
       T s, c;
       sincos(q[i], s, c);
-      if (j.axis.x() == 0.0 && j.axis.y() == 0.0 && j.axis.z() == 1.0) {
-        // R Rz(q): the first two columns mixed, the third kept.
-        for (int r = 0; r < 3; ++r) {
-          const T r0 = R(r, 0), r1 = R(r, 1);
-          R(r, 0) = r0 * c + r1 * s;
-          R(r, 1) = r1 * c - r0 * s;
-        }
-      } else {
-        R = mul(R, rotation(j.axis, s, c));
-      }
+      R = mul(R, rotation(j.axis, s, c));
     } else {
       p = p + q[i] * mul(R, j.axis);
     }

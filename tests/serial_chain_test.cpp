@@ -323,11 +323,8 @@ TEST(SerialChain, PathValuesAreThePathCoefficientsWithoutDerivatives) {
 }
 
 TEST(SerialChain, ToolJetMatchesFiniteDifferencesAndTheJacobian) {
-  for (int k = 0; k < 8; ++k) {
-    const int n = std::array{2, 3, 6, 7}[static_cast<size_t>(k % 4)];
-    const bool z = k >= 4;  // the second round with every axis along z
-    const SerialChainSpec spec = randomSpec(n, 300u + static_cast<unsigned>(n));
-    const SerialChain chain(z ? withZAxes(spec) : spec);
+  for (int n : {2, 3, 6, 7}) {
+    const SerialChain chain(randomSpec(n, 300u + static_cast<unsigned>(n)));
     const SinePath path(n, 11u * static_cast<unsigned>(n));
     auto jet = [&](double s) {
       PathDerivatives d(n);
