@@ -311,6 +311,10 @@ TEST(SerialChain, PathValuesAreThePathCoefficientsWithoutDerivatives) {
       for (const auto& [a, b] : {std::pair{&values.m, &full.m}, {&values.c, &full.c}, {&values.g, &full.g}})
         for (int i = 0; i < a->size(); ++i)
           EXPECT_EQ((*a)[i], (*b)[i]) << "n = " << n << " z = " << z << " s = " << s;
+      // The one-sweep passes do rnea()'s operations: g is gravity()'s, bit for bit.
+      VectorXd g(n);
+      chain.gravity(d.q, g);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(values.g[i], g[i]) << "n = " << n << " z = " << z << " s = " << s;
       // The matrix route's values come from other operations: equal up to rounding.
       for (const auto& [a, b] : {std::pair{&matrix_values.m, &matrix.m}, {&matrix_values.c, &matrix.c},
                                  {&matrix_values.g, &matrix.g}})
