@@ -10,7 +10,7 @@ namespace tebench {
 namespace {
 
 // The small operators on scalars, 3-vectors and 3x3 matrices below are always inlined: GCC -O3
-// left cross() and + on dual numbers as calls (inlined: 12 % fewer instructions in pathCoefficients).
+// left cross() and + on dual numbers as calls (a quarter of pathCoefficients' time in perf).
 //
 // Truncated Taylor series x(t) = sum_k c[k] t^k, k <= N. N = 1 is a dual number (value and first
 // derivative); N = 3 carries the third derivative for the tool jet. Products are truncated
