@@ -284,7 +284,9 @@ TEST(DpThreads, TwoThreadsGiveTheSameProfileAsOne) {
   for (double eps2 : {0.0, 1e-3}) {
     const Solution one = solveDp(problem, eps2, grid(150, 300, 1));
     ASSERT_EQ(one.status, Status::kSolved) << one.message;
-    for (int t : {2, 3}) {
+    // With 3 and 4 threads the last stage's single row falls to a helper's range (the caller
+    // computes it when that helper has not started by then).
+    for (int t : {2, 3, 4}) {
       const Solution many = solveDp(problem, eps2, grid(150, 300, t));
       ASSERT_EQ(many.status, Status::kSolved) << many.message;
       EXPECT_EQ(many.details.numbers.at("threads"), t);
@@ -292,6 +294,9 @@ TEST(DpThreads, TwoThreadsGiveTheSameProfileAsOne) {
       EXPECT_EQ(one.sdot, many.sdot) << t << " threads, eps2 = " << eps2;
       EXPECT_EQ(one.cost, many.cost);
       EXPECT_EQ(one.details.numbers.at("transitions"), many.details.numbers.at("transitions"));
+      // the final check split into parts measures the same numbers
+      EXPECT_EQ(one.details.numbers.at("checked_torque_violation"),
+                many.details.numbers.at("checked_torque_violation"));
     }
   }
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -21,22 +22,94 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Runs f(0), ..., f(T - 1): each f(t), t >= 1, on a thread of its own where one can be started,
-// f(0) and those no thread could be started for on the calling thread. f handles its exceptions.
-void runOnThreads(int T, const std::function<void(int)>& f) {
-  std::vector<std::thread> helpers;
-  int started = 1;
-  for (; started < T; ++started) {
-    try {
-      helpers.emplace_back(f, started);
-    } catch (const std::system_error&) {
-      break;
+void cpuPause() {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  __builtin_ia32_pause();
+#endif
+}
+
+// A waiting thread of a Team spins this long (pausing) before it sleeps: the gaps between the
+// parallel phases of a solve (the envelope LP, the extraction) are shorter, and waking a sleeping
+// thread takes tens of microseconds.
+constexpr double kIdleSpinSeconds = 1e-3;
+
+// Spins until ready() (checking the clock every 256 pauses), then sleeps on `word` until it is no
+// longer `seen` and ready().
+template <class Ready>
+void waitFor(const std::atomic<unsigned>& word, Ready ready) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = Clock::now();
+  for (int spin = 1; !ready(); ++spin) {
+    cpuPause();
+    if (spin % 256 != 0) continue;
+    if (std::chrono::duration<double>(Clock::now() - t0).count() < kIdleSpinSeconds) continue;
+    for (unsigned v = word.load(std::memory_order_acquire); !ready(); v = word.load(std::memory_order_acquire))
+      word.wait(v, std::memory_order_acquire);
+    return;
+  }
+}
+
+// The threads of one solve, started once and used by every parallel phase (path evaluations, the
+// recursion's passes, the final check), instead of starting and joining threads per phase.
+class Team {
+ public:
+  // The caller and up to threads - 1 helpers (fewer when the system cannot start more).
+  explicit Team(int threads) {
+    helpers_.reserve(static_cast<size_t>(std::max(threads - 1, 0)));
+    for (int t = 1; t < threads; ++t) {
+      try {
+        helpers_.emplace_back([this, t] { loop(t); });
+      } catch (const std::system_error&) {
+        break;  // run with the threads that could be started
+      }
     }
   }
-  f(0);
-  for (auto& h : helpers) h.join();
-  for (int t = started; t < T; ++t) f(t);
-}
+  ~Team() {
+    quit_.store(true, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    for (auto& h : helpers_) h.join();
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  int size() const { return static_cast<int>(helpers_.size()) + 1; }
+  // Runs f(0) on the caller and f(t), 0 < t < T, on helper t if it gets to it before f(0) is
+  // done: a helper that the OS has not scheduled by then is not waited for, so f must get its work
+  // done with any subset of f(1..T-1) taking part (a shared counter of chunks, or stealing). f(t)
+  // for t beyond the helpers does not run. f handles its exceptions.
+  void run(int T, const std::function<void(int)>& f) {
+    job_ = &f;
+    job_threads_ = T;
+    open_.store(true);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    f(0);
+    // A helper enters (inside_ + 1) and then looks whether the job is still open; the caller
+    // closes it and then waits for those inside (sequentially consistent: one of them sees the
+    // other's write).
+    open_.store(false);
+    waitFor(inside_, [&] { return inside_.load() == 0; });
+  }
+
+ private:
+  void loop(int t) {
+    for (unsigned seen = 0;;) {
+      waitFor(generation_, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+      seen = generation_.load(std::memory_order_acquire);
+      if (quit_.load(std::memory_order_relaxed)) return;
+      inside_.fetch_add(1);
+      if (open_.load() && t < job_threads_) (*job_)(t);
+      if (inside_.fetch_sub(1) == 1) inside_.notify_one();
+    }
+  }
+  std::vector<std::thread> helpers_;
+  const std::function<void(int)>* job_ = nullptr;
+  int job_threads_ = 0;
+  std::atomic<bool> quit_{false};
+  alignas(64) std::atomic<unsigned> generation_{0};
+  alignas(64) std::atomic<bool> open_{false};
+  alignas(64) std::atomic<unsigned> inside_{0};
+};
 
 // Admissibility slack on every torque limit, as a torque violation (PathProblem::torqueViolation,
 // relative to the limit's scale). Transitions exactly on a bound (the bang arcs along the grid
@@ -63,22 +136,32 @@ constexpr long long kMaxGridNodes = 400'000'000;
 constexpr double kCapMargin = 2.0;
 constexpr double kCapMinGain = 0.8;
 constexpr double kCapTouch = 0.98;
-// Path evaluations (m, c, g at a point) per thread at least when the grid is built on several.
+// Path evaluations (m, c, g at a point) handed to a thread at a time when the grid is built, and
+// intervals of the profile at least per part of the final check.
 constexpr int kMinTasksPerThread = 64;
-// Rows of one stage handed to a worker at a time: about N_v / (kBlocksPerThread T), at least
-// kMinBlock (each block costs a few contended atomic operations).
+// The final check's parts per thread at most (taken from a counter: a thread that is descheduled
+// holds up only its part).
+constexpr int kCheckPartsPerThread = 4;
+// Each worker's range of a stage is cut into blocks of at least kMinBlock rows, kBlocksPerRange at
+// most: the unit of dependency tracking and of stealing.
 constexpr int kMinBlock = 32;
-constexpr int kBlocksPerThread = 4;
+constexpr int kBlocksPerRange = 8;
+// The layout (how a stage's rows are split between the workers) models a row's work as kRowWork
+// plus its band width (the per-row part of the kernel, in units of examined transitions), sampled
+// at kLayoutSamples rows per worker; computed in chunks of kLayoutChunk stages.
+constexpr double kRowWork = 12.0;
+constexpr int kLayoutSamples = 4;
+constexpr int kLayoutChunk = 32;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
 
-// A thread waiting for a block spins this many times (a pause each, ~10-30 us in all, several
-// times a block's work) before it computes the block itself: its owner has probably been
-// descheduled.
-constexpr int kStealSpins = 1000;
+// A thread waiting for a block spins this many times (a pause each, ~15 us in all, about a
+// stage's work of a worker at N_v = 400) before it computes the block itself: its owner has
+// probably been descheduled.
+constexpr int kStealSpins = 500;
 // Tightening rounds of the final check at most (each one a full DP), and by how much more than the
 // measured excess each round moves an interval's limits inward (as ipopt's and toppra's).
 constexpr int kMaxTightenings = 2;
@@ -166,7 +249,7 @@ struct Tightening {
 };
 
 // Fills the stage data; returns "" or why the problem cannot be gridded.
-std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Tightening& tight, int threads,
+std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Tightening& tight, Team& team,
                       Grid& g) {
   const int n = problem.dof(), Ns = opt.stages, Nv = opt.velocity_points;
   const size_t un = static_cast<size_t>(n);
@@ -230,18 +313,20 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
       }
     }
   };
-  const int tasks = 2 * Ns + 1;
-  const int T = std::clamp(tasks / kMinTasksPerThread, 1, threads);
-  std::vector<std::exception_ptr> errors(static_cast<size_t>(T));
-  auto range = [&](int t) {
-    try {
-      evaluate(static_cast<int>(static_cast<long long>(tasks) * t / T),
-               static_cast<int>(static_cast<long long>(tasks) * (t + 1) / T));
-    } catch (...) {
-      errors[static_cast<size_t>(t)] = std::current_exception();
+  // Chunks of kMinTasksPerThread evaluations, taken from a counter by the threads that run.
+  const int tasks = 2 * Ns + 1, chunks = (tasks + kMinTasksPerThread - 1) / kMinTasksPerThread;
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(chunks));
+  std::atomic<int> next_chunk{0};
+  auto range = [&](int) {
+    for (int c; (c = next_chunk.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
+      try {
+        evaluate(c * kMinTasksPerThread, std::min(tasks, (c + 1) * kMinTasksPerThread));
+      } catch (...) {
+        errors[static_cast<size_t>(c)] = std::current_exception();
+      }
     }
   };
-  runOnThreads(T, range);
+  team.run(std::min(chunks, team.size()), range);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   for (int k = 0; k < Ns; ++k)
@@ -508,32 +593,35 @@ int solveThreads(const DpOptions& opt) {
 // checkLimits over `threads` contiguous parts of the reading at once. The same result: each
 // interval is measured independently (the reuse of an evaluation at a shared end is only a cache),
 // and the parts are merged in order, the first largest excess winning as in one pass.
-LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<ProfileInterval>& reading, int threads,
+LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<ProfileInterval>& reading, Team& team,
                                std::vector<double>* over_hi, std::vector<double>* over_lo) {
-  const int T = std::clamp(static_cast<int>(reading.size() / kMinTasksPerThread), 1, threads);
-  if (T == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo);
+  const int T = team.size();
+  const int P = std::clamp(static_cast<int>(reading.size() / kMinTasksPerThread), 1, kCheckPartsPerThread * T);
+  if (T == 1 || P == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo);
   struct Part {
     std::vector<ProfileInterval> reading;
     std::vector<double> hi, lo;
     LimitCheck check;
     std::exception_ptr error;
   };
-  std::vector<Part> parts(static_cast<size_t>(T));
-  for (int t = 0; t < T; ++t) {
-    const size_t a = reading.size() * static_cast<size_t>(t) / static_cast<size_t>(T);
-    const size_t b = reading.size() * (static_cast<size_t>(t) + 1) / static_cast<size_t>(T);
-    parts[static_cast<size_t>(t)].reading.assign(reading.begin() + static_cast<std::ptrdiff_t>(a),
-                                                 reading.begin() + static_cast<std::ptrdiff_t>(b));
-  }
-  auto run = [&](int t) {
-    Part& q = parts[static_cast<size_t>(t)];
-    try {
-      q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo);
-    } catch (...) {
-      q.error = std::current_exception();
+  std::vector<Part> parts(static_cast<size_t>(P));
+  std::atomic<int> next_part{0};
+  // Parts taken from a counter by the threads that run; each copies its share of the reading.
+  auto run = [&](int) {
+    for (int t; (t = next_part.fetch_add(1, std::memory_order_relaxed)) < P;) {
+      Part& q = parts[static_cast<size_t>(t)];
+      try {
+        const size_t a = reading.size() * static_cast<size_t>(t) / static_cast<size_t>(P);
+        const size_t b = reading.size() * (static_cast<size_t>(t) + 1) / static_cast<size_t>(P);
+        q.reading.assign(reading.begin() + static_cast<std::ptrdiff_t>(a),
+                         reading.begin() + static_cast<std::ptrdiff_t>(b));
+        q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo);
+      } catch (...) {
+        q.error = std::current_exception();
+      }
     }
   };
-  runOnThreads(T, run);
+  team.run(T, run);
   LimitCheck out;
   if (over_hi) over_hi->clear();
   if (over_lo) over_lo->clear();
@@ -574,13 +662,7 @@ struct RecursionResult {
   int threads = 1;
 };
 
-void cpuPause() {
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-  __builtin_ia32_pause();
-#endif
-}
-
-RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stopwatch& clock, double time_limit_s,
+RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopwatch& clock, double time_limit_s,
                              int32_t* policy, std::vector<double>& ring) {
   const int Ns = g.Ns, Nv = g.Nv;
   const size_t uNv = static_cast<size_t>(Nv);
@@ -591,23 +673,26 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   ring.assign(static_cast<size_t>(kRing) * uNv, kInf);
   auto vrow = [&](int k) { return &ring[static_cast<size_t>(k % kRing) * uNv]; };
   vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
-  const int T = threads;
-  std::vector<WorkerStats> stats(static_cast<size_t>(T));
+  const int T = team.size();
+  const size_t uT = static_cast<size_t>(T);
+  std::vector<WorkerStats> stats(uT);
   // Per worker: costs, ylo, yhi, V_{k+1} (copy), V_k and the policy of its block (before commit).
-  std::vector<double> scratch(5 * static_cast<size_t>(T) * uNv);
-  std::vector<int> bands(3 * static_cast<size_t>(T) * uNv);  // jlo, jend, policy
+  std::vector<double> scratch(5 * uT * uNv);
+  std::vector<int> bands(3 * uT * uNv);  // jlo, jend, policy
   const Kernels kernels = kernelsFor();
-  // Work is a sequence of tickets: stage ordinal m = 0..Ns-1 (stage k = Ns-1-m) times B blocks of
-  // rows, taken in order from an atomic counter. A block waits only for the blocks of the previous
-  // stage that its rows' bands read (and, before it overwrites a ring row, for the stage that read
-  // it last), not for the whole previous stage: there is no barrier. A block is computed into the
-  // worker's own buffers and then committed (copied to the ring and the policy) by the first
-  // worker that claims it. A worker that has waited kStealSpins for a block computes it itself,
-  // so a thread that the OS deschedules holds up nobody for long; the results are the same
-  // whoever computes a block.
-  const int block = std::max(kMinBlock, (Nv + kBlocksPerThread * T - 1) / (kBlocksPerThread * T));
-  const int B = (Nv + block - 1) / block;
-  const long long tickets = static_cast<long long>(Ns) * B;
+  // Each stage's rows are cut into T contiguous ranges of about equal work (layout below), range
+  // t owned by worker t and cut into q blocks. A worker does its blocks stage after stage (stage
+  // ordinal m = 0..Ns-1 is stage k = Ns-1-m), those next to another worker's range first: the
+  // blocks that the neighbour will need from this stage are then ready about a stage before it
+  // needs them. A block waits only for the blocks of stage k+1 that its rows' bands read (and,
+  // before it overwrites a ring row, for the stage that read it last): there is no barrier, and
+  // workers exchange data only across the range boundaries. A block is computed into the worker's
+  // own buffers and then committed (copied to the ring and the policy) by the first worker that
+  // claims it. A worker that has waited kStealSpins for a block computes it itself, so a thread
+  // that the OS deschedules holds up nobody for long; the results are the same whoever computes a
+  // block.
+  const int q = std::clamp(Nv / (T * kMinBlock), 1, kBlocksPerRange);
+  const int B = T * q;
   // Block (m, b) has flag (m % kRing, b) = 2m + 1 while it is being committed, >= 2m + 2 when
   // done: a ring (a flag is reused kRing stages later, after every reader of its old value, by
   // the ring check below, so its value only grows), one cache line per flag.
@@ -618,29 +703,93 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   auto flag = [&](int m, int b) -> std::atomic<int>& {
     return done[static_cast<size_t>(m % kRing) * static_cast<size_t>(B) + static_cast<size_t>(b)].v;
   };
-  alignas(64) std::atomic<long long> next_ticket{0};
+  // progress[t]: worker t has gone through its blocks of stage ordinals [0, progress[t]) (each of
+  // them committed, by it or by a thief).
+  std::vector<Flag> progress(uT);
   alignas(64) std::atomic<bool> stop{false};
+  // The layout: the cuts of stage ordinal m are cuts[m (T + 1) + t], t = 0..T, from 0 to the
+  // stage's rows, computed by all workers (chunks of stages taken from a counter) before the sweep.
+  std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1));
+  alignas(64) std::atomic<int> layout_next{0};
+  alignas(64) std::atomic<int> layout_done{0};
+  const int layout_chunks = (Ns + kLayoutChunk - 1) / kLayoutChunk;
+  auto cut = [&](int m, int t) { return cuts[static_cast<size_t>(m) * (uT + 1) + static_cast<size_t>(t)]; };
+  // Rows [i0, i1) of block b of stage ordinal m.
+  auto blockRows = [&](int m, int b, int* i0, int* i1) {
+    const int t = b / q, j = b % q, c0 = cut(m, t), len = cut(m, t + 1) - c0;
+    *i0 = c0 + static_cast<int>(static_cast<long long>(len) * j / q);
+    *i1 = c0 + static_cast<int>(static_cast<long long>(len) * (j + 1) / q);
+  };
+  // The block of stage ordinal m holding row i (i < the stage's rows).
+  auto blockOf = [&](int m, int i) {
+    int t = 0;
+    while (t + 1 < T && cut(m, t + 1) <= i) ++t;
+    const int c0 = cut(m, t), len = cut(m, t + 1) - c0;
+    int j = std::min(q - 1, static_cast<int>(static_cast<long long>(i - c0) * q / std::max(len, 1)));
+    while (j > 0 && c0 + static_cast<long long>(len) * j / q > i) --j;
+    while (j + 1 < q && c0 + static_cast<long long>(len) * (j + 1) / q <= i) ++j;
+    return t * q + j;
+  };
 
   struct Worker {
     double *costs, *ylo, *yhi, *vnext, *vcur;
     int *jlo, *jend, *pol;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
+    int min_progress = 0;  // the smallest progress[] last read
     WorkerStats* stats;
+    std::vector<double> weights;  // the layout's samples
+    std::vector<int> stolen_at;   // per owner: its progress when this worker last stole from it
+  };
+  // The cuts of stage ordinal m: the work of a row is modelled as kRowWork + its band width,
+  // sampled at kLayoutSamples T + 1 rows and taken as linear in between; cut t lies where the
+  // modelled work reaches t/T of the stage's.
+  auto layout = [&](Worker& w, int m) {
+    const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
+    int* c = &cuts[static_cast<size_t>(m) * (uT + 1)];
+    c[0] = 0;
+    c[T] = R;
+    if (T == 1) return;
+    std::vector<double>& wt = w.weights;
+    wt.resize(static_cast<size_t>(S) + 1);
+    for (int s = 0; s <= S; ++s) {
+      const int i = std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S));
+      kernels.bands(g, k, i, i + 1, w.ylo, w.yhi, w.jlo, w.jend);
+      wt[static_cast<size_t>(s)] = kRowWork + std::max(0, w.jend[i] - w.jlo[i]);
+    }
+    double total = 0.0;
+    for (int s = 0; s < S; ++s) total += wt[s] + wt[s + 1];
+    double acc = 0.0;
+    int s = 0;
+    for (int t = 1; t < T; ++t) {
+      const double goal = total * t / T;
+      while (s < S - 1 && acc + wt[s] + wt[s + 1] < goal) acc += wt[s] + wt[s + 1], ++s;
+      const double seg = wt[s] + wt[s + 1], f = std::clamp((goal - acc) / seg, 0.0, 1.0);
+      c[t] = std::clamp(static_cast<int>(std::lround(R * (s + f) / S)), c[t - 1], R);
+    }
   };
   // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
   std::function<bool(Worker&, int, int)> compute, ensure;
   // Waits until block (m, b) is done, computing it after kStealSpins. *stole: it was computed here.
+  // A worker that has stolen from the owner u steals u's next blocks without waiting for as long
+  // as u's progress has not moved (u is probably still descheduled).
   auto ensureBlock = [&](Worker& w, int m, int b, bool* stole) {
     const std::atomic<int>& f = flag(m, b);
+    const size_t u = static_cast<size_t>(b / q);
     for (int spin = 0;; ++spin) {
       const int v = f.load(std::memory_order_acquire);
       if (v >= 2 * m + 2) return true;
       if (stop.load(std::memory_order_relaxed)) return false;
-      if (v == 2 * m + 1 || spin < kStealSpins) {  // being committed (a short copy), or just wait
+      if (v == 2 * m + 1) {  // being committed (a short copy)
+        cpuPause();
+        continue;
+      }
+      const int owner_progress = progress[u].v.load(std::memory_order_relaxed);
+      if (spin < kStealSpins && owner_progress != w.stolen_at[u]) {  // wait
         if (spin % 1024 == 1023) std::this_thread::yield();
         cpuPause();
         continue;
       }
+      w.stolen_at[u] = owner_progress;
       if (!compute(w, m, b)) return false;
       *stole = true;
     }
@@ -649,17 +798,28 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
     bool stole = false;
     return ensureBlock(w, m, b, &stole);
   };
+  // Whether every block of stage ordinal m is known to be committed (from the workers' progress).
+  auto stageDone = [&](Worker& w, int m) {
+    if (w.min_progress > m) return true;
+    int least = Ns;
+    for (const Flag& p : progress) least = std::min(least, p.v.load(std::memory_order_acquire));
+    w.min_progress = least;
+    return least > m;
+  };
   compute = [&](Worker& w, int m, int b) {
     std::atomic<int>& f = flag(m, b);
     if (f.load(std::memory_order_acquire) >= 2 * m + 1) return true;  // committed already
     // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
     // flag that this block reuses must be done, also for an empty block (so that a flag only
     // grows).
-    for (; w.complete <= m - kRing + 1; ++w.complete)
+    for (; w.complete <= m - kRing + 1; ++w.complete) {
+      if (stageDone(w, w.complete)) continue;
       for (int c = 0; c < B; ++c)
         if (!ensure(w, w.complete, c)) return false;
+    }
     const int k = Ns - 1 - m;
-    const int rows = g.rows(k), i0 = b * block, i1 = std::min(rows, i0 + block);
+    int i0 = 0, i1 = 0;
+    blockRows(m, b, &i0, &i1);
     int lo = Nv, hi = 0;
     long long count = 0;
     if (i0 < i1) {
@@ -676,8 +836,8 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
         }
         // The blocks of stage k + 1 that the bands read.
         again = false;
-        if (m > 0)
-          for (int c = lo / block; c <= (hi - 1) / block && lo < hi; ++c)
+        if (m > 0 && lo < hi)
+          for (int c = blockOf(m - 1, lo), c1 = blockOf(m - 1, hi - 1); c <= c1; ++c)
             if (!ensureBlock(w, m - 1, c, &again)) return false;
       }
       const double* src = vrow(k + 1);
@@ -704,28 +864,38 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   auto work = [&](int t) {
     const size_t o = static_cast<size_t>(t) * uNv;
     Worker w{&scratch[5 * o], &scratch[5 * o + uNv], &scratch[5 * o + 2 * uNv], &scratch[5 * o + 3 * uNv],
-             &scratch[5 * o + 4 * uNv], &bands[3 * o], &bands[3 * o + uNv], &bands[3 * o + 2 * uNv], 0,
-             &stats[static_cast<size_t>(t)]};
-    for (;;) {
+             &scratch[5 * o + 4 * uNv], &bands[3 * o], &bands[3 * o + uNv], &bands[3 * o + 2 * uNv], 0, 0,
+             &stats[static_cast<size_t>(t)], {}, std::vector<int>(uT, -1)};
+    // The layout, in chunks of stages shared by the workers that run (then wait for all of it).
+    for (int c; (c = layout_next.fetch_add(1, std::memory_order_relaxed)) < layout_chunks;) {
+      for (int m = c * kLayoutChunk, m1 = std::min(Ns, m + kLayoutChunk); m < m1; ++m) layout(w, m);
+      layout_done.fetch_add(1, std::memory_order_acq_rel);
+    }
+    while (layout_done.load(std::memory_order_acquire) < layout_chunks) cpuPause();
+    // Own blocks of each stage, those next to a neighbour's range first (alternately from both
+    // ends for a range with neighbours on both sides).
+    for (int m = 0; m < Ns; ++m) {
       if (stop.load(std::memory_order_relaxed)) return;
-      const long long ticket = next_ticket.fetch_add(1, std::memory_order_relaxed);
-      if (ticket >= tickets) return;
-      const int m = static_cast<int>(ticket / B), blk = static_cast<int>(ticket % B);
-      if (!compute(w, m, blk)) return;
-      if (blk == B - 1 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
+      for (int n = 0; n < q; ++n) {
+        const int j = (t == 0) ? q - 1 - n : (t == T - 1) ? n : (n % 2 == 0 ? n / 2 : q - 1 - n / 2);
+        if (!compute(w, m, t * q + j)) return;
+      }
+      // (a block that a thief is still committing is waited for: progress means committed)
+      for (int j = 0; j < q; ++j)
+        if (!ensure(w, m, t * q + j)) return;
+      progress[static_cast<size_t>(t)].v.store(m + 1, std::memory_order_release);
+      if (t == 0 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
     }
+    // The caller does not wait for helpers that have not started (Team::run): it makes sure that
+    // every block of the pass is committed, computing those that nobody has.
+    if (t == 0)
+      for (; w.complete < Ns; ++w.complete) {
+        if (stageDone(w, w.complete)) continue;
+        for (int c = 0; c < B; ++c)
+          if (!ensure(w, w.complete, c)) return;
+      }
   };
-  std::vector<std::thread> workers;
-  workers.reserve(static_cast<size_t>(T) - 1);
-  for (int t = 1; t < T; ++t) {
-    try {
-      workers.emplace_back(work, t);
-    } catch (const std::system_error&) {
-      break;  // run with the threads that could be started
-    }
-  }
-  work(0);
-  for (auto& w : workers) w.join();
+  team.run(T, work);
   RecursionResult r;
   r.stopped = stop.load();
   // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
@@ -736,7 +906,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, int threads, const Stop
   r.stages_left = Ns - stages_done;
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
-  r.threads = static_cast<int>(workers.size()) + 1;
+  r.threads = T;
   return r;
 }
 
@@ -758,11 +928,11 @@ double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, 
   return T;
 }
 
-Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt, const Tightening& tight) {
+Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt, const Tightening& tight,
+                   Team& team) {
   const Stopwatch clock;
   Grid g;
-  const int threads = solveThreads(opt);
-  const std::string why = buildGrid(problem, opt, tight, threads, g);
+  const std::string why = buildGrid(problem, opt, tight, team, g);
   if (!why.empty()) {
     Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " + why);
     sol.solve_time_s = clock.seconds();
@@ -777,7 +947,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
   std::vector<double> ring;
 
-  const RecursionResult r1 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
+  const RecursionResult r1 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
@@ -823,7 +993,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
       g.top[k] = std::min(g.top[k], cap);
       g.sqrt_top[k] = std::sqrt(g.top[k]);
     }
-    const RecursionResult r2 = runRecursion(g, eps2, threads, clock, opt.time_limit_s, policy.get(), ring);
+    const RecursionResult r2 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
     num["transitions"] += static_cast<double>(r2.transitions);
     num["cap_b"] = cap;
     if (r2.stopped) {
@@ -876,7 +1046,8 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     // rounds at most); what remains above the tolerance is flagged.
     const Stopwatch clock;
     Tightening tight;
-    Solution sol = solveImpl(problem, eps2, options, tight);
+    Team team(solveThreads(options));
+    Solution sol = solveImpl(problem, eps2, options, tight, team);
     double check_time = 0.0;
     int rounds = 0;
     LimitCheck last;  // the check of the profile in sol
@@ -884,7 +1055,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     for (; options.final_check && hasProfile(sol.status); ++rounds) {
       const double t0 = clock.seconds();
       std::vector<double> over_hi, over_lo;
-      last = checkLimitsParallel(problem, readProfile(sol), solveThreads(options), &over_hi, &over_lo);
+      last = checkLimitsParallel(problem, readProfile(sol), team, &over_hi, &over_lo);
       checked = true;
       check_time += clock.seconds() - t0;
       if (last.torque <= kCheckTarget || rounds == kMaxTightenings) break;
@@ -896,7 +1067,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
         tight.hi[k] += kTightenFactor * std::max(over_hi[k], 0.0);
         tight.lo[k] += kTightenFactor * std::max(over_lo[k], 0.0);
       }
-      Solution next = solveImpl(problem, eps2, options, tight);
+      Solution next = solveImpl(problem, eps2, options, tight, team);
       if (!hasProfile(next.status)) break;  // the tightened grid holds no path: flag the last one
       sol = std::move(next);
     }
