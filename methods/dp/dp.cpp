@@ -31,7 +31,7 @@ void cpuPause() {
 // A waiting thread of a Team spins this long (pausing) before it sleeps: the gaps between the
 // parallel phases of a solve (the envelope LP, the extraction) are shorter, and waking a sleeping
 // thread takes tens of microseconds.
-constexpr double kIdleSpinSeconds = 1e-3;
+constexpr double kIdleSpinSeconds = 1e-4;
 
 // Spins until ready() (checking the clock every 256 pauses), then sleeps on `word` until it is no
 // longer `seen` and ready().
@@ -142,18 +142,20 @@ constexpr int kMinTasksPerThread = 64;
 // The final check's parts per thread at most (taken from a counter: a thread that is descheduled
 // holds up only its part).
 constexpr int kCheckPartsPerThread = 4;
-// Each worker's range of a stage is cut into blocks of at least kMinBlock rows, kBlocksPerRange at
-// most: the unit of dependency tracking and of stealing.
+// With several workers, each one's range of a stage is cut into blocks of at least kMinBlock rows,
+// kBlocksPerRange at most: the unit of dependency tracking and of stealing (one worker: one block
+// a stage).
 constexpr int kMinBlock = 32;
-constexpr int kBlocksPerRange = 8;
+constexpr int kBlocksPerRange = 4;
 // The layout (how a stage's rows are split between the workers) models a row's work as kRowWork
 // plus its band width (the per-row part of the kernel, in units of examined transitions), sampled
-// at kLayoutSamples rows per worker; computed in chunks of kLayoutChunk stages.
+// at kLayoutSamples rows per worker.
 constexpr double kRowWork = 12.0;
 constexpr int kLayoutSamples = 4;
-constexpr int kLayoutChunk = 32;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
+// A worker keeps the layouts of its last kLayoutRing stages (it looks back kRing stages at most).
+constexpr int kLayoutRing = 2 * kRing;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
@@ -691,7 +693,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   // claims it. A worker that has waited kStealSpins for a block computes it itself, so a thread
   // that the OS deschedules holds up nobody for long; the results are the same whoever computes a
   // block.
-  const int q = std::clamp(Nv / (T * kMinBlock), 1, kBlocksPerRange);
+  const int q = (T == 1) ? 1 : std::clamp(Nv / (T * kMinBlock), 1, kBlocksPerRange);
   const int B = T * q;
   // Block (m, b) has flag (m % kRing, b) = 2m + 1 while it is being committed, >= 2m + 2 when
   // done: a ring (a flag is reused kRing stages later, after every reader of its old value, by
@@ -707,45 +709,24 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   // them committed, by it or by a thief).
   std::vector<Flag> progress(uT);
   alignas(64) std::atomic<bool> stop{false};
-  // The layout: the cuts of stage ordinal m are cuts[m (T + 1) + t], t = 0..T, from 0 to the
-  // stage's rows, computed by all workers (chunks of stages taken from a counter) before the sweep.
-  std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1));
-  alignas(64) std::atomic<int> layout_next{0};
-  alignas(64) std::atomic<int> layout_done{0};
-  const int layout_chunks = (Ns + kLayoutChunk - 1) / kLayoutChunk;
-  auto cut = [&](int m, int t) { return cuts[static_cast<size_t>(m) * (uT + 1) + static_cast<size_t>(t)]; };
-  // Rows [i0, i1) of block b of stage ordinal m.
-  auto blockRows = [&](int m, int b, int* i0, int* i1) {
-    const int t = b / q, j = b % q, c0 = cut(m, t), len = cut(m, t + 1) - c0;
-    *i0 = c0 + static_cast<int>(static_cast<long long>(len) * j / q);
-    *i1 = c0 + static_cast<int>(static_cast<long long>(len) * (j + 1) / q);
-  };
-  // The block of stage ordinal m holding row i (i < the stage's rows).
-  auto blockOf = [&](int m, int i) {
-    int t = 0;
-    while (t + 1 < T && cut(m, t + 1) <= i) ++t;
-    const int c0 = cut(m, t), len = cut(m, t + 1) - c0;
-    int j = std::min(q - 1, static_cast<int>(static_cast<long long>(i - c0) * q / std::max(len, 1)));
-    while (j > 0 && c0 + static_cast<long long>(len) * j / q > i) --j;
-    while (j + 1 < q && c0 + static_cast<long long>(len) * (j + 1) / q <= i) ++j;
-    return t * q + j;
-  };
-
   struct Worker {
-    double *costs, *ylo, *yhi, *vnext, *vcur;
-    int *jlo, *jend, *pol;
+    double *costs = nullptr, *ylo = nullptr, *yhi = nullptr, *vnext = nullptr, *vcur = nullptr;
+    int *jlo = nullptr, *jend = nullptr, *pol = nullptr;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
     int min_progress = 0;  // the smallest progress[] last read
-    WorkerStats* stats;
-    std::vector<double> weights;  // the layout's samples
-    std::vector<int> stolen_at;   // per owner: its progress when this worker last stole from it
+    WorkerStats* stats = nullptr;
+    std::vector<int> stolen_at;  // per owner: its progress when this worker last stole from it
+    // The layouts of recent stages (slot m % kLayoutRing, tag m) and the scratch of their samples.
+    std::vector<int> cuts, tag;
+    std::vector<double> weights, sylo, syhi;
+    std::vector<int> sjlo, sjend;
   };
-  // The cuts of stage ordinal m: the work of a row is modelled as kRowWork + its band width,
-  // sampled at kLayoutSamples T + 1 rows and taken as linear in between; cut t lies where the
-  // modelled work reaches t/T of the stage's.
-  auto layout = [&](Worker& w, int m) {
+  // The cuts c[0..T] of stage ordinal m, from 0 to the stage's rows: the work of a row is modelled
+  // as kRowWork + its band width, sampled at kLayoutSamples T + 1 rows and taken as linear in
+  // between; cut t lies where the modelled work reaches t/T of the stage's. Every worker computes
+  // the layouts it needs itself (the same numbers), so they need no synchronisation.
+  auto layout = [&](Worker& w, int m, int* c) {
     const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
-    int* c = &cuts[static_cast<size_t>(m) * (uT + 1)];
     c[0] = 0;
     c[T] = R;
     if (T == 1) return;
@@ -753,8 +734,8 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     wt.resize(static_cast<size_t>(S) + 1);
     for (int s = 0; s <= S; ++s) {
       const int i = std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S));
-      kernels.bands(g, k, i, i + 1, w.ylo, w.yhi, w.jlo, w.jend);
-      wt[static_cast<size_t>(s)] = kRowWork + std::max(0, w.jend[i] - w.jlo[i]);
+      kernels.bands(g, k, i, i + 1, w.sylo.data(), w.syhi.data(), w.sjlo.data(), w.sjend.data());
+      wt[static_cast<size_t>(s)] = kRowWork + std::max(0, w.sjend[i] - w.sjlo[i]);
     }
     double total = 0.0;
     for (int s = 0; s < S; ++s) total += wt[s] + wt[s + 1];
@@ -766,6 +747,34 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       const double seg = wt[s] + wt[s + 1], f = std::clamp((goal - acc) / seg, 0.0, 1.0);
       c[t] = std::clamp(static_cast<int>(std::lround(R * (s + f) / S)), c[t - 1], R);
     }
+  };
+  // The layout of stage ordinal m (valid until the next call).
+  auto layoutOf = [&](Worker& w, int m) -> const int* {
+    const size_t slot = static_cast<size_t>(m % kLayoutRing);
+    int* c = &w.cuts[slot * (uT + 1)];
+    if (w.tag[slot] != m) {
+      layout(w, m, c);
+      w.tag[slot] = m;
+    }
+    return c;
+  };
+  // Rows [i0, i1) of block b of stage ordinal m.
+  auto blockRows = [&](Worker& w, int m, int b, int* i0, int* i1) {
+    const int* cut = layoutOf(w, m);
+    const int t = b / q, j = b % q, c0 = cut[t], len = cut[t + 1] - c0;
+    *i0 = c0 + static_cast<int>(static_cast<long long>(len) * j / q);
+    *i1 = c0 + static_cast<int>(static_cast<long long>(len) * (j + 1) / q);
+  };
+  // The block of stage ordinal m holding row i (i < the stage's rows).
+  auto blockOf = [&](Worker& w, int m, int i) {
+    const int* cut = layoutOf(w, m);
+    int t = 0;
+    while (t + 1 < T && cut[t + 1] <= i) ++t;
+    const int c0 = cut[t], len = cut[t + 1] - c0;
+    int j = std::min(q - 1, static_cast<int>(static_cast<long long>(i - c0) * q / std::max(len, 1)));
+    while (j > 0 && c0 + static_cast<long long>(len) * j / q > i) --j;
+    while (j + 1 < q && c0 + static_cast<long long>(len) * (j + 1) / q <= i) ++j;
+    return t * q + j;
   };
   // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
   std::function<bool(Worker&, int, int)> compute, ensure;
@@ -819,7 +828,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     }
     const int k = Ns - 1 - m;
     int i0 = 0, i1 = 0;
-    blockRows(m, b, &i0, &i1);
+    blockRows(w, m, b, &i0, &i1);
     int lo = Nv, hi = 0;
     long long count = 0;
     if (i0 < i1) {
@@ -837,7 +846,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
         // The blocks of stage k + 1 that the bands read.
         again = false;
         if (m > 0 && lo < hi)
-          for (int c = blockOf(m - 1, lo), c1 = blockOf(m - 1, hi - 1); c <= c1; ++c)
+          for (int c = blockOf(w, m - 1, lo), c1 = blockOf(w, m - 1, hi - 1); c <= c1; ++c)
             if (!ensureBlock(w, m - 1, c, &again)) return false;
       }
       const double* src = vrow(k + 1);
@@ -863,15 +872,21 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   };
   auto work = [&](int t) {
     const size_t o = static_cast<size_t>(t) * uNv;
-    Worker w{&scratch[5 * o], &scratch[5 * o + uNv], &scratch[5 * o + 2 * uNv], &scratch[5 * o + 3 * uNv],
-             &scratch[5 * o + 4 * uNv], &bands[3 * o], &bands[3 * o + uNv], &bands[3 * o + 2 * uNv], 0, 0,
-             &stats[static_cast<size_t>(t)], {}, std::vector<int>(uT, -1)};
-    // The layout, in chunks of stages shared by the workers that run (then wait for all of it).
-    for (int c; (c = layout_next.fetch_add(1, std::memory_order_relaxed)) < layout_chunks;) {
-      for (int m = c * kLayoutChunk, m1 = std::min(Ns, m + kLayoutChunk); m < m1; ++m) layout(w, m);
-      layout_done.fetch_add(1, std::memory_order_acq_rel);
-    }
-    while (layout_done.load(std::memory_order_acquire) < layout_chunks) cpuPause();
+    Worker w;
+    w.costs = &scratch[5 * o];
+    w.ylo = &scratch[5 * o + uNv];
+    w.yhi = &scratch[5 * o + 2 * uNv];
+    w.vnext = &scratch[5 * o + 3 * uNv];
+    w.vcur = &scratch[5 * o + 4 * uNv];
+    w.jlo = &bands[3 * o];
+    w.jend = &bands[3 * o + uNv];
+    w.pol = &bands[3 * o + 2 * uNv];
+    w.stats = &stats[static_cast<size_t>(t)];
+    w.stolen_at.assign(uT, -1);
+    w.cuts.assign(static_cast<size_t>(kLayoutRing) * (uT + 1), 0);
+    w.tag.assign(static_cast<size_t>(kLayoutRing), -1);
+    for (auto* v : {&w.sylo, &w.syhi}) v->resize(uNv);
+    for (auto* v : {&w.sjlo, &w.sjend}) v->resize(uNv);
     // Own blocks of each stage, those next to a neighbour's range first (alternately from both
     // ends for a range with neighbours on both sides).
     for (int m = 0; m < Ns; ++m) {
