@@ -171,6 +171,7 @@ constexpr double kTightenFactor = 1.2;
 
 struct HalfPlane {
   double ax, ay, r;  // ax x + ay y <= r
+  double n1;         // |ax| + |ay|
 };
 
 // Maximises cx x + cy y over {ax x + ay y <= r for every half-plane} by enumerating the vertices
@@ -183,7 +184,7 @@ bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, d
       const HalfPlane& u = hp[p];
       const HalfPlane& v = hp[q];
       const double det = u.ax * v.ay - u.ay * v.ax;
-      const double scale = (std::abs(u.ax) + std::abs(u.ay)) * (std::abs(v.ax) + std::abs(v.ay));
+      const double scale = u.n1 * v.n1;
       if (!(std::abs(det) > kParallelTolerance * scale)) continue;
       // An optimal vertex has active constraints whose normals span c with non-negative weights
       // (c = l1 u + l2 v, l1, l2 >= 0; both signs are exact for c = (1, 0) or (0, 1)); the other
@@ -382,26 +383,27 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   // forward from (0, 0), then backward from (s_f, 0) inside the forward envelope.
   std::vector<HalfPlane> hp;
   hp.reserve(6 * un + 4);
+  auto push = [&](double ax, double ay, double r) { hp.push_back({ax, ay, r, std::abs(ax) + std::abs(ay)}); };
   auto constraints = [&](int k, double xcap, double ycap) {
     hp.clear();
     const size_t o0 = static_cast<size_t>(k) * un, o1 = o0 + un;
     for (int l = 0; l < n; ++l) {
       // node k:   tau = m_k (y - x)/(2h) + c_k x + g_k
       const double ay0 = g.M[o0 + l] * g.inv2h, ax0 = g.C[o0 + l] - g.M[o0 + l] * g.inv2h;
-      hp.push_back({ax0, ay0, lim.tau_max[l] - g.G[o0 + l]});
-      hp.push_back({-ax0, -ay0, g.G[o0 + l] - lim.tau_min[l]});
+      push(ax0, ay0, lim.tau_max[l] - g.G[o0 + l]);
+      push(-ax0, -ay0, g.G[o0 + l] - lim.tau_min[l]);
       // node k+1: tau = (m_{k+1}/(2h) + c_{k+1}) y - m_{k+1} x/(2h) + g_{k+1}
       const double ay1 = g.A2[o0 + l], ax1 = -g.M[o1 + l] * g.inv2h;
-      hp.push_back({ax1, ay1, lim.tau_max[l] - g.G[o1 + l]});
-      hp.push_back({-ax1, -ay1, g.G[o1 + l] - lim.tau_min[l]});
+      push(ax1, ay1, lim.tau_max[l] - g.G[o1 + l]);
+      push(-ax1, -ay1, g.G[o1 + l] - lim.tau_min[l]);
       // the interval's middle: tau = BM x + AM y + GM
-      hp.push_back({g.BM[o0 + l], g.AM[o0 + l], lim.tau_max[l] - g.GM[o0 + l]});
-      hp.push_back({-g.BM[o0 + l], -g.AM[o0 + l], g.GM[o0 + l] - lim.tau_min[l]});
+      push(g.BM[o0 + l], g.AM[o0 + l], lim.tau_max[l] - g.GM[o0 + l]);
+      push(-g.BM[o0 + l], -g.AM[o0 + l], g.GM[o0 + l] - lim.tau_min[l]);
     }
-    hp.push_back({1.0, 0.0, xcap});
-    hp.push_back({-1.0, 0.0, 0.0});
-    hp.push_back({0.0, 1.0, ycap});
-    hp.push_back({0.0, -1.0, 0.0});
+    push(1.0, 0.0, xcap);
+    push(-1.0, 0.0, 0.0);
+    push(0.0, 1.0, ycap);
+    push(0.0, -1.0, 0.0);
   };
   std::vector<double> fwd(nodes, 0.0);
   double x = 0.0, y = 0.0;
