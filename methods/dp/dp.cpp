@@ -179,8 +179,20 @@ struct HalfPlane {
 bool lpMax(const std::vector<HalfPlane>& hp, double cx, double cy, double* bx, double* by) {
   bool found = false;
   double best = -kInf;
+  // The sign of each normal's component across c (for c = (0, 1) or (1, 0), exactly what the test
+  // below computes): a pair with equal strict signs fails that test for every det != 0, so it is
+  // skipped before det is formed (the same vertices in the same order, fewer operations).
+  constexpr size_t kSides = 64;
+  signed char side[kSides] = {};
+  const bool sided = hp.size() <= kSides;
+  if (sided)
+    for (size_t p = 0; p < hp.size(); ++p) {
+      const double t = hp[p].ax * cy - hp[p].ay * cx;
+      side[p] = static_cast<signed char>((t > 0.0) - (t < 0.0));
+    }
   for (size_t p = 0; p < hp.size(); ++p) {
     for (size_t q = p + 1; q < hp.size(); ++q) {
+      if (sided && side[p] * side[q] > 0) continue;
       const HalfPlane& u = hp[p];
       const HalfPlane& v = hp[q];
       const double det = u.ax * v.ay - u.ay * v.ax;
