@@ -164,6 +164,9 @@ constexpr int kMinRowsPerThread = 64;
 // stage's work of a worker at N_v = 400) before it computes the block itself: its owner has
 // probably been descheduled.
 constexpr int kStealSpins = 500;
+// A worker that starts a stage while another has finished fewer than that stage minus kAdoptLag
+// (in stage ordinals) does the other's blocks of the stage too.
+constexpr int kAdoptLag = 2;
 // Tightening rounds of the final check at most (each one a full DP), and by how much more than the
 // measured excess each round moves an interval's limits inward (as ipopt's and toppra's).
 constexpr int kMaxTightenings = 2;
@@ -903,12 +906,20 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     for (auto* v : {&w.sjlo, &w.sjend}) v->resize(uNv);
     // Own blocks of each stage, those next to a neighbour's range first (alternately from both
     // ends for a range with neighbours on both sides).
+    auto order = [&](int u, int n) {
+      return (u == 0) ? q - 1 - n : (u == T - 1) ? n : (n % 2 == 0 ? n / 2 : q - 1 - n / 2);
+    };
     for (int m = 0; m < Ns; ++m) {
       if (stop.load(std::memory_order_relaxed)) return;
-      for (int n = 0; n < q; ++n) {
-        const int j = (t == 0) ? q - 1 - n : (t == T - 1) ? n : (n % 2 == 0 ? n / 2 : q - 1 - n / 2);
-        if (!compute(w, m, t * q + j)) return;
-      }
+      // A worker more than kAdoptLag stages behind (descheduled, or not started yet): its blocks
+      // of this stage are done here first, in order, rather than stolen one by one from inside
+      // this worker's blocks (which recomputes their bands and nests).
+      for (int u = 0; u < T; ++u)
+        if (u != t && progress[static_cast<size_t>(u)].v.load(std::memory_order_relaxed) < m - kAdoptLag)
+          for (int n = 0; n < q; ++n)
+            if (!compute(w, m, u * q + order(u, n))) return;
+      for (int n = 0; n < q; ++n)
+        if (!compute(w, m, t * q + order(t, n))) return;
       // (a block that a thief is still committing is waited for: progress means committed)
       for (int j = 0; j < q; ++j)
         if (!ensure(w, m, t * q + j)) return;
