@@ -68,20 +68,27 @@ struct Planar2RTerms {
         k(p.m2 * p.l1 * p.lc2) {}
 };
 
-// m and c, shared by pathValues and pathCoefficients so that both give the same numbers bit for bit.
-void valuesAlong(const Planar2RTerms& t, double c2, double s2, const PathDerivatives& d, PathCoefficients& out) {
-  const double M11 = t.a + 2.0 * t.k * c2, M12 = t.m22 + t.k * c2, M22 = t.m22;
-  const double d1 = d.dq[0], d2 = d.dq[1], dd1 = d.ddq[0], dd2 = d.ddq[1];
-  const double ks = t.k * s2;
-  out.m[0] = M11 * d1 + M12 * d2;
-  out.m[1] = M12 * d1 + M22 * d2;
-  out.c[0] = M11 * dd1 + M12 * dd2 - ks * (2.0 * d1 * d2 + d2 * d2);
-  out.c[1] = M12 * dd1 + M22 * dd2 + ks * d1 * d1;
-}
+// M and k sin q2, k cos q2 at one q2, and m, c from them: shared by pathValues and
+// pathCoefficients so that both give the same numbers bit for bit.
+struct Planar2RAt {
+  double M11, M12, M22, ks, kc;
+  Planar2RAt(const Planar2RTerms& t, double q2) {
+    const double c2 = std::cos(q2), s2 = std::sin(q2);
+    M11 = t.a + 2.0 * t.k * c2, M12 = t.m22 + t.k * c2, M22 = t.m22;
+    ks = t.k * s2, kc = t.k * c2;
+  }
+  void values(const PathDerivatives& d, PathCoefficients& out) const {
+    const double d1 = d.dq[0], d2 = d.dq[1], dd1 = d.ddq[0], dd2 = d.ddq[1];
+    out.m[0] = M11 * d1 + M12 * d2;
+    out.m[1] = M12 * d1 + M22 * d2;
+    out.c[0] = M11 * dd1 + M12 * dd2 - ks * (2.0 * d1 * d2 + d2 * d2);
+    out.c[1] = M12 * dd1 + M22 * dd2 + ks * d1 * d1;
+  }
+};
 }  // namespace
 
 void Planar2R::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& /*ws*/) const {
-  valuesAlong(Planar2RTerms(p_), std::cos(d.q[1]), std::sin(d.q[1]), d, out);
+  Planar2RAt(Planar2RTerms(p_), d.q[1]).values(d, out);
   if (p_.gravity != 0.0) {
     gravity(d.q, out.g);
   } else {
@@ -94,19 +101,16 @@ void Planar2R::pathValues(const PathDerivatives& d, PathCoefficients& out, Robot
 }
 
 void Planar2R::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& /*ws*/) const {
-  const Planar2RTerms t(p_);
-  const double c2 = std::cos(d.q[1]), s2 = std::sin(d.q[1]);
-  valuesAlong(t, c2, s2, d, out);
-  const double M11 = t.a + 2.0 * t.k * c2, M12 = t.m22 + t.k * c2, M22 = t.m22;
+  const Planar2RAt at(Planar2RTerms(p_), d.q[1]);
+  at.values(d, out);
   const double d1 = d.dq[0], d2 = d.dq[1], dd1 = d.ddq[0], dd2 = d.ddq[1], ddd1 = d.dddq[0], ddd2 = d.dddq[1];
-  const double ks = t.k * s2, kc = t.k * c2;
   const double H1 = -(2.0 * d1 * d2 + d2 * d2), H2 = d1 * d1;
   const double DH1 = -2.0 * (dd1 * d2 + d1 * dd2 + d2 * dd2), DH2 = 2.0 * d1 * dd1;
-  const double w = -ks * d2;  // M' = w [2, 1; 1, 0]
-  out.dm[0] = w * (2.0 * d1 + d2) + M11 * dd1 + M12 * dd2;
-  out.dm[1] = w * d1 + M12 * dd1 + M22 * dd2;
-  out.dc[0] = w * (2.0 * dd1 + dd2) + M11 * ddd1 + M12 * ddd2 + kc * d2 * H1 + ks * DH1;
-  out.dc[1] = w * dd1 + M12 * ddd1 + M22 * ddd2 + kc * d2 * H2 + ks * DH2;
+  const double w = -at.ks * d2;  // M' = w [2, 1; 1, 0]
+  out.dm[0] = w * (2.0 * d1 + d2) + at.M11 * dd1 + at.M12 * dd2;
+  out.dm[1] = w * d1 + at.M12 * dd1 + at.M22 * dd2;
+  out.dc[0] = w * (2.0 * dd1 + dd2) + at.M11 * ddd1 + at.M12 * ddd2 + at.kc * d2 * H1 + at.ks * DH1;
+  out.dc[1] = w * dd1 + at.M12 * ddd1 + at.M22 * ddd2 + at.kc * d2 * H2 + at.ks * DH2;
   if (p_.gravity != 0.0) {
     gravity(d.q, out.g);
     const double gs1 = p_.gravity * (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * std::sin(d.q[0]);
