@@ -53,6 +53,7 @@ struct CartesianPath::Scratch {
   ToolJet jet;
   CurvePoint c;
   TaskMatrix JT;
+  Eigen::PartialPivLU<TaskMatrix> lu;  // newton's last factorisation of J_T
   TaskVector e, rhs, step;
   void size(int n) {
     if (J.cols() != n) J.setZero(6, n);
@@ -222,6 +223,10 @@ std::string CartesianPath::parameterMeaning() const {
 
 void CartesianPath::residual(const Eigen::Vector3d& x, const VectorXd& q, Scratch& w, TaskVector& e) const {
   kin_.toolPose(q, w.p, w.R);
+  poseResidual(x, w, e);
+}
+
+void CartesianPath::poseResidual(const Eigen::Vector3d& x, Scratch& w, TaskVector& e) const {
   e.resize(static_cast<Eigen::Index>(rows_.size()));
   for (int i = 0; i < position_rows_; ++i) e[i] = x[rows_[static_cast<size_t>(i)]] - w.p[rows_[static_cast<size_t>(i)]];
   if (fixed_orientation_) {
@@ -235,6 +240,10 @@ void CartesianPath::residual(const Eigen::Vector3d& x, const VectorXd& q, Scratc
 
 void CartesianPath::taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) const {
   kin_.jacobian(q, w.J);
+  taskRows(w, JT);
+}
+
+void CartesianPath::taskRows(Scratch& w, TaskMatrix& JT) const {
   JT.resize(static_cast<Eigen::Index>(rows_.size()), n_);
   for (size_t i = 0; i < rows_.size(); ++i) JT.row(static_cast<Eigen::Index>(i)) = w.J.row(rows_[i]);
 }
@@ -242,21 +251,26 @@ void CartesianPath::taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) 
 double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iterations, Scratch& w) const {
   double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < max_iterations; ++it) {
-    residual(x, q, w, w.e);
-    taskJacobian(q, w, w.JT);
-    w.step = w.JT.partialPivLu().solve(w.e);
+    kin_.poseAndJacobian(q, w.p, w.R, w.J);
+    poseResidual(x, w, w.e);
+    taskRows(w, w.JT);
+    w.lu.compute(w.JT);
+    w.step = w.lu.solve(w.e);
     if (!w.step.allFinite()) return std::numeric_limits<double>::infinity();
     q += w.step;
     last = w.step.lpNorm<Eigen::Infinity>();
-    if (last <= 1e-14 * (1.0 + q.lpNorm<Eigen::Infinity>())) break;
+    if (last <= kNewtonStep * (1.0 + q.lpNorm<Eigen::Infinity>())) break;
   }
   return last;
 }
 
-void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool third) const {
+void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool third, bool reuse_lu) const {
   curve_->evaluate(s, w.c);
-  taskJacobian(out.q, w, w.JT);
-  const Eigen::PartialPivLU<TaskMatrix> lu(w.JT);
+  if (!reuse_lu) {
+    taskJacobian(out.q, w, w.JT);
+    w.lu.compute(w.JT);
+  }
+  const Eigen::PartialPivLU<TaskMatrix>& lu = w.lu;
   const auto m = static_cast<Eigen::Index>(rows_.size());
   // Position rows of the target derivatives; orientation rows of a fixed orientation are 0.
   auto target = [&](const Eigen::Vector3d& dx, TaskVector& r) {
@@ -275,7 +289,7 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
   out.dq = w.step;
   out.ddq.setZero();
   out.dddq.setZero();
-  kin_.toolJet(out, w.jet);  // with q'' = 0: the drift of the second derivative
+  kin_.toolJetSecondOrder(out, w.jet);  // with q'' = 0: the drift of the second derivative
   target(w.c.ddx, w.rhs);
   minusDrift(w.jet.ddp, w.jet.dw, w.rhs);
   w.step = lu.solve(w.rhs);
@@ -303,8 +317,11 @@ void CartesianPath::evaluateAt(double s, PathDerivatives& out, bool third) const
   const auto k = static_cast<size_t>(std::clamp(std::lround(s / h_), 0L, last));
   predict(nodes_[k], s - static_cast<double>(k) * h_, out.q);
   curve_->evaluate(s, w.c);
-  newton(w.c.x, out.q, 10, w);
-  derivatives(s, out, w, third);
+  const double step = newton(w.c.x, out.q, 10, w);
+  // Newton's last LU is of J_T at the q before its last step, below kNewtonStep of the final q (in
+  // practice far below: the predictor lands within ~1e-13 and Newton converges quadratically), a
+  // change of J_T within the rounding of the solves; after a failed Newton it is recomputed.
+  derivatives(s, out, w, third, step <= kNewtonStep * (1.0 + out.q.lpNorm<Eigen::Infinity>()));
 }
 
 }  // namespace tebench

@@ -118,13 +118,20 @@ class CartesianPath final : public Path {
 
  private:
   struct Scratch;
-  // Task residual T(s) - T(q) into e.
+  // Newton stops after a step below kNewtonStep (1 + |q|) (max norms).
+  static constexpr double kNewtonStep = 1e-14;
+  // Task residual T(s) - T(q) into e; poseResidual from the tool pose already in w.p, w.R.
   void residual(const Eigen::Vector3d& x, const VectorXd& q, Scratch& w, TaskVector& e) const;
+  void poseResidual(const Eigen::Vector3d& x, Scratch& w, TaskVector& e) const;
+  // J_T at q; taskRows picks the task rows of the Jacobian already in w.J.
   void taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) const;
-  // Undamped Newton from q; returns the size (max norm) of the last step.
+  void taskRows(Scratch& w, TaskMatrix& JT) const;
+  // Undamped Newton from q (one pose-and-Jacobian pass and one LU per step); returns the size (max
+  // norm) of the last step and leaves the last step's LU of J_T in w.
   double newton(const Eigen::Vector3d& x, VectorXd& q, int max_iterations, Scratch& w) const;
-  // q', q'', q''' (q''' only with `third`) at out.q (already on the path at s).
-  void derivatives(double s, PathDerivatives& out, Scratch& w, bool third = true) const;
+  // q', q'', q''' (q''' only with `third`) at out.q (already on the path at s), with the LU of J_T
+  // at out.q, or with newton's last LU in w when `reuse_lu`.
+  void derivatives(double s, PathDerivatives& out, Scratch& w, bool third = true, bool reuse_lu = false) const;
   // evaluate (third) or evaluateSecondOrder.
   void evaluateAt(double s, PathDerivatives& out, bool third) const;
   // q at s from the derivatives d at s0 (third-order Taylor).

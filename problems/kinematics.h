@@ -45,6 +45,17 @@ class Kinematics {
   virtual void jacobian(const VectorXd& q, Jacobian& J) const = 0;
   // The tool frame's jet along the joint path d = (q, q', q'', q''').
   virtual void toolJet(const PathDerivatives& d, ToolJet& out) const = 0;
+
+  // Shortcuts for inverse kinematics. A robot may override them to share work; the defaults call
+  // the functions above, and an override must give the same numbers bit for bit.
+  // toolPose and jacobian at one q.
+  virtual void poseAndJacobian(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R, Jacobian& J) const {
+    toolPose(q, p, R);
+    jacobian(q, J);
+  }
+  // toolJet without the third-order parts: p, p', p'', R, w, w' as toolJet gives them (they do not
+  // depend on q'''); p''' and w'' are left unspecified.
+  virtual void toolJetSecondOrder(const PathDerivatives& d, ToolJet& out) const { toolJet(d, out); }
 };
 
 }  // namespace tebench

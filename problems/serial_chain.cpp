@@ -403,6 +403,25 @@ struct SerialChainWorkspace final : RobotWorkspace {
   explicit SerialChainWorkspace(int n) : dual(n), value(n) {}
 };
 
+inline bool isUnitZ(const Eigen::Vector3d& a) { return a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0; }
+
+// A rotation(z, s, c) (every DH joint's): mul(A, rotation(z, s, c)) without the products by the
+// matrix's exact zeros, 15 products instead of 27. The numbers are the full product's (an exact 0
+// added to a sum changes at most the sign of a zero result), including its (2, 2) entry
+// (1 - c) + c, which is 1 only up to rounding.
+template <class T>
+[[gnu::always_inline]] inline M3<T> mulRotationZ(const M3<T>& A, const T& s, const T& c) {
+  const T k = (T(1.0) - c) + c;
+  const T ms = -s;
+  M3<T> R;
+  for (int r = 0; r < 3; ++r) {
+    R(r, 0) = A(r, 0) * c + A(r, 1) * s;
+    R(r, 1) = A(r, 0) * ms + A(r, 1) * c;
+    R(r, 2) = A(r, 2) * k;
+  }
+  return R;
+}
+
 // Pose of J_i in the base frame for every i (and the tool), with scalar T.
 template <class T>
 void forwardKinematics(const SerialChainSpec& spec, const T* q, std::vector<M3<T>>* Rs, std::vector<V3<T>>* ps,
@@ -417,7 +436,7 @@ void forwardKinematics(const SerialChainSpec& spec, const T* q, std::vector<M3<T
     if (j.type == SerialJoint::Type::kRevolute) {
       T s, c;
       sincos(q[i], s, c);
-      R = mul(R, rotation(j.axis, s, c));
+      R = isUnitZ(j.axis) ? mulRotationZ(R, s, c) : mul(R, rotation(j.axis, s, c));
     } else {
       p = p + q[i] * mul(R, j.axis);
     }
@@ -668,6 +687,12 @@ void SerialChain::toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3
 }
 
 void SerialChain::jacobian(const VectorXd& q, Jacobian& J) const {
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  poseAndJacobian(q, p, R, J);
+}
+
+void SerialChain::poseAndJacobian(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R, Jacobian& J) const {
   thread_local std::vector<M3<double>> Rs;
   thread_local std::vector<V3<double>> ps;
   Rs.resize(static_cast<size_t>(n_));
@@ -688,39 +713,59 @@ void SerialChain::jacobian(const VectorXd& q, Jacobian& J) const {
       J.col(i) << z.x, z.y, z.z, 0.0, 0.0, 0.0;
     }
   }
+  p = Eigen::Vector3d(pt.x, pt.y, pt.z);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = Rt(r, c);
 }
 
-void SerialChain::toolJet(const PathDerivatives& d, ToolJet& out) const {
+namespace {
+
+// The tool jet by forward kinematics on Taylor series of order N (2 or 3) in s: p and R with their
+// first N s-derivatives, w with its first N - 1.
+template <int N>
+void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& out) {
   // q(s + t) = q + q' t + q''/2 t^2 + q'''/6 t^3; the k-th Taylor coefficient of the pose times k!
   // is its k-th s-derivative.
-  auto& s = threadScratch<Jet3>(n_);
-  for (int i = 0; i < n_; ++i) {
-    Jet3& x = s.q[static_cast<size_t>(i)];
-    x.c = {d.q[i], d.dq[i], 0.5 * d.ddq[i], d.dddq[i] / 6.0};
+  const int n = static_cast<int>(spec.joints.size());
+  auto& s = threadScratch<Taylor<N>>(n);
+  for (int i = 0; i < n; ++i) {
+    Taylor<N>& x = s.q[static_cast<size_t>(i)];
+    x.c[0] = d.q[i];
+    x.c[1] = d.dq[i];
+    x.c[2] = 0.5 * d.ddq[i];
+    if constexpr (N == 3) x.c[3] = d.dddq[i] / 6.0;
   }
-  M3<Jet3> R;
-  V3<Jet3> p;
-  forwardKinematics<Jet3>(spec_, s.q.data(), nullptr, nullptr, R, p);
+  M3<Taylor<N>> R;
+  V3<Taylor<N>> p;
+  forwardKinematics<Taylor<N>>(spec, s.q.data(), nullptr, nullptr, R, p);
   out.p = Eigen::Vector3d(p.x.c[0], p.y.c[0], p.z.c[0]);
   out.dp = Eigen::Vector3d(p.x.c[1], p.y.c[1], p.z.c[1]);
   out.ddp = 2.0 * Eigen::Vector3d(p.x.c[2], p.y.c[2], p.z.c[2]);
-  out.dddp = 6.0 * Eigen::Vector3d(p.x.c[3], p.y.c[3], p.z.c[3]);
-  std::array<Eigen::Matrix3d, 4> Rk;  // R and its s-derivatives
+  if constexpr (N == 3) out.dddp = 6.0 * Eigen::Vector3d(p.x.c[3], p.y.c[3], p.z.c[3]);
+  std::array<Eigen::Matrix3d, N + 1> Rk;  // R and its s-derivatives
   const double fact[4] = {1.0, 1.0, 2.0, 6.0};
-  for (int k = 0; k < 4; ++k)
+  for (int k = 0; k <= N; ++k)
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) Rk[static_cast<size_t>(k)](r, c) = fact[k] * R(r, c).c[static_cast<size_t>(k)];
   out.R = Rk[0];
   // [w] = R' R^T, and its derivatives by the product rule.
-  const Eigen::Matrix3d W0 = Rk[1] * Rk[0].transpose();
-  const Eigen::Matrix3d W1 = Rk[2] * Rk[0].transpose() + Rk[1] * Rk[1].transpose();
-  const Eigen::Matrix3d W2 = Rk[3] * Rk[0].transpose() + 2.0 * Rk[2] * Rk[1].transpose() + Rk[1] * Rk[2].transpose();
   auto vee = [](const Eigen::Matrix3d& W) {
     return Eigen::Vector3d(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
   };
+  const Eigen::Matrix3d W0 = Rk[1] * Rk[0].transpose();
+  const Eigen::Matrix3d W1 = Rk[2] * Rk[0].transpose() + Rk[1] * Rk[1].transpose();
   out.w = vee(W0);
   out.dw = vee(W1);
-  out.ddw = vee(W2);
+  if constexpr (N == 3) {
+    const Eigen::Matrix3d W2 = Rk[3] * Rk[0].transpose() + 2.0 * Rk[2] * Rk[1].transpose() + Rk[1] * Rk[2].transpose();
+    out.ddw = vee(W2);
+  }
 }
+
+}  // namespace
+
+void SerialChain::toolJet(const PathDerivatives& d, ToolJet& out) const { toolJetOf<3>(spec_, d, out); }
+
+void SerialChain::toolJetSecondOrder(const PathDerivatives& d, ToolJet& out) const { toolJetOf<2>(spec_, d, out); }
 
 }  // namespace tebench

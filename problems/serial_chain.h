@@ -105,6 +105,11 @@ class SerialChain final : public RobotModel, public Kinematics {
   void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const override;
   void jacobian(const VectorXd& q, Jacobian& J) const override;
   void toolJet(const PathDerivatives& d, ToolJet& out) const override;
+  // jacobian's forward pass already yields the tool pose: one pass for both.
+  void poseAndJacobian(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R, Jacobian& J) const override;
+  // toolJet's pass on second-order Taylor series (its p, p', p'', R, w, w' bit for bit: a truncated
+  // series' coefficient k depends only on the coefficients up to k, computed in the same order).
+  void toolJetSecondOrder(const PathDerivatives& d, ToolJet& out) const override;
 
  private:
   SerialChainSpec spec_;
