@@ -13,7 +13,7 @@ namespace {
 // left cross() and + on dual numbers as calls (a quarter of pathCoefficients' time in perf).
 //
 // Truncated Taylor series x(t) = sum_k c[k] t^k, k <= N. N = 1 is a dual number (value and first
-// derivative); N = 3 carries the third derivative for the tool jet. Products are truncated
+// derivative), the order the path coefficients' s-derivatives need. Products are truncated
 // convolutions; sin and cos follow the recurrences of s = sin x, c = cos x (s' = c x', c' = -s x'):
 //   k s_k = sum_{j=1..k} j x_j c_{k-j},   k c_k = -sum_{j=1..k} j x_j s_{k-j}.
 template <int N>
@@ -77,7 +77,6 @@ inline void sincos(double x, double& s, double& c) {
 }
 
 using Dual = Taylor<1>;
-using Jet3 = Taylor<3>;
 
 // 3-vectors and 3x3 matrices over any of these scalars.
 template <class T>
@@ -720,52 +719,85 @@ void SerialChain::poseAndJacobian(const VectorXd& q, Eigen::Vector3d& p, Eigen::
 
 namespace {
 
-// The tool jet by forward kinematics on Taylor series of order N (2 or 3) in s: p and R with their
-// first N s-derivatives, w with its first N - 1.
-template <int N>
+// A vector u fixed in a body turning at w (base frame; dw, ddw its s-derivatives) and its
+// s-derivatives: u' = w x u, u'' = w' x u + w x u', u''' = w'' x u + 2 w' x u' + w x u''.
+struct Attached {
+  V3<double> u, du, ddu, dddu;
+};
+template <bool kThird>
+Attached attached(const V3<double>& u, const V3<double>& w, const V3<double>& dw, const V3<double>& ddw) {
+  Attached a;
+  a.u = u;
+  a.du = cross(w, u);
+  a.ddu = cross(dw, u) + cross(w, a.du);
+  if constexpr (kThird) a.dddu = cross(ddw, u) + scale(2.0, cross(dw, a.du)) + cross(w, a.ddu);
+  return a;
+}
+
+// The tool jet by differentiating the forward kinematics along the path, joint by joint in the
+// base frame (the RNEA's forward recursion with one order more). With J_{i-1} turning at w (and
+// w', w''), the offset r = R_{i-1} pre_p and the joint axis z = R_{i-1} pre_R axis are fixed in
+// J_{i-1}, so their derivatives are attached()'s, and
+//   revolute:  w_i = w + z q',  w_i' = w' + z q'' + z' q',  w_i'' = w'' + z q''' + 2 z' q'' + z'' q';
+//   prismatic: the origin gains z q and its derivatives by the product rule, w is unchanged.
+// p and R are forwardKinematics<double>'s operations in its order (toolPose's numbers bit for
+// bit). Without kThird, p''' and w'' are left out; nothing of lower order depends on them.
+template <bool kThird>
 void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& out) {
-  // q(s + t) = q + q' t + q''/2 t^2 + q'''/6 t^3; the k-th Taylor coefficient of the pose times k!
-  // is its k-th s-derivative.
-  const int n = static_cast<int>(spec.joints.size());
-  auto& s = threadScratch<Taylor<N>>(n);
-  for (int i = 0; i < n; ++i) {
-    Taylor<N>& x = s.q[static_cast<size_t>(i)];
-    x.c[0] = d.q[i];
-    x.c[1] = d.dq[i];
-    x.c[2] = 0.5 * d.ddq[i];
-    if constexpr (N == 3) x.c[3] = d.dddq[i] / 6.0;
-  }
-  M3<Taylor<N>> R;
-  V3<Taylor<N>> p;
-  forwardKinematics<Taylor<N>>(spec, s.q.data(), nullptr, nullptr, R, p);
-  out.p = Eigen::Vector3d(p.x.c[0], p.y.c[0], p.z.c[0]);
-  out.dp = Eigen::Vector3d(p.x.c[1], p.y.c[1], p.z.c[1]);
-  out.ddp = 2.0 * Eigen::Vector3d(p.x.c[2], p.y.c[2], p.z.c[2]);
-  if constexpr (N == 3) out.dddp = 6.0 * Eigen::Vector3d(p.x.c[3], p.y.c[3], p.z.c[3]);
-  std::array<Eigen::Matrix3d, N + 1> Rk;  // R and its s-derivatives
-  const double fact[4] = {1.0, 1.0, 2.0, 6.0};
-  for (int k = 0; k <= N; ++k)
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) Rk[static_cast<size_t>(k)](r, c) = fact[k] * R(r, c).c[static_cast<size_t>(k)];
-  out.R = Rk[0];
-  // [w] = R' R^T, and its derivatives by the product rule.
-  auto vee = [](const Eigen::Matrix3d& W) {
-    return Eigen::Vector3d(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+  using V = V3<double>;
+  M3<double> R;
+  for (int k = 0; k < 3; ++k) R(k, k) = 1.0;
+  V p, dp, ddp, dddp, w, dw, ddw;
+  auto move = [&](const Attached& r) {
+    p = p + r.u;
+    dp = dp + r.du;
+    ddp = ddp + r.ddu;
+    if constexpr (kThird) dddp = dddp + r.dddu;
   };
-  const Eigen::Matrix3d W0 = Rk[1] * Rk[0].transpose();
-  const Eigen::Matrix3d W1 = Rk[2] * Rk[0].transpose() + Rk[1] * Rk[1].transpose();
-  out.w = vee(W0);
-  out.dw = vee(W1);
-  if constexpr (N == 3) {
-    const Eigen::Matrix3d W2 = Rk[3] * Rk[0].transpose() + 2.0 * Rk[2] * Rk[1].transpose() + Rk[1] * Rk[2].transpose();
-    out.ddw = vee(W2);
+  for (size_t k = 0; k < spec.joints.size(); ++k) {
+    const SerialJoint& j = spec.joints[k];
+    const auto i = static_cast<Eigen::Index>(k);
+    const double q = d.q[i], dq = d.dq[i], ddq = d.ddq[i];
+    move(attached<kThird>(mul(R, j.pre_p), w, dw, ddw));
+    R = mul(R, j.pre_R);
+    const Attached z = attached<kThird>(mul(R, j.axis), w, dw, ddw);
+    if (j.type == SerialJoint::Type::kRevolute) {
+      double s, c;
+      sincos(q, s, c);
+      R = isUnitZ(j.axis) ? mulRotationZ(R, s, c) : mul(R, rotation(j.axis, s, c));
+      if constexpr (kThird) ddw = ddw + scale(d.dddq[i], z.u) + scale(2.0 * ddq, z.du) + scale(dq, z.ddu);
+      dw = dw + scale(ddq, z.u) + scale(dq, z.du);
+      w = w + scale(dq, z.u);
+    } else {
+      p = p + q * z.u;
+      dp = dp + scale(q, z.du) + scale(dq, z.u);
+      ddp = ddp + scale(q, z.ddu) + scale(2.0 * dq, z.du) + scale(ddq, z.u);
+      if constexpr (kThird)
+        dddp = dddp + scale(q, z.dddu) + scale(3.0 * dq, z.ddu) + scale(3.0 * ddq, z.du) + scale(d.dddq[i], z.u);
+    }
+  }
+  move(attached<kThird>(mul(R, spec.tool_p), w, dw, ddw));
+  R = mul(R, spec.tool_R);
+  auto eig = [](const V& v) { return Eigen::Vector3d(v.x, v.y, v.z); };
+  out.p = eig(p);
+  out.dp = eig(dp);
+  out.ddp = eig(ddp);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.R(r, c) = R(r, c);
+  out.w = eig(w);
+  out.dw = eig(dw);
+  if constexpr (kThird) {
+    out.dddp = eig(dddp);
+    out.ddw = eig(ddw);
   }
 }
 
 }  // namespace
 
-void SerialChain::toolJet(const PathDerivatives& d, ToolJet& out) const { toolJetOf<3>(spec_, d, out); }
+void SerialChain::toolJet(const PathDerivatives& d, ToolJet& out) const { toolJetOf<true>(spec_, d, out); }
 
-void SerialChain::toolJetSecondOrder(const PathDerivatives& d, ToolJet& out) const { toolJetOf<2>(spec_, d, out); }
+void SerialChain::toolJetSecondOrder(const PathDerivatives& d, ToolJet& out) const {
+  toolJetOf<false>(spec_, d, out);
+}
 
 }  // namespace tebench

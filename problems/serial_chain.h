@@ -14,7 +14,8 @@
 //   g = ID(q, 0, 0),  m = ID(q, 0, q') - g,  c = ID(q, q', q'') - g,
 // and their exact s-derivatives come from the same recursion run on dual numbers
 // x + x' e (e^2 = 0) with q -> q + q' e, q' -> q' + q'' e, q'' -> q'' + q''' e. The tool jet
-// (p''' and w'') runs forward kinematics on third-order truncated Taylor series in s.
+// (up to p''' and w'') differentiates the forward kinematics joint by joint in the base frame, as
+// the RNEA's forward pass does for velocities and accelerations, with one order more.
 #pragma once
 
 #include <Eigen/Dense>
@@ -107,8 +108,8 @@ class SerialChain final : public RobotModel, public Kinematics {
   void toolJet(const PathDerivatives& d, ToolJet& out) const override;
   // jacobian's forward pass already yields the tool pose: one pass for both.
   void poseAndJacobian(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R, Jacobian& J) const override;
-  // toolJet's pass on second-order Taylor series (its p, p', p'', R, w, w' bit for bit: a truncated
-  // series' coefficient k depends only on the coefficients up to k, computed in the same order).
+  // toolJet without its third-order terms: its p, p', p'', R, w, w' bit for bit (the same
+  // operations; nothing of lower order reads p''' or w'').
   void toolJetSecondOrder(const PathDerivatives& d, ToolJet& out) const override;
 
  private:
