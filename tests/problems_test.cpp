@@ -16,6 +16,7 @@
 #include "problems/planar2r.h"
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
+#include "problems/serial_chain.h"
 
 namespace tebench {
 namespace {
@@ -574,6 +575,114 @@ TEST(CartesianPath, SixJointArmHoldsTheSeedOrientation) {
   CartesianPathOptions opt;
   opt.min_singular_value = 0.05;
   EXPECT_THROW(CartesianPath(arm, std::make_unique<ToolLine>(p0, p1), seed, opt), std::invalid_argument);
+}
+
+// The PUMA geometry of puma6() as a production SerialChain (unit masses: the dynamics do not matter
+// here, only that the chain is valid).
+SerialChain pumaSerialChain() {
+  std::vector<DHRow> rows(6);
+  const double a[6] = {0.0, 0.4318, 0.0203, 0.0, 0.0, 0.0}, d[6] = {0.0, 0.0, 0.15005, 0.4318, 0.0, 0.0},
+               alpha[6] = {M_PI / 2, 0.0, -M_PI / 2, M_PI / 2, -M_PI / 2, 0.0};
+  for (size_t i = 0; i < 6; ++i) {
+    rows[i].a = a[i];
+    rows[i].d = d[i];
+    rows[i].alpha = alpha[i];
+    rows[i].mass = 1.0;
+    rows[i].inertia = 0.01 * Eigen::Matrix3d::Identity();
+  }
+  return SerialChain(chainFromDH(rows, false, Eigen::Vector3d(0, 0, -9.81)));
+}
+
+// SerialChain's kinematics (one forward pass for pose and Jacobian, the tool jet by the forward
+// recursion of velocity, acceleration and jerk) against the independent Taylor-series chain, and
+// its shortcuts against its own full functions bit for bit.
+TEST(CartesianPath, SerialChainKinematicsAgreeWithTheIndependentChain) {
+  const SerialChain chain = pumaSerialChain();
+  const DhChain reference = puma6();
+  checkKinematicsAgainstFiniteDifferences(chain, 23);
+  std::mt19937 rng(24);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  Jacobian J(6, 6), Jr(6, 6), J2(6, 6);
+  for (int trial = 0; trial < 50; ++trial) {
+    PathDerivatives d(6);
+    for (int i = 0; i < 6; ++i) {
+      d.q[i] = 3.0 * U(rng); d.dq[i] = U(rng); d.ddq[i] = U(rng); d.dddq[i] = U(rng);
+    }
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    ToolJet jet, jr, j2;
+    chain.toolJet(d, jet);
+    reference.toolJet(d, jr);
+    // Two roundings of O(1) sums of O(1) products (|q'| <= 2, links < 0.5 m): 1e-13 is ~500 ulps.
+    for (auto [a, b] : {std::pair{&jet.p, &jr.p}, {&jet.dp, &jr.dp}, {&jet.ddp, &jr.ddp}, {&jet.dddp, &jr.dddp},
+                        {&jet.w, &jr.w}, {&jet.dw, &jr.dw}, {&jet.ddw, &jr.ddw}})
+      EXPECT_LT((*a - *b).norm(), 1e-13 * (1.0 + b->norm()));
+    EXPECT_LT((jet.R - jr.R).norm(), 1e-13);
+    chain.jacobian(d.q, J);
+    reference.jacobian(d.q, Jr);
+    EXPECT_LT((J - Jr).norm(), 1e-13);
+    // The shortcuts: the same numbers as the functions they stand for.
+    chain.toolJetSecondOrder(d, j2);
+    EXPECT_EQ(j2.p, jet.p);
+    EXPECT_EQ(j2.dp, jet.dp);
+    EXPECT_EQ(j2.ddp, jet.ddp);
+    EXPECT_EQ(j2.R, jet.R);
+    EXPECT_EQ(j2.w, jet.w);
+    EXPECT_EQ(j2.dw, jet.dw);
+    Eigen::Vector3d p, p2;
+    Eigen::Matrix3d R, R2;
+    chain.toolPose(d.q, p, R);
+    EXPECT_EQ(p, jet.p);
+    EXPECT_EQ(R, jet.R);
+    chain.poseAndJacobian(d.q, p2, R2, J2);
+    EXPECT_EQ(p2, p);
+    EXPECT_EQ(R2, R);
+    EXPECT_EQ(J2, J);
+  }
+}
+
+// Cartesian paths on the SerialChain: the same q(s) as on the independent chain to rounding, the
+// derivatives satisfy J_T q' = T' at the returned q to rounding (the LU newton leaves behind is the
+// one used), and evaluateSecondOrder is evaluate without q''' bit for bit.
+TEST(CartesianPath, SerialChainPathsMatchTheIndependentChain) {
+  const SerialChain chain = pumaSerialChain();
+  const DhChain reference = puma6();
+  VectorXd seed(6);
+  seed << 0.1, -0.6, 0.3, 0.2, 0.9, 0.1;
+  Eigen::Vector3d p0;
+  Eigen::Matrix3d R0;
+  chain.toolPose(seed, p0, R0);
+  const Eigen::Vector3d p1 = p0 + Eigen::Vector3d(0.1, 0.1, -0.05), centre = p0 + Eigen::Vector3d(0.05, 0, 0);
+  for (int kind = 0; kind < 2; ++kind) {
+    auto curve = [&]() -> std::unique_ptr<ToolCurve> {
+      if (kind == 0) return std::make_unique<ToolLine>(p0, p1);
+      return std::make_unique<ToolArc>(centre, p0, Eigen::Vector3d::UnitZ(), 3.0);
+    };
+    const CartesianPath path(chain, curve(), seed), ref(reference, curve(), seed);
+    checkPathDerivatives(path);
+    PathDerivatives d(6), dr(6), d2(6);
+    Jacobian J(6, 6);
+    CurvePoint c;
+    const auto tool = curve();
+    for (int k = 0; k <= 97; ++k) {
+      const double s = path.length() * (k + 0.31) / 98.3;
+      SCOPED_TRACE(path.type() + " at s = " + std::to_string(s));
+      path.evaluate(s, d);
+      ref.evaluate(s, dr);
+      // q to rounding; derivatives to rounding times the conditioning of J_T (sigma_min > 0.05)
+      EXPECT_LT((d.q - dr.q).lpNorm<Eigen::Infinity>(), 1e-13);
+      EXPECT_LT((d.dq - dr.dq).norm(), 1e-11 * (1.0 + dr.dq.norm()));
+      EXPECT_LT((d.ddq - dr.ddq).norm(), 1e-11 * (1.0 + dr.ddq.norm()));
+      EXPECT_LT((d.dddq - dr.dddq).norm(), 1e-11 * (1.0 + dr.dddq.norm()));
+      chain.jacobian(d.q, J);
+      tool->evaluate(s, c);
+      EXPECT_LT((J.topRows<3>() * d.dq - c.dx).norm(), 1e-13);
+      EXPECT_LT((J.bottomRows<3>() * d.dq).norm(), 1e-13);
+      path.evaluateSecondOrder(s, d2);
+      EXPECT_EQ(d2.q, d.q);
+      EXPECT_EQ(d2.dq, d.dq);
+      EXPECT_EQ(d2.ddq, d.ddq);
+    }
+  }
 }
 
 // The kinds of path, with gravity on so that g and g' are exercised.

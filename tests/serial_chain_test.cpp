@@ -368,6 +368,43 @@ TEST(SerialChain, ToolJetMatchesFiniteDifferencesAndTheJacobian) {
   }
 }
 
+// The inverse-kinematics shortcuts give the functions' numbers bit for bit, on chains with
+// prismatic joints and general axes and on the same chains with z axes (the rotation's own branch):
+// poseAndJacobian = (toolPose, jacobian), toolJetSecondOrder = toolJet without p''' and w''.
+TEST(SerialChain, KinematicsShortcutsGiveTheSameNumbers) {
+  for (int n : {2, 3, 6, 7})
+    for (bool z_axes : {false, true}) {
+      const SerialChainSpec spec = randomSpec(n, 400u + static_cast<unsigned>(n));
+      const SerialChain chain(z_axes ? withZAxes(spec) : spec);
+      const SinePath path(n, 13u * static_cast<unsigned>(n));
+      for (double s : {0.3, 0.9, 1.7}) {
+        SCOPED_TRACE("n = " + std::to_string(n) + (z_axes ? " z axes" : "") + " s = " + std::to_string(s));
+        PathDerivatives d(n);
+        path.evaluate(s, d);
+        ToolJet full, second;
+        chain.toolJet(d, full);
+        chain.toolJetSecondOrder(d, second);
+        EXPECT_EQ(second.p, full.p);
+        EXPECT_EQ(second.dp, full.dp);
+        EXPECT_EQ(second.ddp, full.ddp);
+        EXPECT_EQ(second.R, full.R);
+        EXPECT_EQ(second.w, full.w);
+        EXPECT_EQ(second.dw, full.dw);
+        Vector3d p, p2;
+        Matrix3d R, R2;
+        Jacobian J(6, n), J2(6, n);
+        chain.toolPose(d.q, p, R);
+        chain.jacobian(d.q, J);
+        chain.poseAndJacobian(d.q, p2, R2, J2);
+        EXPECT_EQ(p2, p);
+        EXPECT_EQ(R2, R);
+        EXPECT_EQ(J2, J);
+        EXPECT_EQ(full.p, p);
+        EXPECT_EQ(full.R, R);
+      }
+    }
+}
+
 // The planar two-link arm as standard DH rows: a = l_i, alpha = 0, centre of mass at
 // (lc_i - l_i, 0, 0) in the link's DH frame (which sits at the link's far end), gravity along -y.
 SerialChainSpec planarSpec(const Planar2RParams& p) {
