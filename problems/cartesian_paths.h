@@ -11,14 +11,18 @@
 //   J_T q''  = T''  - drift2,  drift2 = the task rows of the tool's second s-derivative with q'' = 0
 //   J_T q''' = T''' - drift3,  drift3 = the same for the third derivative with q''' = 0
 // (the derivatives of the angular rate w are taken for the orientation rows; T' = T'' = T''' = 0
-// there), three solves with one LU of J_T and two calls of Kinematics::toolJet.
+// there), three solves with one LU of J_T, a Kinematics::toolJetSecondOrder with q'' = 0 for
+// drift2 and a toolJet for drift3.
 //
 // q(s) itself: damped Newton (Levenberg-Marquardt) from the seed onto T(0), then continuation along
 // s over nodes spaced at most kNodeSpacing (1 mm) apart: a third-order Taylor predictor from the
 // previous node and undamped Newton; a step whose Newton correction is large is halved, so q(s)
 // stays on the branch the seed chose. evaluate(s) starts from the node nearest s with the same
-// predictor and polishes with Newton until the step is below 1e-14: deterministic, and accurate to
-// rounding. At every node the smallest singular value of J_T must stay at or above
+// predictor and polishes with Newton until the step is below 1e-14 (1 + |q|): deterministic, and
+// accurate to rounding. Each Newton step costs one Kinematics::poseAndJacobian and one LU, and the
+// derivatives reuse the LU of the last step, taken at a q that differs from the returned one by
+// that last step (in practice ~1e-17: the predictor lands within ~1e-13 and Newton converges
+// quadratically), so J_T changes within the rounding of the solves themselves. At every node the smallest singular value of J_T must stay at or above
 // min_singular_value, and q within the joint limits when given; otherwise the constructor throws
 // naming the s where it fails.
 #pragma once
