@@ -318,10 +318,9 @@ void CartesianPath::evaluateAt(double s, PathDerivatives& out, bool third) const
   predict(nodes_[k], s - static_cast<double>(k) * h_, out.q);
   curve_->evaluate(s, w.c);
   const double step = newton(w.c.x, out.q, 10, w);
-  // Newton's last LU is of J_T at the q before its last step, below kNewtonStep of the final q (in
-  // practice far below: the predictor lands within ~1e-13 and Newton converges quadratically), a
-  // change of J_T within the rounding of the solves; after a failed Newton it is recomputed.
-  derivatives(s, out, w, third, step <= kNewtonStep * (1.0 + out.q.lpNorm<Eigen::Infinity>()));
+  // Newton's last LU is of J_T at the q before its last step: reused when that step was at the
+  // iteration's rounding floor (kReuseStep), else J_T is taken again at the final q.
+  derivatives(s, out, w, third, step <= kReuseStep * (1.0 + out.q.lpNorm<Eigen::Infinity>()));
 }
 
 }  // namespace tebench

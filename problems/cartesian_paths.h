@@ -19,10 +19,12 @@
 // previous node and undamped Newton; a step whose Newton correction is large is halved, so q(s)
 // stays on the branch the seed chose. evaluate(s) starts from the node nearest s with the same
 // predictor and polishes with Newton until the step is below 1e-14 (1 + |q|): deterministic, and
-// accurate to rounding. Each Newton step costs one Kinematics::poseAndJacobian and one LU, and the
-// derivatives reuse the LU of the last step, taken at a q that differs from the returned one by
-// that last step (in practice ~1e-17: the predictor lands within ~1e-13 and Newton converges
-// quadratically), so J_T changes within the rounding of the solves themselves. At every node the smallest singular value of J_T must stay at or above
+// accurate to rounding. Each Newton step costs one Kinematics::poseAndJacobian and one LU. The
+// derivatives reuse the LU of the last step when that step was below 1e-15 (1 + |q|), i.e. J_T at
+// a q a few ulps from the returned one, where Newton's own steps stall (rounding of the residual);
+// otherwise J_T is factorised again at the returned q. (On the PUMA 560 tool paths about half the
+// evaluations converge in one step from the predictor, most last steps are ~1e-15, none above
+// 5e-14.) At every node the smallest singular value of J_T must stay at or above
 // min_singular_value, and q within the joint limits when given; otherwise the constructor throws
 // naming the s where it fails.
 #pragma once
@@ -122,8 +124,10 @@ class CartesianPath final : public Path {
 
  private:
   struct Scratch;
-  // Newton stops after a step below kNewtonStep (1 + |q|) (max norms).
-  static constexpr double kNewtonStep = 1e-14;
+  // Newton stops after a step below kNewtonStep (1 + |q|) (max norms). evaluate reuses the LU of
+  // the last step for the derivatives when that step was below kReuseStep (1 + |q|): a few ulps of
+  // q, the size of the steps Newton keeps taking at its rounding floor.
+  static constexpr double kNewtonStep = 1e-14, kReuseStep = 1e-15;
   // Task residual T(s) - T(q) into e; poseResidual from the tool pose already in w.p, w.R.
   void residual(const Eigen::Vector3d& x, const VectorXd& q, Scratch& w, TaskVector& e) const;
   void poseResidual(const Eigen::Vector3d& x, Scratch& w, TaskVector& e) const;

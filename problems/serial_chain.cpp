@@ -741,7 +741,7 @@ Attached attached(const V3<double>& u, const V3<double>& w, const V3<double>& dw
 //   revolute:  w_i = w + z q',  w_i' = w' + z q'' + z' q',  w_i'' = w'' + z q''' + 2 z' q'' + z'' q';
 //   prismatic: the origin gains z q and its derivatives by the product rule, w is unchanged.
 // p and R are forwardKinematics<double>'s operations in its order (toolPose's numbers bit for
-// bit). Without kThird, p''' and w'' are left out; nothing of lower order depends on them.
+// bit; a zero offset, whose terms are exact zeros, is skipped). Without kThird, p''' and w'' are left out; nothing of lower order depends on them.
 template <bool kThird>
 void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& out) {
   using V = V3<double>;
@@ -758,7 +758,7 @@ void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& o
     const SerialJoint& j = spec.joints[k];
     const auto i = static_cast<Eigen::Index>(k);
     const double q = d.q[i], dq = d.dq[i], ddq = d.ddq[i];
-    move(attached<kThird>(mul(R, j.pre_p), w, dw, ddw));
+    if (!j.pre_p.isZero(0.0)) move(attached<kThird>(mul(R, j.pre_p), w, dw, ddw));  // else exact zeros
     R = mul(R, j.pre_R);
     const Attached z = attached<kThird>(mul(R, j.axis), w, dw, ddw);
     if (j.type == SerialJoint::Type::kRevolute) {
@@ -776,7 +776,7 @@ void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& o
         dddp = dddp + scale(q, z.dddu) + scale(3.0 * dq, z.ddu) + scale(3.0 * ddq, z.du) + scale(d.dddq[i], z.u);
     }
   }
-  move(attached<kThird>(mul(R, spec.tool_p), w, dw, ddw));
+  if (!spec.tool_p.isZero(0.0)) move(attached<kThird>(mul(R, spec.tool_p), w, dw, ddw));
   R = mul(R, spec.tool_R);
   auto eig = [](const V& v) { return Eigen::Vector3d(v.x, v.y, v.z); };
   out.p = eig(p);
