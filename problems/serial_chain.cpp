@@ -741,7 +741,8 @@ Attached attached(const V3<double>& u, const V3<double>& w, const V3<double>& dw
 //   revolute:  w_i = w + z q',  w_i' = w' + z q'' + z' q',  w_i'' = w'' + z q''' + 2 z' q'' + z'' q';
 //   prismatic: the origin gains z q and its derivatives by the product rule, w is unchanged.
 // p and R are forwardKinematics<double>'s operations in its order (toolPose's numbers bit for
-// bit; a zero offset, whose terms are exact zeros, is skipped). Without kThird, p''' and w'' are left out; nothing of lower order depends on them.
+// bit; a zero offset, whose terms are exact zeros, is skipped). Without kThird, p''' and w'' are
+// left out; nothing of lower order depends on them.
 template <bool kThird>
 void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& out) {
   using V = V3<double>;
