@@ -151,12 +151,12 @@ struct BodyState {
 
 // Maps a J_i vector into J_{i-1}, and back (b: a body state with the joint's sin s and cos c).
 template <class T, class B>
-V3<T> toParent(const SerialJoint& j, const B& b, const V3<T>& v) {
+[[gnu::always_inline]] inline V3<T> toParent(const SerialJoint& j, const B& b, const V3<T>& v) {
   if (j.type == SerialJoint::Type::kRevolute) return mul(j.pre_R, rodrigues(j.axis, b.s, b.c, v));
   return mul(j.pre_R, v);
 }
 template <class T, class B>
-V3<T> toChild(const SerialJoint& j, const B& b, const V3<T>& v) {
+[[gnu::always_inline]] inline V3<T> toChild(const SerialJoint& j, const B& b, const V3<T>& v) {
   const V3<T> u = mulT(j.pre_R, v);
   if (j.type == SerialJoint::Type::kRevolute) return rodrigues(j.axis, -b.s, b.c, u);
   return u;
