@@ -302,18 +302,39 @@ M3<T> rotation(const Eigen::Vector3d& a, const T& s, const T& c) {
 bool isXFrame(const Eigen::Matrix3d& R) {
   return R(0, 0) == 1.0 && R(0, 1) == 0.0 && R(0, 2) == 0.0 && R(1, 0) == 0.0 && R(2, 0) == 0.0;
 }
+// A joint's fixed frame data, copied into the pass's workspace: read there, the compiler need not
+// reload them after every store into the bodies (the spec could alias those doubles).
+struct PathFrame {
+  Eigen::Matrix3d R;     // pre_R
+  Eigen::Vector3d axis;  // unit, in J_i
+  bool revolute = true, x_frame = false, z_axis = false;
+  void set(const SerialJoint& j) {
+    R = j.pre_R;
+    axis = j.axis;
+    revolute = j.type == SerialJoint::Type::kRevolute;
+    x_frame = isXFrame(R);
+    z_axis = axis.x() == 0.0 && axis.y() == 0.0 && axis.z() == 1.0;
+  }
+  // rodrigues(axis, s, c, v), its z-axis case decided once per joint.
+  template <class T>
+  [[gnu::always_inline]] V3<T> rotate(const T& s, const T& c, const V3<T>& v) const {
+    if (z_axis) return {c * v.x - s * v.y, c * v.y + s * v.x, c * v.z + (T(1.0) - c) * v.z};
+    return rodrigues(axis, s, c, v);
+  }
+};
 template <class T, class B>
-[[gnu::always_inline]] inline V3<T> pathToParent(const SerialJoint& j, const B& b, const V3<T>& v) {
-  const Eigen::Matrix3d& A = j.pre_R;
-  const V3<T> u = j.type == SerialJoint::Type::kRevolute ? rodrigues(j.axis, b.s, b.c, v) : v;
-  if (b.x_frame) return {u.x, A(1, 1) * u.y + A(1, 2) * u.z, A(2, 1) * u.y + A(2, 2) * u.z};
-  return mul(A, u);
+[[gnu::always_inline]] inline V3<T> pathToParent(const B& b, const V3<T>& v) {
+  const PathFrame& f = b.frame;
+  const V3<T> u = f.revolute ? f.rotate(b.s, b.c, v) : v;
+  if (f.x_frame) return {u.x, f.R(1, 1) * u.y + f.R(1, 2) * u.z, f.R(2, 1) * u.y + f.R(2, 2) * u.z};
+  return mul(f.R, u);
 }
 template <class T, class B>
-[[gnu::always_inline]] inline V3<T> pathToChild(const SerialJoint& j, const B& b, const V3<T>& v) {
-  const Eigen::Matrix3d& A = j.pre_R;
-  const V3<T> u = b.x_frame ? V3<T>{v.x, A(1, 1) * v.y + A(2, 1) * v.z, A(1, 2) * v.y + A(2, 2) * v.z} : mulT(A, v);
-  if (j.type == SerialJoint::Type::kRevolute) return rodrigues(j.axis, -b.s, b.c, u);
+[[gnu::always_inline]] inline V3<T> pathToChild(const B& b, const V3<T>& v) {
+  const PathFrame& f = b.frame;
+  const V3<T> u =
+      f.x_frame ? V3<T>{v.x, f.R(1, 1) * v.y + f.R(2, 1) * v.z, f.R(1, 2) * v.y + f.R(2, 2) * v.z} : mulT(f.R, v);
+  if (f.revolute) return f.rotate(-b.s, b.c, u);
   return u;
 }
 
@@ -328,7 +349,7 @@ template <class T, class B>
 template <class T>
 struct PathBody {
   T s = 0.0, c = 1.0;         // sin, cos of a revolute joint's angle (toChild, toParent)
-  bool x_frame = false;       // pre_R a rotation about x (pathToChild, pathToParent)
+  PathFrame frame;            // the joint's pre_R and axis (pathToChild, pathToParent)
   V3<T> r;                    // origin of J_i in J_{i-1}
   V3<T> ga, gf, gn;           // g pass: acceleration of J_i's origin, force, moment (J_i)
   V3<T> mdw, ma, mf, mn;      // m pass: angular acceleration, and as above
@@ -344,7 +365,7 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
   for (int i = 0; i < n; ++i) {
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
-    b.x_frame = isXFrame(j.pre_R);
+    b.frame.set(j);
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     const V3<T> ax = lift<T>(j.axis), com = lift<T>(j.com);
     if (rev) {
@@ -355,18 +376,18 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
     }
     const PathBody<T>* pb = i ? &body[i - 1] : nullptr;
     // g pass: the origin's acceleration is the parent's, in J_i; acom = a; n = com x f.
-    b.ga = pathToChild(j, b, pb ? pb->ga : a0);
+    b.ga = pathToChild(b, pb ? pb->ga : a0);
     b.gf = scale(j.mass, b.ga);
     b.gn = cross(com, b.gf);
     {  // m pass (w = 0)
       const V3<T>& dwp = pb ? pb->mdw : zero;
       const V3<T> a_origin = (pb ? pb->ma : zero) + cross(dwp, b.r);
       if (rev) {
-        b.mdw = pathToChild(j, b, dwp) + dq[i] * ax;
-        b.ma = pathToChild(j, b, a_origin);
+        b.mdw = pathToChild(b, dwp) + dq[i] * ax;
+        b.ma = pathToChild(b, a_origin);
       } else {
-        b.mdw = pathToChild(j, b, dwp);
-        b.ma = pathToChild(j, b, a_origin) + dq[i] * ax;
+        b.mdw = pathToChild(b, dwp);
+        b.ma = pathToChild(b, a_origin) + dq[i] * ax;
       }
       b.mf = scale(j.mass, b.ma + cross(b.mdw, com));
       b.mn = mul(j.inertia, b.mdw) + cross(com, b.mf);
@@ -375,15 +396,15 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T>& wp = pb ? pb->cw : zero;
       const V3<T>& dwp = pb ? pb->cdw : zero;
       const V3<T> a_origin = (pb ? pb->ca : zero) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
-      const V3<T> wpc = pathToChild(j, b, wp);
+      const V3<T> wpc = pathToChild(b, wp);
       if (rev) {
         b.cw = wpc + dq[i] * ax;
-        b.cdw = pathToChild(j, b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
-        b.ca = pathToChild(j, b, a_origin);
+        b.cdw = pathToChild(b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
+        b.ca = pathToChild(b, a_origin);
       } else {
         b.cw = wpc;
-        b.cdw = pathToChild(j, b, dwp);
-        b.ca = pathToChild(j, b, a_origin) + ddq[i] * ax + cross(b.cw, scale(2.0, dq[i] * ax));
+        b.cdw = pathToChild(b, dwp);
+        b.ca = pathToChild(b, a_origin) + ddq[i] * ax + cross(b.cw, scale(2.0, dq[i] * ax));
       }
       const V3<T> acom = b.ca + cross(b.cdw, com) + cross(b.cw, cross(b.cw, com));
       b.cf = scale(j.mass, acom);
@@ -394,15 +415,14 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
     if (i + 1 < n) {
-      const SerialJoint& jc = spec.joints[static_cast<size_t>(i + 1)];
       const PathBody<T>& bc = body[i + 1];
-      const V3<T> gfc = pathToParent(jc, bc, bc.gf), mfc = pathToParent(jc, bc, bc.mf), cfc = pathToParent(jc, bc, bc.cf);
+      const V3<T> gfc = pathToParent(bc, bc.gf), mfc = pathToParent(bc, bc.mf), cfc = pathToParent(bc, bc.cf);
       b.gf = b.gf + gfc;
-      b.gn = b.gn + pathToParent(jc, bc, bc.gn) + cross(bc.r, gfc);
+      b.gn = b.gn + pathToParent(bc, bc.gn) + cross(bc.r, gfc);
       b.mf = b.mf + mfc;
-      b.mn = b.mn + pathToParent(jc, bc, bc.mn) + cross(bc.r, mfc);
+      b.mn = b.mn + pathToParent(bc, bc.mn) + cross(bc.r, mfc);
       b.cf = b.cf + cfc;
-      b.cn = b.cn + pathToParent(jc, bc, bc.cn) + cross(bc.r, cfc);
+      b.cn = b.cn + pathToParent(bc, bc.cn) + cross(bc.r, cfc);
     }
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     g[i] = dot(j.axis, rev ? b.gn : b.gf);
