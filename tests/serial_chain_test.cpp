@@ -326,6 +326,70 @@ TEST(SerialChain, PathValuesAreThePathCoefficientsWithoutDerivatives) {
   }
 }
 
+// DH chains: standard DH with zero theta offsets gives fixed frames that are rotations about x
+// (first row and column exactly (1, 0, 0)), for which the path passes leave out the zero products
+// (problems/serial_chain.cpp, pathToChild). Their g is still gravity()'s (the general rnea())
+// bit for bit, m and c the matrix route's and tau the inverse dynamics' to rounding; with random
+// offsets and modified DH the general frames are exercised on the same rows.
+TEST(SerialChain, PathValuesOnDhChainsFollowRnea) {
+  const double kPi = std::acos(-1.0);
+  int x_frames = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.2, 2.0);
+    const int n = 2 + static_cast<int>(seed % 6);
+    const bool modified = seed % 3 == 0, offsets = seed % 4 == 1;
+    std::vector<DHRow> rows(static_cast<size_t>(n));
+    for (DHRow& r : rows) {
+      const double alphas[] = {0.0, kPi / 2, -kPi / 2, kPi, u(rng)};
+      r.alpha = alphas[static_cast<size_t>(std::abs(u(rng)) * 4.999)];
+      r.a = 0.5 * u(rng);
+      r.d = 0.5 * u(rng);
+      r.theta = offsets ? u(rng) : 0.0;
+      r.prismatic = u(rng) > 0.7;
+      r.mass = pos(rng);
+      r.com = Vector3d(u(rng), u(rng), u(rng)) * 0.3;
+      const Matrix3d R = randomRotation(rng);
+      r.inertia = R * Vector3d(pos(rng), pos(rng), pos(rng)).asDiagonal() * R.transpose() * 0.1;
+      r.motor_inertia = 0.3 * pos(rng);
+    }
+    const SerialChainSpec spec = chainFromDH(rows, modified, Vector3d(0.3, -1.2, -9.81));
+    for (const SerialJoint& j : spec.joints)
+      if (j.pre_R(0, 0) == 1.0 && j.pre_R(0, 1) == 0.0 && j.pre_R(0, 2) == 0.0 && j.pre_R(1, 0) == 0.0 &&
+          j.pre_R(2, 0) == 0.0)
+        ++x_frames;
+    const SerialChain chain(spec);
+    const SinePath path(n, 31u * seed);
+    PathDerivatives d(n);
+    PathCoefficients full(n), values(n), matrix(n);
+    auto ws = chain.makeWorkspace();
+    auto mws = chain.RobotModel::makeWorkspace();
+    for (double s : {0.0, 0.4, 1.2, 1.8}) {
+      path.evaluate(s, d);
+      chain.pathValues(d, values, *ws);
+      chain.pathCoefficients(d, full, *ws);
+      chain.RobotModel::pathCoefficients(d, matrix, *mws);
+      VectorXd g(n), tau(n);
+      chain.gravity(d.q, g);
+      for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(values.g[i], g[i]) << "seed " << seed << " s = " << s;
+        EXPECT_EQ(values.m[i], full.m[i]) << "seed " << seed << " s = " << s;
+        EXPECT_EQ(values.c[i], full.c[i]) << "seed " << seed << " s = " << s;
+      }
+      const double scale = 1.0 + values.m.norm() + values.c.norm() + values.g.norm();
+      EXPECT_LE((values.m - matrix.m).norm(), 1e-12 * scale) << "seed " << seed;
+      EXPECT_LE((values.c - matrix.c).norm(), 1e-12 * scale) << "seed " << seed;
+      EXPECT_LE((full.dm - matrix.dm).norm(), 1e-12 * scale) << "seed " << seed;
+      EXPECT_LE((full.dc - matrix.dc).norm(), 1e-12 * scale) << "seed " << seed;
+      EXPECT_LE((full.dg - matrix.dg).norm(), 1e-12 * scale) << "seed " << seed;
+      const double sd = -0.8, sdd = 1.1;
+      chain.inverseDynamics(d.q, d.dq * sd, d.ddq * sd * sd + d.dq * sdd, tau);
+      EXPECT_LE((tau - (values.m * sdd + values.c * sd * sd + values.g)).norm(), 1e-12 * scale) << "seed " << seed;
+    }
+  }
+  EXPECT_GT(x_frames, 12);  // the rotation-about-x frames are exercised
+}
+
 TEST(SerialChain, ToolJetMatchesFiniteDifferencesAndTheJacobian) {
   for (int n : {2, 3, 6, 7}) {
     const SerialChain chain(randomSpec(n, 300u + static_cast<unsigned>(n)));
