@@ -62,6 +62,13 @@ void PathProblem::evaluateValues(double s, PathPoint& out, PathWorkspace& ws) co
   robot_->pathValues(d, out, *ws.robot);
 }
 
+void PathProblem::evaluateTorque(double s, double a, double b, VectorXd& tau, PathPoint& scratch,
+                                 PathWorkspace& ws) const {
+  path_->evaluateSecondOrder(s, ws.path);
+  if (!ws.robot) ws.robot = robot_->makeWorkspace();
+  robot_->pathTorque(ws.path, a, b, scratch, tau, *ws.robot);
+}
+
 PathPoint PathProblem::evaluate(double s) const {
   PathPoint p(n_);
   PathWorkspace ws(n_);

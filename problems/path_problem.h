@@ -102,6 +102,10 @@ class PathProblem {
   // q, q', q'' afterwards): for torques at given (s'', s'^2), the evaluator's and the final
   // check's measurements, at about half the cost (no derivatives of the dynamics, no q''').
   void evaluateValues(double s, PathPoint& out, PathWorkspace& ws) const;
+  // The torque at (s, s'' = a, s'^2 = b >= 0) into tau, and q, q', q'' in ws.path: the same as
+  // torque() of evaluateValues' m, c, g up to rounding (RobotModel::pathTorque), for one (a, b)
+  // at one s at less cost. scratch (sized dof()) is used by models without a one-pass route.
+  void evaluateTorque(double s, double a, double b, VectorXd& tau, PathPoint& scratch, PathWorkspace& ws) const;
 
   // Torque at (s, s'' = a, s'^2 = b).
   static VectorXd torque(const PathPoint& p, double a, double b) { return p.m * a + p.c * b + p.g; }

@@ -23,6 +23,12 @@ std::unique_ptr<RobotWorkspace> RobotModel::makeWorkspace() const {
   return std::make_unique<MatrixRouteWorkspace>(dof());
 }
 
+void RobotModel::pathTorque(const PathDerivatives& d, double a, double b, PathCoefficients& scratch, VectorXd& tau,
+                            RobotWorkspace& ws) const {
+  pathValues(d, scratch, ws);
+  tau = scratch.m * a + scratch.c * b + scratch.g;
+}
+
 void RobotModel::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
   auto& ws = static_cast<MatrixRouteWorkspace&>(base);
   inertia(d.q, ws.M);

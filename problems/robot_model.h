@@ -68,6 +68,13 @@ class RobotModel {
   // of the cost (no derivative terms). The default takes the first half of the matrix route; a
   // model with a workspace of its own (makeWorkspace) overrides both.
   virtual void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const;
+  // The torque m s'' + c s'^2 + g at the path point d (q, q', q'' read) for one s'' = a and
+  // s'^2 = b >= 0, into tau (sized dof()): the inverse dynamics at (q, q' s', q' s'' + q'' s'^2).
+  // Equal to PathProblem::torque of pathValues' m, c, g up to rounding. The default is exactly
+  // that (pathValues into scratch, then m a + c b + g); a model with a one-pass inverse dynamics
+  // overrides it (SerialChain: one RNEA pass instead of the three of m, c and g).
+  virtual void pathTorque(const PathDerivatives& d, double a, double b, PathCoefficients& scratch, VectorXd& tau,
+                          RobotWorkspace& ws) const;
 
   // The unit of joint i's coordinate: "rad" for a revolute joint (the default), "m" for a
   // prismatic one. Joint-space paths derive the unit of s from it.

@@ -445,7 +445,8 @@ struct PathScratch {
 struct SerialChainWorkspace final : RobotWorkspace {
   PathScratch<Dual> dual;     // pathCoefficients
   PathScratch<double> value;  // pathValues
-  explicit SerialChainWorkspace(int n) : dual(n), value(n) {}
+  Scratch<double> torque;     // pathTorque
+  explicit SerialChainWorkspace(int n) : dual(n), value(n), torque(n) {}
 };
 
 // Pose of J_i in the base frame for every i (and the tool), with scalar T.
@@ -690,6 +691,20 @@ void SerialChain::pathValues(const PathDerivatives& d, PathCoefficients& out, Ro
     out.c[i] = ws.c[k];
     out.dg[i] = out.dm[i] = out.dc[i] = std::numeric_limits<double>::quiet_NaN();  // not computed
   }
+}
+
+void SerialChain::pathTorque(const PathDerivatives& d, double a, double b, PathCoefficients&, VectorXd& tau,
+                             RobotWorkspace& base) const {
+  auto& ws = static_cast<SerialChainWorkspace&>(base).torque;
+  const double v = std::sqrt(b);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    ws.q[k] = d.q[i];
+    ws.v[k] = d.dq[i] * v;
+    ws.a[k] = d.dq[i] * a + d.ddq[i] * b;
+  }
+  ws.run(spec_, true);
+  for (int i = 0; i < n_; ++i) tau[i] = ws.tau[static_cast<size_t>(i)];
 }
 
 std::string SerialChain::jointUnit(int i) const {

@@ -94,6 +94,8 @@ class SerialChain final : public RobotModel, public Kinematics {
   // The same three RNEA passes in plain doubles: the value parts of the dual-number passes, bit for
   // bit (a dual product's value is the product of the values).
   void pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& ws) const override;
+  void pathTorque(const PathDerivatives& d, double a, double b, PathCoefficients& scratch, VectorXd& tau,
+                  RobotWorkspace& ws) const override;
 
   const Kinematics* kinematics() const override { return this; }
   int taskDimension() const override;

@@ -390,6 +390,36 @@ TEST(SerialChain, PathValuesOnDhChainsFollowRnea) {
   EXPECT_GT(x_frames, 12);  // the rotation-about-x frames are exercised
 }
 
+// pathTorque (one RNEA pass at (q, q' s', q' s'' + q'' s'^2)) is m s'' + c s'^2 + g of pathValues
+// to rounding, with general and z axes, prismatic joints and motors, at rest (b = 0) and moving;
+// the default route is that combination bit for bit.
+TEST(SerialChain, PathTorqueIsTheValuesCombination) {
+  for (int k = 0; k < 10; ++k) {
+    const int n = std::array{1, 2, 3, 6, 7}[static_cast<size_t>(k % 5)];
+    const bool z = k >= 5;
+    const SerialChainSpec spec = randomSpec(n, 900u + static_cast<unsigned>(k));
+    const SerialChain chain(z ? withZAxes(spec) : spec);
+    const SinePath path(n, 17u * static_cast<unsigned>(k + 1));
+    PathDerivatives d(n);
+    PathCoefficients values(n), scratch(n);
+    VectorXd tau(n), ref(n), def(n);
+    auto ws = chain.makeWorkspace();
+    for (double s : {0.0, 0.5, 1.4}) {
+      path.evaluate(s, d);
+      chain.pathValues(d, values, *ws);
+      for (const auto& [a, b] : {std::pair{0.0, 0.0}, {2.5, 0.0}, {-1.7, 0.64}, {0.3, 3.1}}) {
+        chain.pathTorque(d, a, b, scratch, tau, *ws);
+        ref = values.m * a + values.c * b + values.g;
+        EXPECT_LE((tau - ref).norm(), 1e-13 * (1.0 + ref.norm() + values.m.norm() + values.c.norm()))
+            << "n = " << n << " s = " << s << " a = " << a << " b = " << b;
+        // The default (through the chain's pathValues, its workspace): the combination itself.
+        chain.RobotModel::pathTorque(d, a, b, scratch, def, *ws);
+        for (int i = 0; i < n; ++i) EXPECT_EQ(def[i], ref[i]);
+      }
+    }
+  }
+}
+
 TEST(SerialChain, ToolJetMatchesFiniteDifferencesAndTheJacobian) {
   for (int n : {2, 3, 6, 7}) {
     const SerialChain chain(randomSpec(n, 300u + static_cast<unsigned>(n)));

@@ -323,6 +323,50 @@ TEST(Toppra, ZeroInertiaTipLineNeverFails) {
   EXPECT_GE(checked_solved, checked_total / 2);
 }
 
+// Inside each interval the check measures one (s'', s'^2) per sample with one inverse-dynamics
+// pass (PathProblem::evaluateTorque); with a recording cache it takes m, c, g everywhere. The two
+// routes agree to rounding on serial chains (where the one-pass route differs: the PUMA 560 from
+// DH and from URDF, the Panda) and bit for bit on the closed-form two-link arm (its default
+// pathTorque is m s'' + c s'^2 + g itself), at a feasible and at a tightened-to-violation profile.
+TEST(Toppra, CheckOnePassTorqueAgreesWithTheValuesRoute) {
+  for (const std::string name : {"puma560-joint-spline", "puma560-urdf-joint-spline", "panda-urdf-joint-spline",
+                                 "two-link-line"}) {
+    SCOPED_TRACE(name);
+    const PathProblem pb = loadProblem(name);
+    ToppraOptions o = withN(60);
+    o.final_check = false;
+    Solution sol = solveToppra(pb, 0.0, o);
+    ASSERT_TRUE(hasProfile(sol.status)) << sol.message;
+    for (int round = 0; round < 2; ++round) {
+      if (round == 1)  // 2 % faster everywhere: over the limits
+        for (double& v : sol.sdot) v *= 1.02;
+      const std::vector<ProfileInterval> reading = readProfile(sol);
+      std::vector<double> hi0, lo0, hi1, lo1;
+      const LimitCheck a = checkLimits(pb, reading, CheckDensity{}, &hi0, &lo0);
+      PathValueCache values(pb.dof());  // recording: every sample through m, c, g
+      const LimitCheck b = checkLimits(pb, reading, CheckDensity{}, &hi1, &lo1, nullptr, &values);
+      EXPECT_GT(values.size(), 4 * reading.size());
+      double scale = 0.0;
+      for (int i = 0; i < pb.dof(); ++i)
+        scale = std::max({scale, std::abs(pb.limits().tau_max[i]), std::abs(pb.limits().tau_min[i])});
+      ASSERT_EQ(hi0.size(), hi1.size());
+      for (size_t k = 0; k < hi0.size(); ++k) {
+        EXPECT_NEAR(hi0[k], hi1[k], 1e-12 * scale) << k;
+        EXPECT_NEAR(lo0[k], lo1[k], 1e-12 * scale) << k;
+      }
+      EXPECT_NEAR(a.torque, b.torque, 1e-12);
+      EXPECT_EQ(a.velocity, b.velocity);  // q' is the path's in both
+      if (round == 1) {
+        EXPECT_GT(a.torque, 1e-3);
+      }
+      if (name == "two-link-line") {
+        EXPECT_EQ(hi0, hi1);
+        EXPECT_EQ(lo0, lo1);
+      }
+    }
+  }
+}
+
 // The final check reads the path values at the grid points from toppra's own (a PathValueCache):
 // the measurement is bit for bit the one that evaluates every sample itself, on a uniform grid, on
 // one with the path's breakpoints and zero-inertia points, and with velocity limits.

@@ -20,8 +20,15 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   const Limits& lim = problem.limits();
   const bool vel = lim.velocity_max.size() != 0;
   const double sf = problem.length();
-  PathPoint p(n);
+  PathPoint p(n), scratch(n);
   PathWorkspace ws(n);
+  VectorXd tau(n);
+  // A sample inside an interval is measured at one (s'', s'^2): its torque comes from one
+  // inverse-dynamics pass (PathProblem::evaluateTorque; on a serial chain one RNEA pass instead of
+  // the three of m, c and g), equal to m s'' + c s'^2 + g up to rounding. The interval ends are
+  // shared by two intervals (two s'') and take m, c, g; so do all samples when a recording cache
+  // keeps them for other profiles. Either way a cache that does not record changes nothing.
+  const bool one_pass = !(cache && cache->recording());
   double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
   size_t cursor = 0;  // in cache
   if (cache) cache->merge();
@@ -33,8 +40,8 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   std::vector<std::pair<double, bool>> xs;  // sample positions in the interval, and whether a knot
   std::vector<double> ss, hi, lo, ve;         // per sample j and joint i (index j n + i): s, excesses
   // The measurement needs tau = m s'' + c s'^2 + g and q' only: evaluateValues (no s-derivatives of
-  // the dynamics, the same m, c, g), once per sample; an interval's first sample is its
-  // neighbour's last.
+  // the dynamics, the same m, c, g) at the interval ends, once each (an interval's first sample is
+  // its neighbour's last), evaluateTorque inside (above).
   // The largest of three neighbouring samples underestimates a smooth peak between them by up to
   // |f''| dx^2 / 8; that was 2.8 times the sampled excess on random regression seed 253 (dp: 4.7e-7
   // measured, 1.29e-6 by the evaluator's other points), and a peak between an interval's first two
@@ -77,21 +84,31 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       const double x = xs[j].first;
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
+      const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
+      ss[j] = sj;
+      if (one_pass && x != 0.0 && x != q.h) {
+        problem.evaluateTorque(sj, a, bp, tau, scratch, ws);
+        for (size_t i = 0; i < nn; ++i) {
+          const int ii = static_cast<int>(i);
+          hi[j * nn + i] = tau[ii] - lim.tau_max[ii];
+          lo[j * nn + i] = lim.tau_min[ii] - tau[ii];
+          if (vel) ve[j * nn + i] = std::abs(ws.path.dq[ii]) * v - lim.velocity_max[ii];
+        }
+        continue;
+      }
       if (!(sj == evaluated_s)) {
-        const double* v = cache ? cache->find(sj, &cursor) : nullptr;
-        if (v) {
-          p.m = Eigen::Map<const VectorXd>(v, n);
-          p.c = Eigen::Map<const VectorXd>(v + n, n);
-          p.g = Eigen::Map<const VectorXd>(v + 2 * n, n);
-          p.dq = Eigen::Map<const VectorXd>(v + 3 * n, n);
+        const double* known = cache ? cache->find(sj, &cursor) : nullptr;
+        if (known) {
+          p.m = Eigen::Map<const VectorXd>(known, n);
+          p.c = Eigen::Map<const VectorXd>(known + n, n);
+          p.g = Eigen::Map<const VectorXd>(known + 2 * n, n);
+          p.dq = Eigen::Map<const VectorXd>(known + 3 * n, n);
         } else {
           problem.evaluateValues(sj, p, ws);
           if (cache && cache->recording()) cache->add(sj, p);
         }
       }
       evaluated_s = sj;
-      ss[j] = sj;
-      const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
       for (size_t i = 0; i < nn; ++i) {
         const int ii = static_cast<int>(i);
         const double t = p.m[ii] * a + p.c[ii] * bp + p.g[ii];  // PathProblem::torque, joint by joint
