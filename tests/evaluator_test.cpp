@@ -211,8 +211,8 @@ TEST(Evaluator, EvaluateValuesGivesTheValuesOfEvaluate) {
 }
 
 // The final check as first written (sorted sample lists, evaluate with the s-derivatives, torques
-// through PathProblem::torque), kept here to pin the faster one (merged lists, evaluateValues,
-// joint-by-joint torques) to the same numbers.
+// through PathProblem::torque at the interval ends, evaluateTorque inside), kept here to pin the
+// faster one (merged lists, evaluateValues, joint-by-joint torques) to the same numbers.
 LimitCheck plainCheck(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                       const CheckDensity& density, std::vector<double>& over_hi, std::vector<double>& over_lo) {
   LimitCheck out;
@@ -249,7 +249,14 @@ LimitCheck plainCheck(const PathProblem& problem, const std::vector<ProfileInter
       const double x = xs[j].first, b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
       ss[j] = q.sAt(x);
       const PathPoint p = problem.evaluate(ss[j]);
-      const VectorXd tau = PathProblem::torque(p, 0.5 * q.db(x), std::max(b, 0.0));
+      VectorXd tau = PathProblem::torque(p, 0.5 * q.db(x), std::max(b, 0.0));
+      // Inside an interval the check takes the one-pass torque (equal to the above to rounding:
+      // tests/toppra_test.cpp, CheckOnePassTorqueAgreesWithTheValuesRoute), here the same call.
+      if (x != 0.0 && x != q.h) {
+        PathPoint scratch(problem.dof());
+        PathWorkspace ws(problem.dof());
+        problem.evaluateTorque(ss[j], 0.5 * q.db(x), std::max(b, 0.0), tau, scratch, ws);
+      }
       for (size_t i = 0; i < nn; ++i) {
         const int ii = static_cast<int>(i);
         f[0][j * nn + i] = tau[ii] - lim.tau_max[ii];
