@@ -150,12 +150,12 @@ struct BodyState {
 
 // Maps a J_i vector into J_{i-1}, and back (b: a body state with the joint's sin s and cos c).
 template <class T, class B>
-V3<T> toParent(const SerialJoint& j, const B& b, const V3<T>& v) {
+[[gnu::always_inline]] inline V3<T> toParent(const SerialJoint& j, const B& b, const V3<T>& v) {
   if (j.type == SerialJoint::Type::kRevolute) return mul(j.pre_R, rodrigues(j.axis, b.s, b.c, v));
   return mul(j.pre_R, v);
 }
 template <class T, class B>
-V3<T> toChild(const SerialJoint& j, const B& b, const V3<T>& v) {
+[[gnu::always_inline]] inline V3<T> toChild(const SerialJoint& j, const B& b, const V3<T>& v) {
   const V3<T> u = mulT(j.pre_R, v);
   if (j.type == SerialJoint::Type::kRevolute) return rodrigues(j.axis, -b.s, b.c, u);
   return u;
@@ -293,6 +293,50 @@ M3<T> rotation(const Eigen::Vector3d& a, const T& s, const T& c) {
   return R;
 }
 
+// toParent / toChild of the path passes. A DH chain's pre_R is a rotation about x (standard DH
+// with theta offsets 0; the identity at the base): its first row and column are (1, 0, 0)
+// exactly, and the products with those entries are left out. Each remaining component is the
+// same sum in the same order, its dropped terms exact zeros (at most the sign of a zero result
+// differs), so the results are toParent's and toChild's bit for bit.
+bool isXFrame(const Eigen::Matrix3d& R) {
+  return R(0, 0) == 1.0 && R(0, 1) == 0.0 && R(0, 2) == 0.0 && R(1, 0) == 0.0 && R(2, 0) == 0.0;
+}
+// A joint's fixed frame data, copied into the pass's workspace: read there, the compiler need not
+// reload them after every store into the bodies (the spec could alias those doubles).
+struct PathFrame {
+  Eigen::Matrix3d R;     // pre_R
+  Eigen::Vector3d axis;  // unit, in J_i
+  bool revolute = true, x_frame = false, z_axis = false;
+  void set(const SerialJoint& j) {
+    R = j.pre_R;
+    axis = j.axis;
+    revolute = j.type == SerialJoint::Type::kRevolute;
+    x_frame = isXFrame(R);
+    z_axis = axis.x() == 0.0 && axis.y() == 0.0 && axis.z() == 1.0;
+  }
+  // rodrigues(axis, s, c, v), its z-axis case decided once per joint.
+  template <class T>
+  [[gnu::always_inline]] V3<T> rotate(const T& s, const T& c, const V3<T>& v) const {
+    if (z_axis) return {c * v.x - s * v.y, c * v.y + s * v.x, c * v.z + (T(1.0) - c) * v.z};
+    return rodrigues(axis, s, c, v);
+  }
+};
+template <class T, class B>
+[[gnu::always_inline]] inline V3<T> pathToParent(const B& b, const V3<T>& v) {
+  const PathFrame& f = b.frame;
+  const V3<T> u = f.revolute ? f.rotate(b.s, b.c, v) : v;
+  if (f.x_frame) return {u.x, f.R(1, 1) * u.y + f.R(1, 2) * u.z, f.R(2, 1) * u.y + f.R(2, 2) * u.z};
+  return mul(f.R, u);
+}
+template <class T, class B>
+[[gnu::always_inline]] inline V3<T> pathToChild(const B& b, const V3<T>& v) {
+  const PathFrame& f = b.frame;
+  const V3<T> u =
+      f.x_frame ? V3<T>{v.x, f.R(1, 1) * v.y + f.R(2, 1) * v.z, f.R(1, 2) * v.y + f.R(2, 2) * v.z} : mulT(f.R, v);
+  if (f.revolute) return f.rotate(-b.s, b.c, u);
+  return u;
+}
+
 // The path route's three RNEA passes (g = ID(q, 0, 0), m = ID(q, 0, q') and c = ID(q, q', q''),
 // m and c without gravity) in one sweep over the chain: each joint's sincos is taken once for
 // the three, and the passes' known zeros are left out (the g pass has w = w' = 0 everywhere, only
@@ -304,6 +348,7 @@ M3<T> rotation(const Eigen::Vector3d& a, const T& s, const T& c) {
 template <class T>
 struct PathBody {
   T s = 0.0, c = 1.0;         // sin, cos of a revolute joint's angle (toChild, toParent)
+  PathFrame frame;            // the joint's pre_R and axis (pathToChild, pathToParent)
   V3<T> r;                    // origin of J_i in J_{i-1}
   V3<T> ga, gf, gn;           // g pass: acceleration of J_i's origin, force, moment (J_i)
   V3<T> mdw, ma, mf, mn;      // m pass: angular acceleration, and as above
@@ -319,6 +364,7 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
   for (int i = 0; i < n; ++i) {
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
+    b.frame.set(j);
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     const V3<T> ax = lift<T>(j.axis), com = lift<T>(j.com);
     if (rev) {
@@ -329,18 +375,18 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
     }
     const PathBody<T>* pb = i ? &body[i - 1] : nullptr;
     // g pass: the origin's acceleration is the parent's, in J_i; acom = a; n = com x f.
-    b.ga = toChild(j, b, pb ? pb->ga : a0);
+    b.ga = pathToChild(b, pb ? pb->ga : a0);
     b.gf = scale(j.mass, b.ga);
     b.gn = cross(com, b.gf);
     {  // m pass (w = 0)
       const V3<T>& dwp = pb ? pb->mdw : zero;
       const V3<T> a_origin = (pb ? pb->ma : zero) + cross(dwp, b.r);
       if (rev) {
-        b.mdw = toChild(j, b, dwp) + dq[i] * ax;
-        b.ma = toChild(j, b, a_origin);
+        b.mdw = pathToChild(b, dwp) + dq[i] * ax;
+        b.ma = pathToChild(b, a_origin);
       } else {
-        b.mdw = toChild(j, b, dwp);
-        b.ma = toChild(j, b, a_origin) + dq[i] * ax;
+        b.mdw = pathToChild(b, dwp);
+        b.ma = pathToChild(b, a_origin) + dq[i] * ax;
       }
       b.mf = scale(j.mass, b.ma + cross(b.mdw, com));
       b.mn = mul(j.inertia, b.mdw) + cross(com, b.mf);
@@ -349,15 +395,15 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T>& wp = pb ? pb->cw : zero;
       const V3<T>& dwp = pb ? pb->cdw : zero;
       const V3<T> a_origin = (pb ? pb->ca : zero) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
-      const V3<T> wpc = toChild(j, b, wp);
+      const V3<T> wpc = pathToChild(b, wp);
       if (rev) {
         b.cw = wpc + dq[i] * ax;
-        b.cdw = toChild(j, b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
-        b.ca = toChild(j, b, a_origin);
+        b.cdw = pathToChild(b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
+        b.ca = pathToChild(b, a_origin);
       } else {
         b.cw = wpc;
-        b.cdw = toChild(j, b, dwp);
-        b.ca = toChild(j, b, a_origin) + ddq[i] * ax + cross(b.cw, scale(2.0, dq[i] * ax));
+        b.cdw = pathToChild(b, dwp);
+        b.ca = pathToChild(b, a_origin) + ddq[i] * ax + cross(b.cw, scale(2.0, dq[i] * ax));
       }
       const V3<T> acom = b.ca + cross(b.cdw, com) + cross(b.cw, cross(b.cw, com));
       b.cf = scale(j.mass, acom);
@@ -368,15 +414,14 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
     if (i + 1 < n) {
-      const SerialJoint& jc = spec.joints[static_cast<size_t>(i + 1)];
       const PathBody<T>& bc = body[i + 1];
-      const V3<T> gfc = toParent(jc, bc, bc.gf), mfc = toParent(jc, bc, bc.mf), cfc = toParent(jc, bc, bc.cf);
+      const V3<T> gfc = pathToParent(bc, bc.gf), mfc = pathToParent(bc, bc.mf), cfc = pathToParent(bc, bc.cf);
       b.gf = b.gf + gfc;
-      b.gn = b.gn + toParent(jc, bc, bc.gn) + cross(bc.r, gfc);
+      b.gn = b.gn + pathToParent(bc, bc.gn) + cross(bc.r, gfc);
       b.mf = b.mf + mfc;
-      b.mn = b.mn + toParent(jc, bc, bc.mn) + cross(bc.r, mfc);
+      b.mn = b.mn + pathToParent(bc, bc.mn) + cross(bc.r, mfc);
       b.cf = b.cf + cfc;
-      b.cn = b.cn + toParent(jc, bc, bc.cn) + cross(bc.r, cfc);
+      b.cn = b.cn + pathToParent(bc, bc.cn) + cross(bc.r, cfc);
     }
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     g[i] = dot(j.axis, rev ? b.gn : b.gf);
@@ -399,7 +444,8 @@ struct PathScratch {
 struct SerialChainWorkspace final : RobotWorkspace {
   PathScratch<Dual> dual;     // pathCoefficients
   PathScratch<double> value;  // pathValues
-  explicit SerialChainWorkspace(int n) : dual(n), value(n) {}
+  Scratch<double> torque;     // pathTorque
+  explicit SerialChainWorkspace(int n) : dual(n), value(n), torque(n) {}
 };
 
 inline bool isUnitZ(const Eigen::Vector3d& a) { return a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0; }
@@ -663,6 +709,20 @@ void SerialChain::pathValues(const PathDerivatives& d, PathCoefficients& out, Ro
     out.c[i] = ws.c[k];
     out.dg[i] = out.dm[i] = out.dc[i] = std::numeric_limits<double>::quiet_NaN();  // not computed
   }
+}
+
+void SerialChain::pathTorque(const PathDerivatives& d, double a, double b, PathCoefficients&, VectorXd& tau,
+                             RobotWorkspace& base) const {
+  auto& ws = static_cast<SerialChainWorkspace&>(base).torque;
+  const double v = std::sqrt(b);
+  for (int i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    ws.q[k] = d.q[i];
+    ws.v[k] = d.dq[i] * v;
+    ws.a[k] = d.dq[i] * a + d.ddq[i] * b;
+  }
+  ws.run(spec_, true);
+  for (int i = 0; i < n_; ++i) tau[i] = ws.tau[static_cast<size_t>(i)];
 }
 
 std::string SerialChain::jointUnit(int i) const {
