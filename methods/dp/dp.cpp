@@ -17,6 +17,100 @@
 #include <thread>
 #include <vector>
 
+
+// Profiling probes (a scratch build with -DTEBENCH_DP_PROFILE; otherwise they compile to nothing):
+// per thread, TSC cycles in the kernels, waiting and committing, counts of waits and steals, and
+// the thread CPU time of each phase; printed at exit.
+#ifdef TEBENCH_DP_PROFILE
+#include <x86intrin.h>
+#include <cstdio>
+#include <ctime>
+namespace prof {
+inline double cpuNow() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+inline double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+struct Cat {
+  unsigned long long kernel = 0, wait = 0, commit = 0, layout = 0, stage = 0;
+  long long stages = 0, waits = 0, ensures = 0, blocks = 0;
+  void add(const Cat& o) {
+    kernel += o.kernel, wait += o.wait, commit += o.commit, layout += o.layout, stage += o.stage;
+    stages += o.stages, waits += o.waits, ensures += o.ensures, blocks += o.blocks;
+  }
+};
+struct alignas(64) Thread {
+  Cat cur, clean, dirty;
+  unsigned long long stage_t0 = 0;
+  bool stage_dirty = false;
+  void endStage(int q) {
+    cur.stage = __rdtsc() - stage_t0;
+    cur.stages = 1;
+    if (stage_dirty || cur.blocks != q || cur.stage > 150 * 2100ull) dirty.add(cur); else clean.add(cur);
+    cur = Cat{};
+    stage_dirty = false;
+    stage_t0 = __rdtsc();
+  }
+  unsigned long long kernel = 0, wait = 0, commit = 0, layout = 0;
+  long long blocks = 0, waits = 0, steals = 0, adopted = 0, ensures = 0, discarded = 0;
+  double pass_cpu = 0, pass_wall = 0, eval_cpu = 0, check_cpu = 0, start_delay = 0;
+  long long runs_joined = 0, runs = 0;
+};
+struct All {
+  Thread t[4];
+  long long solves = 0, passes = 0, stages = 0;
+  double team_cpu = 0, grid_cpu = 0, eval_wall = 0, lp_cpu = 0, alloc_cpu = 0, extract_cpu = 0, check_wall = 0,
+         check_main_cpu = 0, solve_cpu = 0, solve_wall = 0, pass_wall = 0, read_cpu = 0;
+  unsigned long long tsc0 = __rdtsc();
+  double wall0 = wallNow();
+  ~All() {
+    const double ghz = (__rdtsc() - tsc0) / (wallNow() - wall0) / 1e9;
+    const double S = solves > 0 ? static_cast<double>(solves) : 1.0;
+    auto us = [&](double s) { return 1e6 * s / S; };
+    auto cy = [&](unsigned long long c) { return 1e-3 * c / ghz / S; };
+    std::fprintf(stderr, "dp profile: %lld solves, %lld passes, %lld stages (per solve below, us)\n", solves, passes,
+                 stages);
+    std::fprintf(stderr, "  solve: wall %.0f cpu(main) %.0f | team start cpu %.1f | grid cpu %.0f (eval wall %.0f, "
+                 "LP %.0f) | alloc %.1f | extract %.1f | check wall %.0f (readProfile %.0f, main cpu %.0f) | passes wall %.0f\n",
+                 us(solve_wall), us(solve_cpu), us(team_cpu), us(grid_cpu), us(eval_wall), us(lp_cpu), us(alloc_cpu),
+                 us(extract_cpu), us(check_wall), us(read_cpu), us(check_main_cpu), us(pass_wall));
+    for (int i = 0; i < 4; ++i) {
+      const Thread& x = t[i];
+      if (x.runs == 0 && x.pass_cpu == 0) continue;
+      std::fprintf(stderr, "  thread %d: pass cpu %.0f wall %.0f | kernel %.0f wait %.0f commit %.0f layout %.0f | "
+                   "eval cpu %.0f check cpu %.0f | blocks %.0f waits %.0f ensures %.0f steals %.1f adopted %.1f "
+                   "discarded %.1f | runs joined %lld/%lld, start delay %.1f us/run\n",
+                   i, us(x.pass_cpu), us(x.pass_wall), cy(x.kernel), cy(x.wait), cy(x.commit), cy(x.layout),
+                   us(x.eval_cpu), us(x.check_cpu), x.blocks / S, x.waits / S, x.ensures / S, x.steals / S,
+                   x.adopted / S, x.discarded / S, x.runs_joined, x.runs,
+                   x.runs_joined ? 1e6 * x.start_delay / x.runs_joined : 0.0);
+      auto cat = [&](const char* name, const Cat& c) {
+        const double n = c.stages > 0 ? static_cast<double>(c.stages) : 1.0;
+        auto ns = [&](unsigned long long v) { return v / ghz / n; };
+        std::fprintf(stderr, "    %s stages %lld (%.1f%%): per stage ns: total %.0f kernel %.0f wait %.0f commit %.0f "
+                     "layout %.0f other %.0f | per stage: blocks %.2f ensures %.2f waits %.3f\n", name, c.stages,
+                     100.0 * c.stages / std::max(1.0, static_cast<double>(x.clean.stages + x.dirty.stages)), ns(c.stage),
+                     ns(c.kernel), ns(c.wait), ns(c.commit), ns(c.layout),
+                     ns(c.stage - c.kernel - c.wait - c.commit - c.layout), c.blocks / n, c.ensures / n, c.waits / n);
+      };
+      const Cat& clean = x.clean;
+      const Cat& dirty = x.dirty;
+      cat("clean", clean);
+      cat("dirty", dirty);
+    }
+  }
+};
+inline All& all() {
+  static All a;
+  return a;
+}
+}  // namespace prof
+#define DP_PROF(...) __VA_ARGS__
+#else
+#define DP_PROF(...)
+#endif
+
 namespace tebench {
 namespace {
 
@@ -80,6 +174,7 @@ class Team {
   void run(int T, const std::function<void(int)>& f) {
     job_ = &f;
     job_threads_ = T;
+    DP_PROF(run_wall_ = prof::wallNow(); for (int u = 1; u < T && u < 4; ++u) ++prof::all().t[u].runs;)
     open_.store(true);
     generation_.fetch_add(1, std::memory_order_release);
     generation_.notify_all();
@@ -98,13 +193,20 @@ class Team {
       seen = generation_.load(std::memory_order_acquire);
       if (quit_.load(std::memory_order_relaxed)) return;
       inside_.fetch_add(1);
-      if (open_.load() && t < job_threads_) (*job_)(t);
+      if (open_.load() && t < job_threads_) {
+        DP_PROF(if (t < 4) {
+          prof::all().t[t].start_delay += prof::wallNow() - run_wall_;
+          ++prof::all().t[t].runs_joined;
+        })
+        (*job_)(t);
+      }
       if (inside_.fetch_sub(1) == 1) inside_.notify_one();
     }
   }
   std::vector<std::thread> helpers_;
   const std::function<void(int)>* job_ = nullptr;
   int job_threads_ = 0;
+  DP_PROF(double run_wall_ = 0.0;)
   std::atomic<bool> quit_{false};
   alignas(64) std::atomic<unsigned> generation_{0};
   alignas(64) std::atomic<bool> open_{false};
@@ -142,11 +244,13 @@ constexpr int kMinTasksPerThread = 64;
 // The final check's parts per thread at most (taken from a counter: a thread that is descheduled
 // holds up only its part).
 constexpr int kCheckPartsPerThread = 4;
-// With several workers, each one's range of a stage is cut into blocks of at least kMinBlock rows,
-// kBlocksPerRange at most: the unit of dependency tracking and of stealing (one worker: one block
+// With several workers, each one's range of a stage is cut into three blocks, the unit of
+// dependency tracking and of stealing: an edge block at each end that borders another worker's
+// range, of a quarter of the range but at least kMinBlock rows (empty at the ends of the stage),
+// and the interior between them (one worker: one block
 // a stage).
 constexpr int kMinBlock = 32;
-constexpr int kBlocksPerRange = 4;
+constexpr int kEdgeFraction = 4;
 // The layout (how a stage's rows are split between the workers) models a row's work as kRowWork
 // plus its band width (the per-row part of the kernel, in units of examined transitions), sampled
 // at kLayoutSamples rows per worker.
@@ -154,8 +258,8 @@ constexpr double kRowWork = 12.0;
 constexpr int kLayoutSamples = 4;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
-// A worker keeps the layouts of its last kLayoutRing stages (it looks back kRing stages at most).
-constexpr int kLayoutRing = 2 * kRing;
+// Stages of layout handed to a thread at a time when the layouts of a pass are computed.
+constexpr int kLayoutChunk = 16;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
@@ -271,6 +375,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
                       Grid& g) {
   const int n = problem.dof(), Ns = opt.stages, Nv = opt.velocity_points;
   const size_t un = static_cast<size_t>(n);
+  DP_PROF(const double grid_cpu0 = prof::cpuNow();)
   g.n = n;
   g.Ns = Ns;
   g.Nv = Nv;
@@ -335,7 +440,9 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   const int tasks = 2 * Ns + 1, chunks = (tasks + kMinTasksPerThread - 1) / kMinTasksPerThread;
   std::vector<std::exception_ptr> errors(static_cast<size_t>(chunks));
   std::atomic<int> next_chunk{0};
-  auto range = [&](int) {
+  auto range = [&](int th) {
+    DP_PROF(const double c0 = prof::cpuNow();)
+    static_cast<void>(th);
     for (int c; (c = next_chunk.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
       try {
         evaluate(c * kMinTasksPerThread, std::min(tasks, (c + 1) * kMinTasksPerThread));
@@ -343,8 +450,11 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
         errors[static_cast<size_t>(c)] = std::current_exception();
       }
     }
+    DP_PROF(if (th < 4) prof::all().t[th].eval_cpu += prof::cpuNow() - c0;)
   };
+  DP_PROF(const double ew0 = prof::wallNow();)
   team.run(std::min(chunks, team.size()), range);
+  DP_PROF(prof::all().eval_wall += prof::wallNow() - ew0;)
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   for (int k = 0; k < Ns; ++k)
@@ -422,6 +532,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   };
   std::vector<double> fwd(nodes, 0.0);
   double x = 0.0, y = 0.0;
+  DP_PROF(const double lp0 = prof::cpuNow();)
   for (int k = 0; k < Ns; ++k) {
     constraints(k, fwd[k], g.mvc[k + 1]);
     if (!lpMax(hp, 0.0, 1.0, &x, &y)) {
@@ -444,6 +555,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
     g.top[k] = std::clamp(x, 0.0, fwd[k]);
   }
   for (size_t k = 0; k < nodes; ++k) g.sqrt_top[k] = std::sqrt(g.top[k]);
+  DP_PROF(prof::all().lp_cpu += prof::cpuNow() - lp0; prof::all().grid_cpu += prof::cpuNow() - grid_cpu0;)
   return "";
 }
 
@@ -626,7 +738,9 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
   std::vector<Part> parts(static_cast<size_t>(P));
   std::atomic<int> next_part{0};
   // Parts taken from a counter by the threads that run; each copies its share of the reading.
-  auto run = [&](int) {
+  auto run = [&](int th) {
+    DP_PROF(const double c0 = prof::cpuNow();)
+    static_cast<void>(th);
     for (int t; (t = next_part.fetch_add(1, std::memory_order_relaxed)) < P;) {
       Part& q = parts[static_cast<size_t>(t)];
       try {
@@ -639,6 +753,7 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
         q.error = std::current_exception();
       }
     }
+    DP_PROF(if (th < 4) prof::all().t[th].check_cpu += prof::cpuNow() - c0;)
   };
   team.run(T, run);
   LimitCheck out;
@@ -710,7 +825,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   // claims it. A worker that has waited kStealSpins for a block computes it itself, so a thread
   // that the OS deschedules holds up nobody for long; the results are the same whoever computes a
   // block.
-  const int q = (T == 1) ? 1 : std::clamp(Nv / (T * kMinBlock), 1, kBlocksPerRange);
+  const int q = (T == 1) ? 1 : 3;
   const int B = T * q;
   // Block (m, b) has flag (m % kRing, b) = 2m + 1 while it is being committed, >= 2m + 2 when
   // done: a ring (a flag is reused kRing stages later, after every reader of its old value, by
@@ -730,29 +845,26 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     double *costs = nullptr, *ylo = nullptr, *yhi = nullptr, *vnext = nullptr, *vcur = nullptr;
     int *jlo = nullptr, *jend = nullptr, *pol = nullptr;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
+    DP_PROF(int id = 0;)
     int min_progress = 0;  // the smallest progress[] last read
     WorkerStats* stats = nullptr;
     std::vector<int> stolen_at;  // per owner: its progress when this worker last stole from it
-    // The layouts of recent stages (slot m % kLayoutRing, tag m) and the scratch of their samples.
-    std::vector<int> cuts, tag;
-    std::vector<double> weights, sylo, syhi;
-    std::vector<int> sjlo, sjend;
   };
-  // The cuts c[0..T] of stage ordinal m, from 0 to the stage's rows: the work of a row is modelled
-  // as kRowWork + its band width, sampled at kLayoutSamples T + 1 rows and taken as linear in
-  // between; cut t lies where the modelled work reaches t/T of the stage's. Every worker computes
-  // the layouts it needs itself (the same numbers), so they need no synchronisation.
-  auto layout = [&](Worker& w, int m, int* c) {
+  // The cuts c[0..T] of every stage ordinal m (at cuts[m (T + 1)]), from 0 to the stage's rows:
+  // the work of a row is modelled as kRowWork + its band width, sampled at kLayoutSamples T + 1
+  // rows and taken as linear in between; cut t lies where the modelled work reaches t/T of the
+  // stage's. Computed before the pass by the team (chunks of kLayoutChunk stages from a counter):
+  // a table that every worker reads, instead of each worker computing the layouts it needs.
+  std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1), 0);
+  auto layout = [&](int m, int* c, double* wt, double* sylo, double* syhi, int* sjlo, int* sjend) {
     const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
     c[0] = 0;
     c[T] = R;
     if (T == 1) return;
-    std::vector<double>& wt = w.weights;
-    wt.resize(static_cast<size_t>(S) + 1);
     for (int s = 0; s <= S; ++s) {
       const int i = std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S));
-      kernels.bands(g, k, i, i + 1, w.sylo.data(), w.syhi.data(), w.sjlo.data(), w.sjend.data());
-      wt[static_cast<size_t>(s)] = kRowWork + std::max(0, w.sjend[i] - w.sjlo[i]);
+      kernels.bands(g, k, i, i + 1, sylo, syhi, sjlo, sjend);
+      wt[s] = kRowWork + std::max(0, sjend[i] - sjlo[i]);
     }
     double total = 0.0;
     for (int s = 0; s < S; ++s) total += wt[s] + wt[s + 1];
@@ -765,33 +877,63 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       c[t] = std::clamp(static_cast<int>(std::lround(R * (s + f) / S)), c[t - 1], R);
     }
   };
-  // The layout of stage ordinal m (valid until the next call).
-  auto layoutOf = [&](Worker& w, int m) -> const int* {
-    const size_t slot = static_cast<size_t>(m % kLayoutRing);
-    int* c = &w.cuts[slot * (uT + 1)];
-    if (w.tag[slot] != m) {
-      layout(w, m, c);
-      w.tag[slot] = m;
+  if (T == 1) {
+    for (int m = 0; m < Ns; ++m) layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], nullptr, nullptr, nullptr,
+                                        nullptr, nullptr);
+  } else {
+    // Per thread: kLayoutSamples T + 1 weights, then the band scratch of one row (at its index).
+    const size_t per = static_cast<size_t>(kLayoutSamples) * uT + 1 + 2 * uNv;
+    std::vector<double> lscratch(uT * per);
+    std::vector<int> lbands(2 * uT * uNv);
+    const int chunks = (Ns + kLayoutChunk - 1) / kLayoutChunk;
+    std::atomic<int> next_chunk{0};
+    team.run(T, [&](int t) {
+      DP_PROF(const unsigned long long tl = __rdtsc();)
+      double* wt = &lscratch[static_cast<size_t>(t) * per];
+      double* sylo = wt + kLayoutSamples * uT + 1;
+      int* sjlo = &lbands[2 * static_cast<size_t>(t) * uNv];
+      for (int c; (c = next_chunk.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+        for (int m = c * kLayoutChunk; m < std::min(Ns, (c + 1) * kLayoutChunk); ++m)
+          layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, sylo, sylo + uNv, sjlo, sjlo + uNv);
+      DP_PROF(prof::all().t[t].layout += __rdtsc() - tl;)
+    });
+  }
+  auto layoutOf = [&](int m) -> const int* { return &cuts[static_cast<size_t>(m) * (uT + 1)]; };
+  // The rows [c0, c1) of range t split into blocks: [c0, a) (the edge next to range t - 1), [a, b)
+  // (the interior) and [b, c1) (the edge next to range t + 1); one worker: [c0, c1) alone.
+  auto split = [&](int t, int c0, int c1, int* a, int* b) {
+    if (q == 1) {
+      *a = c0;
+      *b = c1;
+      return;
     }
-    return c;
+    const int len = c1 - c0, e = std::min(len / 2, std::max(kMinBlock, len / kEdgeFraction));
+    *a = c0 + (t > 0 ? e : 0);
+    *b = c1 - (t < T - 1 ? e : 0);
   };
   // Rows [i0, i1) of block b of stage ordinal m.
-  auto blockRows = [&](Worker& w, int m, int b, int* i0, int* i1) {
-    const int* cut = layoutOf(w, m);
-    const int t = b / q, j = b % q, c0 = cut[t], len = cut[t + 1] - c0;
-    *i0 = c0 + static_cast<int>(static_cast<long long>(len) * j / q);
-    *i1 = c0 + static_cast<int>(static_cast<long long>(len) * (j + 1) / q);
+  auto blockRows = [&](int m, int b, int* i0, int* i1) {
+    const int* cut = layoutOf(m);
+    const int t = b / q, j = b % q, c0 = cut[t], c1 = cut[t + 1];
+    if (q == 1) {
+      *i0 = c0;
+      *i1 = c1;
+      return;
+    }
+    int a = 0, e = 0;
+    split(t, c0, c1, &a, &e);
+    *i0 = (j == 0) ? c0 : (j == 1) ? a : e;
+    *i1 = (j == 0) ? a : (j == 1) ? e : c1;
   };
   // The block of stage ordinal m holding row i (i < the stage's rows).
-  auto blockOf = [&](Worker& w, int m, int i) {
-    const int* cut = layoutOf(w, m);
+  auto blockOf = [&](int m, int i) {
+    const int* cut = layoutOf(m);
     int t = 0;
     while (t + 1 < T && cut[t + 1] <= i) ++t;
-    const int c0 = cut[t], len = cut[t + 1] - c0;
-    int j = std::min(q - 1, static_cast<int>(static_cast<long long>(i - c0) * q / std::max(len, 1)));
-    while (j > 0 && c0 + static_cast<long long>(len) * j / q > i) --j;
-    while (j + 1 < q && c0 + static_cast<long long>(len) * (j + 1) / q <= i) ++j;
-    return t * q + j;
+    if (q == 1) return t;
+    int a = 0, e = 0;
+    split(t, cut[t], cut[t + 1], &a, &e);
+    return t * q + (i < a ? 0 : i < e ? 1 : 2);
   };
   // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
   std::function<bool(Worker&, int, int)> compute, ensure;
@@ -801,9 +943,21 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   auto ensureBlock = [&](Worker& w, int m, int b, bool* stole) {
     const std::atomic<int>& f = flag(m, b);
     const size_t u = static_cast<size_t>(b / q);
+    DP_PROF(prof::Thread& pt = prof::all().t[w.id]; ++pt.ensures; ++pt.cur.ensures; unsigned long long tw = 0;)
     for (int spin = 0;; ++spin) {
       const int v = f.load(std::memory_order_acquire);
-      if (v >= 2 * m + 2) return true;
+      DP_PROF(if (v < 2 * m + 2 && tw == 0) {
+        tw = __rdtsc();
+        ++pt.waits;
+        ++pt.cur.waits;
+      })
+      if (v >= 2 * m + 2) {
+        DP_PROF(if (tw) {
+          pt.wait += __rdtsc() - tw;
+          pt.cur.wait += __rdtsc() - tw;
+        })
+        return true;
+      }
       if (stop.load(std::memory_order_relaxed)) return false;
       if (v == 2 * m + 1) {  // being committed (a short copy)
         cpuPause();
@@ -816,7 +970,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
         continue;
       }
       w.stolen_at[u] = owner_progress;
+      DP_PROF(pt.wait += __rdtsc() - tw; pt.cur.wait += __rdtsc() - tw; ++pt.steals; pt.stage_dirty = true;)
       if (!compute(w, m, b)) return false;
+      DP_PROF(tw = __rdtsc();)
       *stole = true;
     }
   };
@@ -845,14 +1001,16 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     }
     const int k = Ns - 1 - m;
     int i0 = 0, i1 = 0;
-    blockRows(w, m, b, &i0, &i1);
+    blockRows(m, b, &i0, &i1);
     int lo = Nv, hi = 0;
     long long count = 0;
     if (i0 < i1) {
       // The bands depend on the grid only: computed before waiting (and again if a wait computed
       // another block in these buffers).
       for (bool again = true; again;) {
+        DP_PROF(const unsigned long long tk = __rdtsc();)
         kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
+        DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; prof::all().t[w.id].cur.kernel += __rdtsc() - tk;)
         lo = Nv;
         hi = 0;
         for (int i = i0; i < i1; ++i) {
@@ -863,18 +1021,25 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
         // The blocks of stage k + 1 that the bands read.
         again = false;
         if (m > 0 && lo < hi)
-          for (int c = blockOf(w, m - 1, lo), c1 = blockOf(w, m - 1, hi - 1); c <= c1; ++c)
+          for (int c = blockOf(m - 1, lo), c1 = blockOf(m - 1, hi - 1); c <= c1; ++c)
             if (!ensureBlock(w, m - 1, c, &again)) return false;
       }
       const double* src = vrow(k + 1);
       for (int j = lo; j < hi; ++j) w.vnext[j] = std::atomic_ref<const double>(src[j]).load(std::memory_order_relaxed);
       WorkerStats local;
+      DP_PROF(const unsigned long long tk = __rdtsc();)
       kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
+      DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
+              prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;)
       count = local.transitions;
     }
     // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.
+    DP_PROF(const unsigned long long tc = __rdtsc();)
     for (int v = f.load(std::memory_order_acquire);;) {
-      if (v >= 2 * m + 1) return true;
+      if (v >= 2 * m + 1) {
+        DP_PROF(++prof::all().t[w.id].discarded;)
+        return true;
+      }
       if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
     }
     double* dst = vrow(k);
@@ -885,11 +1050,23 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     }
     w.stats->transitions += count;
     f.store(2 * m + 2, std::memory_order_release);
+    DP_PROF(prof::all().t[w.id].commit += __rdtsc() - tc; prof::all().t[w.id].cur.commit += __rdtsc() - tc;)
     return true;
   };
   auto work = [&](int t) {
     const size_t o = static_cast<size_t>(t) * uNv;
+    DP_PROF(const double pc0 = prof::cpuNow(), pw0 = prof::wallNow();
+            struct Done {
+              int t;
+              double c0, w0;
+              ~Done() {
+                prof::all().t[t].pass_cpu += prof::cpuNow() - c0;
+                prof::all().t[t].pass_wall += prof::wallNow() - w0;
+              }
+            } done_probe{t, pc0, pw0};)
     Worker w;
+    DP_PROF(w.id = t; prof::all().t[t].cur = prof::Cat{}; prof::all().t[t].stage_dirty = false;
+            prof::all().t[t].stage_t0 = __rdtsc();)
     w.costs = &scratch[5 * o];
     w.ylo = &scratch[5 * o + uNv];
     w.yhi = &scratch[5 * o + 2 * uNv];
@@ -900,15 +1077,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     w.pol = &bands[3 * o + 2 * uNv];
     w.stats = &stats[static_cast<size_t>(t)];
     w.stolen_at.assign(uT, -1);
-    w.cuts.assign(static_cast<size_t>(kLayoutRing) * (uT + 1), 0);
-    w.tag.assign(static_cast<size_t>(kLayoutRing), -1);
-    for (auto* v : {&w.sylo, &w.syhi}) v->resize(uNv);
-    for (auto* v : {&w.sjlo, &w.sjend}) v->resize(uNv);
-    // Own blocks of each stage, those next to a neighbour's range first (alternately from both
-    // ends for a range with neighbours on both sides).
-    auto order = [&](int u, int n) {
-      return (u == 0) ? q - 1 - n : (u == T - 1) ? n : (n % 2 == 0 ? n / 2 : q - 1 - n / 2);
-    };
+    // Own blocks of each stage: the edges (those next to a neighbour's range) first, the interior
+    // last.
+    auto order = [&](int, int n) { return (q == 1) ? 0 : (n == 0) ? 2 : (n == 1) ? 0 : 1; };
     for (int m = 0; m < Ns; ++m) {
       if (stop.load(std::memory_order_relaxed)) return;
       // A worker more than kAdoptLag stages behind (descheduled, or not started yet): its blocks
@@ -917,13 +1088,14 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       for (int u = 0; u < T; ++u)
         if (u != t && progress[static_cast<size_t>(u)].v.load(std::memory_order_relaxed) < m - kAdoptLag)
           for (int n = 0; n < q; ++n)
-            if (!compute(w, m, u * q + order(u, n))) return;
+            if (DP_PROF(++prof::all().t[t].adopted, prof::all().t[t].stage_dirty = true, ) !compute(w, m, u * q + order(u, n))) return;
       for (int n = 0; n < q; ++n)
         if (!compute(w, m, t * q + order(t, n))) return;
       // (a block that a thief is still committing is waited for: progress means committed)
       for (int j = 0; j < q; ++j)
         if (!ensure(w, m, t * q + j)) return;
       progress[static_cast<size_t>(t)].v.store(m + 1, std::memory_order_release);
+      DP_PROF(prof::all().t[t].endStage(q == 1 ? 1 : 3 - (t == 0) - (t == T - 1));)
       if (t == 0 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
     }
     // The caller does not wait for helpers that have not started (Team::run): it makes sure that
@@ -935,7 +1107,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
           if (!ensure(w, w.complete, c)) return;
       }
   };
+  DP_PROF(const double rw0 = prof::wallNow(); ++prof::all().passes; prof::all().stages += Ns;)
   team.run(T, work);
+  DP_PROF(prof::all().pass_wall += prof::wallNow() - rw0;)
   RecursionResult r;
   r.stopped = stop.load();
   // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
@@ -984,8 +1158,10 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   // Every row that the extraction can reach is written by the recursion: no initialisation (the
   // pages are first touched by the workers).
   const size_t nodes = static_cast<size_t>(Ns) * uNv;
+  DP_PROF(const double al0 = prof::cpuNow();)
   const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
   std::vector<double> ring;
+  DP_PROF(prof::all().alloc_cpu += prof::cpuNow() - al0;)
 
   const RecursionResult r1 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
   Solution sol;
@@ -1016,7 +1192,9 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   sol.s = g.s;
   sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;  // one s'' per transition
   double peak_b = 0.0;
+  DP_PROF(const double ex0 = prof::cpuNow();)
   sol.motion_time = extract(g, policy.get(), sol.sdot, &peak_b);
+  DP_PROF(prof::all().extract_cpu += prof::cpuNow() - ex0;)
   sol.cost = r1.v0;
   sol.status = Status::kSolved;
   sol.message = "dp (" + gridName(opt) + "): optimal on the grid";
@@ -1086,7 +1264,9 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     // rounds at most); what remains above the tolerance is flagged.
     const Stopwatch clock;
     Tightening tight;
+    DP_PROF(const double sc0 = prof::cpuNow(), sw0 = prof::wallNow(); ++prof::all().solves;)
     Team team(solveThreads(options));
+    DP_PROF(prof::all().team_cpu += prof::cpuNow() - sc0;)
     Solution sol = solveImpl(problem, eps2, options, tight, team);
     double check_time = 0.0;
     int rounds = 0;
@@ -1095,9 +1275,14 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     for (; options.final_check && hasProfile(sol.status); ++rounds) {
       const double t0 = clock.seconds();
       std::vector<double> over_hi, over_lo;
-      last = checkLimitsParallel(problem, readProfile(sol), team, &over_hi, &over_lo);
+      DP_PROF(const double ck0 = prof::cpuNow();)
+      const std::vector<ProfileInterval> reading = readProfile(sol);
+      DP_PROF(prof::all().read_cpu += prof::cpuNow() - ck0;)
+      last = checkLimitsParallel(problem, reading, team, &over_hi, &over_lo);
+      DP_PROF(prof::all().check_main_cpu += prof::cpuNow() - ck0;)
       checked = true;
       check_time += clock.seconds() - t0;
+      DP_PROF(prof::all().check_wall += clock.seconds() - t0;)
       if (last.torque <= kCheckTarget || rounds == kMaxTightenings) break;
       if (tight.hi.empty()) {
         tight.hi.assign(over_hi.size(), 0.0);
@@ -1125,6 +1310,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     sol.details.numbers["tightening_rounds"] = rounds;
     sol.details.numbers["final_check_time_s"] = check_time + clock.seconds() - t0;
     sol.solve_time_s = clock.seconds();
+    DP_PROF(prof::all().solve_cpu += prof::cpuNow() - sc0; prof::all().solve_wall += prof::wallNow() - sw0;)
     return sol;
   } catch (const std::bad_alloc&) {
     return failedSolution(Status::kError, "dp (" + gridName(options) + ") on " + problem.name() +
