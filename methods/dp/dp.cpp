@@ -69,6 +69,7 @@ struct All {
     const double S = solves > 0 ? static_cast<double>(solves) : 1.0;
     auto us = [&](double s) { return 1e6 * s / S; };
     auto cy = [&](unsigned long long c) { return 1e-3 * c / ghz / S; };
+    if (solves == 0) return;
     std::fprintf(stderr, "dp profile: %lld solves, %lld passes, %lld stages (per solve below, us)\n", solves, passes,
                  stages);
     std::fprintf(stderr, "  solve: wall %.0f cpu(main) %.0f | team start cpu %.1f | grid cpu %.0f (eval wall %.0f, "
@@ -101,9 +102,13 @@ struct All {
     }
   }
 };
+inline int& set() {
+  static int s = 0;
+  return s;
+}
 inline All& all() {
-  static All a;
-  return a;
+  static All a[3];
+  return a[std::min(set(), 2)];
 }
 }  // namespace prof
 #define DP_PROF(...) __VA_ARGS__
@@ -258,6 +263,15 @@ constexpr double kRowWork = 12.0;
 constexpr int kLayoutSamples = 4;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
+// With several workers the cuts between their ranges are multiples of kCutAlign rows, and the rows
+// of V in the ring and of the policy start on a cache line (their strides are padded): two workers
+// never write the same cache line of a stage (a line written by both would go back and forth
+// between the cores at every stage). 16 int32 policy entries (and 2 lines of V) a line.
+constexpr int kCutAlign = 16;
+constexpr size_t kLine = 64;
+// A worker looks at the others' progress (to adopt a lagging one's blocks) every kAdoptEvery
+// stages: the progress line it reads is written by its owner at every stage.
+constexpr int kAdoptEvery = 4;
 // Stages of layout handed to a thread at a time when the layouts of a pass are computed.
 constexpr int kLayoutChunk = 16;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
@@ -359,6 +373,7 @@ struct Grid {
   std::vector<double> lo_a, lo_b, hi_a, hi_b;
   std::vector<double> xp, xq, xlo, xhi;
   std::vector<int> nlines, nchecks;
+  size_t pstride = 0;  // of the policy's rows: N_v padded to a cache line
   int rows(int k) const { return top[k] > 0.0 ? Nv : 1; }
   double b(int k, int i) const { return top[k] * frac[i]; }
   double sdot(int k, int i) const { return sqrt_top[k] * sqrt_frac[i]; }
@@ -379,6 +394,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   g.n = n;
   g.Ns = Ns;
   g.Nv = Nv;
+  g.pstride = (static_cast<size_t>(Nv) + kCutAlign - 1) / kCutAlign * kCutAlign;
   g.h = problem.length() / Ns;
   g.inv2h = 1.0 / (2.0 * g.h);
   const size_t nodes = static_cast<size_t>(Ns) + 1;
@@ -559,6 +575,13 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   return "";
 }
 
+// The first address from p on that starts a cache line (p's buffer has a line to spare).
+template <class T>
+T* alignedTo(T* p) {
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<T*>((a + kLine - 1) / kLine * kLine);
+}
+
 struct alignas(64) WorkerStats {
   long long transitions = 0;
 };
@@ -696,6 +719,17 @@ __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps
   stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
 }
 
+// Asks for the cache line at p in a writable state (PREFETCHW) ahead of a store to it.
+__attribute__((target("prfchw"))) void prefetchWriteX86(const void* p) { __builtin_prefetch(p, 1, 3); }
+void prefetchWriteNone(const void*) {}
+
+// PREFETCHW where the CPU has it.
+using PrefetchWrite = void (*)(const void*);
+PrefetchWrite prefetchWriteFor() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("prfchw") ? prefetchWriteX86 : prefetchWriteNone;
+}
+
 Kernels kernelsFor() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return {stageBandsAvx2, stageRowsAvx2};
@@ -703,6 +737,10 @@ Kernels kernelsFor() {
 }
 #else
 Kernels kernelsFor() { return {stageBandsDefault, stageRowsDefault}; }
+using PrefetchWrite = void (*)(const void*);
+PrefetchWrite prefetchWriteFor() {
+  return [](const void*) {};
+}
 #endif
 
 std::string gridName(const DpOptions& o) {
@@ -804,8 +842,10 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   // run, the ring is only accessed through relaxed atomics (std::atomic_ref): a thread that
   // computes a block that another has already committed (below) may read a row being rewritten;
   // its result is discarded, and there is no data race.
-  ring.assign(static_cast<size_t>(kRing) * uNv, kInf);
-  auto vrow = [&](int k) { return &ring[static_cast<size_t>(k % kRing) * uNv]; };
+  const size_t rstride = (uNv + 7) / 8 * 8;
+  ring.assign(static_cast<size_t>(kRing) * rstride + 8, kInf);
+  double* const ring0 = alignedTo<double>(ring.data());
+  auto vrow = [&](int k) { return &ring0[static_cast<size_t>(k % kRing) * rstride]; };
   vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = team.size();
   const size_t uT = static_cast<size_t>(T);
@@ -814,6 +854,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   std::vector<double> scratch(5 * uT * uNv);
   std::vector<int> bands(3 * uT * uNv);  // jlo, jend, policy
   const Kernels kernels = kernelsFor();
+  const PrefetchWrite prefetch_write = prefetchWriteFor();
   // Each stage's rows are cut into T contiguous ranges of about equal work (layout below), range
   // t owned by worker t and cut into q blocks. A worker does its blocks stage after stage (stage
   // ordinal m = 0..Ns-1 is stage k = Ns-1-m), those next to another worker's range first: the
@@ -874,7 +915,8 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       const double goal = total * t / T;
       while (s < S - 1 && acc + wt[s] + wt[s + 1] < goal) acc += wt[s] + wt[s + 1], ++s;
       const double seg = wt[s] + wt[s + 1], f = std::clamp((goal - acc) / seg, 0.0, 1.0);
-      c[t] = std::clamp(static_cast<int>(std::lround(R * (s + f) / S)), c[t - 1], R);
+      const long cut = std::lround(R * (s + f) / S / kCutAlign) * kCutAlign;
+      c[t] = std::clamp(static_cast<int>(cut), c[t - 1], R);
     }
   };
   if (T == 1) {
@@ -1002,6 +1044,16 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     const int k = Ns - 1 - m;
     int i0 = 0, i1 = 0;
     blockRows(m, b, &i0, &i1);
+    if (q > 1 && b % q != 1 && i0 < i1) {
+      // An edge block: its flag and the lines of its V and policy rows were last read by the
+      // neighbour (kRing stages ago, or are shared with its range); the stores below find them
+      // writable if they are asked for now, while the block is computed.
+      prefetch_write(&flag(m, b));
+      const double* vd = vrow(k);
+      const int32_t* pd = &policy[static_cast<size_t>(k) * g.pstride];
+      for (int i = i0; i < i1; i += static_cast<int>(kLine / sizeof(double))) prefetch_write(vd + i);
+      for (int i = i0; i < i1; i += static_cast<int>(kLine / sizeof(int32_t))) prefetch_write(pd + i);
+    }
     int lo = Nv, hi = 0;
     long long count = 0;
     if (i0 < i1) {
@@ -1043,7 +1095,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
     }
     double* dst = vrow(k);
-    int32_t* pdst = &policy[static_cast<size_t>(k) * uNv];
+    int32_t* pdst = &policy[static_cast<size_t>(k) * g.pstride];
     for (int i = i0; i < i1; ++i) {
       std::atomic_ref<double>(dst[i]).store(w.vcur[i], std::memory_order_relaxed);
       pdst[i] = w.pol[i];
@@ -1085,12 +1137,30 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       // A worker more than kAdoptLag stages behind (descheduled, or not started yet): its blocks
       // of this stage are done here first, in order, rather than stolen one by one from inside
       // this worker's blocks (which recomputes their bands and nests).
-      for (int u = 0; u < T; ++u)
+      for (int u = 0; u < T && m % kAdoptEvery == 0; ++u)
         if (u != t && progress[static_cast<size_t>(u)].v.load(std::memory_order_relaxed) < m - kAdoptLag)
           for (int n = 0; n < q; ++n)
             if (DP_PROF(++prof::all().t[t].adopted, prof::all().t[t].stage_dirty = true, ) !compute(w, m, u * q + order(u, n))) return;
-      for (int n = 0; n < q; ++n)
+      for (int n = 0; n < q; ++n) {
+        if (n == 2) {
+          // Before the interior: the neighbours' edge blocks of this stage (done first by them)
+          // are read by this worker's edge blocks of the next stage; fetching their flags and V
+          // rows now overlaps the transfers between the cores with the interior's work.
+          const int* cut = layoutOf(m);
+          const double* vd = vrow(Ns - 1 - m);
+          constexpr int kAhead = 4 * static_cast<int>(kLine / sizeof(double));  // rows of V fetched
+          if (t > 0) {
+            __builtin_prefetch(&flag(m, (t - 1) * q + 2));
+            for (int i = std::max(0, cut[t] - kAhead); i < cut[t]; i += kAhead / 4) __builtin_prefetch(vd + i);
+          }
+          if (t + 1 < T) {
+            __builtin_prefetch(&flag(m, (t + 1) * q));
+            for (int i = cut[t + 1]; i < std::min(cut[T], cut[t + 1] + kAhead); i += kAhead / 4)
+              __builtin_prefetch(vd + i);
+          }
+        }
         if (!compute(w, m, t * q + order(t, n))) return;
+      }
       // (a block that a thief is still committing is waited for: progress means committed)
       for (int j = 0; j < q; ++j)
         if (!ensure(w, m, t * q + j)) return;
@@ -1126,7 +1196,6 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
 
 // Forward extraction from (0, 0) along the policy; returns the motion time and the peak b.
 double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, double* peak_b) {
-  const size_t uNv = static_cast<size_t>(g.Nv);
   sdot.resize(g.s.size());
   int i = 0;
   double T = 0.0;
@@ -1135,7 +1204,7 @@ double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, 
     sdot[k] = g.sdot(k, i);
     *peak_b = std::max(*peak_b, g.b(k, i));
     if (k == g.Ns) break;
-    const int j = policy[static_cast<size_t>(k) * uNv + static_cast<size_t>(i)];
+    const int j = policy[static_cast<size_t>(k) * g.pstride + static_cast<size_t>(i)];
     T += 2.0 * g.h / (g.sdot(k, i) + g.sdot(k + 1, j));
     i = j;
   }
@@ -1154,23 +1223,23 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   }
   const double envelope_time = clock.seconds();
   const int Ns = opt.stages, Nv = opt.velocity_points;
-  const size_t uNv = static_cast<size_t>(Nv);
   // Every row that the extraction can reach is written by the recursion: no initialisation (the
   // pages are first touched by the workers).
-  const size_t nodes = static_cast<size_t>(Ns) * uNv;
+  const size_t nodes = static_cast<size_t>(Ns) * g.pstride;
   DP_PROF(const double al0 = prof::cpuNow();)
-  const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
+  const std::unique_ptr<int32_t[]> policy_store(new int32_t[nodes + kLine / sizeof(int32_t)]);
+  int32_t* const policy = alignedTo<int32_t>(policy_store.get());
   std::vector<double> ring;
   DP_PROF(prof::all().alloc_cpu += prof::cpuNow() - al0;)
 
-  const RecursionResult r1 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
+  const RecursionResult r1 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy, ring);
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
   num["velocity_points"] = Nv;
   num["threads"] = r1.threads;
   num["transitions"] = static_cast<double>(r1.transitions);
-  num["policy_bytes"] = static_cast<double>(nodes * sizeof(int32_t));
+  num["policy_bytes"] = static_cast<double>(nodes * sizeof(int32_t));  // with the rows' padding
   num["envelope_time_s"] = envelope_time;
   sol.details.series["grid_top_sdot"] = g.sqrt_top;
   if (r1.stopped) {
@@ -1193,7 +1262,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;  // one s'' per transition
   double peak_b = 0.0;
   DP_PROF(const double ex0 = prof::cpuNow();)
-  sol.motion_time = extract(g, policy.get(), sol.sdot, &peak_b);
+  sol.motion_time = extract(g, policy, sol.sdot, &peak_b);
   DP_PROF(prof::all().extract_cpu += prof::cpuNow() - ex0;)
   sol.cost = r1.v0;
   sol.status = Status::kSolved;
@@ -1211,7 +1280,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
       g.top[k] = std::min(g.top[k], cap);
       g.sqrt_top[k] = std::sqrt(g.top[k]);
     }
-    const RecursionResult r2 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
+    const RecursionResult r2 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy, ring);
     num["transitions"] += static_cast<double>(r2.transitions);
     num["cap_b"] = cap;
     if (r2.stopped) {
@@ -1219,7 +1288,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     } else if (r2.v0 < r1.v0) {
       // The capped grid is a different grid: keep whichever profile is cheaper.
       double peak2 = 0.0;
-      sol.motion_time = extract(g, policy.get(), sol.sdot, &peak2);
+      sol.motion_time = extract(g, policy, sol.sdot, &peak2);
       sol.cost = r2.v0;
       sol.iterations = 2;
       sol.details.series["grid_top_sdot"] = g.sqrt_top;
@@ -1264,7 +1333,8 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     // rounds at most); what remains above the tolerance is flagged.
     const Stopwatch clock;
     Tightening tight;
-    DP_PROF(const double sc0 = prof::cpuNow(), sw0 = prof::wallNow(); ++prof::all().solves;)
+    DP_PROF(prof::set() = solveThreads(options) - 1;
+            const double sc0 = prof::cpuNow(), sw0 = prof::wallNow(); ++prof::all().solves;)
     Team team(solveThreads(options));
     DP_PROF(prof::all().team_cpu += prof::cpuNow() - sc0;)
     Solution sol = solveImpl(problem, eps2, options, tight, team);
