@@ -362,6 +362,8 @@ struct Grid {
   // inward by the final check's tightening (Tightening), Ns * n.
   std::vector<double> lo, hi;
   std::vector<double> mvc;         // b_mvc at the stages (kHugeB when unbounded)
+  std::vector<double> tau_min, tau_max;  // the torque limits (exact), n
+  std::vector<double> fwd;         // the forward envelope (reachable from (0, 0)), Ns + 1
   std::vector<double> top, sqrt_top;  // grid top U_k and sqrt(U_k), Ns + 1
   std::vector<double> frac, sqrt_frac;  // i / (Nv - 1) and its root, Nv
   // The band of one row as straight lines in its b = x, per interval k (kBandSlots slots from
@@ -378,6 +380,49 @@ struct Grid {
   double b(int k, int i) const { return top[k] * frac[i]; }
   double sdot(int k, int i) const { return sqrt_top[k] * sqrt_frac[i]; }
 };
+
+// The envelope LP's half-planes of interval k (the transition rule of the recursion with the exact
+// limits) with x <= xcap and y <= ycap.
+void envelopeConstraints(const Grid& g, int k, double xcap, double ycap, std::vector<HalfPlane>& hp) {
+  auto push = [&](double ax, double ay, double r) { hp.push_back({ax, ay, r, std::abs(ax) + std::abs(ay)}); };
+  hp.clear();
+  const size_t un = static_cast<size_t>(g.n), o0 = static_cast<size_t>(k) * un, o1 = o0 + un;
+  for (int l = 0; l < g.n; ++l) {
+    // node k:   tau = m_k (y - x)/(2h) + c_k x + g_k
+    const double ay0 = g.M[o0 + l] * g.inv2h, ax0 = g.C[o0 + l] - g.M[o0 + l] * g.inv2h;
+    push(ax0, ay0, g.tau_max[l] - g.G[o0 + l]);
+    push(-ax0, -ay0, g.G[o0 + l] - g.tau_min[l]);
+    // node k+1: tau = (m_{k+1}/(2h) + c_{k+1}) y - m_{k+1} x/(2h) + g_{k+1}
+    const double ay1 = g.A2[o0 + l], ax1 = -g.M[o1 + l] * g.inv2h;
+    push(ax1, ay1, g.tau_max[l] - g.G[o1 + l]);
+    push(-ax1, -ay1, g.G[o1 + l] - g.tau_min[l]);
+    // the interval's middle: tau = BM x + AM y + GM
+    push(g.BM[o0 + l], g.AM[o0 + l], g.tau_max[l] - g.GM[o0 + l]);
+    push(-g.BM[o0 + l], -g.AM[o0 + l], g.GM[o0 + l] - g.tau_min[l]);
+  }
+  push(1.0, 0.0, xcap);
+  push(-1.0, 0.0, 0.0);
+  push(0.0, 1.0, ycap);
+  push(0.0, -1.0, 0.0);
+}
+
+// The backward envelope at stage k (the grid top U_k and its root) from U_{k+1}: the largest b at
+// s_k inside the forward envelope from which a transition reaches the states below U_{k+1}. False
+// when there is none (no admissible path from s_k reaches the rest state at s_f).
+bool backwardTop(Grid& g, int k, std::vector<HalfPlane>& hp) {
+  envelopeConstraints(g, k, g.fwd[k], g.top[k + 1], hp);
+  double x = 0.0, y = 0.0;
+  if (!lpMax(hp, 1.0, 0.0, &x, &y)) return false;
+  g.top[k] = std::clamp(x, 0.0, g.fwd[k]);
+  g.sqrt_top[k] = std::sqrt(g.top[k]);
+  return true;
+}
+
+std::string noPathMessage(const Grid& g, int k) {
+  std::ostringstream os;
+  os << "no admissible path from s = " << g.s[k] << " reaches the rest state at s_f (N_s = " << g.Ns << ")";
+  return os.str();
+}
 
 // How far the final check moved each interval's torque limits inward (torque units, per interval
 // k and joint l at k n + l; empty: not at all).
@@ -521,36 +566,18 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
 
   // Grid top: the upper envelope of the states that lie on some admissible path, computed with
   // the same transition rule as the recursion (exact limits), as a 2-variable LP per interval:
-  // forward from (0, 0), then backward from (s_f, 0) inside the forward envelope.
+  // forward from (0, 0) here, then backward from (s_f, 0) inside the forward envelope
+  // (backwardTop), by the first pass of the recursion stage by stage ahead of its workers.
   std::vector<HalfPlane> hp;
   hp.reserve(6 * un + 4);
-  auto push = [&](double ax, double ay, double r) { hp.push_back({ax, ay, r, std::abs(ax) + std::abs(ay)}); };
-  auto constraints = [&](int k, double xcap, double ycap) {
-    hp.clear();
-    const size_t o0 = static_cast<size_t>(k) * un, o1 = o0 + un;
-    for (int l = 0; l < n; ++l) {
-      // node k:   tau = m_k (y - x)/(2h) + c_k x + g_k
-      const double ay0 = g.M[o0 + l] * g.inv2h, ax0 = g.C[o0 + l] - g.M[o0 + l] * g.inv2h;
-      push(ax0, ay0, lim.tau_max[l] - g.G[o0 + l]);
-      push(-ax0, -ay0, g.G[o0 + l] - lim.tau_min[l]);
-      // node k+1: tau = (m_{k+1}/(2h) + c_{k+1}) y - m_{k+1} x/(2h) + g_{k+1}
-      const double ay1 = g.A2[o0 + l], ax1 = -g.M[o1 + l] * g.inv2h;
-      push(ax1, ay1, lim.tau_max[l] - g.G[o1 + l]);
-      push(-ax1, -ay1, g.G[o1 + l] - lim.tau_min[l]);
-      // the interval's middle: tau = BM x + AM y + GM
-      push(g.BM[o0 + l], g.AM[o0 + l], lim.tau_max[l] - g.GM[o0 + l]);
-      push(-g.BM[o0 + l], -g.AM[o0 + l], g.GM[o0 + l] - lim.tau_min[l]);
-    }
-    push(1.0, 0.0, xcap);
-    push(-1.0, 0.0, 0.0);
-    push(0.0, 1.0, ycap);
-    push(0.0, -1.0, 0.0);
-  };
-  std::vector<double> fwd(nodes, 0.0);
+  g.tau_min.assign(lim.tau_min.data(), lim.tau_min.data() + n);
+  g.tau_max.assign(lim.tau_max.data(), lim.tau_max.data() + n);
+  std::vector<double>& fwd = g.fwd;
+  fwd.assign(nodes, 0.0);
   double x = 0.0, y = 0.0;
   DP_PROF(const double lp0 = prof::cpuNow();)
   for (int k = 0; k < Ns; ++k) {
-    constraints(k, fwd[k], g.mvc[k + 1]);
+    envelopeConstraints(g, k, fwd[k], g.mvc[k + 1], hp);
     if (!lpMax(hp, 0.0, 1.0, &x, &y)) {
       std::ostringstream os;
       os << "no constant-s'' transition from the states reachable at s = " << g.s[k]
@@ -561,16 +588,7 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
     fwd[k + 1] = std::max(y, 0.0);
   }
   g.top[Ns] = 0.0;
-  for (int k = Ns - 1; k >= 0; --k) {
-    constraints(k, fwd[k], g.top[k + 1]);
-    if (!lpMax(hp, 1.0, 0.0, &x, &y)) {
-      std::ostringstream os;
-      os << "no admissible path from s = " << g.s[k] << " reaches the rest state at s_f (N_s = " << Ns << ")";
-      return os.str();
-    }
-    g.top[k] = std::clamp(x, 0.0, fwd[k]);
-  }
-  for (size_t k = 0; k < nodes; ++k) g.sqrt_top[k] = std::sqrt(g.top[k]);
+  g.sqrt_top[Ns] = 0.0;
   DP_PROF(prof::all().lp_cpu += prof::cpuNow() - lp0; prof::all().grid_cpu += prof::cpuNow() - grid_cpu0;)
   return "";
 }
@@ -832,10 +850,14 @@ struct RecursionResult {
   double v0 = kInf;      // cost-to-go from (0, 0)
   long long transitions = 0;
   int threads = 1;
+  int no_path_at = -1;  // the stage from which the backward envelope found no path (or -1)
 };
 
-RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopwatch& clock, double time_limit_s,
-                             int32_t* policy, std::vector<double>& ring) {
+// With `envelope`, the pass first completes the grid: worker 0 computes the backward envelope
+// (g.top, from stage N_s - 1 down) and the layouts stage by stage, publishing each stage as it
+// goes, while the other workers start the recursion on the stages published.
+RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, const Stopwatch& clock,
+                             double time_limit_s, int32_t* policy, std::vector<double>& ring) {
   const int Ns = g.Ns, Nv = g.Nv;
   const size_t uNv = static_cast<size_t>(Nv);
   // V_k lives in row k % kRing of the ring (stage k reads row (k + 1) % kRing). While the threads
@@ -919,24 +941,32 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       c[t] = std::clamp(static_cast<int>(cut), c[t - 1], R);
     }
   };
-  if (T == 1) {
-    for (int m = 0; m < Ns; ++m) layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], nullptr, nullptr, nullptr,
-                                        nullptr, nullptr);
+  // Per thread: kLayoutSamples T + 1 weights, then the band scratch of one row (at its index).
+  const size_t per = static_cast<size_t>(kLayoutSamples) * uT + 1 + 2 * uNv;
+  std::vector<double> lscratch(uT * per);
+  std::vector<int> lbands(2 * uT * uNv);
+  auto layoutBy = [&](int t, int m) {
+    double* wt = &lscratch[static_cast<size_t>(t) * per];
+    double* sylo = wt + kLayoutSamples * uT + 1;
+    int* sjlo = &lbands[2 * static_cast<size_t>(t) * uNv];
+    layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, sylo, sylo + uNv, sjlo, sjlo + uNv);
+  };
+  // Stage ordinals [0, ready) have their grid tops and layouts (negative: the envelope failed).
+  alignas(64) std::atomic<int> ready{envelope ? 0 : Ns};
+  int no_path_at = -1;
+  std::vector<HalfPlane> hp;
+  hp.reserve(6 * static_cast<size_t>(g.n) + 4);
+  if (envelope) {
+    // worker 0, below
+  } else if (T == 1) {
+    for (int m = 0; m < Ns; ++m) layoutBy(0, m);
   } else {
-    // Per thread: kLayoutSamples T + 1 weights, then the band scratch of one row (at its index).
-    const size_t per = static_cast<size_t>(kLayoutSamples) * uT + 1 + 2 * uNv;
-    std::vector<double> lscratch(uT * per);
-    std::vector<int> lbands(2 * uT * uNv);
     const int chunks = (Ns + kLayoutChunk - 1) / kLayoutChunk;
     std::atomic<int> next_chunk{0};
     team.run(T, [&](int t) {
       DP_PROF(const unsigned long long tl = __rdtsc();)
-      double* wt = &lscratch[static_cast<size_t>(t) * per];
-      double* sylo = wt + kLayoutSamples * uT + 1;
-      int* sjlo = &lbands[2 * static_cast<size_t>(t) * uNv];
       for (int c; (c = next_chunk.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-        for (int m = c * kLayoutChunk; m < std::min(Ns, (c + 1) * kLayoutChunk); ++m)
-          layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, sylo, sylo + uNv, sjlo, sjlo + uNv);
+        for (int m = c * kLayoutChunk; m < std::min(Ns, (c + 1) * kLayoutChunk); ++m) layoutBy(t, m);
       DP_PROF(prof::all().t[t].layout += __rdtsc() - tl;)
     });
   }
@@ -1132,8 +1162,24 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     // Own blocks of each stage: the edges (those next to a neighbour's range) first, the interior
     // last.
     auto order = [&](int, int n) { return (q == 1) ? 0 : (n == 0) ? 2 : (n == 1) ? 0 : 1; };
+    if (envelope && t == 0) {
+      for (int m = 0; m < Ns; ++m) {
+        if (!backwardTop(g, Ns - 1 - m, hp)) {
+          no_path_at = Ns - 1 - m;
+          ready.store(-1, std::memory_order_release);
+          return;
+        }
+        layoutBy(0, m);
+        ready.store(m + 1, std::memory_order_release);
+      }
+    }
     for (int m = 0; m < Ns; ++m) {
       if (stop.load(std::memory_order_relaxed)) return;
+      for (int spin = 1, r; (r = ready.load(std::memory_order_acquire)) <= m; ++spin) {
+        if (r < 0) return;  // no path: the pass is abandoned
+        if (spin % 1024 == 0) std::this_thread::yield();
+        cpuPause();
+      }
       // A worker more than kAdoptLag stages behind (descheduled, or not started yet): its blocks
       // of this stage are done here first, in order, rather than stolen one by one from inside
       // this worker's blocks (which recomputes their bands and nests).
@@ -1191,6 +1237,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
   r.threads = T;
+  r.no_path_at = no_path_at;
   return r;
 }
 
@@ -1232,7 +1279,13 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   std::vector<double> ring;
   DP_PROF(prof::all().alloc_cpu += prof::cpuNow() - al0;)
 
-  const RecursionResult r1 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy, ring);
+  const RecursionResult r1 = runRecursion(g, true, eps2, team, clock, opt.time_limit_s, policy, ring);
+  if (r1.no_path_at >= 0) {
+    Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " +
+                                                           noPathMessage(g, r1.no_path_at));
+    sol.solve_time_s = clock.seconds();
+    return sol;
+  }
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
@@ -1280,7 +1333,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
       g.top[k] = std::min(g.top[k], cap);
       g.sqrt_top[k] = std::sqrt(g.top[k]);
     }
-    const RecursionResult r2 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy, ring);
+    const RecursionResult r2 = runRecursion(g, false, eps2, team, clock, opt.time_limit_s, policy, ring);
     num["transitions"] += static_cast<double>(r2.transitions);
     num["cap_b"] = cap;
     if (r2.stopped) {
