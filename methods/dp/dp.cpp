@@ -11,10 +11,12 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 
@@ -216,6 +218,54 @@ class Team {
   alignas(64) std::atomic<unsigned> generation_{0};
   alignas(64) std::atomic<bool> open_{false};
   alignas(64) std::atomic<unsigned> inside_{0};
+};
+
+// Idle teams kept between solves, at most kIdleTeams: a solve takes one of its size (or starts one)
+// and gives it back, so that consecutive solves do not start and join threads. Several solves at
+// once (from several threads of the caller) each take their own.
+constexpr size_t kIdleTeams = 4;
+class TeamPool {
+ public:
+  std::unique_ptr<Team> take(int threads) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (size_t i = 0; i < idle_.size(); ++i)
+        if (idle_[i].first == threads) {
+          std::unique_ptr<Team> team = std::move(idle_[i].second);
+          idle_.erase(idle_.begin() + static_cast<std::ptrdiff_t>(i));
+          return team;
+        }
+    }
+    return std::make_unique<Team>(threads);
+  }
+  void give(int threads, std::unique_ptr<Team> team) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (idle_.size() < kIdleTeams) idle_.emplace_back(threads, std::move(team));
+    // otherwise the team is joined here
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::pair<int, std::unique_ptr<Team>>> idle_;  // (threads asked for, team)
+};
+
+TeamPool& teamPool() {
+  static TeamPool pool;
+  return pool;
+}
+
+// A team of `threads` from the pool for one solve, given back at the end of the scope.
+class TeamLease {
+ public:
+  explicit TeamLease(int threads) : threads_(threads), team_(teamPool().take(threads)) {}
+  ~TeamLease() { teamPool().give(threads_, std::move(team_)); }
+  TeamLease(const TeamLease&) = delete;
+  TeamLease& operator=(const TeamLease&) = delete;
+  Team& team() { return *team_; }
+
+ private:
+  int threads_;
+  std::unique_ptr<Team> team_;
 };
 
 // Admissibility slack on every torque limit, as a torque violation (PathProblem::torqueViolation,
@@ -1388,7 +1438,8 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     Tightening tight;
     DP_PROF(prof::set() = solveThreads(options) - 1;
             const double sc0 = prof::cpuNow(), sw0 = prof::wallNow(); ++prof::all().solves;)
-    Team team(solveThreads(options));
+    TeamLease lease(solveThreads(options));
+    Team& team = lease.team();
     DP_PROF(prof::all().team_cpu += prof::cpuNow() - sc0;)
     Solution sol = solveImpl(problem, eps2, options, tight, team);
     double check_time = 0.0;
