@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "harness/evaluator.h"
@@ -297,6 +298,28 @@ TEST(DpThreads, TwoThreadsGiveTheSameProfileAsOne) {
       // the final check split into parts measures the same numbers
       EXPECT_EQ(one.details.numbers.at("checked_torque_violation"),
                 many.details.numbers.at("checked_torque_violation"));
+    }
+  }
+}
+
+TEST(DpThreads, PooledTeamsGiveTheSameAnswerRepeatedlyAndConcurrently) {
+  // The thread teams are kept between solves: a team used again (after solves of other sizes,
+  // and by several solves running at once from different threads of the caller) gives the same
+  // answer as a 1-thread solve, bit for bit.
+  const PathProblem problem = loadProblem("two-link-line");
+  const Solution one = solveDp(problem, 1e-3, grid(120, 256, 1));
+  ASSERT_EQ(one.status, Status::kSolved) << one.message;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Solution> sols(4);
+    std::vector<std::thread> callers;
+    for (size_t c = 0; c < sols.size(); ++c)
+      callers.emplace_back([&, c] { sols[c] = solveDp(problem, 1e-3, grid(120, 256, 2 + static_cast<int>(c % 2))); });
+    for (auto& th : callers) th.join();
+    for (const Solution& sol : sols) {
+      ASSERT_EQ(sol.status, Status::kSolved) << sol.message;
+      EXPECT_EQ(one.sdot, sol.sdot) << "round " << round;
+      EXPECT_EQ(one.cost, sol.cost);
+      EXPECT_EQ(one.details.numbers.at("transitions"), sol.details.numbers.at("transitions"));
     }
   }
 }
