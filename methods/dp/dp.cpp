@@ -11,11 +11,15 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <sstream>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
+
+#include "methods/dp/dp_profile.h"
 
 namespace tebench {
 namespace {
@@ -80,6 +84,7 @@ class Team {
   void run(int T, const std::function<void(int)>& f) {
     job_ = &f;
     job_threads_ = T;
+    DP_PROF(run_wall_ = prof::wallNow(); for (int u = 1; u < T && u < 4; ++u) ++prof::all().t[u].runs;)
     open_.store(true);
     generation_.fetch_add(1, std::memory_order_release);
     generation_.notify_all();
@@ -98,17 +103,72 @@ class Team {
       seen = generation_.load(std::memory_order_acquire);
       if (quit_.load(std::memory_order_relaxed)) return;
       inside_.fetch_add(1);
-      if (open_.load() && t < job_threads_) (*job_)(t);
+      if (open_.load() && t < job_threads_) {
+        DP_PROF(if (t < 4) {
+          prof::all().t[t].start_delay += prof::wallNow() - run_wall_;
+          ++prof::all().t[t].runs_joined;
+        })
+        (*job_)(t);
+      }
       if (inside_.fetch_sub(1) == 1) inside_.notify_one();
     }
   }
   std::vector<std::thread> helpers_;
   const std::function<void(int)>* job_ = nullptr;
   int job_threads_ = 0;
+  DP_PROF(double run_wall_ = 0.0;)
   std::atomic<bool> quit_{false};
   alignas(64) std::atomic<unsigned> generation_{0};
   alignas(64) std::atomic<bool> open_{false};
   alignas(64) std::atomic<unsigned> inside_{0};
+};
+
+// Idle teams kept between solves, at most kIdleTeams: a solve takes one of its size (or starts one)
+// and gives it back, so that consecutive solves do not start and join threads. Several solves at
+// once (from several threads of the caller) each take their own.
+constexpr size_t kIdleTeams = 4;
+class TeamPool {
+ public:
+  std::unique_ptr<Team> take(int threads) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (size_t i = 0; i < idle_.size(); ++i)
+        if (idle_[i].first == threads) {
+          std::unique_ptr<Team> team = std::move(idle_[i].second);
+          idle_.erase(idle_.begin() + static_cast<std::ptrdiff_t>(i));
+          return team;
+        }
+    }
+    return std::make_unique<Team>(threads);
+  }
+  void give(int threads, std::unique_ptr<Team> team) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (idle_.size() < kIdleTeams) idle_.emplace_back(threads, std::move(team));
+    // otherwise the team is joined here
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::pair<int, std::unique_ptr<Team>>> idle_;  // (threads asked for, team)
+};
+
+TeamPool& teamPool() {
+  static TeamPool pool;
+  return pool;
+}
+
+// A team of `threads` from the pool for one solve, given back at the end of the scope.
+class TeamLease {
+ public:
+  explicit TeamLease(int threads) : threads_(threads), team_(teamPool().take(threads)) {}
+  ~TeamLease() { teamPool().give(threads_, std::move(team_)); }
+  TeamLease(const TeamLease&) = delete;
+  TeamLease& operator=(const TeamLease&) = delete;
+  Team& team() { return *team_; }
+
+ private:
+  int threads_;
+  std::unique_ptr<Team> team_;
 };
 
 // Admissibility slack on every torque limit, as a torque violation (PathProblem::torqueViolation,
@@ -142,11 +202,13 @@ constexpr int kMinTasksPerThread = 64;
 // The final check's parts per thread at most (taken from a counter: a thread that is descheduled
 // holds up only its part).
 constexpr int kCheckPartsPerThread = 4;
-// With several workers, each one's range of a stage is cut into blocks of at least kMinBlock rows,
-// kBlocksPerRange at most: the unit of dependency tracking and of stealing (one worker: one block
+// With several workers, each one's range of a stage is cut into three blocks, the unit of
+// dependency tracking and of stealing: an edge block at each end that borders another worker's
+// range, of a quarter of the range but at least kMinBlock rows (empty at the ends of the stage),
+// and the interior between them (one worker: one block
 // a stage).
 constexpr int kMinBlock = 32;
-constexpr int kBlocksPerRange = 4;
+constexpr int kEdgeFraction = 4;
 // The layout (how a stage's rows are split between the workers) models a row's work as kRowWork
 // plus its band width (the per-row part of the kernel, in units of examined transitions), sampled
 // at kLayoutSamples rows per worker.
@@ -154,8 +216,17 @@ constexpr double kRowWork = 12.0;
 constexpr int kLayoutSamples = 4;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
-// A worker keeps the layouts of its last kLayoutRing stages (it looks back kRing stages at most).
-constexpr int kLayoutRing = 2 * kRing;
+// With several workers the cuts between their ranges are multiples of kCutAlign rows, and the rows
+// of V in the ring and of the policy start on a cache line (their strides are padded): two workers
+// never write the same cache line of a stage (a line written by both would go back and forth
+// between the cores at every stage). 16 int32 policy entries (and 2 lines of V) a line.
+constexpr int kCutAlign = 16;
+constexpr size_t kLine = 64;
+// A worker looks at the others' progress (to adopt a lagging one's blocks) every kAdoptEvery
+// stages: the progress line it reads is written by its owner at every stage.
+constexpr int kAdoptEvery = 4;
+// Stages of layout handed to a thread at a time when the layouts of a pass are computed.
+constexpr int kLayoutChunk = 16;
 // Fewer rows per stage than this per thread and the synchronisation between stages costs more
 // than the split saves: the solve uses fewer threads (N_v = 2 runs on one).
 constexpr int kMinRowsPerThread = 64;
@@ -244,6 +315,8 @@ struct Grid {
   // inward by the final check's tightening (Tightening), Ns * n.
   std::vector<double> lo, hi;
   std::vector<double> mvc;         // b_mvc at the stages (kHugeB when unbounded)
+  std::vector<double> tau_min, tau_max;  // the torque limits (exact), n
+  std::vector<double> fwd;         // the forward envelope (reachable from (0, 0)), Ns + 1
   std::vector<double> top, sqrt_top;  // grid top U_k and sqrt(U_k), Ns + 1
   std::vector<double> frac, sqrt_frac;  // i / (Nv - 1) and its root, Nv
   // The band of one row as straight lines in its b = x, per interval k (kBandSlots slots from
@@ -255,10 +328,54 @@ struct Grid {
   std::vector<double> lo_a, lo_b, hi_a, hi_b;
   std::vector<double> xp, xq, xlo, xhi;
   std::vector<int> nlines, nchecks;
+  size_t pstride = 0;  // of the policy's rows: N_v padded to a cache line
   int rows(int k) const { return top[k] > 0.0 ? Nv : 1; }
   double b(int k, int i) const { return top[k] * frac[i]; }
   double sdot(int k, int i) const { return sqrt_top[k] * sqrt_frac[i]; }
 };
+
+// The envelope LP's half-planes of interval k (the transition rule of the recursion with the exact
+// limits) with x <= xcap and y <= ycap.
+void envelopeConstraints(const Grid& g, int k, double xcap, double ycap, std::vector<HalfPlane>& hp) {
+  auto push = [&](double ax, double ay, double r) { hp.push_back({ax, ay, r, std::abs(ax) + std::abs(ay)}); };
+  hp.clear();
+  const size_t un = static_cast<size_t>(g.n), o0 = static_cast<size_t>(k) * un, o1 = o0 + un;
+  for (int l = 0; l < g.n; ++l) {
+    // node k:   tau = m_k (y - x)/(2h) + c_k x + g_k
+    const double ay0 = g.M[o0 + l] * g.inv2h, ax0 = g.C[o0 + l] - g.M[o0 + l] * g.inv2h;
+    push(ax0, ay0, g.tau_max[l] - g.G[o0 + l]);
+    push(-ax0, -ay0, g.G[o0 + l] - g.tau_min[l]);
+    // node k+1: tau = (m_{k+1}/(2h) + c_{k+1}) y - m_{k+1} x/(2h) + g_{k+1}
+    const double ay1 = g.A2[o0 + l], ax1 = -g.M[o1 + l] * g.inv2h;
+    push(ax1, ay1, g.tau_max[l] - g.G[o1 + l]);
+    push(-ax1, -ay1, g.G[o1 + l] - g.tau_min[l]);
+    // the interval's middle: tau = BM x + AM y + GM
+    push(g.BM[o0 + l], g.AM[o0 + l], g.tau_max[l] - g.GM[o0 + l]);
+    push(-g.BM[o0 + l], -g.AM[o0 + l], g.GM[o0 + l] - g.tau_min[l]);
+  }
+  push(1.0, 0.0, xcap);
+  push(-1.0, 0.0, 0.0);
+  push(0.0, 1.0, ycap);
+  push(0.0, -1.0, 0.0);
+}
+
+// The backward envelope at stage k (the grid top U_k and its root) from U_{k+1}: the largest b at
+// s_k inside the forward envelope from which a transition reaches the states below U_{k+1}. False
+// when there is none (no admissible path from s_k reaches the rest state at s_f).
+bool backwardTop(Grid& g, int k, std::vector<HalfPlane>& hp) {
+  envelopeConstraints(g, k, g.fwd[k], g.top[k + 1], hp);
+  double x = 0.0, y = 0.0;
+  if (!lpMax(hp, 1.0, 0.0, &x, &y)) return false;
+  g.top[k] = std::clamp(x, 0.0, g.fwd[k]);
+  g.sqrt_top[k] = std::sqrt(g.top[k]);
+  return true;
+}
+
+std::string noPathMessage(const Grid& g, int k) {
+  std::ostringstream os;
+  os << "no admissible path from s = " << g.s[k] << " reaches the rest state at s_f (N_s = " << g.Ns << ")";
+  return os.str();
+}
 
 // How far the final check moved each interval's torque limits inward (torque units, per interval
 // k and joint l at k n + l; empty: not at all).
@@ -271,9 +388,11 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
                       Grid& g) {
   const int n = problem.dof(), Ns = opt.stages, Nv = opt.velocity_points;
   const size_t un = static_cast<size_t>(n);
+  DP_PROF(const double grid_cpu0 = prof::cpuNow();)
   g.n = n;
   g.Ns = Ns;
   g.Nv = Nv;
+  g.pstride = (static_cast<size_t>(Nv) + kCutAlign - 1) / kCutAlign * kCutAlign;
   g.h = problem.length() / Ns;
   g.inv2h = 1.0 / (2.0 * g.h);
   const size_t nodes = static_cast<size_t>(Ns) + 1;
@@ -335,7 +454,9 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   const int tasks = 2 * Ns + 1, chunks = (tasks + kMinTasksPerThread - 1) / kMinTasksPerThread;
   std::vector<std::exception_ptr> errors(static_cast<size_t>(chunks));
   std::atomic<int> next_chunk{0};
-  auto range = [&](int) {
+  auto range = [&](int th) {
+    DP_PROF(const double c0 = prof::cpuNow();)
+    static_cast<void>(th);
     for (int c; (c = next_chunk.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
       try {
         evaluate(c * kMinTasksPerThread, std::min(tasks, (c + 1) * kMinTasksPerThread));
@@ -343,8 +464,11 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
         errors[static_cast<size_t>(c)] = std::current_exception();
       }
     }
+    DP_PROF(if (th < 4) prof::all().t[th].eval_cpu += prof::cpuNow() - c0;)
   };
+  DP_PROF(const double ew0 = prof::wallNow();)
   team.run(std::min(chunks, team.size()), range);
+  DP_PROF(prof::all().eval_wall += prof::wallNow() - ew0;)
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   for (int k = 0; k < Ns; ++k)
@@ -395,35 +519,18 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
 
   // Grid top: the upper envelope of the states that lie on some admissible path, computed with
   // the same transition rule as the recursion (exact limits), as a 2-variable LP per interval:
-  // forward from (0, 0), then backward from (s_f, 0) inside the forward envelope.
+  // forward from (0, 0) here, then backward from (s_f, 0) inside the forward envelope
+  // (backwardTop), by the first pass of the recursion stage by stage ahead of its workers.
   std::vector<HalfPlane> hp;
   hp.reserve(6 * un + 4);
-  auto push = [&](double ax, double ay, double r) { hp.push_back({ax, ay, r, std::abs(ax) + std::abs(ay)}); };
-  auto constraints = [&](int k, double xcap, double ycap) {
-    hp.clear();
-    const size_t o0 = static_cast<size_t>(k) * un, o1 = o0 + un;
-    for (int l = 0; l < n; ++l) {
-      // node k:   tau = m_k (y - x)/(2h) + c_k x + g_k
-      const double ay0 = g.M[o0 + l] * g.inv2h, ax0 = g.C[o0 + l] - g.M[o0 + l] * g.inv2h;
-      push(ax0, ay0, lim.tau_max[l] - g.G[o0 + l]);
-      push(-ax0, -ay0, g.G[o0 + l] - lim.tau_min[l]);
-      // node k+1: tau = (m_{k+1}/(2h) + c_{k+1}) y - m_{k+1} x/(2h) + g_{k+1}
-      const double ay1 = g.A2[o0 + l], ax1 = -g.M[o1 + l] * g.inv2h;
-      push(ax1, ay1, lim.tau_max[l] - g.G[o1 + l]);
-      push(-ax1, -ay1, g.G[o1 + l] - lim.tau_min[l]);
-      // the interval's middle: tau = BM x + AM y + GM
-      push(g.BM[o0 + l], g.AM[o0 + l], lim.tau_max[l] - g.GM[o0 + l]);
-      push(-g.BM[o0 + l], -g.AM[o0 + l], g.GM[o0 + l] - lim.tau_min[l]);
-    }
-    push(1.0, 0.0, xcap);
-    push(-1.0, 0.0, 0.0);
-    push(0.0, 1.0, ycap);
-    push(0.0, -1.0, 0.0);
-  };
-  std::vector<double> fwd(nodes, 0.0);
+  g.tau_min.assign(lim.tau_min.data(), lim.tau_min.data() + n);
+  g.tau_max.assign(lim.tau_max.data(), lim.tau_max.data() + n);
+  std::vector<double>& fwd = g.fwd;
+  fwd.assign(nodes, 0.0);
   double x = 0.0, y = 0.0;
+  DP_PROF(const double lp0 = prof::cpuNow();)
   for (int k = 0; k < Ns; ++k) {
-    constraints(k, fwd[k], g.mvc[k + 1]);
+    envelopeConstraints(g, k, fwd[k], g.mvc[k + 1], hp);
     if (!lpMax(hp, 0.0, 1.0, &x, &y)) {
       std::ostringstream os;
       os << "no constant-s'' transition from the states reachable at s = " << g.s[k]
@@ -434,17 +541,16 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
     fwd[k + 1] = std::max(y, 0.0);
   }
   g.top[Ns] = 0.0;
-  for (int k = Ns - 1; k >= 0; --k) {
-    constraints(k, fwd[k], g.top[k + 1]);
-    if (!lpMax(hp, 1.0, 0.0, &x, &y)) {
-      std::ostringstream os;
-      os << "no admissible path from s = " << g.s[k] << " reaches the rest state at s_f (N_s = " << Ns << ")";
-      return os.str();
-    }
-    g.top[k] = std::clamp(x, 0.0, fwd[k]);
-  }
-  for (size_t k = 0; k < nodes; ++k) g.sqrt_top[k] = std::sqrt(g.top[k]);
+  g.sqrt_top[Ns] = 0.0;
+  DP_PROF(prof::all().lp_cpu += prof::cpuNow() - lp0; prof::all().grid_cpu += prof::cpuNow() - grid_cpu0;)
   return "";
+}
+
+// The first address from p on that starts a cache line (p's buffer has a line to spare).
+template <class T>
+T* alignedTo(T* p) {
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<T*>((a + kLine - 1) / kLine * kLine);
 }
 
 struct alignas(64) WorkerStats {
@@ -584,6 +690,17 @@ __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps
   stageRows(g, eps2, k, i0, i1, jlo, jend, vnext, vcur, policy, scratch, stats);
 }
 
+// Asks for the cache line at p in a writable state (PREFETCHW) ahead of a store to it.
+__attribute__((target("prfchw"))) void prefetchWriteX86(const void* p) { __builtin_prefetch(p, 1, 3); }
+void prefetchWriteNone(const void*) {}
+
+// PREFETCHW where the CPU has it.
+using PrefetchWrite = void (*)(const void*);
+PrefetchWrite prefetchWriteFor() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("prfchw") ? prefetchWriteX86 : prefetchWriteNone;
+}
+
 Kernels kernelsFor() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return {stageBandsAvx2, stageRowsAvx2};
@@ -591,6 +708,10 @@ Kernels kernelsFor() {
 }
 #else
 Kernels kernelsFor() { return {stageBandsDefault, stageRowsDefault}; }
+using PrefetchWrite = void (*)(const void*);
+PrefetchWrite prefetchWriteFor() {
+  return [](const void*) {};
+}
 #endif
 
 std::string gridName(const DpOptions& o) {
@@ -626,7 +747,9 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
   std::vector<Part> parts(static_cast<size_t>(P));
   std::atomic<int> next_part{0};
   // Parts taken from a counter by the threads that run; each copies its share of the reading.
-  auto run = [&](int) {
+  auto run = [&](int th) {
+    DP_PROF(const double c0 = prof::cpuNow();)
+    static_cast<void>(th);
     for (int t; (t = next_part.fetch_add(1, std::memory_order_relaxed)) < P;) {
       Part& q = parts[static_cast<size_t>(t)];
       try {
@@ -639,6 +762,7 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
         q.error = std::current_exception();
       }
     }
+    DP_PROF(if (th < 4) prof::all().t[th].check_cpu += prof::cpuNow() - c0;)
   };
   team.run(T, run);
   LimitCheck out;
@@ -679,18 +803,24 @@ struct RecursionResult {
   double v0 = kInf;      // cost-to-go from (0, 0)
   long long transitions = 0;
   int threads = 1;
+  int no_path_at = -1;  // the stage from which the backward envelope found no path (or -1)
 };
 
-RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopwatch& clock, double time_limit_s,
-                             int32_t* policy, std::vector<double>& ring) {
+// With `envelope`, the pass first completes the grid: worker 0 computes the backward envelope
+// (g.top, from stage N_s - 1 down) and the layouts stage by stage, publishing each stage as it
+// goes, while the other workers start the recursion on the stages published.
+RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, const Stopwatch& clock,
+                             double time_limit_s, int32_t* policy, std::vector<double>& ring) {
   const int Ns = g.Ns, Nv = g.Nv;
   const size_t uNv = static_cast<size_t>(Nv);
   // V_k lives in row k % kRing of the ring (stage k reads row (k + 1) % kRing). While the threads
   // run, the ring is only accessed through relaxed atomics (std::atomic_ref): a thread that
   // computes a block that another has already committed (below) may read a row being rewritten;
   // its result is discarded, and there is no data race.
-  ring.assign(static_cast<size_t>(kRing) * uNv, kInf);
-  auto vrow = [&](int k) { return &ring[static_cast<size_t>(k % kRing) * uNv]; };
+  const size_t rstride = (uNv + 7) / 8 * 8;
+  ring.assign(static_cast<size_t>(kRing) * rstride + 8, kInf);
+  double* const ring0 = alignedTo<double>(ring.data());
+  auto vrow = [&](int k) { return &ring0[static_cast<size_t>(k % kRing) * rstride]; };
   vrow(Ns)[0] = 0.0;  // cost-to-go at (s_f, b = 0)
   const int T = team.size();
   const size_t uT = static_cast<size_t>(T);
@@ -699,6 +829,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   std::vector<double> scratch(5 * uT * uNv);
   std::vector<int> bands(3 * uT * uNv);  // jlo, jend, policy
   const Kernels kernels = kernelsFor();
+  const PrefetchWrite prefetch_write = prefetchWriteFor();
   // Each stage's rows are cut into T contiguous ranges of about equal work (layout below), range
   // t owned by worker t and cut into q blocks. A worker does its blocks stage after stage (stage
   // ordinal m = 0..Ns-1 is stage k = Ns-1-m), those next to another worker's range first: the
@@ -710,7 +841,7 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   // claims it. A worker that has waited kStealSpins for a block computes it itself, so a thread
   // that the OS deschedules holds up nobody for long; the results are the same whoever computes a
   // block.
-  const int q = (T == 1) ? 1 : std::clamp(Nv / (T * kMinBlock), 1, kBlocksPerRange);
+  const int q = (T == 1) ? 1 : 3;
   const int B = T * q;
   // Block (m, b) has flag (m % kRing, b) = 2m + 1 while it is being committed, >= 2m + 2 when
   // done: a ring (a flag is reused kRing stages later, after every reader of its old value, by
@@ -730,29 +861,26 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     double *costs = nullptr, *ylo = nullptr, *yhi = nullptr, *vnext = nullptr, *vcur = nullptr;
     int *jlo = nullptr, *jend = nullptr, *pol = nullptr;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
+    DP_PROF(int id = 0;)
     int min_progress = 0;  // the smallest progress[] last read
     WorkerStats* stats = nullptr;
     std::vector<int> stolen_at;  // per owner: its progress when this worker last stole from it
-    // The layouts of recent stages (slot m % kLayoutRing, tag m) and the scratch of their samples.
-    std::vector<int> cuts, tag;
-    std::vector<double> weights, sylo, syhi;
-    std::vector<int> sjlo, sjend;
   };
-  // The cuts c[0..T] of stage ordinal m, from 0 to the stage's rows: the work of a row is modelled
-  // as kRowWork + its band width, sampled at kLayoutSamples T + 1 rows and taken as linear in
-  // between; cut t lies where the modelled work reaches t/T of the stage's. Every worker computes
-  // the layouts it needs itself (the same numbers), so they need no synchronisation.
-  auto layout = [&](Worker& w, int m, int* c) {
+  // The cuts c[0..T] of every stage ordinal m (at cuts[m (T + 1)]), from 0 to the stage's rows:
+  // the work of a row is modelled as kRowWork + its band width, sampled at kLayoutSamples T + 1
+  // rows and taken as linear in between; cut t lies where the modelled work reaches t/T of the
+  // stage's. Computed before the pass by the team (chunks of kLayoutChunk stages from a counter):
+  // a table that every worker reads, instead of each worker computing the layouts it needs.
+  std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1), 0);
+  auto layout = [&](int m, int* c, double* wt, double* sylo, double* syhi, int* sjlo, int* sjend) {
     const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
     c[0] = 0;
     c[T] = R;
     if (T == 1) return;
-    std::vector<double>& wt = w.weights;
-    wt.resize(static_cast<size_t>(S) + 1);
     for (int s = 0; s <= S; ++s) {
       const int i = std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S));
-      kernels.bands(g, k, i, i + 1, w.sylo.data(), w.syhi.data(), w.sjlo.data(), w.sjend.data());
-      wt[static_cast<size_t>(s)] = kRowWork + std::max(0, w.sjend[i] - w.sjlo[i]);
+      kernels.bands(g, k, i, i + 1, sylo, syhi, sjlo, sjend);
+      wt[s] = kRowWork + std::max(0, sjend[i] - sjlo[i]);
     }
     double total = 0.0;
     for (int s = 0; s < S; ++s) total += wt[s] + wt[s + 1];
@@ -762,36 +890,75 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
       const double goal = total * t / T;
       while (s < S - 1 && acc + wt[s] + wt[s + 1] < goal) acc += wt[s] + wt[s + 1], ++s;
       const double seg = wt[s] + wt[s + 1], f = std::clamp((goal - acc) / seg, 0.0, 1.0);
-      c[t] = std::clamp(static_cast<int>(std::lround(R * (s + f) / S)), c[t - 1], R);
+      const long cut = std::lround(R * (s + f) / S / kCutAlign) * kCutAlign;
+      c[t] = std::clamp(static_cast<int>(cut), c[t - 1], R);
     }
   };
-  // The layout of stage ordinal m (valid until the next call).
-  auto layoutOf = [&](Worker& w, int m) -> const int* {
-    const size_t slot = static_cast<size_t>(m % kLayoutRing);
-    int* c = &w.cuts[slot * (uT + 1)];
-    if (w.tag[slot] != m) {
-      layout(w, m, c);
-      w.tag[slot] = m;
+  // Per thread: kLayoutSamples T + 1 weights, then the band scratch of one row (at its index).
+  const size_t per = static_cast<size_t>(kLayoutSamples) * uT + 1 + 2 * uNv;
+  std::vector<double> lscratch(uT * per);
+  std::vector<int> lbands(2 * uT * uNv);
+  auto layoutBy = [&](int t, int m) {
+    double* wt = &lscratch[static_cast<size_t>(t) * per];
+    double* sylo = wt + kLayoutSamples * uT + 1;
+    int* sjlo = &lbands[2 * static_cast<size_t>(t) * uNv];
+    layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, sylo, sylo + uNv, sjlo, sjlo + uNv);
+  };
+  // Stage ordinals [0, ready) have their grid tops and layouts (negative: the envelope failed).
+  alignas(64) std::atomic<int> ready{envelope ? 0 : Ns};
+  int no_path_at = -1;
+  std::vector<HalfPlane> hp;
+  hp.reserve(6 * static_cast<size_t>(g.n) + 4);
+  if (envelope) {
+    // worker 0, below
+  } else if (T == 1) {
+    for (int m = 0; m < Ns; ++m) layoutBy(0, m);
+  } else {
+    const int chunks = (Ns + kLayoutChunk - 1) / kLayoutChunk;
+    std::atomic<int> next_chunk{0};
+    team.run(T, [&](int t) {
+      DP_PROF(const unsigned long long tl = __rdtsc();)
+      for (int c; (c = next_chunk.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+        for (int m = c * kLayoutChunk; m < std::min(Ns, (c + 1) * kLayoutChunk); ++m) layoutBy(t, m);
+      DP_PROF(prof::all().t[t].layout += __rdtsc() - tl;)
+    });
+  }
+  auto layoutOf = [&](int m) -> const int* { return &cuts[static_cast<size_t>(m) * (uT + 1)]; };
+  // The rows [c0, c1) of range t split into blocks: [c0, a) (the edge next to range t - 1), [a, b)
+  // (the interior) and [b, c1) (the edge next to range t + 1); one worker: [c0, c1) alone.
+  auto split = [&](int t, int c0, int c1, int* a, int* b) {
+    if (q == 1) {
+      *a = c0;
+      *b = c1;
+      return;
     }
-    return c;
+    const int len = c1 - c0, e = std::min(len / 2, std::max(kMinBlock, len / kEdgeFraction));
+    *a = c0 + (t > 0 ? e : 0);
+    *b = c1 - (t < T - 1 ? e : 0);
   };
   // Rows [i0, i1) of block b of stage ordinal m.
-  auto blockRows = [&](Worker& w, int m, int b, int* i0, int* i1) {
-    const int* cut = layoutOf(w, m);
-    const int t = b / q, j = b % q, c0 = cut[t], len = cut[t + 1] - c0;
-    *i0 = c0 + static_cast<int>(static_cast<long long>(len) * j / q);
-    *i1 = c0 + static_cast<int>(static_cast<long long>(len) * (j + 1) / q);
+  auto blockRows = [&](int m, int b, int* i0, int* i1) {
+    const int* cut = layoutOf(m);
+    const int t = b / q, j = b % q, c0 = cut[t], c1 = cut[t + 1];
+    if (q == 1) {
+      *i0 = c0;
+      *i1 = c1;
+      return;
+    }
+    int a = 0, e = 0;
+    split(t, c0, c1, &a, &e);
+    *i0 = (j == 0) ? c0 : (j == 1) ? a : e;
+    *i1 = (j == 0) ? a : (j == 1) ? e : c1;
   };
   // The block of stage ordinal m holding row i (i < the stage's rows).
-  auto blockOf = [&](Worker& w, int m, int i) {
-    const int* cut = layoutOf(w, m);
+  auto blockOf = [&](int m, int i) {
+    const int* cut = layoutOf(m);
     int t = 0;
     while (t + 1 < T && cut[t + 1] <= i) ++t;
-    const int c0 = cut[t], len = cut[t + 1] - c0;
-    int j = std::min(q - 1, static_cast<int>(static_cast<long long>(i - c0) * q / std::max(len, 1)));
-    while (j > 0 && c0 + static_cast<long long>(len) * j / q > i) --j;
-    while (j + 1 < q && c0 + static_cast<long long>(len) * (j + 1) / q <= i) ++j;
-    return t * q + j;
+    if (q == 1) return t;
+    int a = 0, e = 0;
+    split(t, cut[t], cut[t + 1], &a, &e);
+    return t * q + (i < a ? 0 : i < e ? 1 : 2);
   };
   // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
   std::function<bool(Worker&, int, int)> compute, ensure;
@@ -801,9 +968,21 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   auto ensureBlock = [&](Worker& w, int m, int b, bool* stole) {
     const std::atomic<int>& f = flag(m, b);
     const size_t u = static_cast<size_t>(b / q);
+    DP_PROF(prof::Thread& pt = prof::all().t[w.id]; ++pt.ensures; ++pt.cur.ensures; unsigned long long tw = 0;)
     for (int spin = 0;; ++spin) {
       const int v = f.load(std::memory_order_acquire);
-      if (v >= 2 * m + 2) return true;
+      DP_PROF(if (v < 2 * m + 2 && tw == 0) {
+        tw = __rdtsc();
+        ++pt.waits;
+        ++pt.cur.waits;
+      })
+      if (v >= 2 * m + 2) {
+        DP_PROF(if (tw) {
+          pt.wait += __rdtsc() - tw;
+          pt.cur.wait += __rdtsc() - tw;
+        })
+        return true;
+      }
       if (stop.load(std::memory_order_relaxed)) return false;
       if (v == 2 * m + 1) {  // being committed (a short copy)
         cpuPause();
@@ -816,7 +995,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
         continue;
       }
       w.stolen_at[u] = owner_progress;
+      DP_PROF(pt.wait += __rdtsc() - tw; pt.cur.wait += __rdtsc() - tw; ++pt.steals; pt.stage_dirty = true;)
       if (!compute(w, m, b)) return false;
+      DP_PROF(tw = __rdtsc();)
       *stole = true;
     }
   };
@@ -845,14 +1026,26 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     }
     const int k = Ns - 1 - m;
     int i0 = 0, i1 = 0;
-    blockRows(w, m, b, &i0, &i1);
+    blockRows(m, b, &i0, &i1);
+    if (q > 1 && b % q != 1 && i0 < i1) {
+      // An edge block: its flag and the lines of its V and policy rows were last read by the
+      // neighbour (kRing stages ago, or are shared with its range); the stores below find them
+      // writable if they are asked for now, while the block is computed.
+      prefetch_write(&flag(m, b));
+      const double* vd = vrow(k);
+      const int32_t* pd = &policy[static_cast<size_t>(k) * g.pstride];
+      for (int i = i0; i < i1; i += static_cast<int>(kLine / sizeof(double))) prefetch_write(vd + i);
+      for (int i = i0; i < i1; i += static_cast<int>(kLine / sizeof(int32_t))) prefetch_write(pd + i);
+    }
     int lo = Nv, hi = 0;
     long long count = 0;
     if (i0 < i1) {
       // The bands depend on the grid only: computed before waiting (and again if a wait computed
       // another block in these buffers).
       for (bool again = true; again;) {
+        DP_PROF(const unsigned long long tk = __rdtsc();)
         kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
+        DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; prof::all().t[w.id].cur.kernel += __rdtsc() - tk;)
         lo = Nv;
         hi = 0;
         for (int i = i0; i < i1; ++i) {
@@ -863,33 +1056,52 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
         // The blocks of stage k + 1 that the bands read.
         again = false;
         if (m > 0 && lo < hi)
-          for (int c = blockOf(w, m - 1, lo), c1 = blockOf(w, m - 1, hi - 1); c <= c1; ++c)
+          for (int c = blockOf(m - 1, lo), c1 = blockOf(m - 1, hi - 1); c <= c1; ++c)
             if (!ensureBlock(w, m - 1, c, &again)) return false;
       }
       const double* src = vrow(k + 1);
       for (int j = lo; j < hi; ++j) w.vnext[j] = std::atomic_ref<const double>(src[j]).load(std::memory_order_relaxed);
       WorkerStats local;
+      DP_PROF(const unsigned long long tk = __rdtsc();)
       kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
+      DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
+              prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;)
       count = local.transitions;
     }
     // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.
+    DP_PROF(const unsigned long long tc = __rdtsc();)
     for (int v = f.load(std::memory_order_acquire);;) {
-      if (v >= 2 * m + 1) return true;
+      if (v >= 2 * m + 1) {
+        DP_PROF(++prof::all().t[w.id].discarded;)
+        return true;
+      }
       if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
     }
     double* dst = vrow(k);
-    int32_t* pdst = &policy[static_cast<size_t>(k) * uNv];
+    int32_t* pdst = &policy[static_cast<size_t>(k) * g.pstride];
     for (int i = i0; i < i1; ++i) {
       std::atomic_ref<double>(dst[i]).store(w.vcur[i], std::memory_order_relaxed);
       pdst[i] = w.pol[i];
     }
     w.stats->transitions += count;
     f.store(2 * m + 2, std::memory_order_release);
+    DP_PROF(prof::all().t[w.id].commit += __rdtsc() - tc; prof::all().t[w.id].cur.commit += __rdtsc() - tc;)
     return true;
   };
   auto work = [&](int t) {
     const size_t o = static_cast<size_t>(t) * uNv;
+    DP_PROF(const double pc0 = prof::cpuNow(), pw0 = prof::wallNow();
+            struct Done {
+              int t;
+              double c0, w0;
+              ~Done() {
+                prof::all().t[t].pass_cpu += prof::cpuNow() - c0;
+                prof::all().t[t].pass_wall += prof::wallNow() - w0;
+              }
+            } done_probe{t, pc0, pw0};)
     Worker w;
+    DP_PROF(w.id = t; prof::all().t[t].cur = prof::Cat{}; prof::all().t[t].stage_dirty = false;
+            prof::all().t[t].stage_t0 = __rdtsc();)
     w.costs = &scratch[5 * o];
     w.ylo = &scratch[5 * o + uNv];
     w.yhi = &scratch[5 * o + 2 * uNv];
@@ -900,30 +1112,61 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
     w.pol = &bands[3 * o + 2 * uNv];
     w.stats = &stats[static_cast<size_t>(t)];
     w.stolen_at.assign(uT, -1);
-    w.cuts.assign(static_cast<size_t>(kLayoutRing) * (uT + 1), 0);
-    w.tag.assign(static_cast<size_t>(kLayoutRing), -1);
-    for (auto* v : {&w.sylo, &w.syhi}) v->resize(uNv);
-    for (auto* v : {&w.sjlo, &w.sjend}) v->resize(uNv);
-    // Own blocks of each stage, those next to a neighbour's range first (alternately from both
-    // ends for a range with neighbours on both sides).
-    auto order = [&](int u, int n) {
-      return (u == 0) ? q - 1 - n : (u == T - 1) ? n : (n % 2 == 0 ? n / 2 : q - 1 - n / 2);
-    };
+    // Own blocks of each stage: the edges (those next to a neighbour's range) first, the interior
+    // last.
+    auto order = [&](int, int n) { return (q == 1) ? 0 : (n == 0) ? 2 : (n == 1) ? 0 : 1; };
+    if (envelope && t == 0) {
+      for (int m = 0; m < Ns; ++m) {
+        if (!backwardTop(g, Ns - 1 - m, hp)) {
+          no_path_at = Ns - 1 - m;
+          ready.store(-1, std::memory_order_release);
+          return;
+        }
+        layoutBy(0, m);
+        ready.store(m + 1, std::memory_order_release);
+      }
+    }
     for (int m = 0; m < Ns; ++m) {
       if (stop.load(std::memory_order_relaxed)) return;
+      for (int spin = 1, r; (r = ready.load(std::memory_order_acquire)) <= m; ++spin) {
+        if (r < 0) return;  // no path: the pass is abandoned
+        if (spin % 1024 == 0) std::this_thread::yield();
+        cpuPause();
+      }
       // A worker more than kAdoptLag stages behind (descheduled, or not started yet): its blocks
       // of this stage are done here first, in order, rather than stolen one by one from inside
       // this worker's blocks (which recomputes their bands and nests).
-      for (int u = 0; u < T; ++u)
+      for (int u = 0; u < T && m % kAdoptEvery == 0; ++u)
         if (u != t && progress[static_cast<size_t>(u)].v.load(std::memory_order_relaxed) < m - kAdoptLag)
-          for (int n = 0; n < q; ++n)
+          for (int n = 0; n < q; ++n) {
+            DP_PROF(++prof::all().t[t].adopted; prof::all().t[t].stage_dirty = true;)
             if (!compute(w, m, u * q + order(u, n))) return;
-      for (int n = 0; n < q; ++n)
+          }
+      for (int n = 0; n < q; ++n) {
+        if (n == 2) {
+          // Before the interior: the neighbours' edge blocks of this stage (done first by them)
+          // are read by this worker's edge blocks of the next stage; fetching their flags and V
+          // rows now overlaps the transfers between the cores with the interior's work.
+          const int* cut = layoutOf(m);
+          const double* vd = vrow(Ns - 1 - m);
+          constexpr int kAhead = 4 * static_cast<int>(kLine / sizeof(double));  // rows of V fetched
+          if (t > 0) {
+            __builtin_prefetch(&flag(m, (t - 1) * q + 2));
+            for (int i = std::max(0, cut[t] - kAhead); i < cut[t]; i += kAhead / 4) __builtin_prefetch(vd + i);
+          }
+          if (t + 1 < T) {
+            __builtin_prefetch(&flag(m, (t + 1) * q));
+            for (int i = cut[t + 1]; i < std::min(cut[T], cut[t + 1] + kAhead); i += kAhead / 4)
+              __builtin_prefetch(vd + i);
+          }
+        }
         if (!compute(w, m, t * q + order(t, n))) return;
+      }
       // (a block that a thief is still committing is waited for: progress means committed)
       for (int j = 0; j < q; ++j)
         if (!ensure(w, m, t * q + j)) return;
       progress[static_cast<size_t>(t)].v.store(m + 1, std::memory_order_release);
+      DP_PROF(prof::all().t[t].endStage(q == 1 ? 1 : 3 - (t == 0) - (t == T - 1));)
       if (t == 0 && m + 1 < Ns && clock.seconds() > time_limit_s) stop.store(true);
     }
     // The caller does not wait for helpers that have not started (Team::run): it makes sure that
@@ -935,7 +1178,9 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
           if (!ensure(w, w.complete, c)) return;
       }
   };
+  DP_PROF(const double rw0 = prof::wallNow(); ++prof::all().passes; prof::all().stages += Ns;)
   team.run(T, work);
+  DP_PROF(prof::all().pass_wall += prof::wallNow() - rw0;)
   RecursionResult r;
   r.stopped = stop.load();
   // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
@@ -947,12 +1192,12 @@ RecursionResult runRecursion(const Grid& g, double eps2, Team& team, const Stopw
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
   r.threads = T;
+  r.no_path_at = no_path_at;
   return r;
 }
 
 // Forward extraction from (0, 0) along the policy; returns the motion time and the peak b.
 double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, double* peak_b) {
-  const size_t uNv = static_cast<size_t>(g.Nv);
   sdot.resize(g.s.size());
   int i = 0;
   double T = 0.0;
@@ -961,7 +1206,7 @@ double extract(const Grid& g, const int32_t* policy, std::vector<double>& sdot, 
     sdot[k] = g.sdot(k, i);
     *peak_b = std::max(*peak_b, g.b(k, i));
     if (k == g.Ns) break;
-    const int j = policy[static_cast<size_t>(k) * uNv + static_cast<size_t>(i)];
+    const int j = policy[static_cast<size_t>(k) * g.pstride + static_cast<size_t>(i)];
     T += 2.0 * g.h / (g.sdot(k, i) + g.sdot(k + 1, j));
     i = j;
   }
@@ -980,21 +1225,29 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   }
   const double envelope_time = clock.seconds();
   const int Ns = opt.stages, Nv = opt.velocity_points;
-  const size_t uNv = static_cast<size_t>(Nv);
   // Every row that the extraction can reach is written by the recursion: no initialisation (the
   // pages are first touched by the workers).
-  const size_t nodes = static_cast<size_t>(Ns) * uNv;
-  const std::unique_ptr<int32_t[]> policy(new int32_t[nodes]);
+  const size_t nodes = static_cast<size_t>(Ns) * g.pstride;
+  DP_PROF(const double al0 = prof::cpuNow();)
+  const std::unique_ptr<int32_t[]> policy_store(new int32_t[nodes + kLine / sizeof(int32_t)]);
+  int32_t* const policy = alignedTo<int32_t>(policy_store.get());
   std::vector<double> ring;
+  DP_PROF(prof::all().alloc_cpu += prof::cpuNow() - al0;)
 
-  const RecursionResult r1 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
+  const RecursionResult r1 = runRecursion(g, true, eps2, team, clock, opt.time_limit_s, policy, ring);
+  if (r1.no_path_at >= 0) {
+    Solution sol = failedSolution(Status::kInfeasible, "dp (" + gridName(opt) + ") on " + problem.name() + ": " +
+                                                           noPathMessage(g, r1.no_path_at));
+    sol.solve_time_s = clock.seconds();
+    return sol;
+  }
   Solution sol;
   auto& num = sol.details.numbers;
   num["stages"] = Ns;
   num["velocity_points"] = Nv;
   num["threads"] = r1.threads;
   num["transitions"] = static_cast<double>(r1.transitions);
-  num["policy_bytes"] = static_cast<double>(nodes * sizeof(int32_t));
+  num["policy_bytes"] = static_cast<double>(nodes * sizeof(int32_t));  // with the rows' padding
   num["envelope_time_s"] = envelope_time;
   sol.details.series["grid_top_sdot"] = g.sqrt_top;
   if (r1.stopped) {
@@ -1016,7 +1269,9 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
   sol.s = g.s;
   sol.profile_kind = Solution::ProfileKind::kPiecewiseConstantAccel;  // one s'' per transition
   double peak_b = 0.0;
-  sol.motion_time = extract(g, policy.get(), sol.sdot, &peak_b);
+  DP_PROF(const double ex0 = prof::cpuNow();)
+  sol.motion_time = extract(g, policy, sol.sdot, &peak_b);
+  DP_PROF(prof::all().extract_cpu += prof::cpuNow() - ex0;)
   sol.cost = r1.v0;
   sol.status = Status::kSolved;
   sol.message = "dp (" + gridName(opt) + "): optimal on the grid";
@@ -1033,7 +1288,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
       g.top[k] = std::min(g.top[k], cap);
       g.sqrt_top[k] = std::sqrt(g.top[k]);
     }
-    const RecursionResult r2 = runRecursion(g, eps2, team, clock, opt.time_limit_s, policy.get(), ring);
+    const RecursionResult r2 = runRecursion(g, false, eps2, team, clock, opt.time_limit_s, policy, ring);
     num["transitions"] += static_cast<double>(r2.transitions);
     num["cap_b"] = cap;
     if (r2.stopped) {
@@ -1041,7 +1296,7 @@ Solution solveImpl(const PathProblem& problem, double eps2, const DpOptions& opt
     } else if (r2.v0 < r1.v0) {
       // The capped grid is a different grid: keep whichever profile is cheaper.
       double peak2 = 0.0;
-      sol.motion_time = extract(g, policy.get(), sol.sdot, &peak2);
+      sol.motion_time = extract(g, policy, sol.sdot, &peak2);
       sol.cost = r2.v0;
       sol.iterations = 2;
       sol.details.series["grid_top_sdot"] = g.sqrt_top;
@@ -1086,7 +1341,11 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     // rounds at most); what remains above the tolerance is flagged.
     const Stopwatch clock;
     Tightening tight;
-    Team team(solveThreads(options));
+    DP_PROF(prof::set() = solveThreads(options) - 1;
+            const double sc0 = prof::cpuNow(), sw0 = prof::wallNow(); ++prof::all().solves;)
+    TeamLease lease(solveThreads(options));
+    Team& team = lease.team();
+    DP_PROF(prof::all().team_cpu += prof::cpuNow() - sc0;)
     Solution sol = solveImpl(problem, eps2, options, tight, team);
     double check_time = 0.0;
     int rounds = 0;
@@ -1095,9 +1354,14 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     for (; options.final_check && hasProfile(sol.status); ++rounds) {
       const double t0 = clock.seconds();
       std::vector<double> over_hi, over_lo;
-      last = checkLimitsParallel(problem, readProfile(sol), team, &over_hi, &over_lo);
+      DP_PROF(const double ck0 = prof::cpuNow();)
+      const std::vector<ProfileInterval> reading = readProfile(sol);
+      DP_PROF(prof::all().read_cpu += prof::cpuNow() - ck0;)
+      last = checkLimitsParallel(problem, reading, team, &over_hi, &over_lo);
+      DP_PROF(prof::all().check_main_cpu += prof::cpuNow() - ck0;)
       checked = true;
       check_time += clock.seconds() - t0;
+      DP_PROF(prof::all().check_wall += clock.seconds() - t0;)
       if (last.torque <= kCheckTarget || rounds == kMaxTightenings) break;
       if (tight.hi.empty()) {
         tight.hi.assign(over_hi.size(), 0.0);
@@ -1125,6 +1389,7 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     sol.details.numbers["tightening_rounds"] = rounds;
     sol.details.numbers["final_check_time_s"] = check_time + clock.seconds() - t0;
     sol.solve_time_s = clock.seconds();
+    DP_PROF(prof::all().solve_cpu += prof::cpuNow() - sc0; prof::all().solve_wall += prof::wallNow() - sw0;)
     return sol;
   } catch (const std::bad_alloc&) {
     return failedSolution(Status::kError, "dp (" + gridName(options) + ") on " + problem.name() +
