@@ -126,14 +126,21 @@ template <class T>
           A(0, 2) * v.x + A(1, 2) * v.y + A(2, 2) * v.z};
 }
 
+// Whether a joint axis is exactly z (every DH joint's).
+inline bool isUnitZ(const Eigen::Vector3d& a) { return a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0; }
+
+// rodrigues() below about z: the formula's terms with a zero factor are exact zeros and left out,
+// the result is the same bit for bit (a x v = (-v_y, v_x, 0), a . v = v_z).
+template <class T>
+[[gnu::always_inline]] inline V3<T> rodriguesZ(const T& s, const T& c, const V3<T>& v) {
+  return {c * v.x - s * v.y, c * v.y + s * v.x, c * v.z + (T(1.0) - c) * v.z};
+}
+
 // Rotation by angle (sin s, cos c) about the unit axis a, applied to v (Rodrigues):
 //   R v = c v + s (a x v) + (1 - c)(a . v) a;  R^T v is the same with s -> -s.
 template <class T>
 [[gnu::always_inline]] inline V3<T> rodrigues(const Eigen::Vector3d& a, const T& s, const T& c, const V3<T>& v) {
-  // About z (every DH joint) the formula's terms with a zero factor are exact zeros: left out,
-  // the result is the same bit for bit (a x v = (-v_y, v_x, 0), a . v = v_z).
-  if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0)
-    return {c * v.x - s * v.y, c * v.y + s * v.x, c * v.z + (T(1.0) - c) * v.z};
+  if (isUnitZ(a)) return rodriguesZ(s, c, v);
   const T k = (T(1.0) - c) * dot(a, v);
   const V3<T> axv = cross(a, v);
   return {c * v.x + s * axv.x + k * a.x(), c * v.y + s * axv.y + k * a.y(), c * v.z + s * axv.z + k * a.z()};
@@ -312,13 +319,12 @@ struct PathFrame {
     axis = j.axis;
     revolute = j.type == SerialJoint::Type::kRevolute;
     x_frame = isXFrame(R);
-    z_axis = axis.x() == 0.0 && axis.y() == 0.0 && axis.z() == 1.0;
+    z_axis = isUnitZ(axis);
   }
   // rodrigues(axis, s, c, v), its z-axis case decided once per joint.
   template <class T>
   [[gnu::always_inline]] V3<T> rotate(const T& s, const T& c, const V3<T>& v) const {
-    if (z_axis) return {c * v.x - s * v.y, c * v.y + s * v.x, c * v.z + (T(1.0) - c) * v.z};
-    return rodrigues(axis, s, c, v);
+    return z_axis ? rodriguesZ(s, c, v) : rodrigues(axis, s, c, v);
   }
 };
 template <class T, class B>
@@ -448,8 +454,6 @@ struct SerialChainWorkspace final : RobotWorkspace {
   explicit SerialChainWorkspace(int n) : dual(n), value(n), torque(n) {}
 };
 
-inline bool isUnitZ(const Eigen::Vector3d& a) { return a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0; }
-
 // A rotation(z, s, c) (every DH joint's): mul(A, rotation(z, s, c)) without the products by the
 // matrix's exact zeros, 15 products instead of 27. The numbers are the full product's (an exact 0
 // added to a sum changes at most the sign of a zero result), including its (2, 2) entry
@@ -466,6 +470,11 @@ template <class T>
   }
   return R;
 }
+// R Rot(axis, s, c): a revolute joint's turn applied to the frame before it.
+template <class T>
+[[gnu::always_inline]] inline M3<T> turned(const M3<T>& R, const Eigen::Vector3d& axis, const T& s, const T& c) {
+  return isUnitZ(axis) ? mulRotationZ(R, s, c) : mul(R, rotation(axis, s, c));
+}
 
 // Pose of J_i in the base frame for every i (and the tool), with scalar T.
 template <class T>
@@ -481,7 +490,7 @@ void forwardKinematics(const SerialChainSpec& spec, const T* q, std::vector<M3<T
     if (j.type == SerialJoint::Type::kRevolute) {
       T s, c;
       sincos(q[i], s, c);
-      R = isUnitZ(j.axis) ? mulRotationZ(R, s, c) : mul(R, rotation(j.axis, s, c));
+      R = turned(R, j.axis, s, c);
     } else {
       p = p + q[i] * mul(R, j.axis);
     }
@@ -825,7 +834,7 @@ void toolJetOf(const SerialChainSpec& spec, const PathDerivatives& d, ToolJet& o
     if (j.type == SerialJoint::Type::kRevolute) {
       double s, c;
       sincos(q, s, c);
-      R = isUnitZ(j.axis) ? mulRotationZ(R, s, c) : mul(R, rotation(j.axis, s, c));
+      R = turned(R, j.axis, s, c);
       if constexpr (kThird) ddw = ddw + scale(d.dddq[i], z.u) + scale(2.0 * ddq, z.du) + scale(dq, z.ddu);
       dw = dw + scale(ddq, z.u) + scale(dq, z.du);
       w = w + scale(dq, z.u);
