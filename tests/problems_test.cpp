@@ -17,6 +17,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "problems/serial_chain.h"
+#include "tests/testing/kinematics_check.h"
 
 namespace tebench {
 namespace {
@@ -602,14 +603,14 @@ TEST(CartesianPath, SerialChainKinematicsAgreeWithTheIndependentChain) {
   checkKinematicsAgainstFiniteDifferences(chain, 23);
   std::mt19937 rng(24);
   std::uniform_real_distribution<double> U(-2.0, 2.0);
-  Jacobian J(6, 6), Jr(6, 6), J2(6, 6);
+  Jacobian J(6, 6), Jr(6, 6);
   for (int trial = 0; trial < 50; ++trial) {
     PathDerivatives d(6);
     for (int i = 0; i < 6; ++i) {
       d.q[i] = 3.0 * U(rng); d.dq[i] = U(rng); d.ddq[i] = U(rng); d.dddq[i] = U(rng);
     }
     SCOPED_TRACE("trial " + std::to_string(trial));
-    ToolJet jet, jr, j2;
+    ToolJet jet, jr;
     chain.toolJet(d, jet);
     reference.toolJet(d, jr);
     // Two roundings of O(1) sums of O(1) products (|q'| <= 2, links < 0.5 m): 1e-13 is ~500 ulps.
@@ -621,22 +622,7 @@ TEST(CartesianPath, SerialChainKinematicsAgreeWithTheIndependentChain) {
     reference.jacobian(d.q, Jr);
     EXPECT_LT((J - Jr).norm(), 1e-13);
     // The shortcuts: the same numbers as the functions they stand for.
-    chain.toolJetSecondOrder(d, j2);
-    EXPECT_EQ(j2.p, jet.p);
-    EXPECT_EQ(j2.dp, jet.dp);
-    EXPECT_EQ(j2.ddp, jet.ddp);
-    EXPECT_EQ(j2.R, jet.R);
-    EXPECT_EQ(j2.w, jet.w);
-    EXPECT_EQ(j2.dw, jet.dw);
-    Eigen::Vector3d p, p2;
-    Eigen::Matrix3d R, R2;
-    chain.toolPose(d.q, p, R);
-    EXPECT_EQ(p, jet.p);
-    EXPECT_EQ(R, jet.R);
-    chain.poseAndJacobian(d.q, p2, R2, J2);
-    EXPECT_EQ(p2, p);
-    EXPECT_EQ(R2, R);
-    EXPECT_EQ(J2, J);
+    testing::expectKinematicsShortcutsExact(chain, d);
   }
 }
 

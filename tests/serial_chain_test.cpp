@@ -18,6 +18,7 @@
 #include "problems/problem_file.h"
 #include "problems/serial_chain.h"
 #include "problems/urdf_chain.h"
+#include "tests/testing/kinematics_check.h"
 
 namespace tebench {
 namespace {
@@ -475,26 +476,7 @@ TEST(SerialChain, KinematicsShortcutsGiveTheSameNumbers) {
         SCOPED_TRACE("n = " + std::to_string(n) + (z_axes ? " z axes" : "") + " s = " + std::to_string(s));
         PathDerivatives d(n);
         path.evaluate(s, d);
-        ToolJet full, second;
-        chain.toolJet(d, full);
-        chain.toolJetSecondOrder(d, second);
-        EXPECT_EQ(second.p, full.p);
-        EXPECT_EQ(second.dp, full.dp);
-        EXPECT_EQ(second.ddp, full.ddp);
-        EXPECT_EQ(second.R, full.R);
-        EXPECT_EQ(second.w, full.w);
-        EXPECT_EQ(second.dw, full.dw);
-        Vector3d p, p2;
-        Matrix3d R, R2;
-        Jacobian J(6, n), J2(6, n);
-        chain.toolPose(d.q, p, R);
-        chain.jacobian(d.q, J);
-        chain.poseAndJacobian(d.q, p2, R2, J2);
-        EXPECT_EQ(p2, p);
-        EXPECT_EQ(R2, R);
-        EXPECT_EQ(J2, J);
-        EXPECT_EQ(full.p, p);
-        EXPECT_EQ(full.R, R);
+        testing::expectKinematicsShortcutsExact(chain, d);
       }
     }
 }
