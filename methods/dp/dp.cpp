@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -601,6 +602,7 @@ inline void stageBands(const Grid& g, int k, int i0, int i1, double* ylo, double
 // Lanes of the first-minimum search: independent running minima, so that the search is not one
 // chain of dependent comparisons (and the compiler can keep them in vector registers).
 constexpr int kLanes = 8;
+using V4 = double __attribute__((vector_size(32)));
 
 // The recursion's work for rows [i0, i1) of stage k with their bands (stageBands): best successor
 // and cost-to-go. scratch: N_v doubles owned by the calling worker. Inlined into one function per
@@ -638,18 +640,36 @@ inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const i
         const double e = (mm * a + (p1 + two_mc1 * y)) * a + (p0 + (cc1 * y + two_cg1) * y);
         scratch[j] = twoh / (sx + sU1 * sf[j]) * (1.0 + half_eps2 * std::max(e, 0.0)) + vnext[j];
       }
-      // The first minimum: the smallest value from kLanes running minima (no chain of dependent
-      // comparisons; the compiler vectorises the lanes), then its first index.
-      double lv[kLanes];
-      for (int l = 0; l < kLanes; ++l) lv[l] = kInf;
+      // The first minimum: kLanes running minima, each with the index where it was first reached
+      // (two vectors of 4 each; the indices as doubles so that their blend has the values' width),
+      // then the least index among the lanes that hold the smallest value.
+      V4 m0 = {kInf, kInf, kInf, kInf}, m1 = m0, a0 = {0.0, 1.0, 2.0, 3.0}, a1 = a0 + 4.0;
+      V4 i0v = a0, i1v = a1;
       int j = j0;
-      for (; j + kLanes <= j1; j += kLanes)
-        for (int l = 0; l < kLanes; ++l) lv[l] = std::min(lv[l], scratch[j + l]);
-      for (int l = 0; j < j1; ++j, ++l) lv[l] = std::min(lv[l], scratch[j]);
+      a0 += j0, a1 += j0;
+      for (; j + kLanes <= j1; j += kLanes, a0 += kLanes, a1 += kLanes) {
+        V4 v0, v1;
+        std::memcpy(&v0, scratch + j, sizeof v0);
+        std::memcpy(&v1, scratch + j + 4, sizeof v1);
+        const auto l0 = v0 < m0, l1 = v1 < m1;
+        m0 = l0 ? v0 : m0;
+        m1 = l1 ? v1 : m1;
+        i0v = l0 ? a0 : i0v;
+        i1v = l1 ? a1 : i1v;
+      }
+      double lv[kLanes], li[kLanes];
+      std::memcpy(lv, &m0, sizeof m0);
+      std::memcpy(lv + 4, &m1, sizeof m1);
+      std::memcpy(li, &i0v, sizeof i0v);
+      std::memcpy(li + 4, &i1v, sizeof i1v);
+      for (int l = 0; j < j1; ++j, ++l)
+        if (scratch[j] < lv[l]) lv[l] = scratch[j], li[l] = j;
       for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
       if (best < kInf) {
-        arg = j0;
-        while (scratch[arg] != best) ++arg;
+        double first = kInf;
+        for (int l = 0; l < kLanes; ++l)
+          if (lv[l] == best) first = std::min(first, li[l]);
+        arg = static_cast<int32_t>(first);
       }
       count += j1 - j0;
     }
@@ -1042,10 +1062,11 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     if (i0 < i1) {
       // The bands depend on the grid only: computed before waiting (and again if a wait computed
       // another block in these buffers).
+      DP_PROF(unsigned long long tband = 0;)
       for (bool again = true; again;) {
         DP_PROF(const unsigned long long tk = __rdtsc();)
         kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
-        DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; prof::all().t[w.id].cur.kernel += __rdtsc() - tk;)
+        DP_PROF(tband = __rdtsc() - tk; prof::all().t[w.id].kernel += tband; prof::all().t[w.id].cur.kernel += tband;)
         lo = Nv;
         hi = 0;
         for (int i = i0; i < i1; ++i) {
@@ -1065,7 +1086,8 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       DP_PROF(const unsigned long long tk = __rdtsc();)
       kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
       DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
-              prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;)
+              prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;
+              prof::all().owner(b / q, tband, __rdtsc() - tk, i1 - i0, local.transitions);)
       count = local.transitions;
     }
     // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.

@@ -55,6 +55,14 @@ struct All {
   long long solves = 0, passes = 0, stages = 0;
   double team_cpu = 0, grid_cpu = 0, eval_wall = 0, lp_cpu = 0, alloc_cpu = 0, extract_cpu = 0, check_wall = 0,
          check_main_cpu = 0, solve_cpu = 0, solve_wall = 0, pass_wall = 0, read_cpu = 0;
+  // Per owner of a block (whoever computed it): TSC in its bands and rows kernels, rows and
+  // transitions, over the blocks that took < 100 us (longer ones were descheduled).
+  unsigned long long own_bands[4] = {}, own_rows_tsc[4] = {};
+  long long own_blocks[4] = {}, own_rows[4] = {}, own_trans[4] = {};
+  void owner(int u, unsigned long long bands, unsigned long long rows, int n, long long trans) {
+    if (u >= 4 || bands + rows > 100 * 2100ull) return;
+    own_bands[u] += bands, own_rows_tsc[u] += rows, ++own_blocks[u], own_rows[u] += n, own_trans[u] += trans;
+  }
   unsigned long long tsc0 = __rdtsc();
   double wall0 = wallNow();
   ~All() {
@@ -69,6 +77,12 @@ struct All {
                  "LP %.0f) | alloc %.1f | extract %.1f | check wall %.0f (readProfile %.0f, main cpu %.0f) | passes wall %.0f\n",
                  us(solve_wall), us(solve_cpu), us(team_cpu), us(grid_cpu), us(eval_wall), us(lp_cpu), us(alloc_cpu),
                  us(extract_cpu), us(check_wall), us(read_cpu), us(check_main_cpu), us(pass_wall));
+    for (int u = 0; u < 4; ++u)
+      if (own_blocks[u] > 0)
+        std::fprintf(stderr, "  owner %d: per stage: bands %.0f ns, rows %.0f ns, rows %.1f, transitions %.0f "
+                     "(ns per transition %.3f, blocks %lld)\n", u, 1e3 * cy(own_bands[u]) / (stages / S),
+                     1e3 * cy(own_rows_tsc[u]) / (stages / S), own_rows[u] / (double)stages,
+                     own_trans[u] / (double)stages, (double)own_rows_tsc[u] / ghz / own_trans[u], own_blocks[u]);
     for (int i = 0; i < 4; ++i) {
       const Thread& x = t[i];
       if (x.runs == 0 && x.pass_cpu == 0) continue;
