@@ -212,9 +212,11 @@ constexpr int kMinBlock = 32;
 constexpr int kEdgeFraction = 4;
 // The layout (how a stage's rows are split between the workers) models a row's work as kRowWork
 // plus its band width (the per-row part of the kernel, in units of examined transitions), sampled
-// at kLayoutSamples rows per worker.
+// at kLayoutSamples rows per worker (with 4, the linear model between the samples gave worker 0
+// 2.5 % more transitions than worker 1 on two-link-line at 400 x 400 and 1000 x 1000; with 16,
+// 0.1-0.3 %, for the same time: the samples' bands are one vectorised call).
 constexpr double kRowWork = 12.0;
-constexpr int kLayoutSamples = 4;
+constexpr int kLayoutSamples = 16;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
 // With several workers the cuts between their ranges are multiples of kCutAlign rows, and the rows
@@ -559,18 +561,19 @@ struct alignas(64) WorkerStats {
 };
 
 // The band of each row i in [i0, i1) of stage k as successor indices [jlo[i], jend[i]) (empty:
-// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle. ylo,
-// yhi: N_v doubles of scratch. Line by line over the rows, so that the loops vectorise.
+// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle, for the
+// rows whose b is U_k fr[i] (fr: g.frac, or the fractions of a layout's sample rows). ylo, yhi:
+// scratch at the same indices. Line by line over the rows, so that the loops vectorise.
 #if defined(__GNUC__)
 [[gnu::always_inline]]
 #endif
-inline void stageBands(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
+inline void stageBands(const Grid& g, int k, const double* fr, int i0, int i1, double* ylo, double* yhi, int* jlo,
+                       int* jend) {
   const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
   const int nl = g.nlines[k], nx = g.nchecks[k];
   const double U0 = g.top[k], U1 = g.top[k + 1];
   const int rows1 = g.rows(k + 1);
   const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
-  const double* fr = g.frac.data();
   for (int i = i0; i < i1; ++i) {
     ylo[i] = 0.0;
     yhi[i] = U1;
@@ -681,13 +684,14 @@ inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const i
 
 // The two kernels, compiled once per instruction set and chosen at run time (kernelsFor).
 struct Kernels {
-  void (*bands)(const Grid&, int, int, int, double*, double*, int*, int*);
+  void (*bands)(const Grid&, int, const double*, int, int, double*, double*, int*, int*);
   void (*rows)(const Grid&, double, int, int, int, const int*, const int*, const double*, double*, int32_t*,
                double*, WorkerStats&);
 };
 
-void stageBandsDefault(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
-  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+void stageBandsDefault(const Grid& g, int k, const double* fr, int i0, int i1, double* ylo, double* yhi, int* jlo,
+                       int* jend) {
+  stageBands(g, k, fr, i0, i1, ylo, yhi, jlo, jend);
 }
 void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
                       const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
@@ -699,9 +703,9 @@ void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const i
 // instruction for ceil/floor): the band's cost loop is bound by the division
 // 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time, so the binary still runs on any x86-64. FMA
 // contraction changes the costs by round-off only.
-__attribute__((target("avx2,fma"))) void stageBandsAvx2(const Grid& g, int k, int i0, int i1, double* ylo,
-                                                          double* yhi, int* jlo, int* jend) {
-  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+__attribute__((target("avx2,fma"))) void stageBandsAvx2(const Grid& g, int k, const double* fr, int i0, int i1,
+                                                          double* ylo, double* yhi, int* jlo, int* jend) {
+  stageBands(g, k, fr, i0, i1, ylo, yhi, jlo, jend);
 }
 __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps2, int k, int i0, int i1,
                                                          const int* jlo, const int* jend, const double* vnext,
@@ -892,16 +896,15 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   // stage's. Computed before the pass by the team (chunks of kLayoutChunk stages from a counter):
   // a table that every worker reads, instead of each worker computing the layouts it needs.
   std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1), 0);
-  auto layout = [&](int m, int* c, double* wt, double* sylo, double* syhi, int* sjlo, int* sjend) {
+  auto layout = [&](int m, int* c, double* wt, double* sfr, double* sylo, double* syhi, int* sjlo, int* sjend) {
     const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
     c[0] = 0;
     c[T] = R;
     if (T == 1) return;
-    for (int s = 0; s <= S; ++s) {
-      const int i = std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S));
-      kernels.bands(g, k, i, i + 1, sylo, syhi, sjlo, sjend);
-      wt[s] = kRowWork + std::max(0, sjend[i] - sjlo[i]);
-    }
+    // The sample rows' bands in one call (their fractions of the grid top gathered into sfr).
+    for (int s = 0; s <= S; ++s) sfr[s] = g.frac[std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S))];
+    kernels.bands(g, k, sfr, 0, S + 1, sylo, syhi, sjlo, sjend);
+    for (int s = 0; s <= S; ++s) wt[s] = kRowWork + std::max(0, sjend[s] - sjlo[s]);
     double total = 0.0;
     for (int s = 0; s < S; ++s) total += wt[s] + wt[s + 1];
     double acc = 0.0;
@@ -914,15 +917,15 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       c[t] = std::clamp(static_cast<int>(cut), c[t - 1], R);
     }
   };
-  // Per thread: kLayoutSamples T + 1 weights, then the band scratch of one row (at its index).
-  const size_t per = static_cast<size_t>(kLayoutSamples) * uT + 1 + 2 * uNv;
-  std::vector<double> lscratch(uT * per);
-  std::vector<int> lbands(2 * uT * uNv);
+  // Per thread: the weights, fractions and band scratch (ylo, yhi; jlo, jend) of the samples.
+  const size_t samples = static_cast<size_t>(kLayoutSamples) * uT + 1;
+  std::vector<double> lscratch(4 * uT * samples);
+  std::vector<int> lbands(2 * uT * samples);
   auto layoutBy = [&](int t, int m) {
-    double* wt = &lscratch[static_cast<size_t>(t) * per];
-    double* sylo = wt + kLayoutSamples * uT + 1;
-    int* sjlo = &lbands[2 * static_cast<size_t>(t) * uNv];
-    layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, sylo, sylo + uNv, sjlo, sjlo + uNv);
+    double* wt = &lscratch[4 * static_cast<size_t>(t) * samples];
+    int* sj = &lbands[2 * static_cast<size_t>(t) * samples];
+    layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, wt + samples, wt + 2 * samples, wt + 3 * samples, sj,
+           sj + samples);
   };
   // Stage ordinals [0, ready) have their grid tops and layouts (negative: the envelope failed).
   alignas(64) std::atomic<int> ready{envelope ? 0 : Ns};
@@ -1065,7 +1068,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       DP_PROF(unsigned long long tband = 0;)
       for (bool again = true; again;) {
         DP_PROF(const unsigned long long tk = __rdtsc();)
-        kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
+        kernels.bands(g, k, g.frac.data(), i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
         DP_PROF(tband = __rdtsc() - tk; prof::all().t[w.id].kernel += tband; prof::all().t[w.id].cur.kernel += tband;)
         lo = Nv;
         hi = 0;
@@ -1087,7 +1090,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
       DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
               prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;
-              prof::all().owner(b / q, tband, __rdtsc() - tk, i1 - i0, local.transitions);)
+              prof::all().owner(b / q, w.id, tband, __rdtsc() - tk, i1 - i0, local.transitions);)
       count = local.transitions;
     }
     // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.

@@ -59,9 +59,13 @@ struct All {
   // transitions, over the blocks that took < 100 us (longer ones were descheduled).
   unsigned long long own_bands[4] = {}, own_rows_tsc[4] = {};
   long long own_blocks[4] = {}, own_rows[4] = {}, own_trans[4] = {};
-  void owner(int u, unsigned long long bands, unsigned long long rows, int n, long long trans) {
+  // the same per (owner, thread that computed it), threads 0 and 1
+  unsigned long long by_tsc[4][2] = {};
+  long long by_trans[4][2] = {};
+  void owner(int u, int th, unsigned long long bands, unsigned long long rows, int n, long long trans) {
     if (u >= 4 || bands + rows > 100 * 2100ull) return;
     own_bands[u] += bands, own_rows_tsc[u] += rows, ++own_blocks[u], own_rows[u] += n, own_trans[u] += trans;
+    if (th < 2) by_tsc[u][th] += bands + rows, by_trans[u][th] += trans;
   }
   unsigned long long tsc0 = __rdtsc();
   double wall0 = wallNow();
@@ -83,6 +87,11 @@ struct All {
                      "(ns per transition %.3f, blocks %lld)\n", u, 1e3 * cy(own_bands[u]) / (stages / S),
                      1e3 * cy(own_rows_tsc[u]) / (stages / S), own_rows[u] / (double)stages,
                      own_trans[u] / (double)stages, (double)own_rows_tsc[u] / ghz / own_trans[u], own_blocks[u]);
+    for (int u = 0; u < 4; ++u)
+      for (int th = 0; th < 2; ++th)
+        if (by_trans[u][th] > 0)
+          std::fprintf(stderr, "  owner %d by thread %d: %.1f%% of its transitions, ns per transition (bands + rows) %.3f\n",
+                       u, th, 100.0 * by_trans[u][th] / own_trans[u], (double)by_tsc[u][th] / ghz / by_trans[u][th]);
     for (int i = 0; i < 4; ++i) {
       const Thread& x = t[i];
       if (x.runs == 0 && x.pass_cpu == 0) continue;
