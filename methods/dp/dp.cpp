@@ -983,6 +983,15 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     split(t, cut[t], cut[t + 1], &a, &e);
     return t * q + (i < a ? 0 : i < e ? 1 : 2);
   };
+  // Whether block b of stage ordinal m has no rows (the outer edges of the first and last ranges,
+  // or a range of a stage with fewer rows than workers): it is done from the start, its flag is
+  // neither written nor waited for (a ring slot's flag still only grows: the next non-empty block
+  // in the slot claims it from its older value).
+  auto emptyBlock = [&](int m, int b) {
+    int i0 = 0, i1 = 0;
+    blockRows(m, b, &i0, &i1);
+    return i0 >= i1;
+  };
   // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
   std::function<bool(Worker&, int, int)> compute, ensure;
   // Waits until block (m, b) is done, computing it after kStealSpins. *stole: it was computed here.
@@ -994,6 +1003,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     DP_PROF(prof::Thread& pt = prof::all().t[w.id]; ++pt.ensures; ++pt.cur.ensures; unsigned long long tw = 0;)
     for (int spin = 0;; ++spin) {
       const int v = f.load(std::memory_order_acquire);
+      if (spin == 0 && v < 2 * m + 2 && emptyBlock(m, b)) return true;  // nothing to wait for
       DP_PROF(if (v < 2 * m + 2 && tw == 0) {
         tw = __rdtsc();
         ++pt.waits;
@@ -1039,18 +1049,18 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   compute = [&](Worker& w, int m, int b) {
     std::atomic<int>& f = flag(m, b);
     if (f.load(std::memory_order_acquire) >= 2 * m + 1) return true;  // committed already
+    int i0 = 0, i1 = 0;
+    blockRows(m, b, &i0, &i1);
+    if (i0 >= i1) return true;  // an empty block is never claimed nor waited for (emptyBlock)
     // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
-    // flag that this block reuses must be done, also for an empty block (so that a flag only
-    // grows).
+    // flag that this block reuses must be done.
     for (; w.complete <= m - kRing + 1; ++w.complete) {
       if (stageDone(w, w.complete)) continue;
       for (int c = 0; c < B; ++c)
         if (!ensure(w, w.complete, c)) return false;
     }
     const int k = Ns - 1 - m;
-    int i0 = 0, i1 = 0;
-    blockRows(m, b, &i0, &i1);
-    if (q > 1 && b % q != 1 && i0 < i1) {
+    if (q > 1 && b % q != 1) {
       // An edge block: its flag and the lines of its V and policy rows were last read by the
       // neighbour (kRing stages ago, or are shared with its range); the stores below find them
       // writable if they are asked for now, while the block is computed.
@@ -1102,6 +1112,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       }
       if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
     }
+    DP_PROF(const unsigned long long tcas = __rdtsc();)
     double* dst = vrow(k);
     int32_t* pdst = &policy[static_cast<size_t>(k) * g.pstride];
     for (int i = i0; i < i1; ++i) {
@@ -1109,8 +1120,10 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       pdst[i] = w.pol[i];
     }
     w.stats->transitions += count;
+    DP_PROF(const unsigned long long tcopy = __rdtsc();)
     f.store(2 * m + 2, std::memory_order_release);
-    DP_PROF(prof::all().t[w.id].commit += __rdtsc() - tc; prof::all().t[w.id].cur.commit += __rdtsc() - tc;)
+    DP_PROF(prof::all().t[w.id].commit += __rdtsc() - tc; prof::all().t[w.id].cur.commit += __rdtsc() - tc;
+            prof::all().commitProbe(q > 1 && b % q == 1, tcas - tc, tcopy - tcas, __rdtsc() - tcopy, i1 - i0);)
     return true;
   };
   auto work = [&](int t) {
@@ -1210,9 +1223,12 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   r.stopped = stop.load();
   // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
   // stage's, which began only after m was done).
+  // (Only stages with a layout: an abandoned first pass has none beyond `ready`.)
   int stages_done = 0;
-  for (bool all = true; all && stages_done < Ns; stages_done += all ? 1 : 0)
-    for (int b = 0; b < B && all; ++b) all = flag(stages_done, b).load() >= 2 * stages_done + 2;
+  const int laid_out = std::clamp(ready.load(), 0, Ns);
+  for (bool all = true; all && stages_done < laid_out; stages_done += all ? 1 : 0)
+    for (int b = 0; b < B && all; ++b)
+      all = emptyBlock(stages_done, b) || flag(stages_done, b).load() >= 2 * stages_done + 2;
   r.stages_left = Ns - stages_done;
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;
