@@ -78,6 +78,11 @@ class Team {
   Team(const Team&) = delete;
   Team& operator=(const Team&) = delete;
   int size() const { return static_cast<int>(helpers_.size()) + 1; }
+  // Each worker's measured time per unit of modelled work in the recursion (kernel ticks per
+  // examined transition plus kRowWork per row; 0: not measured yet), kept between solves: the
+  // layout gives the workers shares of a stage in inverse proportion (the calling thread's core
+  // computed the same rows 4-8 % slower than the helper's on the development machine).
+  std::vector<double>& rates() { return rates_; }
   // Runs f(0) on the caller and f(t), 0 < t < T, on helper t if it gets to it before f(0) is
   // done: a helper that the OS has not scheduled by then is not waited for, so f must get its work
   // done with any subset of f(1..T-1) taking part (a shared counter of chunks, or stealing). f(t)
@@ -115,6 +120,7 @@ class Team {
     }
   }
   std::vector<std::thread> helpers_;
+  std::vector<double> rates_;
   const std::function<void(int)>* job_ = nullptr;
   int job_threads_ = 0;
   DP_PROF(double run_wall_ = 0.0;)
@@ -216,6 +222,14 @@ constexpr int kEdgeFraction = 4;
 // 2.5 % more transitions than worker 1 on two-link-line at 400 x 400 and 1000 x 1000; with 16,
 // 0.1-0.3 %, for the same time: the samples' bands are one vectorised call).
 constexpr double kRowWork = 12.0;
+// The workers' speeds (Team::rates) are measured on their own blocks of every kRateEvery-th stage
+// (a sample longer than kRateMaxTicks was descheduled and is left out); a pass with at least
+// kRateMinSamples per worker updates them (the mean of the old and the new), and a worker's share
+// of a stage stays within kRateMaxSkew of the equal share.
+constexpr int kRateEvery = 4;
+constexpr double kRateMaxTicks = 1e6;
+constexpr int kRateMinSamples = 16;
+constexpr double kRateMaxSkew = 0.15;
 constexpr int kLayoutSamples = 16;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
@@ -547,6 +561,15 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   g.sqrt_top[Ns] = 0.0;
   DP_PROF(prof::all().lp_cpu += prof::cpuNow() - lp0; prof::all().grid_cpu += prof::cpuNow() - grid_cpu0;)
   return "";
+}
+
+// A cheap clock for the workers' speeds: the time-stamp counter where there is one.
+inline unsigned long long ticks() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  return __builtin_ia32_rdtsc();
+#else
+  return static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
 }
 
 // The first address from p on that starts a cache line (p's buffer has a line to spare).
@@ -885,7 +908,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     double *costs = nullptr, *ylo = nullptr, *yhi = nullptr, *vnext = nullptr, *vcur = nullptr;
     int *jlo = nullptr, *jend = nullptr, *pol = nullptr;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
-    DP_PROF(int id = 0;)
+    int id = 0;
     int min_progress = 0;  // the smallest progress[] last read
     WorkerStats* stats = nullptr;
     std::vector<int> stolen_at;  // per owner: its progress when this worker last stole from it
@@ -896,6 +919,28 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   // stage's. Computed before the pass by the team (chunks of kLayoutChunk stages from a counter):
   // a table that every worker reads, instead of each worker computing the layouts it needs.
   std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1), 0);
+  // goals[t]: the part of a stage's modelled work before cut t, from the workers' measured speeds
+  // (equal shares until they are known).
+  std::vector<double>& rates = team.rates();
+  if (rates.size() != uT) rates.assign(uT, 0.0);
+  std::vector<double> goals(uT + 1, 0.0);
+  {
+    std::vector<double> share(uT, 1.0 / T);
+    if (std::all_of(rates.begin(), rates.end(), [](double r) { return r > 0.0; })) {
+      double sum = 0.0;
+      for (size_t t = 0; t < uT; ++t) sum += share[t] = 1.0 / rates[t];
+      double clamped = 0.0;
+      for (size_t t = 0; t < uT; ++t)
+        clamped += share[t] = std::clamp(share[t] / sum, (1.0 - kRateMaxSkew) / T, (1.0 + kRateMaxSkew) / T);
+      for (double& x : share) x /= clamped;
+    }
+    for (size_t t = 0; t < uT; ++t) goals[t + 1] = goals[t] + share[t];
+  }
+  struct alignas(64) RateSample {
+    double ticks = 0.0, work = 0.0;
+    int n = 0;
+  };
+  std::vector<RateSample> rate_samples(uT);
   auto layout = [&](int m, int* c, double* wt, double* sfr, double* sylo, double* syhi, int* sjlo, int* sjend) {
     const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
     c[0] = 0;
@@ -910,7 +955,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     double acc = 0.0;
     int s = 0;
     for (int t = 1; t < T; ++t) {
-      const double goal = total * t / T;
+      const double goal = total * goals[static_cast<size_t>(t)];
       while (s < S - 1 && acc + wt[s] + wt[s + 1] < goal) acc += wt[s] + wt[s + 1], ++s;
       const double seg = wt[s] + wt[s + 1], f = std::clamp((goal - acc) / seg, 0.0, 1.0);
       const long cut = std::lround(R * (s + f) / S / kCutAlign) * kCutAlign;
@@ -1097,7 +1142,14 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       for (int j = lo; j < hi; ++j) w.vnext[j] = std::atomic_ref<const double>(src[j]).load(std::memory_order_relaxed);
       WorkerStats local;
       DP_PROF(const unsigned long long tk = __rdtsc();)
+      const bool sample = T > 1 && b / q == w.id && m % kRateEvery == 0;  // the worker's speed
+      const unsigned long long t0 = sample ? ticks() : 0;
       kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
+      if (sample) {
+        const double dt = static_cast<double>(ticks() - t0);
+        RateSample& r = rate_samples[static_cast<size_t>(w.id)];
+        if (dt < kRateMaxTicks) r.ticks += dt, r.work += kRowWork * (i1 - i0) + static_cast<double>(local.transitions), ++r.n;
+      }
       DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
               prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;
               prof::all().owner(b / q, w.id, tband, __rdtsc() - tk, i1 - i0, local.transitions);)
@@ -1138,7 +1190,8 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
               }
             } done_probe{t, pc0, pw0};)
     Worker w;
-    DP_PROF(w.id = t; prof::all().t[t].cur = prof::Cat{}; prof::all().t[t].stage_dirty = false;
+    w.id = t;
+    DP_PROF(prof::all().t[t].cur = prof::Cat{}; prof::all().t[t].stage_dirty = false;
             prof::all().t[t].stage_t0 = __rdtsc();)
     w.costs = &scratch[5 * o];
     w.ylo = &scratch[5 * o + uNv];
@@ -1218,6 +1271,11 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   };
   DP_PROF(const double rw0 = prof::wallNow(); ++prof::all().passes; prof::all().stages += Ns;)
   team.run(T, work);
+  if (std::all_of(rate_samples.begin(), rate_samples.end(), [](const RateSample& r) { return r.n >= kRateMinSamples; }))
+    for (size_t t = 0; t < uT; ++t) {
+      const double rate = rate_samples[t].ticks / rate_samples[t].work;
+      rates[t] = rates[t] > 0.0 ? 0.5 * (rates[t] + rate) : rate;
+    }
   DP_PROF(prof::all().pass_wall += prof::wallNow() - rw0;)
   RecursionResult r;
   r.stopped = stop.load();
