@@ -324,6 +324,37 @@ TEST(DpThreads, PooledTeamsGiveTheSameAnswerRepeatedlyAndConcurrently) {
   }
 }
 
+TEST(DpThreads, MeasuredSharesAndEmptyBlocksKeepTheAnswerBitForBit) {
+  // After its first pass a team knows its workers' measured speeds, and every later layout gives
+  // them unequal shares of a stage (the measured rates are never exactly equal; the shares stay
+  // within 15 % of equal); the outer edge blocks of the first and last ranges are empty and never
+  // claimed. Over a family of problems, eps2 and grid shapes (odd sizes, so that the cuts fall
+  // anywhere) and repeated solves of 2 and 3 threads, the answer is the 1-thread one bit for bit.
+  struct Case {
+    const char* problem;
+    double eps2;
+    int stages, velocity_points;
+  };
+  const std::vector<Case> cases = {{"two-link-line", 0.0, 97, 333},   {"two-link-line", 0.1, 64, 257},
+                                   {"point-mass", 1e-3, 81, 199},      {"two-link-asymmetric", 1e-3, 75, 301},
+                                   {"puma560-joint-spline", 1e-3, 60, 230}, {"two-link-arc", 1.0, 70, 211}};
+  for (const Case& c : cases) {
+    const PathProblem problem = loadProblem(c.problem);
+    const Solution one = solveDp(problem, c.eps2, grid(c.stages, c.velocity_points, 1));
+    ASSERT_TRUE(hasProfile(one.status)) << c.problem << ": " << one.message;
+    for (int round = 0; round < 3; ++round)
+      for (int t : {2, 3}) {
+        const Solution many = solveDp(problem, c.eps2, grid(c.stages, c.velocity_points, t));
+        ASSERT_EQ(many.status, one.status) << c.problem << ": " << many.message;
+        EXPECT_EQ(many.details.numbers.at("threads"), t);
+        EXPECT_EQ(one.sdot, many.sdot) << c.problem << ", eps2 = " << c.eps2 << ", " << t << " threads, round "
+                                       << round;
+        EXPECT_EQ(one.cost, many.cost);
+        EXPECT_EQ(one.details.numbers.at("transitions"), many.details.numbers.at("transitions"));
+      }
+  }
+}
+
 TEST(DpStatus, GridTooCoarseIsInfeasibleWithTheSizes) {
   for (const std::string name : {"point-mass", "two-link-line"}) {
     const PathProblem problem = loadProblem(name);

@@ -1148,7 +1148,11 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       if (sample) {
         const double dt = static_cast<double>(ticks() - t0);
         RateSample& r = rate_samples[static_cast<size_t>(w.id)];
-        if (dt < kRateMaxTicks) r.ticks += dt, r.work += kRowWork * (i1 - i0) + static_cast<double>(local.transitions), ++r.n;
+        if (dt < kRateMaxTicks) {
+          r.ticks += dt;
+          r.work += kRowWork * (i1 - i0) + static_cast<double>(local.transitions);
+          ++r.n;
+        }
       }
       DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
               prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;

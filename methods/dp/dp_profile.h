@@ -90,7 +90,8 @@ struct All {
                  us(extract_cpu), us(check_wall), us(read_cpu), us(check_main_cpu), us(pass_wall));
     for (int e = 0; e < 2; ++e)
       if (c_n[e] > 0)
-        std::fprintf(stderr, "  commit of %s blocks: %lld, per block ns: claim %.0f copy %.0f publish %.0f, rows %.1f\n",
+        std::fprintf(stderr, "  commit of %s blocks: %lld, per block ns: claim %.0f copy %.0f publish %.0f, "
+                     "rows %.1f\n",
                      e ? "interior" : "edge", c_n[e], c_cas[e] / ghz / c_n[e], c_copy[e] / ghz / c_n[e],
                      c_pub[e] / ghz / c_n[e], (double)c_rows[e] / c_n[e]);
     for (int u = 0; u < 4; ++u)
@@ -102,7 +103,8 @@ struct All {
     for (int u = 0; u < 4; ++u)
       for (int th = 0; th < 2; ++th)
         if (by_trans[u][th] > 0)
-          std::fprintf(stderr, "  owner %d by thread %d: %.1f%% of its transitions, ns per transition (bands + rows) %.3f\n",
+          std::fprintf(stderr, "  owner %d by thread %d: %.1f%% of its transitions, ns per transition (bands + rows) "
+                       "%.3f\n",
                        u, th, 100.0 * by_trans[u][th] / own_trans[u], (double)by_tsc[u][th] / ghz / by_trans[u][th]);
     for (int i = 0; i < 4; ++i) {
       const Thread& x = t[i];
