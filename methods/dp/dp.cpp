@@ -1168,7 +1168,6 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       }
       if (f.compare_exchange_weak(v, 2 * m + 1, std::memory_order_acq_rel, std::memory_order_acquire)) break;
     }
-    DP_PROF(const unsigned long long tcas = __rdtsc();)
     double* dst = vrow(k);
     int32_t* pdst = &policy[static_cast<size_t>(k) * g.pstride];
     for (int i = i0; i < i1; ++i) {
@@ -1176,10 +1175,8 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       pdst[i] = w.pol[i];
     }
     w.stats->transitions += count;
-    DP_PROF(const unsigned long long tcopy = __rdtsc();)
     f.store(2 * m + 2, std::memory_order_release);
-    DP_PROF(prof::all().t[w.id].commit += __rdtsc() - tc; prof::all().t[w.id].cur.commit += __rdtsc() - tc;
-            prof::all().commitProbe(q > 1 && b % q == 1, tcas - tc, tcopy - tcas, __rdtsc() - tcopy, i1 - i0);)
+    DP_PROF(prof::all().t[w.id].commit += __rdtsc() - tc; prof::all().t[w.id].cur.commit += __rdtsc() - tc;)
     return true;
   };
   auto work = [&](int t) {

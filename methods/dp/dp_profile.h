@@ -67,13 +67,6 @@ struct All {
     own_bands[u] += bands, own_rows_tsc[u] += rows, ++own_blocks[u], own_rows[u] += n, own_trans[u] += trans;
     if (th < 2) by_tsc[u][th] += bands + rows, by_trans[u][th] += trans;
   }
-  // The commit's parts (claim, copy, publish) of edge (0) and interior (1) blocks.
-  unsigned long long c_cas[2] = {}, c_copy[2] = {}, c_pub[2] = {};
-  long long c_n[2] = {}, c_rows[2] = {};
-  void commitProbe(bool interior, unsigned long long cas, unsigned long long copy, unsigned long long pub, int rows) {
-    if (cas + copy + pub > 50 * 2100ull) return;
-    c_cas[interior] += cas, c_copy[interior] += copy, c_pub[interior] += pub, ++c_n[interior], c_rows[interior] += rows;
-  }
   unsigned long long tsc0 = __rdtsc();
   double wall0 = wallNow();
   ~All() {
@@ -88,12 +81,6 @@ struct All {
                  "LP %.0f) | alloc %.1f | extract %.1f | check wall %.0f (readProfile %.0f, main cpu %.0f) | passes wall %.0f\n",
                  us(solve_wall), us(solve_cpu), us(team_cpu), us(grid_cpu), us(eval_wall), us(lp_cpu), us(alloc_cpu),
                  us(extract_cpu), us(check_wall), us(read_cpu), us(check_main_cpu), us(pass_wall));
-    for (int e = 0; e < 2; ++e)
-      if (c_n[e] > 0)
-        std::fprintf(stderr, "  commit of %s blocks: %lld, per block ns: claim %.0f copy %.0f publish %.0f, "
-                     "rows %.1f\n",
-                     e ? "interior" : "edge", c_n[e], c_cas[e] / ghz / c_n[e], c_copy[e] / ghz / c_n[e],
-                     c_pub[e] / ghz / c_n[e], (double)c_rows[e] / c_n[e]);
     for (int u = 0; u < 4; ++u)
       if (own_blocks[u] > 0)
         std::fprintf(stderr, "  owner %d: per stage: bands %.0f ns, rows %.0f ns, rows %.1f, transitions %.0f "
