@@ -6,7 +6,9 @@
 // layouts, with counts of blocks, waits, steals and adoptions. A stage of a worker is "clean"
 // when it computed exactly its own blocks, stole and adopted nothing and took less than 150 us
 // (at the 2.1 GHz TSC of the development machine: a longer one was descheduled); the clean
-// stages' per-stage figures are what the load leaves intact. See docs/method-dp.md.
+// stages' per-stage figures are what the load leaves intact. Per owner of a block (and per thread
+// that computed it): the kernel's time per examined transition, which shows how balanced the
+// layout is whoever ran the blocks. See docs/method-dp.md.
 #pragma once
 #if defined(TEBENCH_DP_PROFILE) && defined(__x86_64__)
 #include <x86intrin.h>
