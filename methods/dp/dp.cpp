@@ -81,7 +81,7 @@ class Team {
   // Each worker's measured time per unit of modelled work in the recursion (kernel ticks per
   // examined transition plus kRowWork per row; 0: not measured yet), kept between solves: the
   // layout gives the workers shares of a stage in inverse proportion (the calling thread's core
-  // computed the same rows 4-8 % slower than the helper's on the development machine).
+  // computed the same rows 2-9 % slower than the helper's on the development machine).
   std::vector<double>& rates() { return rates_; }
   // Runs f(0) on the caller and f(t), 0 < t < T, on helper t if it gets to it before f(0) is
   // done: a helper that the OS has not scheduled by then is not waited for, so f must get its work
@@ -222,6 +222,7 @@ constexpr int kEdgeFraction = 4;
 // 2.5 % more transitions than worker 1 on two-link-line at 400 x 400 and 1000 x 1000; with 16,
 // 0.1-0.3 %, for the same time: the samples' bands are one vectorised call).
 constexpr double kRowWork = 12.0;
+constexpr int kLayoutSamples = 16;
 // The workers' speeds (Team::rates) are measured on their own blocks of every kRateEvery-th stage
 // (a sample longer than kRateMaxTicks was descheduled and is left out); a pass with at least
 // kRateMinSamples per worker updates them (the mean of the old and the new), and a worker's share
@@ -230,7 +231,6 @@ constexpr int kRateEvery = 4;
 constexpr double kRateMaxTicks = 1e6;
 constexpr int kRateMinSamples = 16;
 constexpr double kRateMaxSkew = 0.15;
-constexpr int kLayoutSamples = 16;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
 // With several workers the cuts between their ranges are multiples of kCutAlign rows, and the rows
@@ -628,6 +628,7 @@ inline void stageBands(const Grid& g, int k, const double* fr, int i0, int i1, d
 // Lanes of the first-minimum search: independent running minima, so that the search is not one
 // chain of dependent comparisons (and the compiler can keep them in vector registers).
 constexpr int kLanes = 8;
+// Four doubles as one GCC/Clang vector (one AVX2 register, or two SSE2 ones).
 using V4 = double __attribute__((vector_size(32)));
 
 // The recursion's work for rows [i0, i1) of stage k with their bands (stageBands): best successor
@@ -669,25 +670,24 @@ inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const i
       // The first minimum: kLanes running minima, each with the index where it was first reached
       // (two vectors of 4 each; the indices as doubles so that their blend has the values' width),
       // then the least index among the lanes that hold the smallest value.
-      V4 m0 = {kInf, kInf, kInf, kInf}, m1 = m0, a0 = {0.0, 1.0, 2.0, 3.0}, a1 = a0 + 4.0;
-      V4 i0v = a0, i1v = a1;
+      const V4 lanes = {0.0, 1.0, 2.0, 3.0};
+      V4 min0 = {kInf, kInf, kInf, kInf}, min1 = min0, at0 = lanes, at1 = lanes;  // per lane: minimum, index
       int j = j0;
-      a0 += j0, a1 += j0;
-      for (; j + kLanes <= j1; j += kLanes, a0 += kLanes, a1 += kLanes) {
+      for (V4 j0v = lanes + j0, j1v = j0v + 4.0; j + kLanes <= j1; j += kLanes, j0v += kLanes, j1v += kLanes) {
         V4 v0, v1;
         std::memcpy(&v0, scratch + j, sizeof v0);
         std::memcpy(&v1, scratch + j + 4, sizeof v1);
-        const auto l0 = v0 < m0, l1 = v1 < m1;
-        m0 = l0 ? v0 : m0;
-        m1 = l1 ? v1 : m1;
-        i0v = l0 ? a0 : i0v;
-        i1v = l1 ? a1 : i1v;
+        const auto less0 = v0 < min0, less1 = v1 < min1;
+        min0 = less0 ? v0 : min0;
+        min1 = less1 ? v1 : min1;
+        at0 = less0 ? j0v : at0;
+        at1 = less1 ? j1v : at1;
       }
       double lv[kLanes], li[kLanes];
-      std::memcpy(lv, &m0, sizeof m0);
-      std::memcpy(lv + 4, &m1, sizeof m1);
-      std::memcpy(li, &i0v, sizeof i0v);
-      std::memcpy(li + 4, &i1v, sizeof i1v);
+      std::memcpy(lv, &min0, sizeof min0);
+      std::memcpy(lv + 4, &min1, sizeof min1);
+      std::memcpy(li, &at0, sizeof at0);
+      std::memcpy(li + 4, &at1, sizeof at1);
       for (int l = 0; j < j1; ++j, ++l)
         if (scratch[j] < lv[l]) lv[l] = scratch[j], li[l] = j;
       for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
