@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -77,6 +78,11 @@ class Team {
   Team(const Team&) = delete;
   Team& operator=(const Team&) = delete;
   int size() const { return static_cast<int>(helpers_.size()) + 1; }
+  // Each worker's measured time per unit of modelled work in the recursion (kernel ticks per
+  // examined transition plus kRowWork per row; 0: not measured yet), kept between solves: the
+  // layout gives the workers shares of a stage in inverse proportion (the calling thread's core
+  // computed the same rows 2-9 % slower than the helper's on the development machine).
+  std::vector<double>& rates() { return rates_; }
   // Runs f(0) on the caller and f(t), 0 < t < T, on helper t if it gets to it before f(0) is
   // done: a helper that the OS has not scheduled by then is not waited for, so f must get its work
   // done with any subset of f(1..T-1) taking part (a shared counter of chunks, or stealing). f(t)
@@ -114,6 +120,7 @@ class Team {
     }
   }
   std::vector<std::thread> helpers_;
+  std::vector<double> rates_;
   const std::function<void(int)>* job_ = nullptr;
   int job_threads_ = 0;
   DP_PROF(double run_wall_ = 0.0;)
@@ -211,9 +218,19 @@ constexpr int kMinBlock = 32;
 constexpr int kEdgeFraction = 4;
 // The layout (how a stage's rows are split between the workers) models a row's work as kRowWork
 // plus its band width (the per-row part of the kernel, in units of examined transitions), sampled
-// at kLayoutSamples rows per worker.
+// at kLayoutSamples rows per worker (with 4, the linear model between the samples gave worker 0
+// 2.5 % more transitions than worker 1 on two-link-line at 400 x 400 and 1000 x 1000; with 16,
+// 0.1-0.3 %, for the same time: the samples' bands are one vectorised call).
 constexpr double kRowWork = 12.0;
-constexpr int kLayoutSamples = 4;
+constexpr int kLayoutSamples = 16;
+// The workers' speeds (Team::rates) are measured on their own blocks of every kRateEvery-th stage
+// (a sample longer than kRateMaxTicks was descheduled and is left out); a pass with at least
+// kRateMinSamples per worker updates them (the mean of the old and the new), and a worker's share
+// of a stage stays within kRateMaxSkew of the equal share.
+constexpr int kRateEvery = 4;
+constexpr double kRateMaxTicks = 1e6;
+constexpr int kRateMinSamples = 16;
+constexpr double kRateMaxSkew = 0.15;
 // Rows of V in the ring: stage k may start while stage k + kRing - 1 is still being read.
 constexpr int kRing = 8;
 // With several workers the cuts between their ranges are multiples of kCutAlign rows, and the rows
@@ -546,6 +563,15 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   return "";
 }
 
+// A cheap clock for the workers' speeds: the time-stamp counter where there is one.
+inline unsigned long long ticks() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  return __builtin_ia32_rdtsc();
+#else
+  return static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+
 // The first address from p on that starts a cache line (p's buffer has a line to spare).
 template <class T>
 T* alignedTo(T* p) {
@@ -558,18 +584,19 @@ struct alignas(64) WorkerStats {
 };
 
 // The band of each row i in [i0, i1) of stage k as successor indices [jlo[i], jend[i]) (empty:
-// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle. ylo,
-// yhi: N_v doubles of scratch. Line by line over the rows, so that the loops vectorise.
+// jend[i] <= jlo[i]), from Grid's lines: the torque limits at both stages and the middle, for the
+// rows whose b is U_k fr[i] (fr: g.frac, or the fractions of a layout's sample rows). ylo, yhi:
+// scratch at the same indices. Line by line over the rows, so that the loops vectorise.
 #if defined(__GNUC__)
 [[gnu::always_inline]]
 #endif
-inline void stageBands(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
+inline void stageBands(const Grid& g, int k, const double* fr, int i0, int i1, double* ylo, double* yhi, int* jlo,
+                       int* jend) {
   const size_t base = static_cast<size_t>(k) * static_cast<size_t>(g.slots);
   const int nl = g.nlines[k], nx = g.nchecks[k];
   const double U0 = g.top[k], U1 = g.top[k + 1];
   const int rows1 = g.rows(k + 1);
   const double inv_step1 = (U1 > 0.0) ? (g.Nv - 1) / U1 : 0.0;
-  const double* fr = g.frac.data();
   for (int i = i0; i < i1; ++i) {
     ylo[i] = 0.0;
     yhi[i] = U1;
@@ -601,6 +628,8 @@ inline void stageBands(const Grid& g, int k, int i0, int i1, double* ylo, double
 // Lanes of the first-minimum search: independent running minima, so that the search is not one
 // chain of dependent comparisons (and the compiler can keep them in vector registers).
 constexpr int kLanes = 8;
+// Four doubles as one GCC/Clang vector (one AVX2 register, or two SSE2 ones).
+using V4 = double __attribute__((vector_size(32)));
 
 // The recursion's work for rows [i0, i1) of stage k with their bands (stageBands): best successor
 // and cost-to-go. scratch: N_v doubles owned by the calling worker. Inlined into one function per
@@ -638,18 +667,35 @@ inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const i
         const double e = (mm * a + (p1 + two_mc1 * y)) * a + (p0 + (cc1 * y + two_cg1) * y);
         scratch[j] = twoh / (sx + sU1 * sf[j]) * (1.0 + half_eps2 * std::max(e, 0.0)) + vnext[j];
       }
-      // The first minimum: the smallest value from kLanes running minima (no chain of dependent
-      // comparisons; the compiler vectorises the lanes), then its first index.
-      double lv[kLanes];
-      for (int l = 0; l < kLanes; ++l) lv[l] = kInf;
+      // The first minimum: kLanes running minima, each with the index where it was first reached
+      // (two vectors of 4 each; the indices as doubles so that their blend has the values' width),
+      // then the least index among the lanes that hold the smallest value.
+      const V4 lanes = {0.0, 1.0, 2.0, 3.0};
+      V4 min0 = {kInf, kInf, kInf, kInf}, min1 = min0, at0 = lanes, at1 = lanes;  // per lane: minimum, index
       int j = j0;
-      for (; j + kLanes <= j1; j += kLanes)
-        for (int l = 0; l < kLanes; ++l) lv[l] = std::min(lv[l], scratch[j + l]);
-      for (int l = 0; j < j1; ++j, ++l) lv[l] = std::min(lv[l], scratch[j]);
+      for (V4 j0v = lanes + j0, j1v = j0v + 4.0; j + kLanes <= j1; j += kLanes, j0v += kLanes, j1v += kLanes) {
+        V4 v0, v1;
+        std::memcpy(&v0, scratch + j, sizeof v0);
+        std::memcpy(&v1, scratch + j + 4, sizeof v1);
+        const auto less0 = v0 < min0, less1 = v1 < min1;
+        min0 = less0 ? v0 : min0;
+        min1 = less1 ? v1 : min1;
+        at0 = less0 ? j0v : at0;
+        at1 = less1 ? j1v : at1;
+      }
+      double lv[kLanes], li[kLanes];
+      std::memcpy(lv, &min0, sizeof min0);
+      std::memcpy(lv + 4, &min1, sizeof min1);
+      std::memcpy(li, &at0, sizeof at0);
+      std::memcpy(li + 4, &at1, sizeof at1);
+      for (int l = 0; j < j1; ++j, ++l)
+        if (scratch[j] < lv[l]) lv[l] = scratch[j], li[l] = j;
       for (int l = 0; l < kLanes; ++l) best = std::min(best, lv[l]);
       if (best < kInf) {
-        arg = j0;
-        while (scratch[arg] != best) ++arg;
+        double first = kInf;
+        for (int l = 0; l < kLanes; ++l)
+          if (lv[l] == best) first = std::min(first, li[l]);
+        arg = static_cast<int32_t>(first);
       }
       count += j1 - j0;
     }
@@ -661,13 +707,14 @@ inline void stageRows(const Grid& g, double eps2, int k, int i0, int i1, const i
 
 // The two kernels, compiled once per instruction set and chosen at run time (kernelsFor).
 struct Kernels {
-  void (*bands)(const Grid&, int, int, int, double*, double*, int*, int*);
+  void (*bands)(const Grid&, int, const double*, int, int, double*, double*, int*, int*);
   void (*rows)(const Grid&, double, int, int, int, const int*, const int*, const double*, double*, int32_t*,
                double*, WorkerStats&);
 };
 
-void stageBandsDefault(const Grid& g, int k, int i0, int i1, double* ylo, double* yhi, int* jlo, int* jend) {
-  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+void stageBandsDefault(const Grid& g, int k, const double* fr, int i0, int i1, double* ylo, double* yhi, int* jlo,
+                       int* jend) {
+  stageBands(g, k, fr, i0, i1, ylo, yhi, jlo, jend);
 }
 void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const int* jlo, const int* jend,
                       const double* vnext, double* vcur, int32_t* policy, double* scratch, WorkerStats& stats) {
@@ -679,9 +726,9 @@ void stageRowsDefault(const Grid& g, double eps2, int k, int i0, int i1, const i
 // instruction for ceil/floor): the band's cost loop is bound by the division
 // 2h / (sqrt(b_i) + sqrt(b_j)). Chosen at run time, so the binary still runs on any x86-64. FMA
 // contraction changes the costs by round-off only.
-__attribute__((target("avx2,fma"))) void stageBandsAvx2(const Grid& g, int k, int i0, int i1, double* ylo,
-                                                          double* yhi, int* jlo, int* jend) {
-  stageBands(g, k, i0, i1, ylo, yhi, jlo, jend);
+__attribute__((target("avx2,fma"))) void stageBandsAvx2(const Grid& g, int k, const double* fr, int i0, int i1,
+                                                          double* ylo, double* yhi, int* jlo, int* jend) {
+  stageBands(g, k, fr, i0, i1, ylo, yhi, jlo, jend);
 }
 __attribute__((target("avx2,fma"))) void stageRowsAvx2(const Grid& g, double eps2, int k, int i0, int i1,
                                                          const int* jlo, const int* jend, const double* vnext,
@@ -861,7 +908,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     double *costs = nullptr, *ylo = nullptr, *yhi = nullptr, *vnext = nullptr, *vcur = nullptr;
     int *jlo = nullptr, *jend = nullptr, *pol = nullptr;
     int complete = 0;  // stage ordinals [0, complete) are known to be done
-    DP_PROF(int id = 0;)
+    int id = 0;
     int min_progress = 0;  // the smallest progress[] last read
     WorkerStats* stats = nullptr;
     std::vector<int> stolen_at;  // per owner: its progress when this worker last stole from it
@@ -872,37 +919,58 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   // stage's. Computed before the pass by the team (chunks of kLayoutChunk stages from a counter):
   // a table that every worker reads, instead of each worker computing the layouts it needs.
   std::vector<int> cuts(static_cast<size_t>(Ns) * (uT + 1), 0);
-  auto layout = [&](int m, int* c, double* wt, double* sylo, double* syhi, int* sjlo, int* sjend) {
+  // goals[t]: the part of a stage's modelled work before cut t, from the workers' measured speeds
+  // (equal shares until they are known).
+  std::vector<double>& rates = team.rates();
+  if (rates.size() != uT) rates.assign(uT, 0.0);
+  std::vector<double> goals(uT + 1, 0.0);
+  {
+    std::vector<double> share(uT, 1.0 / T);
+    if (std::all_of(rates.begin(), rates.end(), [](double r) { return r > 0.0; })) {
+      double sum = 0.0;
+      for (size_t t = 0; t < uT; ++t) sum += share[t] = 1.0 / rates[t];
+      double clamped = 0.0;
+      for (size_t t = 0; t < uT; ++t)
+        clamped += share[t] = std::clamp(share[t] / sum, (1.0 - kRateMaxSkew) / T, (1.0 + kRateMaxSkew) / T);
+      for (double& x : share) x /= clamped;
+    }
+    for (size_t t = 0; t < uT; ++t) goals[t + 1] = goals[t] + share[t];
+  }
+  struct alignas(64) RateSample {
+    double ticks = 0.0, work = 0.0;
+    int n = 0;
+  };
+  std::vector<RateSample> rate_samples(uT);
+  auto layout = [&](int m, int* c, double* wt, double* sfr, double* sylo, double* syhi, int* sjlo, int* sjend) {
     const int k = Ns - 1 - m, R = g.rows(k), S = kLayoutSamples * T;
     c[0] = 0;
     c[T] = R;
     if (T == 1) return;
-    for (int s = 0; s <= S; ++s) {
-      const int i = std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S));
-      kernels.bands(g, k, i, i + 1, sylo, syhi, sjlo, sjend);
-      wt[s] = kRowWork + std::max(0, sjend[i] - sjlo[i]);
-    }
+    // The sample rows' bands in one call (their fractions of the grid top gathered into sfr).
+    for (int s = 0; s <= S; ++s) sfr[s] = g.frac[std::min(R - 1, static_cast<int>(static_cast<long long>(R) * s / S))];
+    kernels.bands(g, k, sfr, 0, S + 1, sylo, syhi, sjlo, sjend);
+    for (int s = 0; s <= S; ++s) wt[s] = kRowWork + std::max(0, sjend[s] - sjlo[s]);
     double total = 0.0;
     for (int s = 0; s < S; ++s) total += wt[s] + wt[s + 1];
     double acc = 0.0;
     int s = 0;
     for (int t = 1; t < T; ++t) {
-      const double goal = total * t / T;
+      const double goal = total * goals[static_cast<size_t>(t)];
       while (s < S - 1 && acc + wt[s] + wt[s + 1] < goal) acc += wt[s] + wt[s + 1], ++s;
       const double seg = wt[s] + wt[s + 1], f = std::clamp((goal - acc) / seg, 0.0, 1.0);
       const long cut = std::lround(R * (s + f) / S / kCutAlign) * kCutAlign;
       c[t] = std::clamp(static_cast<int>(cut), c[t - 1], R);
     }
   };
-  // Per thread: kLayoutSamples T + 1 weights, then the band scratch of one row (at its index).
-  const size_t per = static_cast<size_t>(kLayoutSamples) * uT + 1 + 2 * uNv;
-  std::vector<double> lscratch(uT * per);
-  std::vector<int> lbands(2 * uT * uNv);
+  // Per thread: the weights, fractions and band scratch (ylo, yhi; jlo, jend) of the samples.
+  const size_t samples = static_cast<size_t>(kLayoutSamples) * uT + 1;
+  std::vector<double> lscratch(4 * uT * samples);
+  std::vector<int> lbands(2 * uT * samples);
   auto layoutBy = [&](int t, int m) {
-    double* wt = &lscratch[static_cast<size_t>(t) * per];
-    double* sylo = wt + kLayoutSamples * uT + 1;
-    int* sjlo = &lbands[2 * static_cast<size_t>(t) * uNv];
-    layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, sylo, sylo + uNv, sjlo, sjlo + uNv);
+    double* wt = &lscratch[4 * static_cast<size_t>(t) * samples];
+    int* sj = &lbands[2 * static_cast<size_t>(t) * samples];
+    layout(m, &cuts[static_cast<size_t>(m) * (uT + 1)], wt, wt + samples, wt + 2 * samples, wt + 3 * samples, sj,
+           sj + samples);
   };
   // Stage ordinals [0, ready) have their grid tops and layouts (negative: the envelope failed).
   alignas(64) std::atomic<int> ready{envelope ? 0 : Ns};
@@ -960,6 +1028,15 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     split(t, cut[t], cut[t + 1], &a, &e);
     return t * q + (i < a ? 0 : i < e ? 1 : 2);
   };
+  // Whether block b of stage ordinal m has no rows (the outer edges of the first and last ranges,
+  // or a range of a stage with fewer rows than workers): it is done from the start, its flag is
+  // neither written nor waited for (a ring slot's flag still only grows: the next non-empty block
+  // in the slot claims it from its older value).
+  auto emptyBlock = [&](int m, int b) {
+    int i0 = 0, i1 = 0;
+    blockRows(m, b, &i0, &i1);
+    return i0 >= i1;
+  };
   // compute(w, m, b) and ensure(w, m, b) call each other; false: stopped by the time limit.
   std::function<bool(Worker&, int, int)> compute, ensure;
   // Waits until block (m, b) is done, computing it after kStealSpins. *stole: it was computed here.
@@ -971,6 +1048,7 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     DP_PROF(prof::Thread& pt = prof::all().t[w.id]; ++pt.ensures; ++pt.cur.ensures; unsigned long long tw = 0;)
     for (int spin = 0;; ++spin) {
       const int v = f.load(std::memory_order_acquire);
+      if (spin == 0 && v < 2 * m + 2 && emptyBlock(m, b)) return true;  // nothing to wait for
       DP_PROF(if (v < 2 * m + 2 && tw == 0) {
         tw = __rdtsc();
         ++pt.waits;
@@ -1016,18 +1094,18 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   compute = [&](Worker& w, int m, int b) {
     std::atomic<int>& f = flag(m, b);
     if (f.load(std::memory_order_acquire) >= 2 * m + 1) return true;  // committed already
+    int i0 = 0, i1 = 0;
+    blockRows(m, b, &i0, &i1);
+    if (i0 >= i1) return true;  // an empty block is never claimed nor waited for (emptyBlock)
     // The last readers of the ring row that V_k overwrites (those of V_{k + kRing}) and of the
-    // flag that this block reuses must be done, also for an empty block (so that a flag only
-    // grows).
+    // flag that this block reuses must be done.
     for (; w.complete <= m - kRing + 1; ++w.complete) {
       if (stageDone(w, w.complete)) continue;
       for (int c = 0; c < B; ++c)
         if (!ensure(w, w.complete, c)) return false;
     }
     const int k = Ns - 1 - m;
-    int i0 = 0, i1 = 0;
-    blockRows(m, b, &i0, &i1);
-    if (q > 1 && b % q != 1 && i0 < i1) {
+    if (q > 1 && b % q != 1) {
       // An edge block: its flag and the lines of its V and policy rows were last read by the
       // neighbour (kRing stages ago, or are shared with its range); the stores below find them
       // writable if they are asked for now, while the block is computed.
@@ -1042,10 +1120,11 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
     if (i0 < i1) {
       // The bands depend on the grid only: computed before waiting (and again if a wait computed
       // another block in these buffers).
+      DP_PROF(unsigned long long tband = 0;)
       for (bool again = true; again;) {
         DP_PROF(const unsigned long long tk = __rdtsc();)
-        kernels.bands(g, k, i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
-        DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; prof::all().t[w.id].cur.kernel += __rdtsc() - tk;)
+        kernels.bands(g, k, g.frac.data(), i0, i1, w.ylo, w.yhi, w.jlo, w.jend);
+        DP_PROF(tband = __rdtsc() - tk; prof::all().t[w.id].kernel += tband; prof::all().t[w.id].cur.kernel += tband;)
         lo = Nv;
         hi = 0;
         for (int i = i0; i < i1; ++i) {
@@ -1063,9 +1142,21 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
       for (int j = lo; j < hi; ++j) w.vnext[j] = std::atomic_ref<const double>(src[j]).load(std::memory_order_relaxed);
       WorkerStats local;
       DP_PROF(const unsigned long long tk = __rdtsc();)
+      const bool sample = T > 1 && b / q == w.id && m % kRateEvery == 0;  // the worker's speed
+      const unsigned long long t0 = sample ? ticks() : 0;
       kernels.rows(g, eps2, k, i0, i1, w.jlo, w.jend, w.vnext, w.vcur, w.pol, w.costs, local);
+      if (sample) {
+        const double dt = static_cast<double>(ticks() - t0);
+        RateSample& r = rate_samples[static_cast<size_t>(w.id)];
+        if (dt < kRateMaxTicks) {
+          r.ticks += dt;
+          r.work += kRowWork * (i1 - i0) + static_cast<double>(local.transitions);
+          ++r.n;
+        }
+      }
       DP_PROF(prof::all().t[w.id].kernel += __rdtsc() - tk; ++prof::all().t[w.id].blocks;
-              prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;)
+              prof::all().t[w.id].cur.kernel += __rdtsc() - tk; ++prof::all().t[w.id].cur.blocks;
+              prof::all().owner(b / q, w.id, tband, __rdtsc() - tk, i1 - i0, local.transitions);)
       count = local.transitions;
     }
     // Commit: claim the block, copy, publish; a block claimed by another worker is discarded.
@@ -1100,7 +1191,8 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
               }
             } done_probe{t, pc0, pw0};)
     Worker w;
-    DP_PROF(w.id = t; prof::all().t[t].cur = prof::Cat{}; prof::all().t[t].stage_dirty = false;
+    w.id = t;
+    DP_PROF(prof::all().t[t].cur = prof::Cat{}; prof::all().t[t].stage_dirty = false;
             prof::all().t[t].stage_t0 = __rdtsc();)
     w.costs = &scratch[5 * o];
     w.ylo = &scratch[5 * o + uNv];
@@ -1180,14 +1272,22 @@ RecursionResult runRecursion(Grid& g, bool envelope, double eps2, Team& team, co
   };
   DP_PROF(const double rw0 = prof::wallNow(); ++prof::all().passes; prof::all().stages += Ns;)
   team.run(T, work);
+  if (std::all_of(rate_samples.begin(), rate_samples.end(), [](const RateSample& r) { return r.n >= kRateMinSamples; }))
+    for (size_t t = 0; t < uT; ++t) {
+      const double rate = rate_samples[t].ticks / rate_samples[t].work;
+      rates[t] = rates[t] > 0.0 ? 0.5 * (rates[t] + rate) : rate;
+    }
   DP_PROF(prof::all().pass_wall += prof::wallNow() - rw0;)
   RecursionResult r;
   r.stopped = stop.load();
   // The stages done: ordinal m is when its flags have reached 2m + 2 (a larger value is a later
   // stage's, which began only after m was done).
+  // (Only stages with a layout: an abandoned first pass has none beyond `ready`.)
   int stages_done = 0;
-  for (bool all = true; all && stages_done < Ns; stages_done += all ? 1 : 0)
-    for (int b = 0; b < B && all; ++b) all = flag(stages_done, b).load() >= 2 * stages_done + 2;
+  const int laid_out = std::clamp(ready.load(), 0, Ns);
+  for (bool all = true; all && stages_done < laid_out; stages_done += all ? 1 : 0)
+    for (int b = 0; b < B && all; ++b)
+      all = emptyBlock(stages_done, b) || flag(stages_done, b).load() >= 2 * stages_done + 2;
   r.stages_left = Ns - stages_done;
   r.v0 = r.stopped ? kInf : vrow(0)[0];
   for (const auto& st : stats) r.transitions += st.transitions;

@@ -6,7 +6,9 @@
 // layouts, with counts of blocks, waits, steals and adoptions. A stage of a worker is "clean"
 // when it computed exactly its own blocks, stole and adopted nothing and took less than 150 us
 // (at the 2.1 GHz TSC of the development machine: a longer one was descheduled); the clean
-// stages' per-stage figures are what the load leaves intact. See docs/method-dp.md.
+// stages' per-stage figures are what the load leaves intact. Per owner of a block (and per thread
+// that computed it): the kernel's time per examined transition, which shows how balanced the
+// layout is whoever ran the blocks. See docs/method-dp.md.
 #pragma once
 #if defined(TEBENCH_DP_PROFILE) && defined(__x86_64__)
 #include <x86intrin.h>
@@ -55,6 +57,18 @@ struct All {
   long long solves = 0, passes = 0, stages = 0;
   double team_cpu = 0, grid_cpu = 0, eval_wall = 0, lp_cpu = 0, alloc_cpu = 0, extract_cpu = 0, check_wall = 0,
          check_main_cpu = 0, solve_cpu = 0, solve_wall = 0, pass_wall = 0, read_cpu = 0;
+  // Per owner of a block (whoever computed it): TSC in its bands and rows kernels, rows and
+  // transitions, over the blocks that took < 100 us (longer ones were descheduled).
+  unsigned long long own_bands[4] = {}, own_rows_tsc[4] = {};
+  long long own_blocks[4] = {}, own_rows[4] = {}, own_trans[4] = {};
+  // the same per (owner, thread that computed it), threads 0 and 1
+  unsigned long long by_tsc[4][2] = {};
+  long long by_trans[4][2] = {};
+  void owner(int u, int th, unsigned long long bands, unsigned long long rows, int n, long long trans) {
+    if (u >= 4 || bands + rows > 100 * 2100ull) return;
+    own_bands[u] += bands, own_rows_tsc[u] += rows, ++own_blocks[u], own_rows[u] += n, own_trans[u] += trans;
+    if (th < 2) by_tsc[u][th] += bands + rows, by_trans[u][th] += trans;
+  }
   unsigned long long tsc0 = __rdtsc();
   double wall0 = wallNow();
   ~All() {
@@ -69,6 +83,18 @@ struct All {
                  "LP %.0f) | alloc %.1f | extract %.1f | check wall %.0f (readProfile %.0f, main cpu %.0f) | passes wall %.0f\n",
                  us(solve_wall), us(solve_cpu), us(team_cpu), us(grid_cpu), us(eval_wall), us(lp_cpu), us(alloc_cpu),
                  us(extract_cpu), us(check_wall), us(read_cpu), us(check_main_cpu), us(pass_wall));
+    for (int u = 0; u < 4; ++u)
+      if (own_blocks[u] > 0)
+        std::fprintf(stderr, "  owner %d: per stage: bands %.0f ns, rows %.0f ns, rows %.1f, transitions %.0f "
+                     "(ns per transition %.3f, blocks %lld)\n", u, 1e3 * cy(own_bands[u]) / (stages / S),
+                     1e3 * cy(own_rows_tsc[u]) / (stages / S), own_rows[u] / (double)stages,
+                     own_trans[u] / (double)stages, (double)own_rows_tsc[u] / ghz / own_trans[u], own_blocks[u]);
+    for (int u = 0; u < 4; ++u)
+      for (int th = 0; th < 2; ++th)
+        if (by_trans[u][th] > 0)
+          std::fprintf(stderr, "  owner %d by thread %d: %.1f%% of its transitions, ns per transition (bands + rows) "
+                       "%.3f\n",
+                       u, th, 100.0 * by_trans[u][th] / own_trans[u], (double)by_tsc[u][th] / ghz / by_trans[u][th]);
     for (int i = 0; i < 4; ++i) {
       const Thread& x = t[i];
       if (x.runs == 0 && x.pass_cpu == 0) continue;
