@@ -297,6 +297,28 @@ TEST(BangBang, FinalCheckWithTheProfilesEvaluationsMeasuresTheSame) {
   }
 }
 
+// On serial chains the check measures a sample inside an interval by one inverse-dynamics pass
+// unless the cache holds it (the profile's test points at a quarter and three quarters of each
+// interval): those are measured from m, c, g instead, the same to rounding (DH chain and URDF
+// chain, each with its own one-pass route).
+TEST(BangBang, FinalCheckWithTheProfilesEvaluationsAgreesOnSerialChains) {
+  for (const std::string name : {"puma560-joint-spline", "panda-urdf-joint-spline"}) {
+    SCOPED_TRACE(name);
+    const PathProblem pb = loadProblem(name);
+    BangBangOptions o;
+    const Solution checked = solveBangBang(pb, 0.0, o);
+    o.final_check = false;
+    const Solution plain = solveBangBang(pb, 0.0, o);
+    ASSERT_EQ(checked.status, Status::kSolved) << checked.message;
+    ASSERT_EQ(plain.s, checked.s);
+    for (const char* key : {"checked_torque_violation", "checked_velocity_violation"}) {
+      const double a = checked.details.numbers.at(key), b = plain.details.numbers.at(key);
+      EXPECT_NEAR(a, b, 1e-13) << key;  // relative excesses: rounding of torques ~1e-15 of a limit
+    }
+    EXPECT_EQ(checked.details.numbers.at("checked_torque_joint"), plain.details.numbers.at("checked_torque_joint"));
+  }
+}
+
 TEST(BangBang, TwoLinkLineMotionTimeConvergesWithTolerance) {
   const PathProblem pb = loadProblem("two-link-line");
   const std::vector<double> rtols = {1e-6, 1e-8, 1e-10, 1e-12};

@@ -27,7 +27,11 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   // inverse-dynamics pass (PathProblem::evaluateTorque; on a serial chain one RNEA pass instead of
   // the three of m, c and g), equal to m s'' + c s'^2 + g up to rounding. The interval ends are
   // shared by two intervals (two s'') and take m, c, g; so do all samples when a recording cache
-  // keeps them for other profiles. Either way a cache that does not record changes nothing.
+  // keeps them for other profiles, and any sample the cache holds (bangbang's profile output
+  // evaluated a quarter and three quarters of each of its intervals, which are samples here). On a
+  // model without a one-pass route (RobotModel::pathTorque's default: m s'' + c s'^2 + g of
+  // pathValues) both routes give the same numbers bit for bit, so a cache changes nothing; on a
+  // serial chain a sample found in a cache differs from its one-pass torque by rounding.
   const bool one_pass = !(cache && cache->recording());
   double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
   size_t cursor = 0;  // in cache
@@ -86,7 +90,9 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
       const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
       ss[j] = sj;
-      if (one_pass && x != 0.0 && x != q.h) {
+      // A sample the cache holds is measured from its m, c, g, whichever route it would take.
+      const double* known = cache && !(sj == evaluated_s) ? cache->find(sj, &cursor) : nullptr;
+      if (one_pass && !known && x != 0.0 && x != q.h) {
         problem.evaluateTorque(sj, a, bp, tau, scratch, ws);
         for (size_t i = 0; i < nn; ++i) {
           const int ii = static_cast<int>(i);
@@ -97,7 +103,6 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
         continue;
       }
       if (!(sj == evaluated_s)) {
-        const double* known = cache ? cache->find(sj, &cursor) : nullptr;
         if (known) {
           p.m = Eigen::Map<const VectorXd>(known, n);
           p.c = Eigen::Map<const VectorXd>(known + n, n);

@@ -52,8 +52,10 @@ struct IntervalPeak {
 // The values PathProblem::evaluateValues gives at points s (m, c, g, q'), kept for checkLimits:
 // a method that checks several profiles on the same grid (toppra's tightening rounds), or that has
 // evaluated the dynamics at the grid points itself (add), evaluates each point once. A sample is
-// looked up by exact equality of s, so the check measures bit for bit what it measures without
-// the cache; any other sample is evaluated and added.
+// looked up by exact equality of s, so the check measures what it measures without the cache: bit
+// for bit, except a sample inside an interval on a serial chain, which without the cache is
+// measured by one inverse-dynamics pass, equal to m s'' + c s'^2 + g to rounding; any other sample
+// is evaluated and added.
 class PathValueCache {
  public:
   explicit PathValueCache(int dof) : n_(static_cast<size_t>(dof)) {}
