@@ -82,6 +82,23 @@ void BM_FinalCheck(benchmark::State& state) {
   state.SetLabel(label(k));
 }
 
+// The check's own work per sample (the reading, the excesses, the parabola vertices): every path
+// value read from a cache that an untimed first call filled.
+void BM_FinalCheckBookkeeping(benchmark::State& state) {
+  const size_t k = static_cast<size_t>(state.range(0));
+  const PathProblem& p = problem(kCases[k].problem);
+  const Solution& sol = solution(k);
+  if (!usable(state, sol)) return;
+  const auto reading = readProfile(sol);
+  PathValueCache cache(p.dof());
+  LimitCheck c = checkLimits(p, reading, CheckDensity{}, nullptr, nullptr, nullptr, &cache);
+  cache.setRecording(false);
+  for (auto _ : state) c = checkLimits(p, reading, CheckDensity{}, nullptr, nullptr, nullptr, &cache);
+  state.counters["worst_excess"] = c.worst();
+  state.counters["samples"] = static_cast<double>(cache.size());
+  state.SetLabel(label(k));
+}
+
 void BM_Evaluator(benchmark::State& state) {
   const size_t k = static_cast<size_t>(state.range(0));
   const PathProblem& p = problem(kCases[k].problem);
@@ -118,6 +135,7 @@ void BM_PathPoint(benchmark::State& state) {
 }
 
 BENCHMARK(BM_FinalCheck)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_FinalCheckBookkeeping)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_Evaluator)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_PathPoint)
     ->Args({0, 1})

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -333,6 +335,71 @@ TEST(Evaluator, FinalCheckGivesThePlainChecksNumbers) {
         }
       }
     }
+  }
+}
+
+// The same on seeded random profiles: uneven intervals (some very short), humps over and under the
+// limits, both readings; on the two-link problems (no one-pass torque route) also with every path
+// value read from a cache that an earlier recording check filled, inside intervals too.
+TEST(Evaluator, FinalCheckGivesThePlainChecksNumbersOnRandomProfiles) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const char* name : {"two-link-line", "two-link-velocity", "two-link-spline-mvc", "planar3r-csv-spline",
+                           "puma560-joint-spline"}) {
+    const PathProblem p = loadProblem(name);
+    const bool two_link = std::string(name).rfind("two-link", 0) == 0;
+    const double sf = p.length();
+    double bmin = std::numeric_limits<double>::infinity();
+    for (int k = 1; k < 64; ++k) bmin = std::min(bmin, p.mvcSquared(p.evaluate(sf * k / 64)));
+    if (!std::isfinite(bmin)) bmin = 1.0;
+    int exceeded = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+      const int intervals = 3 + static_cast<int>(u(rng) * 300);
+      std::vector<double> s = {0.0, sf};
+      for (int k = 1; k < intervals; ++k) {
+        const double x = sf * u(rng);
+        s.push_back(x);
+        if (u(rng) < 0.1) s.push_back(std::min(sf, x + 1e-7 * sf * u(rng)));  // a very short interval
+      }
+      std::sort(s.begin(), s.end());
+      s.erase(std::unique(s.begin(), s.end()), s.end());
+      const double B = (trial < 4 ? 0.05 : 1.5) * (0.5 + u(rng)) * bmin, w = 3.0 + 10.0 * u(rng), phase = 6.0 * u(rng);
+      Solution sol;
+      sol.status = Status::kSolved;
+      for (double x : s) {
+        const double t = std::numbers::pi * x / sf;
+        const double b = x == 0.0 || x == sf ? 0.0 : B * std::sin(t) * (1.0 + 0.2 * std::sin(w * t + phase));
+        sol.s.push_back(x);
+        sol.sdot.push_back(std::sqrt(std::max(b, 0.0)));
+        const double wave = 1.0 + 0.2 * std::sin(w * t + phase), dwave = 0.2 * w * std::cos(w * t + phase);
+        const double db = B * std::numbers::pi / sf * (std::cos(t) * wave + std::sin(t) * dwave);  // b' in s
+        sol.sddot.push_back(0.5 * db);
+      }
+      if (trial % 2) sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
+      SCOPED_TRACE(std::string(name) + " trial " + std::to_string(trial));
+      const auto reading = readProfile(sol);
+      std::vector<double> hi, lo, plain_hi, plain_lo;
+      const LimitCheck c = checkLimits(p, reading, CheckDensity{}, &hi, &lo);
+      const LimitCheck r = plainCheck(p, reading, CheckDensity{}, plain_hi, plain_lo);
+      testing::expectSameCheck(c, r);
+      EXPECT_EQ(hi, plain_hi);
+      EXPECT_EQ(lo, plain_lo);
+      if (c.worst() > 1e-3) ++exceeded;
+      if (two_link) {
+        PathValueCache cache(p.dof());
+        std::vector<double> rec_hi, rec_lo, known_hi, known_lo;
+        const LimitCheck recorded = checkLimits(p, reading, CheckDensity{}, &rec_hi, &rec_lo, nullptr, &cache);
+        cache.setRecording(false);
+        const LimitCheck known = checkLimits(p, reading, CheckDensity{}, &known_hi, &known_lo, nullptr, &cache);
+        testing::expectSameCheck(recorded, r, "recording cache");
+        testing::expectSameCheck(known, r, "filled cache");
+        EXPECT_EQ(rec_hi, plain_hi);
+        EXPECT_EQ(known_hi, plain_hi);
+        EXPECT_EQ(known_lo, plain_lo);
+      }
+    }
+    EXPECT_GT(exceeded, 0) << name;  // the family covers violations found
+    EXPECT_LT(exceeded, 8) << name;  // and profiles within the limits
   }
 }
 

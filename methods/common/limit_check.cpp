@@ -41,8 +41,11 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   std::vector<double> knots = problem.path().breakpoints();
   std::sort(knots.begin(), knots.end());
   size_t next_knot = 0;
-  std::vector<std::pair<double, bool>> xs;  // sample positions in the interval, and whether a knot
-  std::vector<double> ss, hi, lo, ve;         // per sample j and joint i (index j n + i): s, excesses
+  // Per interval, reused from one to the next (resized, never cleared: every entry read is written
+  // first): the sample positions x (distance from s0) and whether each is a knot; per sample j and
+  // joint i (index j n + i) s and the excesses.
+  std::vector<double> xs, ss, hi, lo, ve;
+  std::vector<char> at_knot;
   // The measurement needs tau = m s'' + c s'^2 + g and q' only: evaluateValues (no s-derivatives of
   // the dynamics, the same m, c, g) at the interval ends, once each (an interval's first sample is
   // its neighbour's last), evaluateTorque inside (above).
@@ -63,6 +66,11 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
     if (!(xv >= x0 && xv <= x2)) return -std::numeric_limits<double>::infinity();
     return f1 - slope1 * slope1 / (4.0 * c);
   };
+  const size_t nn = static_cast<size_t>(n);
+  // torqueViolation's cases written out, calling it only where a limit is exceeded (the same value).
+  auto violation = [&](int i, double t) {
+    return t > lim.tau_max[i] || t < lim.tau_min[i] ? problem.torqueViolation(i, t) : 0.0;
+  };
   for (size_t k = 0; k < reading.size(); ++k) {
     const ProfileInterval& q = reading[k];
     if (!(q.h > 0.0)) continue;
@@ -71,21 +79,31 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
     // The equally spaced samples merged with the knots inside the interval, in increasing x; a
     // knot at a sample's x comes after it (the order of sorted (x, is_knot) pairs).
     xs.clear();
+    at_knot.clear();
     while (next_knot < knots.size() && knots[next_knot] <= q.s0) ++next_knot;
     size_t kn = next_knot;
+    const bool knot_inside = kn < knots.size() && knots[kn] < q.s1;
     for (int j = 0; j <= m; ++j) {
       const double x = (j == m) ? q.h : q.h * j / m;
-      for (; kn < knots.size() && knots[kn] < q.s1 && knots[kn] - q.s0 < x; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
-      xs.emplace_back(x, false);
+      if (knot_inside)
+        for (; kn < knots.size() && knots[kn] < q.s1 && knots[kn] - q.s0 < x; ++kn) {
+          xs.push_back(knots[kn] - q.s0);
+          at_knot.push_back(1);
+        }
+      xs.push_back(x);
+      at_knot.push_back(0);
     }
-    for (; kn < knots.size() && knots[kn] < q.s1; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
-    const size_t ns = xs.size(), nn = static_cast<size_t>(n);
-    ss.assign(ns, 0.0);
-    hi.assign(ns * nn, 0.0);
-    lo.assign(ns * nn, 0.0);
-    ve.assign(ns * nn, 0.0);
+    for (; kn < knots.size() && knots[kn] < q.s1; ++kn) {
+      xs.push_back(knots[kn] - q.s0);
+      at_knot.push_back(1);
+    }
+    const size_t ns = xs.size();
+    ss.resize(ns);
+    hi.resize(ns * nn);
+    lo.resize(ns * nn);
+    if (vel) ve.resize(ns * nn);
     for (size_t j = 0; j < ns; ++j) {
-      const double x = xs[j].first;
+      const double x = xs[j];
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
       const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
@@ -123,36 +141,44 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
       }
     }
     IntervalPeak peak{k, q.s0, 0.0};
-    // The peak of series f (stride nn from f[i]) in this interval: its largest sample, raised to
-    // the parabola's vertex (above); returns the value and where the largest sample is.
-    auto top = [&](const std::vector<double>& f, size_t i, double* where) {
+    // The peak of series f (stride nn from f[i]) in this interval given its largest sample jm (the
+    // first of equal ones): that sample raised to the parabola's vertex (above).
+    auto top = [&](const std::vector<double>& f, size_t i, size_t jm) {
+      const double v = f[jm * nn + i];
+      if (ns < 3) return v;
+      const size_t c = std::clamp<size_t>(jm, 1, ns - 2);  // the middle of the three
+      if (at_knot[c]) return v;
+      return std::max(v, vertex(xs[c - 1], f[(c - 1) * nn + i], xs[c], f[c * nn + i], xs[c + 1], f[(c + 1) * nn + i]));
+    };
+    // The index of series f's largest sample (the first of equal ones).
+    auto largest = [&](const std::vector<double>& f, size_t i) {
       size_t jm = 0;
       for (size_t j = 1; j < ns; ++j)
         if (f[j * nn + i] > f[jm * nn + i]) jm = j;
-      *where = ss[jm];
-      double v = f[jm * nn + i];
-      if (ns < 3) return v;
-      const size_t c = std::clamp<size_t>(jm, 1, ns - 2);  // the middle of the three
-      if (xs[c].second) return v;
-      return std::max(v, vertex(xs[c - 1].first, f[(c - 1) * nn + i], xs[c].first, f[c * nn + i], xs[c + 1].first,
-                                f[(c + 1) * nn + i]));
+      return jm;
     };
     for (size_t i = 0; i < nn; ++i) {
       const int ii = static_cast<int>(i);
-      double s_hi = 0.0, s_lo = 0.0;
-      const double e_hi = top(hi, i, &s_hi), e_lo = top(lo, i, &s_lo);
+      size_t j_hi = 0, j_lo = 0;  // hi's and lo's largest samples, in one pass
+      for (size_t j = 1; j < ns; ++j) {
+        if (hi[j * nn + i] > hi[j_hi * nn + i]) j_hi = j;
+        if (lo[j * nn + i] > lo[j_lo * nn + i]) j_lo = j;
+      }
+      const double e_hi = top(hi, i, j_hi), e_lo = top(lo, i, j_lo);
+      const double s_hi = ss[j_hi], s_lo = ss[j_lo];
       const size_t cell = k * nn + i;
       if (over_hi) (*over_hi)[cell] = e_hi;
       if (over_lo) (*over_lo)[cell] = e_lo;
       // relative to the limit, as PathProblem::torqueViolation
-      const double r_hi = problem.torqueViolation(ii, lim.tau_max[ii] + e_hi);
-      const double r_lo = problem.torqueViolation(ii, lim.tau_min[ii] - e_lo);
+      const double r_hi = violation(ii, lim.tau_max[ii] + e_hi);
+      const double r_lo = violation(ii, lim.tau_min[ii] - e_lo);
       const double e = std::max(r_hi, r_lo), se = r_hi >= r_lo ? s_hi : s_lo;
       if (e > out.torque) out.torque = e, out.torque_s = se, out.torque_joint = ii;
       if (e > peak.excess) peak.s = se, peak.excess = e;
       if (vel) {
-        double sv = 0.0;
-        const double ev = std::max(0.0, top(ve, i, &sv)) / lim.velocity_max[ii];
+        const size_t j_ve = largest(ve, i);
+        const double sv = ss[j_ve];
+        const double ev = std::max(0.0, top(ve, i, j_ve)) / lim.velocity_max[ii];
         if (ev > out.velocity) out.velocity = ev, out.velocity_s = sv, out.velocity_joint = ii;
         if (ev > peak.excess) peak.s = sv, peak.excess = ev;
       }
