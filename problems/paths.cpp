@@ -175,6 +175,10 @@ void Planar2RLinePath::evaluateAt(double s, PathDerivatives& out, bool third) co
   const C w(wx, wy);
   const C e1 = (l1_ / std::norm(w)) * (z * std::conj(w)), e2 = z - e1;
   const C a1 = I * e1, a2 = I * e2;  // columns of the Jacobian in complex form
+  // cos and sin of q1 from link 1's vector e1 = l1 e^{i q1}, of q2 from the law of cosines above.
+  out.cos_q << e1.real() / l1_, cos_q2;
+  out.sin_q << e1.imag() / l1_, sin_q2;
+  out.has_trig = true;
   const double det = a1.real() * a2.imag() - a2.real() * a1.imag();  // = l1 l2 sin q2
   auto solve = [&](C rhs, double& t1, double& t2) {
     t1 = (rhs.real() * a2.imag() - a2.real() * rhs.imag()) / det;

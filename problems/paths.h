@@ -12,8 +12,15 @@ using Eigen::VectorXd;
 // q(s) and its first three derivatives with respect to s.
 struct PathDerivatives {
   VectorXd q, dq, ddq, dddq;
+  // cos q_i and sin q_i, when the path has them from its own construction (has_trig; a closed-form
+  // inverse kinematics finds them before the angles): a robot model may read them instead of
+  // taking cos and sin of q again (the same to rounding). A path that does not write them leaves
+  // has_trig false; one that does sets it on every evaluation.
+  VectorXd cos_q, sin_q;
+  bool has_trig = false;
   explicit PathDerivatives(int n = 0)
-      : q(VectorXd::Zero(n)), dq(VectorXd::Zero(n)), ddq(VectorXd::Zero(n)), dddq(VectorXd::Zero(n)) {}
+      : q(VectorXd::Zero(n)), dq(VectorXd::Zero(n)), ddq(VectorXd::Zero(n)), dddq(VectorXd::Zero(n)),
+        cos_q(VectorXd::Zero(n)), sin_q(VectorXd::Zero(n)) {}
 };
 
 class Path {

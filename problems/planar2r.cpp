@@ -68,12 +68,31 @@ struct Planar2RTerms {
         k(p.m2 * p.l1 * p.lc2) {}
 };
 
+// cos and sin of q2, and of q1 (path's only): the path's (PathDerivatives::has_trig: from its
+// inverse kinematics, the same to rounding) or taken of q (c1, s1 unset: gravity() takes its own).
+struct Planar2RTrig {
+  double c1 = 0.0, s1 = 0.0, c2, s2;
+  explicit Planar2RTrig(const PathDerivatives& d) {
+    if (d.has_trig) {
+      c1 = d.cos_q[0], s1 = d.sin_q[0], c2 = d.cos_q[1], s2 = d.sin_q[1];
+    } else {
+      c2 = std::cos(d.q[1]), s2 = std::sin(d.q[1]);
+    }
+  }
+};
+
+// g as gravity() gives it, from the path's cos and sin (cos(q1 + q2) by the addition formula).
+void trigGravity(const Planar2RParams& p, const Planar2RTrig& t, VectorXd& g) {
+  const double c12 = t.c1 * t.c2 - t.s1 * t.s2;
+  g[0] = p.gravity * ((p.m1 * p.lc1 + p.m2 * p.l1) * t.c1 + p.m2 * p.lc2 * c12);
+  g[1] = p.gravity * p.m2 * p.lc2 * c12;
+}
+
 // M and k sin q2, k cos q2 at one q2, and m, c from them: shared by pathValues and
 // pathCoefficients so that both give the same numbers bit for bit.
 struct Planar2RAt {
   double M11, M12, M22, ks, kc;
-  Planar2RAt(const Planar2RTerms& t, double q2) {
-    const double c2 = std::cos(q2), s2 = std::sin(q2);
+  Planar2RAt(const Planar2RTerms& t, double c2, double s2) {
     M11 = t.a + 2.0 * t.k * c2, M12 = t.m22 + t.k * c2, M22 = t.m22;
     ks = t.k * s2, kc = t.k * c2;
   }
@@ -88,9 +107,14 @@ struct Planar2RAt {
 }  // namespace
 
 void Planar2R::pathValues(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& /*ws*/) const {
-  Planar2RAt(Planar2RTerms(p_), d.q[1]).values(d, out);
+  const Planar2RTrig trig(d);
+  Planar2RAt(Planar2RTerms(p_), trig.c2, trig.s2).values(d, out);
   if (p_.gravity != 0.0) {
-    gravity(d.q, out.g);
+    if (d.has_trig) {
+      trigGravity(p_, trig, out.g);
+    } else {
+      gravity(d.q, out.g);
+    }
   } else {
     out.g.setZero();
   }
@@ -101,7 +125,8 @@ void Planar2R::pathValues(const PathDerivatives& d, PathCoefficients& out, Robot
 }
 
 void Planar2R::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& /*ws*/) const {
-  const Planar2RAt at(Planar2RTerms(p_), d.q[1]);
+  const Planar2RTrig trig(d);
+  const Planar2RAt at(Planar2RTerms(p_), trig.c2, trig.s2);
   at.values(d, out);
   const double d1 = d.dq[0], d2 = d.dq[1], dd1 = d.ddq[0], dd2 = d.ddq[1], ddd1 = d.dddq[0], ddd2 = d.dddq[1];
   const double H1 = -(2.0 * d1 * d2 + d2 * d2), H2 = d1 * d1;
@@ -112,9 +137,15 @@ void Planar2R::pathCoefficients(const PathDerivatives& d, PathCoefficients& out,
   out.dc[0] = w * (2.0 * dd1 + dd2) + at.M11 * ddd1 + at.M12 * ddd2 + at.kc * d2 * H1 + at.ks * DH1;
   out.dc[1] = w * dd1 + at.M12 * ddd1 + at.M22 * ddd2 + at.kc * d2 * H2 + at.ks * DH2;
   if (p_.gravity != 0.0) {
-    gravity(d.q, out.g);
-    const double gs1 = p_.gravity * (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * std::sin(d.q[0]);
-    const double gs12 = p_.gravity * p_.m2 * p_.lc2 * std::sin(d.q[0] + d.q[1]) * (d1 + d2);
+    if (d.has_trig) {
+      trigGravity(p_, trig, out.g);
+    } else {
+      gravity(d.q, out.g);
+    }
+    const double s1 = d.has_trig ? trig.s1 : std::sin(d.q[0]);
+    const double s12 = d.has_trig ? trig.s1 * trig.c2 + trig.c1 * trig.s2 : std::sin(d.q[0] + d.q[1]);
+    const double gs1 = p_.gravity * (p_.m1 * p_.lc1 + p_.m2 * p_.l1) * s1;
+    const double gs12 = p_.gravity * p_.m2 * p_.lc2 * s12 * (d1 + d2);
     out.dg[0] = -(gs1 * d1 + gs12);
     out.dg[1] = -gs12;
   } else {

@@ -776,6 +776,72 @@ TEST(Paths, TipLineJointAngleIsTheTwoAtan2Formula) {
   EXPECT_GT(crossings, 10);
 }
 
+// The tip line hands the robot cos and sin of q from its inverse kinematics (has_trig): they must
+// be those of its q to rounding, the same from evaluate and evaluateSecondOrder, and the arm's m,
+// c, g and their s-derivatives from them must be those taken of q (has_trig off) to rounding, over
+// random arms (with gravity) and lines in every quadrant, both elbows.
+TEST(Paths, TipLineTrigIsThatOfItsAnglesAndGivesTheSameDynamics) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> R(0.0, 1.0), A(-M_PI, M_PI);
+  int lines = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Planar2RParams par;
+    par.l1 = 0.5 + R(rng), par.l2 = 0.5 + R(rng), par.lc1 = par.l1 * R(rng), par.lc2 = par.l2 * R(rng);
+    par.m1 = 0.5 + R(rng), par.m2 = 0.5 + R(rng), par.I1 = 0.1 * R(rng), par.I2 = 0.1 * R(rng);
+    par.gravity = trial % 3 == 0 ? 0.0 : 9.81;
+    const Planar2R arm(par);
+    const double lo = std::abs(par.l1 - par.l2), hi = par.l1 + par.l2;
+    auto point = [&]() {
+      const double r = lo + (hi - lo) * (0.05 + 0.9 * R(rng)), a = A(rng);
+      return Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+    };
+    const Eigen::Vector2d a = point(), b = point();
+    std::unique_ptr<Planar2RLinePath> path;
+    try {
+      path = std::make_unique<Planar2RLinePath>(par.l1, par.l2, a, b, trial % 2 == 0 ? 1 : -1);
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    ++lines;
+    auto ws = arm.makeWorkspace();
+    PathDerivatives d(2), d2(2);
+    PathCoefficients with(2), without(2), values(2);
+    for (int k = 0; k <= 32; ++k) {
+      const double s = path->length() * k / 32.0;
+      SCOPED_TRACE("trial " + std::to_string(trial) + " s = " + std::to_string(s));
+      path->evaluate(s, d);
+      path->evaluateSecondOrder(s, d2);
+      ASSERT_TRUE(d.has_trig);
+      ASSERT_TRUE(d2.has_trig);
+      EXPECT_EQ(d2.cos_q, d.cos_q);
+      EXPECT_EQ(d2.sin_q, d.sin_q);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(d.cos_q[i], std::cos(d.q[i]), 1e-14);
+        EXPECT_NEAR(d.sin_q[i], std::sin(d.q[i]), 1e-14);
+      }
+      arm.pathCoefficients(d, with, *ws);
+      arm.pathValues(d2, values, *ws);
+      PathDerivatives plain = d;
+      plain.has_trig = false;
+      arm.pathCoefficients(plain, without, *ws);
+      EXPECT_EQ(values.m, with.m);  // values and coefficients from the same trig: bit for bit
+      EXPECT_EQ(values.c, with.c);
+      EXPECT_EQ(values.g, with.g);
+      auto close = [](const VectorXd& x, const VectorXd& y, const char* what) {
+        const double scale = 1.0 + std::max(x.lpNorm<Eigen::Infinity>(), y.lpNorm<Eigen::Infinity>());
+        EXPECT_LE((x - y).lpNorm<Eigen::Infinity>(), 1e-13 * scale) << what;
+      };
+      close(with.m, without.m, "m");
+      close(with.c, without.c, "c");
+      close(with.g, without.g, "g");
+      close(with.dm, without.dm, "dm");
+      close(with.dc, without.dc, "dc");
+      close(with.dg, without.dg, "dg");
+    }
+  }
+  EXPECT_GT(lines, 50);
+}
+
 TEST(Paths, TipLineFollowsTheLineAtUnitSpeed) {
   const Planar2RParams p = someArm(0.0);
   const Eigen::Vector2d a(1.2, 0.3), b(0.2, 1.1);
