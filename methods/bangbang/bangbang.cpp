@@ -1108,16 +1108,7 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
     for (const VectorXd* x : {&q.m, &q.c, &q.g, &q.dq}) pool.insert(pool.end(), x->data(), x->data() + x->size());
     return static_cast<long>(pool.size() / width) - 1;
   };
-  PathPoint staged(pb.dof());
-  auto hand = [&](double s, long val) {
-    const double* v = pool.data() + width * static_cast<size_t>(val);
-    const Eigen::Index n = pb.dof();
-    staged.m = Eigen::Map<const VectorXd>(v, n);
-    staged.c = Eigen::Map<const VectorXd>(v + n, n);
-    staged.g = Eigen::Map<const VectorXd>(v + 2 * n, n);
-    staged.dq = Eigen::Map<const VectorXd>(v + 3 * n, n);
-    cache.add(s, staged);
-  };
+  auto hand = [&](double s, long val) { cache.add(s, pool.data() + width * static_cast<size_t>(val)); };
   // Samples within kSameRelS s_f of the last one are that sample (its s'' to the right becomes
   // theirs): two samples 1e-11 apart, e.g. a knot reached twice, read as one interval, turned their
   // ~1e-16 relative rounding in b into a 2.6e-5 torque excess.

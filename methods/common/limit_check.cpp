@@ -194,6 +194,12 @@ void PathValueCache::add(double s, const PathPoint& p) {
   for (const VectorXd* x : {&p.m, &p.c, &p.g, &p.dq}) pending_v_.insert(pending_v_.end(), x->data(), x->data() + n_);
 }
 
+void PathValueCache::add(double s, const double* values) {
+  if (!pending_s_.empty() && !(s > pending_s_.back())) pending_sorted_ = false;
+  pending_s_.push_back(s);
+  pending_v_.insert(pending_v_.end(), values, values + 4 * n_);
+}
+
 void PathValueCache::clear(int dof) {
   n_ = static_cast<size_t>(dof);
   s_.clear();

@@ -61,6 +61,8 @@ class PathValueCache {
   explicit PathValueCache(int dof) : n_(static_cast<size_t>(dof)) {}
   // The values p at s (p from evaluateValues(s, p, ...)); any order, a repeated s is ignored.
   void add(double s, const PathPoint& p);
+  // The same from m, c, g, q' stored one after the other (4 n values from `values`).
+  void add(double s, const double* values);
   // Room for this many add()s without reallocating.
   void reserve(size_t entries);
   // Empty, for dof joints, its storage kept (for reuse from one solve to the next).
