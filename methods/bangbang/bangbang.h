@@ -24,6 +24,8 @@ struct BangBangOptions {
   // violation is 1.6e-3, 8.0e-4, 4.0e-4 relative at 2001, 4001, 8001 samples and the measured time
   // -1.6e-7, -5.4e-8, -3.7e-8 relative. 4001 keeps the violation well under the 1e-2 that
   // excludes a case from the best cost (harness/results.h) at ~4000 samples per profile.
+  // (Measured since, with the smooth-arc reading: 2001 keeps every catalogue problem and the
+  // random regression's 1000 seeds feasible at about 0.6 of the solve time, docs/method-bangbang.md.)
   int profile_points = 4001;
   // Intervals of the scan for switching points on the maximum-velocity curve.
   int scan_points = 1000;
