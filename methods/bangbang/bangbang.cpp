@@ -1213,7 +1213,8 @@ void writeProfile(const PathProblem& pb, const Curve& P, int profile_points, Sol
         pb.evaluateValues(q.s0 + x, p, ws);
         inside.emplace_back(q.s0 + x, keep(p));
         for (int i = 0; i < n; ++i) {
-          worst = std::max(worst, pb.torqueViolation(i, p.m[i] * a + p.c[i] * b + p.g[i]));
+          const double t = p.m[i] * a + p.c[i] * b + p.g[i];
+          if (t > L.tau_max[i] || t < L.tau_min[i]) worst = std::max(worst, pb.torqueViolation(i, t));  // else 0
           if (vel) worst = std::max(worst, std::abs(p.dq[i]) * std::sqrt(b) / L.velocity_max[i] - 1.0);
         }
       }
