@@ -33,7 +33,8 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   // pathValues) both routes give the same numbers bit for bit, so a cache changes nothing; on a
   // serial chain a sample found in a cache differs from its one-pass torque by rounding.
   const bool one_pass = !(cache && cache->recording());
-  double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
+  double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where vm, vc, vg, vdq were last read
+  const double *vm = nullptr, *vc = nullptr, *vg = nullptr, *vdq = nullptr;  // m, c, g, q' there: in p or the cache
   size_t cursor = 0;  // in cache
   if (cache) cache->merge();
   // The path's breakpoints (spline knots): the torque has a kink there, so its peak can sit exactly
@@ -121,23 +122,21 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
         continue;
       }
       if (!(sj == evaluated_s)) {
-        if (known) {
-          p.m = Eigen::Map<const VectorXd>(known, n);
-          p.c = Eigen::Map<const VectorXd>(known + n, n);
-          p.g = Eigen::Map<const VectorXd>(known + 2 * n, n);
-          p.dq = Eigen::Map<const VectorXd>(known + 3 * n, n);
+        if (known) {  // (stays valid: a recording cache adds to its pending values only)
+          vm = known, vc = known + n, vg = known + 2 * n, vdq = known + 3 * n;
         } else {
           problem.evaluateValues(sj, p, ws);
           if (cache && cache->recording()) cache->add(sj, p);
+          vm = p.m.data(), vc = p.c.data(), vg = p.g.data(), vdq = p.dq.data();
         }
       }
       evaluated_s = sj;
       for (size_t i = 0; i < nn; ++i) {
         const int ii = static_cast<int>(i);
-        const double t = p.m[ii] * a + p.c[ii] * bp + p.g[ii];  // PathProblem::torque, joint by joint
+        const double t = vm[ii] * a + vc[ii] * bp + vg[ii];  // PathProblem::torque, joint by joint
         hi[j * nn + i] = t - lim.tau_max[ii];
         lo[j * nn + i] = lim.tau_min[ii] - t;
-        if (vel) ve[j * nn + i] = std::abs(p.dq[ii]) * v - lim.velocity_max[ii];
+        if (vel) ve[j * nn + i] = std::abs(vdq[ii]) * v - lim.velocity_max[ii];
       }
     }
     IntervalPeak peak{k, q.s0, 0.0};
