@@ -176,6 +176,8 @@ void Planar2RLinePath::evaluateAt(double s, PathDerivatives& out, bool third) co
   const C e1 = (l1_ / std::norm(w)) * (z * std::conj(w)), e2 = z - e1;
   const C a1 = I * e1, a2 = I * e2;  // columns of the Jacobian in complex form
   // cos and sin of q1 from link 1's vector e1 = l1 e^{i q1}, of q2 from the law of cosines above.
+  out.cos_q.resize(2);  // a no-op when sized (a caller may have sized q, q', q'', q''' only)
+  out.sin_q.resize(2);
   out.cos_q << e1.real() / l1_, cos_q2;
   out.sin_q << e1.imag() / l1_, sin_q2;
   out.has_trig = true;

@@ -15,7 +15,8 @@ struct PathDerivatives {
   // cos q_i and sin q_i, when the path has them from its own construction (has_trig; a closed-form
   // inverse kinematics finds them before the angles): a robot model may read them instead of
   // taking cos and sin of q again (the same to rounding). A path that does not write them leaves
-  // has_trig false; one that does sets it on every evaluation.
+  // has_trig false; one that does sizes them and sets it on every evaluation. Code that changes q
+  // of an evaluated point by hand clears has_trig.
   VectorXd cos_q, sin_q;
   bool has_trig = false;
   explicit PathDerivatives(int n = 0)

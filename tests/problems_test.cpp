@@ -813,6 +813,11 @@ TEST(Paths, TipLineTrigIsThatOfItsAnglesAndGivesTheSameDynamics) {
       path->evaluateSecondOrder(s, d2);
       ASSERT_TRUE(d.has_trig);
       ASSERT_TRUE(d2.has_trig);
+      PathDerivatives by_hand;  // sized q to q''' only, as some callers do: the path sizes the rest
+      by_hand.q = by_hand.dq = by_hand.ddq = by_hand.dddq = VectorXd::Zero(2);
+      path->evaluate(s, by_hand);
+      EXPECT_EQ(by_hand.cos_q, d.cos_q);
+      EXPECT_EQ(by_hand.sin_q, d.sin_q);
       EXPECT_EQ(d2.cos_q, d.cos_q);
       EXPECT_EQ(d2.sin_q, d.sin_q);
       for (int i = 0; i < 2; ++i) {
