@@ -27,9 +27,14 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   // inverse-dynamics pass (PathProblem::evaluateTorque; on a serial chain one RNEA pass instead of
   // the three of m, c and g), equal to m s'' + c s'^2 + g up to rounding. The interval ends are
   // shared by two intervals (two s'') and take m, c, g; so do all samples when a recording cache
-  // keeps them for other profiles. Either way a cache that does not record changes nothing.
+  // keeps them for other profiles, and any sample the cache holds (bangbang's profile output
+  // evaluated a quarter and three quarters of each of its intervals, which are samples here). On a
+  // model without a one-pass route (RobotModel::pathTorque's default: m s'' + c s'^2 + g of
+  // pathValues) both routes give the same numbers bit for bit, so a cache changes nothing; on a
+  // serial chain a sample found in a cache differs from its one-pass torque by rounding.
   const bool one_pass = !(cache && cache->recording());
-  double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where p was last evaluated
+  double evaluated_s = std::numeric_limits<double>::quiet_NaN();  // where vm, vc, vg, vdq were last read
+  const double *vm = nullptr, *vc = nullptr, *vg = nullptr, *vdq = nullptr;  // m, c, g, q' there: in p or the cache
   size_t cursor = 0;  // in cache
   if (cache) cache->merge();
   // The path's breakpoints (spline knots): the torque has a kink there, so its peak can sit exactly
@@ -37,8 +42,11 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
   std::vector<double> knots = problem.path().breakpoints();
   std::sort(knots.begin(), knots.end());
   size_t next_knot = 0;
-  std::vector<std::pair<double, bool>> xs;  // sample positions in the interval, and whether a knot
-  std::vector<double> ss, hi, lo, ve;         // per sample j and joint i (index j n + i): s, excesses
+  // Per interval, reused from one to the next (resized, never cleared: every entry read is written
+  // first): the sample positions x (distance from s0) and whether each is a knot; per sample j and
+  // joint i (index j n + i) s and the excesses.
+  std::vector<double> xs, ss, hi, lo, ve;
+  std::vector<char> at_knot;
   // The measurement needs tau = m s'' + c s'^2 + g and q' only: evaluateValues (no s-derivatives of
   // the dynamics, the same m, c, g) at the interval ends, once each (an interval's first sample is
   // its neighbour's last), evaluateTorque inside (above).
@@ -59,6 +67,11 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
     if (!(xv >= x0 && xv <= x2)) return -std::numeric_limits<double>::infinity();
     return f1 - slope1 * slope1 / (4.0 * c);
   };
+  const size_t nn = static_cast<size_t>(n);
+  // torqueViolation's cases written out, calling it only where a limit is exceeded (the same value).
+  auto violation = [&](int i, double t) {
+    return t > lim.tau_max[i] || t < lim.tau_min[i] ? problem.torqueViolation(i, t) : 0.0;
+  };
   for (size_t k = 0; k < reading.size(); ++k) {
     const ProfileInterval& q = reading[k];
     if (!(q.h > 0.0)) continue;
@@ -67,26 +80,38 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
     // The equally spaced samples merged with the knots inside the interval, in increasing x; a
     // knot at a sample's x comes after it (the order of sorted (x, is_knot) pairs).
     xs.clear();
+    at_knot.clear();
     while (next_knot < knots.size() && knots[next_knot] <= q.s0) ++next_knot;
     size_t kn = next_knot;
+    const bool knot_inside = kn < knots.size() && knots[kn] < q.s1;
     for (int j = 0; j <= m; ++j) {
       const double x = (j == m) ? q.h : q.h * j / m;
-      for (; kn < knots.size() && knots[kn] < q.s1 && knots[kn] - q.s0 < x; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
-      xs.emplace_back(x, false);
+      if (knot_inside)
+        for (; kn < knots.size() && knots[kn] < q.s1 && knots[kn] - q.s0 < x; ++kn) {
+          xs.push_back(knots[kn] - q.s0);
+          at_knot.push_back(1);
+        }
+      xs.push_back(x);
+      at_knot.push_back(0);
     }
-    for (; kn < knots.size() && knots[kn] < q.s1; ++kn) xs.emplace_back(knots[kn] - q.s0, true);
-    const size_t ns = xs.size(), nn = static_cast<size_t>(n);
-    ss.assign(ns, 0.0);
-    hi.assign(ns * nn, 0.0);
-    lo.assign(ns * nn, 0.0);
-    ve.assign(ns * nn, 0.0);
+    for (; kn < knots.size() && knots[kn] < q.s1; ++kn) {
+      xs.push_back(knots[kn] - q.s0);
+      at_knot.push_back(1);
+    }
+    const size_t ns = xs.size();
+    ss.resize(ns);
+    hi.resize(ns * nn);
+    lo.resize(ns * nn);
+    if (vel) ve.resize(ns * nn);
     for (size_t j = 0; j < ns; ++j) {
-      const double x = xs[j].first;
+      const double x = xs[j];
       const double sj = q.sAt(x);
       const double b = x == 0.0 ? q.b0 : (x == q.h ? q.b1 : q.b(x));
       const double a = 0.5 * q.db(x), bp = std::max(b, 0.0), v = vel ? std::sqrt(bp) : 0.0;
       ss[j] = sj;
-      if (one_pass && x != 0.0 && x != q.h) {
+      // A sample the cache holds is measured from its m, c, g, whichever route it would take.
+      const double* known = cache && !(sj == evaluated_s) ? cache->find(sj, &cursor) : nullptr;
+      if (one_pass && !known && x != 0.0 && x != q.h) {
         problem.evaluateTorque(sj, a, bp, tau, scratch, ws);
         for (size_t i = 0; i < nn; ++i) {
           const int ii = static_cast<int>(i);
@@ -97,57 +122,62 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
         continue;
       }
       if (!(sj == evaluated_s)) {
-        const double* known = cache ? cache->find(sj, &cursor) : nullptr;
-        if (known) {
-          p.m = Eigen::Map<const VectorXd>(known, n);
-          p.c = Eigen::Map<const VectorXd>(known + n, n);
-          p.g = Eigen::Map<const VectorXd>(known + 2 * n, n);
-          p.dq = Eigen::Map<const VectorXd>(known + 3 * n, n);
+        if (known) {  // (stays valid: a recording cache adds to its pending values only)
+          vm = known, vc = known + n, vg = known + 2 * n, vdq = known + 3 * n;
         } else {
           problem.evaluateValues(sj, p, ws);
           if (cache && cache->recording()) cache->add(sj, p);
+          vm = p.m.data(), vc = p.c.data(), vg = p.g.data(), vdq = p.dq.data();
         }
       }
       evaluated_s = sj;
       for (size_t i = 0; i < nn; ++i) {
         const int ii = static_cast<int>(i);
-        const double t = p.m[ii] * a + p.c[ii] * bp + p.g[ii];  // PathProblem::torque, joint by joint
+        const double t = vm[ii] * a + vc[ii] * bp + vg[ii];  // PathProblem::torque, joint by joint
         hi[j * nn + i] = t - lim.tau_max[ii];
         lo[j * nn + i] = lim.tau_min[ii] - t;
-        if (vel) ve[j * nn + i] = std::abs(p.dq[ii]) * v - lim.velocity_max[ii];
+        if (vel) ve[j * nn + i] = std::abs(vdq[ii]) * v - lim.velocity_max[ii];
       }
     }
     IntervalPeak peak{k, q.s0, 0.0};
-    // The peak of series f (stride nn from f[i]) in this interval: its largest sample, raised to
-    // the parabola's vertex (above); returns the value and where the largest sample is.
-    auto top = [&](const std::vector<double>& f, size_t i, double* where) {
+    // The peak of series f (stride nn from f[i]) in this interval given its largest sample jm (the
+    // first of equal ones): that sample raised to the parabola's vertex (above).
+    auto top = [&](const std::vector<double>& f, size_t i, size_t jm) {
+      const double v = f[jm * nn + i];
+      if (ns < 3) return v;
+      const size_t c = std::clamp<size_t>(jm, 1, ns - 2);  // the middle of the three
+      if (at_knot[c]) return v;
+      return std::max(v, vertex(xs[c - 1], f[(c - 1) * nn + i], xs[c], f[c * nn + i], xs[c + 1], f[(c + 1) * nn + i]));
+    };
+    // The index of series f's largest sample (the first of equal ones).
+    auto largest = [&](const std::vector<double>& f, size_t i) {
       size_t jm = 0;
       for (size_t j = 1; j < ns; ++j)
         if (f[j * nn + i] > f[jm * nn + i]) jm = j;
-      *where = ss[jm];
-      double v = f[jm * nn + i];
-      if (ns < 3) return v;
-      const size_t c = std::clamp<size_t>(jm, 1, ns - 2);  // the middle of the three
-      if (xs[c].second) return v;
-      return std::max(v, vertex(xs[c - 1].first, f[(c - 1) * nn + i], xs[c].first, f[c * nn + i], xs[c + 1].first,
-                                f[(c + 1) * nn + i]));
+      return jm;
     };
     for (size_t i = 0; i < nn; ++i) {
       const int ii = static_cast<int>(i);
-      double s_hi = 0.0, s_lo = 0.0;
-      const double e_hi = top(hi, i, &s_hi), e_lo = top(lo, i, &s_lo);
+      size_t j_hi = 0, j_lo = 0;  // hi's and lo's largest samples, in one pass
+      for (size_t j = 1; j < ns; ++j) {
+        if (hi[j * nn + i] > hi[j_hi * nn + i]) j_hi = j;
+        if (lo[j * nn + i] > lo[j_lo * nn + i]) j_lo = j;
+      }
+      const double e_hi = top(hi, i, j_hi), e_lo = top(lo, i, j_lo);
+      const double s_hi = ss[j_hi], s_lo = ss[j_lo];
       const size_t cell = k * nn + i;
       if (over_hi) (*over_hi)[cell] = e_hi;
       if (over_lo) (*over_lo)[cell] = e_lo;
       // relative to the limit, as PathProblem::torqueViolation
-      const double r_hi = problem.torqueViolation(ii, lim.tau_max[ii] + e_hi);
-      const double r_lo = problem.torqueViolation(ii, lim.tau_min[ii] - e_lo);
+      const double r_hi = violation(ii, lim.tau_max[ii] + e_hi);
+      const double r_lo = violation(ii, lim.tau_min[ii] - e_lo);
       const double e = std::max(r_hi, r_lo), se = r_hi >= r_lo ? s_hi : s_lo;
       if (e > out.torque) out.torque = e, out.torque_s = se, out.torque_joint = ii;
       if (e > peak.excess) peak.s = se, peak.excess = e;
       if (vel) {
-        double sv = 0.0;
-        const double ev = std::max(0.0, top(ve, i, &sv)) / lim.velocity_max[ii];
+        const size_t j_ve = largest(ve, i);
+        const double sv = ss[j_ve];
+        const double ev = std::max(0.0, top(ve, i, j_ve)) / lim.velocity_max[ii];
         if (ev > out.velocity) out.velocity = ev, out.velocity_s = sv, out.velocity_joint = ii;
         if (ev > peak.excess) peak.s = sv, peak.excess = ev;
       }
@@ -161,6 +191,12 @@ void PathValueCache::add(double s, const PathPoint& p) {
   if (!pending_s_.empty() && !(s > pending_s_.back())) pending_sorted_ = false;
   pending_s_.push_back(s);
   for (const VectorXd* x : {&p.m, &p.c, &p.g, &p.dq}) pending_v_.insert(pending_v_.end(), x->data(), x->data() + n_);
+}
+
+void PathValueCache::add(double s, const double* values) {
+  if (!pending_s_.empty() && !(s > pending_s_.back())) pending_sorted_ = false;
+  pending_s_.push_back(s);
+  pending_v_.insert(pending_v_.end(), values, values + 4 * n_);
 }
 
 void PathValueCache::clear(int dof) {
