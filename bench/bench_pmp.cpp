@@ -74,6 +74,33 @@ void BM_PmpWarmSolve(benchmark::State& state, size_t k) {
   state.counters["cost_error_vs_sweep"] = std::abs(s.cost - ref.cost) / ref.cost;
 }
 
+// The PUMA 560 warm solve of issue 17 (bench_goals' pmp/puma560-*/eps2:1e-3/warm rows) on its own:
+// one solve at eps2 = 1e-3 from the converged lambda1(0), computed before the timed loop of this
+// benchmark only, so that a profile of `--benchmark_filter=pmp/warm/puma560-joint-spline` holds
+// nothing but that problem's warm solves.
+void BM_PmpWarmPuma(benchmark::State& state, const std::string& name) {
+  const PathProblem p = loadProblem(name);
+  const double eps2 = 1e-3;
+  const Solution ref = solvePmp(p, eps2);
+  if (!ok(ref)) {
+    state.SkipWithError(("cold solve failed: " + ref.message).c_str());
+    return;
+  }
+  PmpOptions o;
+  o.lambda1_guess = number(ref, "lambda1_0");
+  Solution s;
+  for (auto _ : state) {
+    s = solvePmp(p, eps2, o);
+    benchmark::DoNotOptimize(s.status);
+  }
+  if (!ok(s)) {
+    state.SkipWithError(s.message.c_str());
+    return;
+  }
+  setCounters(state, s, eps2);
+  state.counters["cost_error_vs_cold"] = std::abs(s.cost - ref.cost) / ref.cost;
+}
+
 // One solve at eps2 from a cold start (continuation from continuation_start_eps2 when below it).
 void BM_PmpColdSolve(benchmark::State& state, size_t k) {
   Solution s;
@@ -158,6 +185,9 @@ int registerAll() {
     benchmark::RegisterBenchmark(("pmp/cold/eps2=" + e).c_str(), BM_PmpColdSolve, k)
         ->Unit(benchmark::kMillisecond);
   }
+  for (const std::string name : {"puma560-joint-spline", "puma560-joint-spline-motors", "puma560-tool-line",
+                                 "puma560-tool-arc"})
+    benchmark::RegisterBenchmark(("pmp/warm/" + name).c_str(), BM_PmpWarmPuma, name)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("pmp/sweep", BM_PmpSweep)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("pmp/smallest_eps2", BM_PmpSmallestEps2)
       ->Unit(benchmark::kMillisecond)

@@ -436,6 +436,68 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
   }
 }
 
+// pathTorque's pass: rnea<double>(q, v, a) with gravity, through the path passes' frames
+// (pathToChild, pathToParent: their x-frame and z-axis shortcuts). Every other operation is
+// rnea()'s in its order, so tau is rnea()'s bit for bit (a dropped term is an exact zero added).
+struct TorqueBody {
+  double s = 0.0, c = 1.0;
+  PathFrame frame;
+  V3<double> r, w, dw, a, f, n;
+};
+void torquePass(const SerialChainSpec& spec, const double* q, const double* v, const double* a, double* tau,
+                TorqueBody* body) {
+  using V = V3<double>;
+  const int n = static_cast<int>(spec.joints.size());
+  const V a0 = lift<double>(-spec.gravity), zero;
+  for (int i = 0; i < n; ++i) {
+    const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
+    TorqueBody& b = body[i];
+    b.frame.set(j);
+    const bool rev = j.type == SerialJoint::Type::kRevolute;
+    const V ax = lift<double>(j.axis), com = lift<double>(j.com);
+    if (rev) {
+      sincos(q[i], b.s, b.c);
+      b.r = lift<double>(j.pre_p);
+    } else {
+      b.r = lift<double>(j.pre_p) + q[i] * mul(j.pre_R, ax);
+    }
+    const TorqueBody* pb = i ? &body[i - 1] : nullptr;
+    const V& wp = pb ? pb->w : zero;
+    const V& dwp = pb ? pb->dw : zero;
+    const V a_origin = (pb ? pb->a : a0) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
+    const V wpc = pathToChild(b, wp);
+    if (rev) {
+      b.w = wpc + v[i] * ax;
+      b.dw = pathToChild(b, dwp) + a[i] * ax + cross(wpc, v[i] * ax);
+      b.a = pathToChild(b, a_origin);
+    } else {
+      b.w = wpc;
+      b.dw = pathToChild(b, dwp);
+      b.a = pathToChild(b, a_origin) + a[i] * ax + cross(b.w, scale(2.0, v[i] * ax));
+    }
+    const V acom = b.a + cross(b.dw, com) + cross(b.w, cross(b.w, com));
+    b.f = scale(j.mass, acom);
+    b.n = mul(j.inertia, b.dw) + cross(b.w, mul(j.inertia, b.w)) + cross(com, b.f);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
+    TorqueBody& b = body[i];
+    if (i + 1 < n) {
+      const TorqueBody& bc = body[i + 1];
+      const V fc = pathToParent(bc, bc.f);
+      b.f = b.f + fc;
+      b.n = b.n + pathToParent(bc, bc.n) + cross(bc.r, fc);
+    }
+    tau[i] = dot(j.axis, j.type == SerialJoint::Type::kRevolute ? b.n : b.f) + j.motor_inertia * a[i];
+  }
+}
+struct TorqueScratch {
+  std::vector<double> q, v, a, tau;
+  std::vector<TorqueBody> body;
+  explicit TorqueScratch(int n)
+      : q(static_cast<size_t>(n)), v(q), a(q), tau(q), body(static_cast<size_t>(n)) {}
+};
+
 template <class T>
 struct PathScratch {
   std::vector<T> q, dq, ddq, g, m, c;
@@ -450,7 +512,7 @@ struct PathScratch {
 struct SerialChainWorkspace final : RobotWorkspace {
   PathScratch<Dual> dual;     // pathCoefficients
   PathScratch<double> value;  // pathValues
-  Scratch<double> torque;     // pathTorque
+  TorqueScratch torque;       // pathTorque
   explicit SerialChainWorkspace(int n) : dual(n), value(n), torque(n) {}
 };
 
@@ -730,7 +792,7 @@ void SerialChain::pathTorque(const PathDerivatives& d, double a, double b, PathC
     ws.v[k] = d.dq[i] * v;
     ws.a[k] = d.dq[i] * a + d.ddq[i] * b;
   }
-  ws.run(spec_, true);
+  torquePass(spec_, ws.q.data(), ws.v.data(), ws.a.data(), ws.tau.data(), ws.body.data());
   for (int i = 0; i < n_; ++i) tau[i] = ws.tau[static_cast<size_t>(i)];
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <iomanip>
 #include <numeric>
@@ -236,9 +237,17 @@ class Shooter final : public OdeSystem {
   // Integrates from rest with lambda1(0) = lambda1 until s' = 0 (or the path end, the MVC, a
   // failure). With rec, records every CVODE step, every arc switch (both sides) and `samples`
   // uniform time points up to t_grid.
+  //
+  // A run without rec keeps a log of its right-hand-side and root-function calls (CallLog); a run
+  // with rec at the same eps2 replays it: CVODE's calls repeat those of the run before it call for
+  // call when lambda1 is the same (the recording only reads CVODE's interpolant between steps), so
+  // each call whose inputs (t, y, arc, breakpoint) equal the logged ones bit for bit returns the
+  // logged values instead of evaluating the dynamics again. The first call that differs ends the
+  // replay and everything from there on is evaluated: the numbers are the same either way.
   Run run(double lambda1, std::vector<Sample>* rec = nullptr, double t_grid = 0.0,
           std::vector<double>* switches = nullptr, std::vector<int>* switch_arcs = nullptr, bool grade_end = false) {
     ++integrations_;
+    log_.begin(rec ? CallLog::kReplay : CallLog::kRecord, e2_);
     Run r;
     double* y = cvode_.state();
     y[kS] = 0.0; y[kV] = 0.0; y[kL1] = lambda1; y[kL2] = start_.lambda2; y[kJ] = 0.0;
@@ -436,9 +445,10 @@ class Shooter final : public OdeSystem {
     }
   }
 
-  int rhs(double, const double* y, double* f) override {
+  int rhs(double t, const double* y, double* f) override {
     Shooter* self = this;
     if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
+    if (log_.replay(false, t, y, mode_, next_break_, f, kNumStates)) return 0;
     self->compute(y, self->mode_, true);
     const double e2 = self->e2_, v = y[kV], u = self->u_;
     const PathPoint& p = self->p_;
@@ -453,11 +463,13 @@ class Shooter final : public OdeSystem {
         self->stop_reason_ = "non-finite right-hand side at s = " + num(y[kS]) + ", s' = " + num(v);
         return -1;
       }
+    log_.record(false, t, y, mode_, next_break_, f, kNumStates);
     return 0;
   }
 
-  int roots(double, const double* y, double* g) override {
+  int roots(double t, const double* y, double* g) override {
     Shooter* self = this;
+    if (log_.replay(true, t, y, mode_, next_break_, g, kNumRoots)) return 0;
     self->compute(y, self->mode_);
     const Mode m = self->mode_;
     const int n = self->n_;
@@ -481,6 +493,7 @@ class Shooter final : public OdeSystem {
     g[kRootStop] = y[kV];
     g[kRootEnd] = self->pb_.length() - y[kS];
     g[kRootBreak] = self->next_break_ < self->breaks_.size() ? self->breaks_[self->next_break_] - y[kS] : 1.0;
+    log_.record(true, t, y, mode_, next_break_, g, kNumRoots);
     return 0;
   }
 
@@ -515,6 +528,76 @@ class Shooter final : public OdeSystem {
     return s;
   }
 
+  // The calls of the last run without recording (see run()): each one's inputs and results.
+  class CallLog {
+   public:
+    enum Use { kRecord, kReplay };
+    // A run starts: kRecord clears the log; kReplay replays it when it was recorded at eps2.
+    void begin(Use use, double eps2) {
+      pos_ = 0;
+      if (use == kRecord) {
+        calls_.clear();
+        eps2_ = eps2;
+        full_ = false;
+        state_ = kRecording;
+      } else {
+        state_ = eps2 == eps2_ && !calls_.empty() ? kReplaying : kOff;
+      }
+    }
+    void record(bool root, double t, const double* y, const Mode& mode, size_t next_break, const double* out, int n) {
+      if (state_ != kRecording) return;
+      if (calls_.size() >= kMaxCalls) {  // a very long run: no replay (the recording evaluates)
+        full_ = true;
+        state_ = kOff;
+        return;
+      }
+      Call& c = calls_.emplace_back();
+      set(c, root, t, y, mode, next_break);
+      std::copy(out, out + n, c.out);
+    }
+    // The logged results of this call into out when its inputs are the next logged call's.
+    bool replay(bool root, double t, const double* y, const Mode& mode, size_t next_break, double* out, int n) {
+      if (state_ != kReplaying) return false;
+      Call probe;
+      set(probe, root, t, y, mode, next_break);
+      if (full_ || pos_ >= calls_.size() || !same(probe, calls_[pos_])) {
+        state_ = kOff;
+        return false;
+      }
+      std::copy(calls_[pos_].out, calls_[pos_].out + n, out);
+      ++pos_;
+      return true;
+    }
+
+   private:
+    struct Call {
+      double in[kNumStates + 1];  // t, y
+      int arc, joint;
+      size_t next_break;
+      bool root;
+      double out[std::max(kNumStates, kNumRoots)];
+    };
+    static void set(Call& c, bool root, double t, const double* y, const Mode& mode, size_t next_break) {
+      c.in[0] = t;
+      std::copy(y, y + kNumStates, c.in + 1);
+      c.arc = mode.arc;
+      c.joint = mode.joint;
+      c.next_break = next_break;
+      c.root = root;
+    }
+    // Bit for bit (memcmp: -0 and +0 differ, as they may in what follows).
+    static bool same(const Call& a, const Call& b) {
+      return a.root == b.root && a.arc == b.arc && a.joint == b.joint && a.next_break == b.next_break &&
+             std::memcmp(a.in, b.in, sizeof a.in) == 0;
+    }
+    static constexpr size_t kMaxCalls = size_t{1} << 20;
+    enum State { kOff, kRecording, kReplaying } state_ = kOff;
+    std::vector<Call> calls_;
+    double eps2_ = kNaN;
+    size_t pos_ = 0;
+    bool full_ = false;
+  };
+
   const PathProblem& pb_;
   const PmpOptions& opt_;
   int n_;
@@ -534,6 +617,7 @@ class Shooter final : public OdeSystem {
   std::vector<int> roots_;
   std::vector<double> breaks_;  // the path's breakpoints, sorted
   size_t next_break_ = 0;
+  CallLog log_;
   CvodeIntegrator cvode_;
 };
 
