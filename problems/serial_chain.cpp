@@ -370,7 +370,6 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
   for (int i = 0; i < n; ++i) {
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
-    b.frame.set(j);
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     const V3<T> ax = lift<T>(j.axis), com = lift<T>(j.com);
     if (rev) {
@@ -452,7 +451,6 @@ void torquePass(const SerialChainSpec& spec, const double* q, const double* v, c
   for (int i = 0; i < n; ++i) {
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     TorqueBody& b = body[i];
-    b.frame.set(j);
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     const V ax = lift<double>(j.axis), com = lift<double>(j.com);
     if (rev) {
@@ -491,19 +489,29 @@ void torquePass(const SerialChainSpec& spec, const double* q, const double* v, c
     tau[i] = dot(j.axis, j.type == SerialJoint::Type::kRevolute ? b.n : b.f) + j.motor_inertia * a[i];
   }
 }
+// The bodies' frames are the chain's, set once when its workspace is made (makeWorkspace: a
+// workspace serves the chain that made it).
+template <class Body>
+void setFrames(const SerialChainSpec& spec, std::vector<Body>& body) {
+  for (size_t i = 0; i < body.size(); ++i) body[i].frame.set(spec.joints[i]);
+}
 struct TorqueScratch {
   std::vector<double> q, v, a, tau;
   std::vector<TorqueBody> body;
-  explicit TorqueScratch(int n)
-      : q(static_cast<size_t>(n)), v(q), a(q), tau(q), body(static_cast<size_t>(n)) {}
+  explicit TorqueScratch(const SerialChainSpec& spec)
+      : q(spec.joints.size()), v(q), a(q), tau(q), body(spec.joints.size()) {
+    setFrames(spec, body);
+  }
 };
 
 template <class T>
 struct PathScratch {
   std::vector<T> q, dq, ddq, g, m, c;
   std::vector<PathBody<T>> body;
-  explicit PathScratch(int n)
-      : q(static_cast<size_t>(n)), dq(q), ddq(q), g(q), m(q), c(q), body(static_cast<size_t>(n)) {}
+  explicit PathScratch(const SerialChainSpec& spec)
+      : q(spec.joints.size()), dq(q), ddq(q), g(q), m(q), c(q), body(spec.joints.size()) {
+    setFrames(spec, body);
+  }
   void run(const SerialChainSpec& spec) {
     pathPasses(spec, q.data(), dq.data(), ddq.data(), g.data(), m.data(), c.data(), body.data());
   }
@@ -513,7 +521,7 @@ struct SerialChainWorkspace final : RobotWorkspace {
   PathScratch<Dual> dual;     // pathCoefficients
   PathScratch<double> value;  // pathValues
   TorqueScratch torque;       // pathTorque
-  explicit SerialChainWorkspace(int n) : dual(n), value(n), torque(n) {}
+  explicit SerialChainWorkspace(const SerialChainSpec& spec) : dual(spec), value(spec), torque(spec) {}
 };
 
 // A rotation(z, s, c) (every DH joint's): mul(A, rotation(z, s, c)) without the products by the
@@ -738,7 +746,7 @@ void SerialChain::derivativesAlong(const VectorXd& q, const VectorXd& v, const V
 }
 
 std::unique_ptr<RobotWorkspace> SerialChain::makeWorkspace() const {
-  return std::make_unique<SerialChainWorkspace>(n_);
+  return std::make_unique<SerialChainWorkspace>(spec_);
 }
 
 void SerialChain::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {

@@ -386,9 +386,47 @@ TEST(SerialChain, PathValuesOnDhChainsFollowRnea) {
       const double sd = -0.8, sdd = 1.1;
       chain.inverseDynamics(d.q, d.dq * sd, d.ddq * sd * sd + d.dq * sdd, tau);
       EXPECT_LE((tau - (values.m * sdd + values.c * sd * sd + values.g)).norm(), 1e-12 * scale) << "seed " << seed;
+      // pathTorque's pass (the path passes' frames) is the plain RNEA's bit for bit.
+      VectorXd one(n), ref(n);
+      PathCoefficients scratch(n);
+      for (const auto& [a, b] : {std::pair{0.0, 0.0}, {1.1, 0.64}, {-2.3, 1.7}}) {
+        chain.pathTorque(d, a, b, scratch, one, *ws);
+        chain.inverseDynamics(d.q, d.dq * std::sqrt(b), d.dq * a + d.ddq * b, ref);
+        for (int i = 0; i < n; ++i) EXPECT_EQ(one[i], ref[i]) << "seed " << seed << " s = " << s << " a = " << a;
+      }
     }
   }
   EXPECT_GT(x_frames, 12);  // the rotation-about-x frames are exercised
+}
+
+// A workspace keeps the frames of the chain that made it (set once, makeWorkspace): two chains of
+// the same size used in turn, each with its own workspace, give each chain's own numbers.
+TEST(SerialChain, WorkspacesKeepTheirChainsFrames) {
+  const int n = 5;
+  const SerialChain a(randomSpec(n, 41u)), b(withZAxes(randomSpec(n, 42u)));
+  auto wa = a.makeWorkspace(), wb = b.makeWorkspace();
+  const SinePath path(n, 7u);
+  PathDerivatives d(n);
+  PathCoefficients va(n), vb(n), scratch(n);
+  VectorXd ta(n), tb(n), ga(n), gb(n), ra(n), rb(n);
+  for (double s : {0.1, 0.9, 1.6}) {
+    path.evaluate(s, d);
+    a.pathValues(d, va, *wa);
+    b.pathValues(d, vb, *wb);
+    a.pathTorque(d, 0.7, 0.4, scratch, ta, *wa);
+    b.pathTorque(d, 0.7, 0.4, scratch, tb, *wb);
+    a.gravity(d.q, ga);
+    b.gravity(d.q, gb);
+    a.inverseDynamics(d.q, d.dq * std::sqrt(0.4), d.dq * 0.7 + d.ddq * 0.4, ra);
+    b.inverseDynamics(d.q, d.dq * std::sqrt(0.4), d.dq * 0.7 + d.ddq * 0.4, rb);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(va.g[i], ga[i]);
+      EXPECT_EQ(vb.g[i], gb[i]);
+      EXPECT_EQ(ta[i], ra[i]);
+      EXPECT_EQ(tb[i], rb[i]);
+    }
+    EXPECT_GT((ta - tb).norm(), 1e-3);  // different chains: the check above could fail
+  }
 }
 
 // pathTorque (one RNEA pass at (q, q' s', q' s'' + q'' s'^2)) is m s'' + c s'^2 + g of pathValues
@@ -410,6 +448,9 @@ TEST(SerialChain, PathTorqueIsTheValuesCombination) {
       chain.pathValues(d, values, *ws);
       for (const auto& [a, b] : {std::pair{0.0, 0.0}, {2.5, 0.0}, {-1.7, 0.64}, {0.3, 3.1}}) {
         chain.pathTorque(d, a, b, scratch, tau, *ws);
+        // The one pass is the plain RNEA at (q, q' s', q' s'' + q'' s'^2) bit for bit.
+        chain.inverseDynamics(d.q, d.dq * std::sqrt(b), d.dq * a + d.ddq * b, ref);
+        for (int i = 0; i < n; ++i) EXPECT_EQ(tau[i], ref[i]) << "n = " << n << " s = " << s << " a = " << a;
         ref = values.m * a + values.c * b + values.g;
         EXPECT_LE((tau - ref).norm(), 1e-13 * (1.0 + ref.norm() + values.m.norm() + values.c.norm()))
             << "n = " << n << " s = " << s << " a = " << a << " b = " << b;
