@@ -395,7 +395,32 @@ TEST_F(PmpTwoLink, WarmStartedSolveReproducesTheSweep) {
     ASSERT_TRUE(ok(s)) << s.message;
     EXPECT_LE(s.iterations, 4);
     EXPECT_NEAR(s.cost, sols_[k].cost, 1e-9 * s.cost);
+    // The recording run replays the converged shooting run call for call (run()).
+    EXPECT_GT(s.details.numbers.at("recording_calls"), 100.0);
+    EXPECT_EQ(s.details.numbers.at("replayed_calls"), s.details.numbers.at("recording_calls"));
   }
+}
+
+// The recording depends on the converged lambda1(0) alone, not on the shooting history before it:
+// the sweep's answer at eps2 = 1e-3 (continuation, bracketing and Brent runs before its converged
+// run) and a warm solve from its lambda1(0) (one shooting run) are the same bit for bit, each
+// recording replayed from its own last run.
+TEST_F(PmpTwoLink, RecordingDependsOnTheConvergedRunAlone) {
+  const size_t k = 2;  // eps2 = 1e-3
+  PmpOptions o = shooting();
+  o.lambda1_guess = sols_[k].details.numbers.at("lambda1_0");
+  const Solution warm = solvePmp(*problem_, eps2_[k], o);
+  ASSERT_TRUE(ok(warm)) << warm.message;
+  ASSERT_EQ(warm.details.numbers.at("replayed_calls"), warm.details.numbers.at("recording_calls"));
+  ASSERT_EQ(warm.details.numbers.at("lambda1_0"), sols_[k].details.numbers.at("lambda1_0"));
+  ASSERT_EQ(warm.s.size(), sols_[k].s.size());
+  for (size_t i = 0; i < warm.s.size(); ++i) {
+    EXPECT_EQ(warm.s[i], sols_[k].s[i]);
+    EXPECT_EQ(warm.sdot[i], sols_[k].sdot[i]);
+    EXPECT_EQ(warm.sddot[i], sols_[k].sddot[i]);
+  }
+  EXPECT_EQ(warm.cost, sols_[k].cost);
+  EXPECT_EQ(series(warm, "H"), series(sols_[k], "H"));
 }
 
 TEST_F(PmpTwoLink, SweepOrderDoesNotMatter) {
@@ -534,6 +559,7 @@ TEST(PmpUserProblems, Puma560JointSpline) {
     EXPECT_NEAR(w.cost, sols[k].cost, 1e-9 * w.cost);
     // The converged lambda1(0) converges at once: one shooting run and the recording run.
     EXPECT_LE(w.details.numbers.at("integrations"), 2.0);
+    EXPECT_EQ(w.details.numbers.at("replayed_calls"), w.details.numbers.at("recording_calls"));
     std::cout << "puma560-joint-spline eps2 = " << eps2[k] << ": " << toString(sols[k].status) << ", cost "
               << std::setprecision(10) << sols[k].cost << ", sweep solve " << std::setprecision(3)
               << sols[k].solve_time_s << " s; warm solve " << w.solve_time_s * 1e3 << " ms wall, "

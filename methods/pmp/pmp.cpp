@@ -157,6 +157,10 @@ class Shooter final : public OdeSystem {
   const std::string& setupMessage() const { return cvode_.message(); }
   int optSamples() const { return opt_.samples; }
   int integrations() const { return integrations_; }
+  // The last recording run's right-hand-side and root-function calls, and how many of them were
+  // replayed from the shooting run before it (run()).
+  size_t recordingCalls() const { return log_.seen(); }
+  size_t replayedCalls() const { return log_.replayed(); }
   void setDeadline(const Stopwatch* clock, double limit_s) {
     clock_ = clock;
     limit_s_ = limit_s;
@@ -535,19 +539,21 @@ class Shooter final : public OdeSystem {
     // A run starts: kRecord clears the log; kReplay replays it when it was recorded at eps2.
     void begin(Use use, double eps2) {
       pos_ = 0;
+      seen_ = 0;
       if (use == kRecord) {
         calls_.clear();
         eps2_ = eps2;
-        full_ = false;
         state_ = kRecording;
       } else {
         state_ = eps2 == eps2_ && !calls_.empty() ? kReplaying : kOff;
       }
     }
+    // Of the calls since the last begin(kReplay): how many there were, and how many were replayed.
+    size_t seen() const { return seen_; }
+    size_t replayed() const { return pos_; }
     void record(bool root, double t, const double* y, const Mode& mode, size_t next_break, const double* out, int n) {
       if (state_ != kRecording) return;
-      if (calls_.size() >= kMaxCalls) {  // a very long run: no replay (the recording evaluates)
-        full_ = true;
+      if (calls_.size() >= kMaxCalls) {  // a very long run: the recording evaluates beyond this
         state_ = kOff;
         return;
       }
@@ -557,10 +563,11 @@ class Shooter final : public OdeSystem {
     }
     // The logged results of this call into out when its inputs are the next logged call's.
     bool replay(bool root, double t, const double* y, const Mode& mode, size_t next_break, double* out, int n) {
+      ++seen_;
       if (state_ != kReplaying) return false;
       Call probe;
       set(probe, root, t, y, mode, next_break);
-      if (full_ || pos_ >= calls_.size() || !same(probe, calls_[pos_])) {
+      if (pos_ >= calls_.size() || !same(probe, calls_[pos_])) {
         state_ = kOff;
         return false;
       }
@@ -594,8 +601,7 @@ class Shooter final : public OdeSystem {
     enum State { kOff, kRecording, kReplaying } state_ = kOff;
     std::vector<Call> calls_;
     double eps2_ = kNaN;
-    size_t pos_ = 0;
-    bool full_ = false;
+    size_t pos_ = 0, seen_ = 0;
   };
 
   const PathProblem& pb_;
@@ -911,6 +917,8 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   D.numbers["H_drift"] = h_drift;
   D.numbers["mu_min"] = std::isfinite(mu_min) ? mu_min : 0.0;
   D.numbers["arc_switches"] = static_cast<double>(switches.size());
+  D.numbers["recording_calls"] = static_cast<double>(sh.recordingCalls());
+  D.numbers["replayed_calls"] = static_cast<double>(sh.replayedCalls());
   D.numbers["eps2"] = eps2;
   std::string seq = arcName(rec.front().mode.arc);
   for (int a : switch_arcs) seq += std::string(" ") + arcName(a);
