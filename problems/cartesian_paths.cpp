@@ -46,6 +46,47 @@ void ToolArc::evaluate(double s, CurvePoint& out) const {
   out.dddx = (sn * e1_ - c * e2_) / (r_ * r_);
 }
 
+void CartesianPath::TaskLU::compute(const TaskMatrix& A) {
+  n_ = static_cast<int>(A.rows());
+  for (int c = 0; c < n_; ++c)
+    for (int r = 0; r < n_; ++r) a_[c][r] = A(r, c);
+  for (int k = 0; k < n_; ++k) {
+    // The first largest |a| in column k on or below the diagonal (maxCoeff's choice).
+    int p = k;
+    double big = std::abs(a_[k][k]);
+    for (int r = k + 1; r < n_; ++r)
+      if (std::abs(a_[k][r]) > big) {
+        big = std::abs(a_[k][r]);
+        p = r;
+      }
+    t_[k] = p;
+    if (big != 0.0) {
+      if (p != k)
+        for (int c = 0; c < n_; ++c) std::swap(a_[c][k], a_[c][p]);
+      const double d = a_[k][k];
+      for (int r = k + 1; r < n_; ++r) a_[k][r] /= d;
+    }
+    // The rank-one update of the trailing block, a(r, c) -= a(k, c) a(r, k).
+    for (int c = k + 1; c < n_; ++c) {
+      const double u = a_[c][k];
+      for (int r = k + 1; r < n_; ++r) a_[c][r] -= u * a_[k][r];
+    }
+  }
+}
+
+void CartesianPath::TaskLU::solve(const TaskVector& b, TaskVector& x) const {
+  x = b;
+  for (int k = 0; k < n_; ++k) std::swap(x[k], x[t_[k]]);
+  for (int c = 0; c < n_; ++c)  // L (unit diagonal), by columns
+    if (x[c] != 0.0)
+      for (int r = c + 1; r < n_; ++r) x[r] -= x[c] * a_[c][r];
+  for (int c = n_ - 1; c >= 0; --c)  // U, by columns from the last
+    if (x[c] != 0.0) {
+      x[c] /= a_[c][c];
+      for (int r = 0; r < c; ++r) x[r] -= x[c] * a_[c][r];
+    }
+}
+
 struct CartesianPath::Scratch {
   Eigen::Vector3d p;
   Eigen::Matrix3d R;
@@ -53,7 +94,7 @@ struct CartesianPath::Scratch {
   ToolJet jet;
   CurvePoint c;
   TaskMatrix JT;
-  Eigen::PartialPivLU<TaskMatrix> lu;  // newton's last factorisation of J_T
+  TaskLU lu;  // newton's last factorisation of J_T
   TaskVector e, rhs, step;
   void size(int n) {
     if (J.cols() != n) J.setZero(6, n);
@@ -255,7 +296,7 @@ double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iter
     poseResidual(x, w, w.e);
     taskRows(w, w.JT);
     w.lu.compute(w.JT);
-    w.step = w.lu.solve(w.e);
+    w.lu.solve(w.e, w.step);
     if (!w.step.allFinite()) return std::numeric_limits<double>::infinity();
     q += w.step;
     last = w.step.lpNorm<Eigen::Infinity>();
@@ -270,7 +311,7 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
     taskJacobian(out.q, w, w.JT);
     w.lu.compute(w.JT);
   }
-  const Eigen::PartialPivLU<TaskMatrix>& lu = w.lu;
+  const TaskLU& lu = w.lu;
   const auto m = static_cast<Eigen::Index>(rows_.size());
   // Position rows of the target derivatives; orientation rows of a fixed orientation are 0.
   auto target = [&](const Eigen::Vector3d& dx, TaskVector& r) {
@@ -285,20 +326,20 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
     }
   };
   target(w.c.dx, w.rhs);
-  w.step = lu.solve(w.rhs);
+  lu.solve(w.rhs, w.step);
   out.dq = w.step;
   out.ddq.setZero();
   out.dddq.setZero();
   kin_.toolJetSecondOrder(out, w.jet);  // with q'' = 0: the drift of the second derivative
   target(w.c.ddx, w.rhs);
   minusDrift(w.jet.ddp, w.jet.dw, w.rhs);
-  w.step = lu.solve(w.rhs);
+  lu.solve(w.rhs, w.step);
   out.ddq = w.step;
   if (!third) return;
   kin_.toolJet(out, w.jet);  // with q''' = 0: the drift of the third derivative
   target(w.c.dddx, w.rhs);
   minusDrift(w.jet.dddp, w.jet.ddw, w.rhs);
-  w.step = lu.solve(w.rhs);
+  lu.solve(w.rhs, w.step);
   out.dddq = w.step;
 }
 

@@ -122,6 +122,25 @@ class CartesianPath final : public Path {
   using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
   using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
+  // LU with partial pivoting of a square TaskMatrix: Eigen's PartialPivLU (3.4: unblocked_lu below
+  // 16 x 16, the row transpositions applied to b, then the unit-lower and the upper triangular
+  // solves column by column, each skipping a zero entry) written out for these sizes. The same
+  // pivots and the same operations in the same order, so the same factors and solutions bit for
+  // bit (tests/problems_test.cpp checks against Eigen), at a fraction of the cost: Eigen's dynamic
+  // route spent ~1300 instructions per factorisation and ~340 per solve here (a quarter of a
+  // tool-path evaluation).
+  class TaskLU {
+   public:
+    void compute(const TaskMatrix& A);
+    // x = A^-1 b (x may be b).
+    void solve(const TaskVector& b, TaskVector& x) const;
+
+   private:
+    int n_ = 0;
+    double a_[6][6] = {};  // a_[column][row]: L below the diagonal (unit diagonal), U on and above
+    int t_[6] = {};        // row k was swapped with row t_[k] at step k
+  };
+
  private:
   struct Scratch;
   // Newton stops after a step below kNewtonStep (1 + |q|) (max norms). evaluate reuses the LU of

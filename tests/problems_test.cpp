@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <random>
 #include <utility>
@@ -261,6 +263,50 @@ VectorXd elbowUp(const Planar2RParams& p, const Eigen::Vector2d& x) {
   VectorXd q(2);
   q << std::atan2(x.y(), x.x()) - std::atan2(p.l2 * std::sin(q2), p.l1 + p.l2 * std::cos(q2)), q2;
   return q;
+}
+
+// TaskLU is Eigen's PartialPivLU bit for bit: random matrices of every task size (row swaps at
+// most steps), matrices with repeated largest entries in a column (the first one is the pivot),
+// an exactly zero pivot column (the same infinities and NaNs), and right-hand sides with zero
+// entries (the triangular solves skip them), 400 cases per size.
+TEST(CartesianPath, TaskLuIsEigensPartialPivLuBitForBit) {
+  using TaskMatrix = CartesianPath::TaskMatrix;
+  using TaskVector = CartesianPath::TaskVector;
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto bits = [](double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  };
+  int swaps = 0, compared = 0;
+  for (int n = 1; n <= 6; ++n)
+    for (int trial = 0; trial < 400; ++trial) {
+      TaskMatrix A(n, n);
+      for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c) A(r, c) = u(rng) * std::pow(10.0, 3.0 * u(rng));
+      if (trial % 5 == 1 && n > 1) A.col(0).setConstant(-0.5);            // ties: |a| equal down a column
+      if (trial % 5 == 2 && n > 1) A.col(n - 1).setZero();                 // a zero pivot
+      if (trial % 5 == 3) A(n - 1, 0) = 4.0 * A.cwiseAbs().maxCoeff();   // a swap at step 0
+      TaskVector b(n);
+      for (int r = 0; r < n; ++r) b[r] = trial % 3 == 0 && r % 2 == 0 ? 0.0 : u(rng);
+      const Eigen::PartialPivLU<TaskMatrix> ref(A);
+      const TaskVector x_ref = ref.solve(b);
+      CartesianPath::TaskLU lu;
+      lu.compute(A);
+      TaskVector x;
+      lu.solve(b, x);
+      ASSERT_EQ(x.size(), n);
+      for (int r = 0; r < n; ++r) {
+        EXPECT_EQ(bits(x[r]), bits(x_ref[r])) << "n = " << n << " trial " << trial << " row " << r;
+        ++compared;
+      }
+      lu.solve(b, b);  // in place
+      for (int r = 0; r < n; ++r) EXPECT_EQ(bits(b[r]), bits(x_ref[r]));
+      for (int k = 0; k < n; ++k) swaps += ref.permutationP().indices()[k] != k;
+    }
+  EXPECT_GT(swaps, 1000);  // pivoting is exercised
+  EXPECT_EQ(compared, 400 * 21);
 }
 
 TEST(CartesianPath, GenericToolLineReproducesTheClosedFormLine) {
