@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace tebench {
 
@@ -46,45 +47,76 @@ void ToolArc::evaluate(double s, CurvePoint& out) const {
   out.dddx = (sn * e1_ - c * e2_) / (r_ * r_);
 }
 
+namespace {
+
+// TaskLU's factorisation and solve for a size N known at compile time (the loops unroll).
+template <int N>
+void luFactor(double (&a)[6][6], int (&t)[6]) {
+  for (int k = 0; k < N; ++k) {
+    // The first largest |a| in column k on or below the diagonal (maxCoeff's choice).
+    int p = k;
+    double big = std::abs(a[k][k]);
+    for (int r = k + 1; r < N; ++r)
+      if (std::abs(a[k][r]) > big) {
+        big = std::abs(a[k][r]);
+        p = r;
+      }
+    t[k] = p;
+    if (big != 0.0) {
+      if (p != k)
+        for (int c = 0; c < N; ++c) std::swap(a[c][k], a[c][p]);
+      const double d = a[k][k];
+      for (int r = k + 1; r < N; ++r) a[k][r] /= d;
+    }
+    // The rank-one update of the trailing block, a(r, c) -= a(k, c) a(r, k).
+    for (int c = k + 1; c < N; ++c) {
+      const double u = a[c][k];
+      for (int r = k + 1; r < N; ++r) a[c][r] -= u * a[k][r];
+    }
+  }
+}
+template <int N>
+void luSolve(const double (&a)[6][6], const int (&t)[6], double* x) {
+  for (int k = 0; k < N; ++k) std::swap(x[k], x[t[k]]);
+  for (int c = 0; c < N; ++c)  // L (unit diagonal), by columns
+    if (x[c] != 0.0)
+      for (int r = c + 1; r < N; ++r) x[r] -= x[c] * a[c][r];
+  for (int c = N - 1; c >= 0; --c)  // U, by columns from the last
+    if (x[c] != 0.0) {
+      x[c] /= a[c][c];
+      for (int r = 0; r < c; ++r) x[r] -= x[c] * a[c][r];
+    }
+}
+
+}  // namespace
+
 void CartesianPath::TaskLU::compute(const TaskMatrix& A) {
   n_ = static_cast<int>(A.rows());
   for (int c = 0; c < n_; ++c)
     for (int r = 0; r < n_; ++r) a_[c][r] = A(r, c);
-  for (int k = 0; k < n_; ++k) {
-    // The first largest |a| in column k on or below the diagonal (maxCoeff's choice).
-    int p = k;
-    double big = std::abs(a_[k][k]);
-    for (int r = k + 1; r < n_; ++r)
-      if (std::abs(a_[k][r]) > big) {
-        big = std::abs(a_[k][r]);
-        p = r;
-      }
-    t_[k] = p;
-    if (big != 0.0) {
-      if (p != k)
-        for (int c = 0; c < n_; ++c) std::swap(a_[c][k], a_[c][p]);
-      const double d = a_[k][k];
-      for (int r = k + 1; r < n_; ++r) a_[k][r] /= d;
-    }
-    // The rank-one update of the trailing block, a(r, c) -= a(k, c) a(r, k).
-    for (int c = k + 1; c < n_; ++c) {
-      const double u = a_[c][k];
-      for (int r = k + 1; r < n_; ++r) a_[c][r] -= u * a_[k][r];
-    }
+  switch (n_) {
+    case 1: luFactor<1>(a_, t_); break;
+    case 2: luFactor<2>(a_, t_); break;
+    case 3: luFactor<3>(a_, t_); break;
+    case 4: luFactor<4>(a_, t_); break;
+    case 5: luFactor<5>(a_, t_); break;
+    case 6: luFactor<6>(a_, t_); break;
+    default: throw std::invalid_argument("TaskLU: size " + std::to_string(n_) + " outside 1..6");
   }
 }
 
 void CartesianPath::TaskLU::solve(const TaskVector& b, TaskVector& x) const {
   x = b;
-  for (int k = 0; k < n_; ++k) std::swap(x[k], x[t_[k]]);
-  for (int c = 0; c < n_; ++c)  // L (unit diagonal), by columns
-    if (x[c] != 0.0)
-      for (int r = c + 1; r < n_; ++r) x[r] -= x[c] * a_[c][r];
-  for (int c = n_ - 1; c >= 0; --c)  // U, by columns from the last
-    if (x[c] != 0.0) {
-      x[c] /= a_[c][c];
-      for (int r = 0; r < c; ++r) x[r] -= x[c] * a_[c][r];
-    }
+  double* v = x.data();
+  switch (n_) {
+    case 1: luSolve<1>(a_, t_, v); break;
+    case 2: luSolve<2>(a_, t_, v); break;
+    case 3: luSolve<3>(a_, t_, v); break;
+    case 4: luSolve<4>(a_, t_, v); break;
+    case 5: luSolve<5>(a_, t_, v); break;
+    case 6: luSolve<6>(a_, t_, v); break;
+    default: break;  // compute() accepted no other size
+  }
 }
 
 struct CartesianPath::Scratch {
