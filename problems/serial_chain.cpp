@@ -327,6 +327,28 @@ struct PathFrame {
     return z_axis ? rodriguesZ(s, c, v) : rodrigues(axis, s, c, v);
   }
 };
+// The joint axis' products in the passes, about z (PathFrame::z_axis) without the products by its
+// exact zeros. With ax = (0, 0, 1), x ax = (±0, ±0, x), and every dropped term is such a zero
+// added, so the numbers are the general expressions' (at most the sign of a zero result differs):
+//   v + x ax                     = (v.x, v.y, v.z + x)
+//   (v + y ax) + w x (x ax)      = (v.x + w.y x, v.y - w.x x, v.z + y)
+//   ax . v                       = v.z
+template <class T>
+[[gnu::always_inline]] inline V3<T> plusAxis(const PathFrame& f, const V3<T>& ax, const V3<T>& v, const T& x) {
+  if (f.z_axis) return {v.x, v.y, v.z + x};
+  return v + x * ax;
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> plusAxisAndCross(const PathFrame& f, const V3<T>& ax, const V3<T>& v, const T& y,
+                                                     const V3<T>& w, const T& x) {
+  if (f.z_axis) return {v.x + w.y * x, v.y - w.x * x, v.z + y};
+  return v + y * ax + cross(w, x * ax);
+}
+template <class T>
+[[gnu::always_inline]] inline T axisDot(const PathFrame& f, const Eigen::Vector3d& axis, const V3<T>& v) {
+  if (f.z_axis) return v.z;
+  return dot(axis, v);
+}
 template <class T, class B>
 [[gnu::always_inline]] inline V3<T> pathToParent(const B& b, const V3<T>& v) {
   const PathFrame& f = b.frame;
@@ -387,11 +409,11 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T>& dwp = pb ? pb->mdw : zero;
       const V3<T> a_origin = (pb ? pb->ma : zero) + cross(dwp, b.r);
       if (rev) {
-        b.mdw = pathToChild(b, dwp) + dq[i] * ax;
+        b.mdw = plusAxis(b.frame, ax, pathToChild(b, dwp), dq[i]);
         b.ma = pathToChild(b, a_origin);
       } else {
         b.mdw = pathToChild(b, dwp);
-        b.ma = pathToChild(b, a_origin) + dq[i] * ax;
+        b.ma = plusAxis(b.frame, ax, pathToChild(b, a_origin), dq[i]);
       }
       b.mf = scale(j.mass, b.ma + cross(b.mdw, com));
       b.mn = mul(j.inertia, b.mdw) + cross(com, b.mf);
@@ -402,8 +424,8 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T> a_origin = (pb ? pb->ca : zero) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
       const V3<T> wpc = pathToChild(b, wp);
       if (rev) {
-        b.cw = wpc + dq[i] * ax;
-        b.cdw = pathToChild(b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
+        b.cw = plusAxis(b.frame, ax, wpc, dq[i]);
+        b.cdw = plusAxisAndCross(b.frame, ax, pathToChild(b, dwp), ddq[i], wpc, dq[i]);
         b.ca = pathToChild(b, a_origin);
       } else {
         b.cw = wpc;
@@ -429,9 +451,9 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       b.cn = b.cn + pathToParent(bc, bc.cn) + cross(bc.r, cfc);
     }
     const bool rev = j.type == SerialJoint::Type::kRevolute;
-    g[i] = dot(j.axis, rev ? b.gn : b.gf);
-    m[i] = dot(j.axis, rev ? b.mn : b.mf) + j.motor_inertia * dq[i];
-    c[i] = dot(j.axis, rev ? b.cn : b.cf) + j.motor_inertia * ddq[i];
+    g[i] = axisDot(b.frame, j.axis, rev ? b.gn : b.gf);
+    m[i] = axisDot(b.frame, j.axis, rev ? b.mn : b.mf) + j.motor_inertia * dq[i];
+    c[i] = axisDot(b.frame, j.axis, rev ? b.cn : b.cf) + j.motor_inertia * ddq[i];
   }
 }
 
@@ -465,8 +487,8 @@ void torquePass(const SerialChainSpec& spec, const double* q, const double* v, c
     const V a_origin = (pb ? pb->a : a0) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
     const V wpc = pathToChild(b, wp);
     if (rev) {
-      b.w = wpc + v[i] * ax;
-      b.dw = pathToChild(b, dwp) + a[i] * ax + cross(wpc, v[i] * ax);
+      b.w = plusAxis(b.frame, ax, wpc, v[i]);
+      b.dw = plusAxisAndCross(b.frame, ax, pathToChild(b, dwp), a[i], wpc, v[i]);
       b.a = pathToChild(b, a_origin);
     } else {
       b.w = wpc;
@@ -486,7 +508,7 @@ void torquePass(const SerialChainSpec& spec, const double* q, const double* v, c
       b.f = b.f + fc;
       b.n = b.n + pathToParent(bc, bc.n) + cross(bc.r, fc);
     }
-    tau[i] = dot(j.axis, j.type == SerialJoint::Type::kRevolute ? b.n : b.f) + j.motor_inertia * a[i];
+    tau[i] = axisDot(b.frame, j.axis, j.type == SerialJoint::Type::kRevolute ? b.n : b.f) + j.motor_inertia * a[i];
   }
 }
 // The bodies' frames are the chain's, set once when its workspace is made (makeWorkspace: a
