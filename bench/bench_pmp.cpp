@@ -1,6 +1,8 @@
 // Pontryagin shooting on two-link-line: one warm-started solve per eps2 (lambda1(0) from a
 // previous continuation), the whole continuation sweep from a cold start, and, when the dp method
-// is built, dynamic programming at the same eps2 for the paper's "far cheaper than DP" claim.
+// is built, dynamic programming at the same eps2 for the paper's "far cheaper than DP" claim. Also
+// the PUMA 560 warm solves of bench_goals (pmp/warm/puma560-*), each set up only when selected, for
+// profiling one problem alone.
 //
 //   build-<you>/bench/bench_pmp --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
