@@ -597,7 +597,8 @@ class Shooter final : public OdeSystem {
       return a.root == b.root && a.arc == b.arc && a.joint == b.joint && a.next_break == b.next_break &&
              std::memcmp(a.in, b.in, sizeof a.in) == 0;
     }
-    static constexpr size_t kMaxCalls = size_t{1} << 20;
+    // At most this many calls are kept (120 bytes each, ~8 MB; a warm PUMA 560 run makes ~840).
+    static constexpr size_t kMaxCalls = size_t{1} << 16;
     enum State { kOff, kRecording, kReplaying } state_ = kOff;
     std::vector<Call> calls_;
     double eps2_ = kNaN;
