@@ -399,7 +399,7 @@ class Shooter final : public OdeSystem {
     double u, nu, H;
   };
   Derived derived(const Sample& smp, VectorXd& tau_out) {
-    compute(smp.y, smp.mode);
+    compute(smp.y, smp.mode, false, false);
     tau_out = tau_;
     const double H = 1.0 + e2_ * tau_.squaredNorm() + smp.y[kL1] * smp.y[kV] + smp.y[kL2] * u_;
     return {u_, nu_, H};
@@ -426,14 +426,20 @@ class Shooter final : public OdeSystem {
   // (the right-hand side only), the slopes of the active bound that enter the costate rates. The
   // root functions, arc switches and recorded samples need no derivatives of the dynamics:
   // PathProblem::evaluateValues gives the same m, c, g at about half the cost of evaluate().
-  void compute(const double* y, Mode mode, bool derivatives = false) {
+  // Without all_bounds (the right-hand side and the recorded samples: u, tau, nu alone) the
+  // per-joint bounds are taken only on a bound arc, whose u is one of them, and hi_, lo_ are left
+  // NaN; the numbers computed are the same.
+  void compute(const double* y, Mode mode, bool derivatives = false, bool all_bounds = true) {
     const double s = y[kS], v = y[kV], l2 = y[kL2];
     if (derivatives) pb_.evaluate(s, p_, ws_);
     else pb_.evaluateValues(s, p_, ws_);
     const double b = v * v;
-    bounds(b);
-    hi_ = kInf; lo_ = -kInf;
-    for (int i = 0; i < n_; ++i) { hi_ = std::min(hi_, ub_[i]); lo_ = std::max(lo_, lb_[i]); }
+    hi_ = lo_ = kNaN;
+    if (all_bounds || mode.arc != 0) bounds(b);
+    if (all_bounds) {
+      hi_ = kInf; lo_ = -kInf;
+      for (int i = 0; i < n_; ++i) { hi_ = std::min(hi_, ub_[i]); lo_ = std::max(lo_, lb_[i]); }
+    }
     const double mm = p_.m.squaredNorm();
     u_int_ = -(l2 + 2.0 * e2_ * (p_.m.dot(p_.c) * b + p_.m.dot(p_.g))) / (2.0 * e2_ * mm);
     u_ = mode.arc == 0 ? u_int_ : (mode.arc > 0 ? ub_[mode.joint] : lb_[mode.joint]);
@@ -453,7 +459,7 @@ class Shooter final : public OdeSystem {
     Shooter* self = this;
     if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
     if (log_.replay(false, t, y, mode_, next_break_, f, kNumStates)) return 0;
-    self->compute(y, self->mode_, true);
+    self->compute(y, self->mode_, true, false);
     const double e2 = self->e2_, v = y[kV], u = self->u_;
     const PathPoint& p = self->p_;
     self->tmp_ = p.dm * u + p.dc * (v * v) + p.dg;  // d tau / ds at fixed (s', u)
