@@ -459,7 +459,8 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
 
 // pathTorque's pass: rnea<double>(q, v, a) with gravity, through the path passes' frames
 // (pathToChild, pathToParent: their x-frame and z-axis shortcuts). Every other operation is
-// rnea()'s in its order, so tau is rnea()'s bit for bit (a dropped term is an exact zero added).
+// rnea()'s in its order, so tau is rnea()'s bit for bit (a dropped term is an exact zero added: at
+// most the sign of a zero result differs).
 struct TorqueBody {
   double s = 0.0, c = 1.0;
   PathFrame frame;
