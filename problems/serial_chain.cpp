@@ -327,6 +327,28 @@ struct PathFrame {
     return z_axis ? rodriguesZ(s, c, v) : rodrigues(axis, s, c, v);
   }
 };
+// The joint axis' products in the passes, about z (PathFrame::z_axis) without the products by its
+// exact zeros. With ax = (0, 0, 1), x ax = (±0, ±0, x), and every dropped term is such a zero
+// added, so the numbers are the general expressions' (at most the sign of a zero result differs):
+//   v + x ax                     = (v.x, v.y, v.z + x)
+//   (v + y ax) + w x (x ax)      = (v.x + w.y x, v.y - w.x x, v.z + y)
+//   ax . v                       = v.z
+template <class T>
+[[gnu::always_inline]] inline V3<T> plusAxis(const PathFrame& f, const V3<T>& ax, const V3<T>& v, const T& x) {
+  if (f.z_axis) return {v.x, v.y, v.z + x};
+  return v + x * ax;
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> plusAxisAndCross(const PathFrame& f, const V3<T>& ax, const V3<T>& v, const T& y,
+                                                     const V3<T>& w, const T& x) {
+  if (f.z_axis) return {v.x + w.y * x, v.y - w.x * x, v.z + y};
+  return v + y * ax + cross(w, x * ax);
+}
+template <class T>
+[[gnu::always_inline]] inline T axisDot(const PathFrame& f, const Eigen::Vector3d& axis, const V3<T>& v) {
+  if (f.z_axis) return v.z;
+  return dot(axis, v);
+}
 template <class T, class B>
 [[gnu::always_inline]] inline V3<T> pathToParent(const B& b, const V3<T>& v) {
   const PathFrame& f = b.frame;
@@ -370,7 +392,6 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
   for (int i = 0; i < n; ++i) {
     const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
     PathBody<T>& b = body[i];
-    b.frame.set(j);
     const bool rev = j.type == SerialJoint::Type::kRevolute;
     const V3<T> ax = lift<T>(j.axis), com = lift<T>(j.com);
     if (rev) {
@@ -388,11 +409,11 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T>& dwp = pb ? pb->mdw : zero;
       const V3<T> a_origin = (pb ? pb->ma : zero) + cross(dwp, b.r);
       if (rev) {
-        b.mdw = pathToChild(b, dwp) + dq[i] * ax;
+        b.mdw = plusAxis(b.frame, ax, pathToChild(b, dwp), dq[i]);
         b.ma = pathToChild(b, a_origin);
       } else {
         b.mdw = pathToChild(b, dwp);
-        b.ma = pathToChild(b, a_origin) + dq[i] * ax;
+        b.ma = plusAxis(b.frame, ax, pathToChild(b, a_origin), dq[i]);
       }
       b.mf = scale(j.mass, b.ma + cross(b.mdw, com));
       b.mn = mul(j.inertia, b.mdw) + cross(com, b.mf);
@@ -403,8 +424,8 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       const V3<T> a_origin = (pb ? pb->ca : zero) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
       const V3<T> wpc = pathToChild(b, wp);
       if (rev) {
-        b.cw = wpc + dq[i] * ax;
-        b.cdw = pathToChild(b, dwp) + ddq[i] * ax + cross(wpc, dq[i] * ax);
+        b.cw = plusAxis(b.frame, ax, wpc, dq[i]);
+        b.cdw = plusAxisAndCross(b.frame, ax, pathToChild(b, dwp), ddq[i], wpc, dq[i]);
         b.ca = pathToChild(b, a_origin);
       } else {
         b.cw = wpc;
@@ -430,18 +451,90 @@ void pathPasses(const SerialChainSpec& spec, const T* q, const T* dq, const T* d
       b.cn = b.cn + pathToParent(bc, bc.cn) + cross(bc.r, cfc);
     }
     const bool rev = j.type == SerialJoint::Type::kRevolute;
-    g[i] = dot(j.axis, rev ? b.gn : b.gf);
-    m[i] = dot(j.axis, rev ? b.mn : b.mf) + j.motor_inertia * dq[i];
-    c[i] = dot(j.axis, rev ? b.cn : b.cf) + j.motor_inertia * ddq[i];
+    g[i] = axisDot(b.frame, j.axis, rev ? b.gn : b.gf);
+    m[i] = axisDot(b.frame, j.axis, rev ? b.mn : b.mf) + j.motor_inertia * dq[i];
+    c[i] = axisDot(b.frame, j.axis, rev ? b.cn : b.cf) + j.motor_inertia * ddq[i];
   }
 }
+
+// pathTorque's pass: rnea<double>(q, v, a) with gravity, through the path passes' frames
+// (pathToChild, pathToParent: their x-frame and z-axis shortcuts). Every other operation is
+// rnea()'s in its order, so tau is rnea()'s bit for bit (a dropped term is an exact zero added: at
+// most the sign of a zero result differs).
+struct TorqueBody {
+  double s = 0.0, c = 1.0;
+  PathFrame frame;
+  V3<double> r, w, dw, a, f, n;
+};
+void torquePass(const SerialChainSpec& spec, const double* q, const double* v, const double* a, double* tau,
+                TorqueBody* body) {
+  using V = V3<double>;
+  const int n = static_cast<int>(spec.joints.size());
+  const V a0 = lift<double>(-spec.gravity), zero;
+  for (int i = 0; i < n; ++i) {
+    const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
+    TorqueBody& b = body[i];
+    const bool rev = j.type == SerialJoint::Type::kRevolute;
+    const V ax = lift<double>(j.axis), com = lift<double>(j.com);
+    if (rev) {
+      sincos(q[i], b.s, b.c);
+      b.r = lift<double>(j.pre_p);
+    } else {
+      b.r = lift<double>(j.pre_p) + q[i] * mul(j.pre_R, ax);
+    }
+    const TorqueBody* pb = i ? &body[i - 1] : nullptr;
+    const V& wp = pb ? pb->w : zero;
+    const V& dwp = pb ? pb->dw : zero;
+    const V a_origin = (pb ? pb->a : a0) + cross(dwp, b.r) + cross(wp, cross(wp, b.r));
+    const V wpc = pathToChild(b, wp);
+    if (rev) {
+      b.w = plusAxis(b.frame, ax, wpc, v[i]);
+      b.dw = plusAxisAndCross(b.frame, ax, pathToChild(b, dwp), a[i], wpc, v[i]);
+      b.a = pathToChild(b, a_origin);
+    } else {
+      b.w = wpc;
+      b.dw = pathToChild(b, dwp);
+      b.a = pathToChild(b, a_origin) + a[i] * ax + cross(b.w, scale(2.0, v[i] * ax));
+    }
+    const V acom = b.a + cross(b.dw, com) + cross(b.w, cross(b.w, com));
+    b.f = scale(j.mass, acom);
+    b.n = mul(j.inertia, b.dw) + cross(b.w, mul(j.inertia, b.w)) + cross(com, b.f);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const SerialJoint& j = spec.joints[static_cast<size_t>(i)];
+    TorqueBody& b = body[i];
+    if (i + 1 < n) {
+      const TorqueBody& bc = body[i + 1];
+      const V fc = pathToParent(bc, bc.f);
+      b.f = b.f + fc;
+      b.n = b.n + pathToParent(bc, bc.n) + cross(bc.r, fc);
+    }
+    tau[i] = axisDot(b.frame, j.axis, j.type == SerialJoint::Type::kRevolute ? b.n : b.f) + j.motor_inertia * a[i];
+  }
+}
+// The bodies' frames are the chain's, set once when its workspace is made (makeWorkspace: a
+// workspace serves the chain that made it).
+template <class Body>
+void setFrames(const SerialChainSpec& spec, std::vector<Body>& body) {
+  for (size_t i = 0; i < body.size(); ++i) body[i].frame.set(spec.joints[i]);
+}
+struct TorqueScratch {
+  std::vector<double> q, v, a, tau;
+  std::vector<TorqueBody> body;
+  explicit TorqueScratch(const SerialChainSpec& spec)
+      : q(spec.joints.size()), v(q), a(q), tau(q), body(spec.joints.size()) {
+    setFrames(spec, body);
+  }
+};
 
 template <class T>
 struct PathScratch {
   std::vector<T> q, dq, ddq, g, m, c;
   std::vector<PathBody<T>> body;
-  explicit PathScratch(int n)
-      : q(static_cast<size_t>(n)), dq(q), ddq(q), g(q), m(q), c(q), body(static_cast<size_t>(n)) {}
+  explicit PathScratch(const SerialChainSpec& spec)
+      : q(spec.joints.size()), dq(q), ddq(q), g(q), m(q), c(q), body(spec.joints.size()) {
+    setFrames(spec, body);
+  }
   void run(const SerialChainSpec& spec) {
     pathPasses(spec, q.data(), dq.data(), ddq.data(), g.data(), m.data(), c.data(), body.data());
   }
@@ -450,8 +543,8 @@ struct PathScratch {
 struct SerialChainWorkspace final : RobotWorkspace {
   PathScratch<Dual> dual;     // pathCoefficients
   PathScratch<double> value;  // pathValues
-  Scratch<double> torque;     // pathTorque
-  explicit SerialChainWorkspace(int n) : dual(n), value(n), torque(n) {}
+  TorqueScratch torque;       // pathTorque
+  explicit SerialChainWorkspace(const SerialChainSpec& spec) : dual(spec), value(spec), torque(spec) {}
 };
 
 // A rotation(z, s, c) (every DH joint's): mul(A, rotation(z, s, c)) without the products by the
@@ -676,7 +769,7 @@ void SerialChain::derivativesAlong(const VectorXd& q, const VectorXd& v, const V
 }
 
 std::unique_ptr<RobotWorkspace> SerialChain::makeWorkspace() const {
-  return std::make_unique<SerialChainWorkspace>(n_);
+  return std::make_unique<SerialChainWorkspace>(spec_);
 }
 
 void SerialChain::pathCoefficients(const PathDerivatives& d, PathCoefficients& out, RobotWorkspace& base) const {
@@ -730,7 +823,7 @@ void SerialChain::pathTorque(const PathDerivatives& d, double a, double b, PathC
     ws.v[k] = d.dq[i] * v;
     ws.a[k] = d.dq[i] * a + d.ddq[i] * b;
   }
-  ws.run(spec_, true);
+  torquePass(spec_, ws.q.data(), ws.v.data(), ws.a.data(), ws.tau.data(), ws.body.data());
   for (int i = 0; i < n_; ++i) tau[i] = ws.tau[static_cast<size_t>(i)];
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <iomanip>
 #include <numeric>
@@ -156,6 +157,10 @@ class Shooter final : public OdeSystem {
   const std::string& setupMessage() const { return cvode_.message(); }
   int optSamples() const { return opt_.samples; }
   int integrations() const { return integrations_; }
+  // The last recording run's right-hand-side and root-function calls, and how many of them were
+  // replayed from the shooting run before it (run()).
+  size_t recordingCalls() const { return log_.seen(); }
+  size_t replayedCalls() const { return log_.replayed(); }
   void setDeadline(const Stopwatch* clock, double limit_s) {
     clock_ = clock;
     limit_s_ = limit_s;
@@ -236,9 +241,17 @@ class Shooter final : public OdeSystem {
   // Integrates from rest with lambda1(0) = lambda1 until s' = 0 (or the path end, the MVC, a
   // failure). With rec, records every CVODE step, every arc switch (both sides) and `samples`
   // uniform time points up to t_grid.
+  //
+  // A run without rec keeps a log of its right-hand-side and root-function calls (CallLog); a run
+  // with rec at the same eps2 replays it: CVODE's calls repeat those of the run before it call for
+  // call when lambda1 is the same (the recording only reads CVODE's interpolant between steps), so
+  // each call whose inputs (t, y, arc, breakpoint) equal the logged ones bit for bit returns the
+  // logged values instead of evaluating the dynamics again. The first call that differs ends the
+  // replay and everything from there on is evaluated: the numbers are the same either way.
   Run run(double lambda1, std::vector<Sample>* rec = nullptr, double t_grid = 0.0,
           std::vector<double>* switches = nullptr, std::vector<int>* switch_arcs = nullptr, bool grade_end = false) {
     ++integrations_;
+    log_.begin(rec ? CallLog::kReplay : CallLog::kRecord, e2_);
     Run r;
     double* y = cvode_.state();
     y[kS] = 0.0; y[kV] = 0.0; y[kL1] = lambda1; y[kL2] = start_.lambda2; y[kJ] = 0.0;
@@ -386,7 +399,7 @@ class Shooter final : public OdeSystem {
     double u, nu, H;
   };
   Derived derived(const Sample& smp, VectorXd& tau_out) {
-    compute(smp.y, smp.mode);
+    compute(smp.y, smp.mode, false, false);
     tau_out = tau_;
     const double H = 1.0 + e2_ * tau_.squaredNorm() + smp.y[kL1] * smp.y[kV] + smp.y[kL2] * u_;
     return {u_, nu_, H};
@@ -413,14 +426,20 @@ class Shooter final : public OdeSystem {
   // (the right-hand side only), the slopes of the active bound that enter the costate rates. The
   // root functions, arc switches and recorded samples need no derivatives of the dynamics:
   // PathProblem::evaluateValues gives the same m, c, g at about half the cost of evaluate().
-  void compute(const double* y, Mode mode, bool derivatives = false) {
+  // Without all_bounds (the right-hand side and the recorded samples: u, tau, nu alone) the
+  // per-joint bounds are taken only on a bound arc, whose u is one of them, and hi_, lo_ are left
+  // NaN; the numbers computed are the same.
+  void compute(const double* y, Mode mode, bool derivatives = false, bool all_bounds = true) {
     const double s = y[kS], v = y[kV], l2 = y[kL2];
     if (derivatives) pb_.evaluate(s, p_, ws_);
     else pb_.evaluateValues(s, p_, ws_);
     const double b = v * v;
-    bounds(b);
-    hi_ = kInf; lo_ = -kInf;
-    for (int i = 0; i < n_; ++i) { hi_ = std::min(hi_, ub_[i]); lo_ = std::max(lo_, lb_[i]); }
+    hi_ = lo_ = kNaN;
+    if (all_bounds || mode.arc != 0) bounds(b);
+    if (all_bounds) {
+      hi_ = kInf; lo_ = -kInf;
+      for (int i = 0; i < n_; ++i) { hi_ = std::min(hi_, ub_[i]); lo_ = std::max(lo_, lb_[i]); }
+    }
     const double mm = p_.m.squaredNorm();
     u_int_ = -(l2 + 2.0 * e2_ * (p_.m.dot(p_.c) * b + p_.m.dot(p_.g))) / (2.0 * e2_ * mm);
     u_ = mode.arc == 0 ? u_int_ : (mode.arc > 0 ? ub_[mode.joint] : lb_[mode.joint]);
@@ -436,10 +455,11 @@ class Shooter final : public OdeSystem {
     }
   }
 
-  int rhs(double, const double* y, double* f) override {
+  int rhs(double t, const double* y, double* f) override {
     Shooter* self = this;
     if (self->pastDeadline()) { self->stop_reason_ = "time"; return -1; }
-    self->compute(y, self->mode_, true);
+    if (log_.replay(false, t, y, mode_, next_break_, f, kNumStates)) return 0;
+    self->compute(y, self->mode_, true, false);
     const double e2 = self->e2_, v = y[kV], u = self->u_;
     const PathPoint& p = self->p_;
     self->tmp_ = p.dm * u + p.dc * (v * v) + p.dg;  // d tau / ds at fixed (s', u)
@@ -453,11 +473,13 @@ class Shooter final : public OdeSystem {
         self->stop_reason_ = "non-finite right-hand side at s = " + num(y[kS]) + ", s' = " + num(v);
         return -1;
       }
+    log_.record(false, t, y, mode_, next_break_, f, kNumStates);
     return 0;
   }
 
-  int roots(double, const double* y, double* g) override {
+  int roots(double t, const double* y, double* g) override {
     Shooter* self = this;
+    if (log_.replay(true, t, y, mode_, next_break_, g, kNumRoots)) return 0;
     self->compute(y, self->mode_);
     const Mode m = self->mode_;
     const int n = self->n_;
@@ -481,6 +503,7 @@ class Shooter final : public OdeSystem {
     g[kRootStop] = y[kV];
     g[kRootEnd] = self->pb_.length() - y[kS];
     g[kRootBreak] = self->next_break_ < self->breaks_.size() ? self->breaks_[self->next_break_] - y[kS] : 1.0;
+    log_.record(true, t, y, mode_, next_break_, g, kNumRoots);
     return 0;
   }
 
@@ -515,6 +538,79 @@ class Shooter final : public OdeSystem {
     return s;
   }
 
+  // The calls of the last run without recording (see run()): each one's inputs and results.
+  class CallLog {
+   public:
+    enum Use { kRecord, kReplay };
+    // A run starts: kRecord clears the log; kReplay replays it when it was recorded at eps2.
+    void begin(Use use, double eps2) {
+      pos_ = 0;
+      seen_ = 0;
+      if (use == kRecord) {
+        calls_.clear();
+        eps2_ = eps2;
+        state_ = kRecording;
+      } else {
+        state_ = eps2 == eps2_ && !calls_.empty() ? kReplaying : kOff;
+      }
+    }
+    // Of the calls since the last begin(kReplay): how many there were, and how many were replayed.
+    size_t seen() const { return seen_; }
+    size_t replayed() const { return pos_; }
+    void record(bool root, double t, const double* y, const Mode& mode, size_t next_break, const double* out, int n) {
+      if (state_ != kRecording) return;
+      if (calls_.size() >= kMaxCalls) {  // a very long run: the recording evaluates beyond this
+        state_ = kOff;
+        return;
+      }
+      Call& c = calls_.emplace_back();
+      set(c, root, t, y, mode, next_break);
+      std::copy(out, out + n, c.out);
+    }
+    // The logged results of this call into out when its inputs are the next logged call's.
+    bool replay(bool root, double t, const double* y, const Mode& mode, size_t next_break, double* out, int n) {
+      ++seen_;
+      if (state_ != kReplaying) return false;
+      Call probe;
+      set(probe, root, t, y, mode, next_break);
+      if (pos_ >= calls_.size() || !same(probe, calls_[pos_])) {
+        state_ = kOff;
+        return false;
+      }
+      std::copy(calls_[pos_].out, calls_[pos_].out + n, out);
+      ++pos_;
+      return true;
+    }
+
+   private:
+    struct Call {
+      double in[kNumStates + 1];  // t, y
+      int arc, joint;
+      size_t next_break;
+      bool root;
+      double out[std::max(kNumStates, kNumRoots)];
+    };
+    static void set(Call& c, bool root, double t, const double* y, const Mode& mode, size_t next_break) {
+      c.in[0] = t;
+      std::copy(y, y + kNumStates, c.in + 1);
+      c.arc = mode.arc;
+      c.joint = mode.joint;
+      c.next_break = next_break;
+      c.root = root;
+    }
+    // Bit for bit (memcmp: -0 and +0 differ, as they may in what follows).
+    static bool same(const Call& a, const Call& b) {
+      return a.root == b.root && a.arc == b.arc && a.joint == b.joint && a.next_break == b.next_break &&
+             std::memcmp(a.in, b.in, sizeof a.in) == 0;
+    }
+    // At most this many calls are kept (120 bytes each, ~8 MB; a warm PUMA 560 run makes ~840).
+    static constexpr size_t kMaxCalls = size_t{1} << 16;
+    enum State { kOff, kRecording, kReplaying } state_ = kOff;
+    std::vector<Call> calls_;
+    double eps2_ = kNaN;
+    size_t pos_ = 0, seen_ = 0;
+  };
+
   const PathProblem& pb_;
   const PmpOptions& opt_;
   int n_;
@@ -534,6 +630,7 @@ class Shooter final : public OdeSystem {
   std::vector<int> roots_;
   std::vector<double> breaks_;  // the path's breakpoints, sorted
   size_t next_break_ = 0;
+  CallLog log_;
   CvodeIntegrator cvode_;
 };
 
@@ -827,6 +924,8 @@ Solution buildSolution(const PathProblem& pb, Shooter& sh, double eps2, const Sh
   D.numbers["H_drift"] = h_drift;
   D.numbers["mu_min"] = std::isfinite(mu_min) ? mu_min : 0.0;
   D.numbers["arc_switches"] = static_cast<double>(switches.size());
+  D.numbers["recording_calls"] = static_cast<double>(sh.recordingCalls());
+  D.numbers["replayed_calls"] = static_cast<double>(sh.replayedCalls());
   D.numbers["eps2"] = eps2;
   std::string seq = arcName(rec.front().mode.arc);
   for (int a : switch_arcs) seq += std::string(" ") + arcName(a);
