@@ -360,14 +360,14 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
   target(w.c.dx, w.rhs);
   lu.solve(w.rhs, w.step);
   out.dq = w.step;
-  out.ddq.setZero();
-  out.dddq.setZero();
-  kin_.toolJetSecondOrder(out, w.jet);  // with q'' = 0: the drift of the second derivative
+  Eigen::Vector3d ddp, dw;
+  drift2(w.J, out.dq, ddp, dw);
   target(w.c.ddx, w.rhs);
-  minusDrift(w.jet.ddp, w.jet.dw, w.rhs);
+  minusDrift(ddp, dw, w.rhs);
   lu.solve(w.rhs, w.step);
   out.ddq = w.step;
   if (!third) return;
+  out.dddq.setZero();
   kin_.toolJet(out, w.jet);  // with q''' = 0: the drift of the third derivative
   target(w.c.dddx, w.rhs);
   minusDrift(w.jet.dddp, w.jet.ddw, w.rhs);
@@ -375,8 +375,36 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
   out.dddq = w.step;
 }
 
+void CartesianPath::drift2(const Jacobian& J, const VectorXd& dq, Eigen::Vector3d& ddp, Eigen::Vector3d& dw) const {
+  // Suffix sums V_i = sum_{j >= i} J_j^v q'_j first, then one pass base to tip with w = w_{<i}.
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 7> V(3, n_ + 1);  // n_ <= 6 task rows
+  V.col(n_).setZero();
+  for (int i = n_ - 1; i >= 0; --i) V.col(i) = V.col(i + 1) + J.col(i).head<3>() * dq[i];
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  ddp.setZero();
+  dw.setZero();
+  for (int i = 0; i < n_; ++i) {
+    const Eigen::Vector3d v = J.col(i).head<3>() * dq[i], z = J.col(i).tail<3>() * dq[i];
+    ddp += w.cross(v) + z.cross(V.col(i));
+    dw += w.cross(z);
+    w += z;
+  }
+}
+
 void CartesianPath::predict(const PathDerivatives& d, double ds, VectorXd& q) {
   q = d.q + ds * (d.dq + (ds / 2.0) * (d.ddq + (ds / 3.0) * d.dddq));
+}
+
+void CartesianPath::interpolate(double s, VectorXd& q) const {
+  const auto last = static_cast<long>(nodes_.size()) - 2;
+  const auto k = static_cast<size_t>(std::clamp(static_cast<long>(std::floor(s / h_)), 0L, last));
+  const PathDerivatives &a = nodes_[k], &b = nodes_[k + 1];
+  const double t = (s - static_cast<double>(k) * h_) / h_, t2 = t * t, t3 = t2 * t;
+  // Quintic Hermite basis on [0, 1]: values, h-scaled first and h^2-scaled second derivatives.
+  const double v1 = t3 * (10.0 + t * (-15.0 + 6.0 * t));
+  const double d0 = t + t3 * (-6.0 + t * (8.0 - 3.0 * t)), d1 = t3 * (-4.0 + t * (7.0 - 3.0 * t));
+  const double c0 = 0.5 * t2 * (1.0 + t * (-3.0 + t * (3.0 - t))), c1 = 0.5 * t3 * (1.0 + t * (-2.0 + t));
+  q = a.q + v1 * (b.q - a.q) + h_ * (d0 * a.dq + d1 * b.dq) + (h_ * h_) * (c0 * a.ddq + c1 * b.ddq);
 }
 
 void CartesianPath::evaluate(double s, PathDerivatives& out) const { evaluateAt(s, out, true); }
@@ -386,9 +414,7 @@ void CartesianPath::evaluateSecondOrder(double s, PathDerivatives& out) const { 
 void CartesianPath::evaluateAt(double s, PathDerivatives& out, bool third) const {
   thread_local Scratch w;
   w.size(n_);
-  const auto last = static_cast<long>(nodes_.size()) - 1;
-  const auto k = static_cast<size_t>(std::clamp(std::lround(s / h_), 0L, last));
-  predict(nodes_[k], s - static_cast<double>(k) * h_, out.q);
+  interpolate(s, out.q);
   curve_->evaluate(s, w.c);
   const double step = newton(w.c.x, out.q, 10, w);
   // Newton's last LU is of J_T at the q before its last step: reused when that step was at the

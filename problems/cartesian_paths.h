@@ -11,22 +11,30 @@
 //   J_T q''  = T''  - drift2,  drift2 = the task rows of the tool's second s-derivative with q'' = 0
 //   J_T q''' = T''' - drift3,  drift3 = the same for the third derivative with q''' = 0
 // (the derivatives of the angular rate w are taken for the orientation rows; T' = T'' = T''' = 0
-// there), three solves with one LU of J_T, a Kinematics::toolJetSecondOrder with q'' = 0 for
-// drift2 and a toolJet for drift3.
+// there), three solves with one LU of J_T. drift2 = J' q' comes from J alone, the joints being a
+// serial chain base to tip (problems/kinematics.h): with J_i = (v_i, z_i) (z_i = 0 for a prismatic
+// joint), w_<i = sum_{j<i} z_j q'_j the rate of the body joint i sits on and V_i = sum_{j>=i} v_j q'_j
+// the tool point's velocity relative to that body, v_i' = w_<i x v_i + z_i x V_i and
+// z_i' = w_<i x z_i, so
+//   drift2 = sum_i q'_i (w_<i x v_i + z_i x V_i,  w_<i x z_i)       (O(n) cross products);
+// drift3 needs q'' and comes from a Kinematics::toolJet with q''' = 0.
 //
 // q(s) itself: damped Newton (Levenberg-Marquardt) from the seed onto T(0), then continuation along
 // s over nodes spaced at most kNodeSpacing (1 mm) apart: a third-order Taylor predictor from the
 // previous node and undamped Newton; a step whose Newton correction is large is halved, so q(s)
-// stays on the branch the seed chose. evaluate(s) starts from the node nearest s with the same
-// predictor and polishes with Newton until the step is below 1e-14 (1 + |q|): deterministic, and
-// accurate to rounding. Each Newton step costs one Kinematics::poseAndJacobian and one LU. The
-// derivatives reuse the LU of the last step when that step was below 1e-15 (1 + |q|), i.e. J_T at
-// a q a few ulps from the returned one, where Newton's own steps stall (rounding of the residual);
-// otherwise J_T is factorised again at the returned q. (On the PUMA 560 tool paths about half the
-// evaluations converge in one step from the predictor, most last steps are ~1e-15, none above
-// 5e-14.) At every node the smallest singular value of J_T must stay at or above
-// min_singular_value, and q within the joint limits when given; otherwise the constructor throws
-// naming the s where it fails.
+// stays on the branch the seed chose. evaluate(s) starts from the quintic Hermite interpolant of q,
+// q', q'' at the two nodes around s (error <= h^6 max|q^(6)| / 46080: on the PUMA 560 tool paths
+// the first Newton step is then at most 2.2e-15 and 97 % of them are below 1e-15, where the
+// third-order Taylor predictor from the nearest node left steps up to 5e-12) and polishes with
+// Newton until the step is below 1e-14 (1 + |q|): deterministic, a function of s alone, accurate to
+// rounding (after a step d the error is O(|J_T^-1| |d2T/dq2| d^2), ~1e-29 here). Each Newton step
+// costs one Kinematics::poseAndJacobian and one LU. The derivatives reuse the Jacobian and the LU
+// of the last step when that step was below 1e-15 (1 + |q|), i.e. J at a q a few ulps from the
+// returned one: q', q'' change by ~|J_T^-1| |dJ/dq| |d| |q'|, the size of the solves' own
+// rounding; otherwise J is taken again at the returned q. (With the Hermite start, one Newton step
+// and the reused Jacobian are the rule.) At every node the smallest singular value of J_T must
+// stay at or above min_singular_value, and q within the joint limits when given; otherwise the
+// constructor throws naming the s where it fails.
 #pragma once
 
 #include <memory>
@@ -163,6 +171,11 @@ class CartesianPath final : public Path {
   void evaluateAt(double s, PathDerivatives& out, bool third) const;
   // q at s from the derivatives d at s0 (third-order Taylor).
   static void predict(const PathDerivatives& d, double ds, VectorXd& q);
+  // q at s from the quintic Hermite interpolant of q, q', q'' at the two nodes around s.
+  void interpolate(double s, VectorXd& q) const;
+  // The drift of the second derivative, the tool's (p'', w') with q'' = 0, from the Jacobian J at q
+  // and q' (J' q' by the serial-chain rule; see the header comment).
+  void drift2(const Jacobian& J, const VectorXd& dq, Eigen::Vector3d& ddp, Eigen::Vector3d& dw) const;
 
   const Kinematics& kin_;
   std::unique_ptr<ToolCurve> curve_;

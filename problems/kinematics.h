@@ -41,7 +41,9 @@ class Kinematics {
   // Tool position and orientation in the base frame at q (planar arms: z = 0, rotation about z).
   virtual void toolPose(const VectorXd& q, Eigen::Vector3d& p, Eigen::Matrix3d& R) const = 0;
   // Geometric Jacobian at q: rows 0..2 the tool point's linear velocity, rows 3..5 the angular
-  // velocity, both in the base frame, per unit joint rate. J is sized 6 x dof().
+  // velocity, both in the base frame, per unit joint rate. J is sized 6 x dof(). The joints form a
+  // serial chain, column i joint i counted from the base, each joint carrying the ones after it
+  // (CartesianPath differentiates J along a path from J alone on that basis).
   virtual void jacobian(const VectorXd& q, Jacobian& J) const = 0;
   // The tool frame's jet along the joint path d = (q, q', q'', q''').
   virtual void toolJet(const PathDerivatives& d, ToolJet& out) const = 0;
