@@ -19,6 +19,7 @@
 #include "problems/point_mass.h"
 #include "problems/problem_file.h"
 #include "problems/serial_chain.h"
+#include "problems/urdf_chain.h"
 #include "tests/testing/kinematics_check.h"
 
 namespace tebench {
@@ -714,6 +715,132 @@ TEST(CartesianPath, SerialChainPathsMatchTheIndependentChain) {
       EXPECT_EQ(d2.dq, d.dq);
       EXPECT_EQ(d2.ddq, d.ddq);
     }
+  }
+}
+
+// A reference for CartesianPath::evaluate at one s, by another route: Newton on the full 6-row
+// task (position and the seed's orientation) iterated from a perturbed start to its rounding floor
+// with Eigen's FullPivLU, then q', q'', q''' by the tool-jet drifts (Kinematics::toolJet, not the
+// path's J' q' rule) with the Jacobian taken at the reference q.
+void referenceEvaluate(const Kinematics& kin, const ToolCurve& curve, const Eigen::Matrix3d& R_target, double s,
+                       const VectorXd& start, PathDerivatives& out) {
+  CurvePoint c;
+  curve.evaluate(s, c);
+  VectorXd q = start;
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  Jacobian J(6, 6);
+  Eigen::Matrix<double, 6, 1> e;
+  for (int it = 0; it < 12; ++it) {
+    kin.toolPose(q, p, R);
+    const Eigen::AngleAxisd aa(R_target * R.transpose());
+    e << c.x - p, aa.angle() * aa.axis();
+    kin.jacobian(q, J);
+    q += Eigen::MatrixXd(J).fullPivLu().solve(Eigen::VectorXd(e));
+  }
+  kin.jacobian(q, J);
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu{Eigen::MatrixXd(J)};
+  out = PathDerivatives(6);
+  out.q = q;
+  e << c.dx, Eigen::Vector3d::Zero();
+  out.dq = lu.solve(Eigen::VectorXd(e));
+  ToolJet jet;
+  kin.toolJet(out, jet);  // q'' = q''' = 0
+  e << c.ddx - jet.ddp, -jet.dw;
+  out.ddq = lu.solve(Eigen::VectorXd(e));
+  kin.toolJet(out, jet);  // q''' = 0
+  e << c.dddx - jet.dddp, -jet.ddw;
+  out.dddq = lu.solve(Eigen::VectorXd(e));
+}
+
+// Seeded random tool lines and arcs (orientation held) on the catalogue's PUMA 560 (DH rows) and
+// on the Panda (URDF, the seventh joint held at 0): evaluate and evaluateSecondOrder agree with the
+// reference to 1e-12 relative in q, q', q'', q''' (the reference's own rounding is ~|J^-1| 1e-16
+// relative, |J^-1| <= 20 with the margin 0.05 asked for here), evaluateSecondOrder is evaluate
+// without q''' bit for bit, q(s) does not depend on the previous call, and the derivatives match
+// finite differences.
+TEST(CartesianPath, RandomToolPathsAgreeWithNewtonToConvergenceAndToolJetDrifts) {
+  const PathProblem puma = loadProblem("puma560-tool-line");
+  const SerialChain panda = [] {
+    // The Panda's seven joints with the last held at 0 (its fixed transform folded into the tool).
+    SerialChainSpec spec = chainFromUrdf(catalogueDir() + "/../robots/panda.urdf", "panda_link0", "panda_link8");
+    const SerialJoint last = spec.joints.back();
+    spec.joints.pop_back();
+    spec.tool_p = last.pre_p + last.pre_R * spec.tool_p;
+    spec.tool_R = last.pre_R * spec.tool_R;
+    return SerialChain(spec);
+  }();
+  struct Arm {
+    std::string name;
+    const Kinematics* kin;
+    VectorXd centre;  // the seeds are centre + U(-0.4, 0.4) per joint
+  };
+  VectorXd puma_centre(6), panda_centre(6);
+  puma_centre << 0.0, 0.8, -2.4, 0.0, 0.8, 0.0;
+  panda_centre << 0.0, -0.3, 0.0, -2.0, 0.0, 1.6;
+  const Arm arms[] = {{"puma560", puma.robot().kinematics(), puma_centre}, {"panda", &panda, panda_centre}};
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  auto unit = [&]() {
+    Eigen::Vector3d v(U(rng), U(rng), U(rng));
+    return Eigen::Vector3d(v.normalized());
+  };
+  CartesianPathOptions opt;
+  opt.min_singular_value = 0.05;
+  for (const Arm& arm : arms) {
+    ASSERT_NE(arm.kin, nullptr);
+    int made[2] = {0, 0};
+    for (int attempt = 0; attempt < 60 && (made[0] < 4 || made[1] < 4); ++attempt) {
+      const int kind = attempt % 2;  // 0 line, 1 arc
+      if (made[kind] >= 4) continue;
+      VectorXd seed = arm.centre;
+      for (int i = 0; i < 6; ++i) seed[i] += 0.4 * U(rng);
+      Eigen::Vector3d p0;
+      Eigen::Matrix3d R0;
+      arm.kin->toolPose(seed, p0, R0);
+      const Eigen::Vector3d dir = unit(), normal = unit();
+      const double length = 0.1 + 0.05 * U(rng), radius = 0.055 + 0.025 * U(rng), angle = 2.0 * U(rng);
+      const Eigen::Vector3d e1 = (dir - dir.dot(normal) * normal).normalized();
+      auto curve = [&]() -> std::unique_ptr<ToolCurve> {
+        if (kind == 0) return std::make_unique<ToolLine>(p0, p0 + length * dir);
+        return std::make_unique<ToolArc>(p0 - radius * e1, p0, normal, angle);
+      };
+      std::unique_ptr<CartesianPath> path;
+      try {
+        path = std::make_unique<CartesianPath>(*arm.kin, curve(), seed, opt);
+      } catch (const std::invalid_argument&) {
+        continue;  // near a singularity or out of reach: another draw
+      }
+      ++made[kind];
+      SCOPED_TRACE(arm.name + " " + path->type() + " from seed attempt " + std::to_string(attempt));
+      const auto tool = curve();
+      PathDerivatives d(6), d2(6), ref(6), again(6);
+      for (int k = 0; k <= 60; ++k) {
+        const double s = k == 60 ? path->length() : path->length() * (k + 0.5 * U(rng) + 0.5) / 61.0;
+        path->evaluate(s, d);
+        VectorXd start = d.q;
+        for (int i = 0; i < 6; ++i) start[i] += 1e-6 * U(rng);
+        referenceEvaluate(*arm.kin, *tool, R0, s, start, ref);
+        auto close = [](const VectorXd& a, const VectorXd& b) {
+          return (a - b).lpNorm<Eigen::Infinity>() <= 1e-12 * std::max(1.0, b.lpNorm<Eigen::Infinity>());
+        };
+        EXPECT_TRUE(close(d.q, ref.q)) << "s = " << s << ": " << (d.q - ref.q).transpose();
+        EXPECT_TRUE(close(d.dq, ref.dq)) << "s = " << s << ": " << (d.dq - ref.dq).transpose();
+        EXPECT_TRUE(close(d.ddq, ref.ddq)) << "s = " << s << ": " << (d.ddq - ref.ddq).transpose();
+        EXPECT_TRUE(close(d.dddq, ref.dddq)) << "s = " << s << ": " << (d.dddq - ref.dddq).transpose();
+        path->evaluateSecondOrder(s, d2);
+        EXPECT_EQ(d2.q, d.q);
+        EXPECT_EQ(d2.dq, d.dq);
+        EXPECT_EQ(d2.ddq, d.ddq);
+        path->evaluate(path->length() - s, again);  // another s in between: the same bits at s
+        path->evaluate(s, again);
+        EXPECT_EQ(again.q, d.q);
+        EXPECT_EQ(again.dddq, d.dddq);
+      }
+      checkPathDerivatives(*path);
+    }
+    EXPECT_EQ(made[0], 4) << arm.name;
+    EXPECT_EQ(made[1], 4) << arm.name;
   }
 }
 
