@@ -304,11 +304,22 @@ void CartesianPath::poseResidual(const Eigen::Vector3d& x, Scratch& w, TaskVecto
   for (int i = 0; i < position_rows_; ++i) e[i] = x[rows_[static_cast<size_t>(i)]] - w.p[rows_[static_cast<size_t>(i)]];
   if (fixed_orientation_) {
     // The rotation vector of R_target R^T (base frame): to first order J_w dq.
-    const Eigen::AngleAxisd aa(R_target_ * w.R.transpose());
-    const Eigen::Vector3d rv = aa.angle() * aa.axis();
+    const Eigen::Vector3d rv = rotationVector(R_target_ * w.R.transpose());
     for (size_t i = static_cast<size_t>(position_rows_); i < rows_.size(); ++i)
       e[static_cast<Eigen::Index>(i)] = rv[rows_[i] - 3];
   }
+}
+
+Eigen::Vector3d CartesianPath::rotationVector(const Eigen::Matrix3d& M) {
+  // With v = sin(theta) times the axis (the skew part of M), theta / sin(theta) =
+  // 1 + |v|^2 / 6 + 3 |v|^4 / 40 + ...: below |v| = 1e-4 the truncation is under 1e-17 relative,
+  // AngleAxis's value to rounding without its square root and atan2 (Newton's residuals near the
+  // path are ~1e-12 rad).
+  Eigen::Vector3d v(0.5 * (M(2, 1) - M(1, 2)), 0.5 * (M(0, 2) - M(2, 0)), 0.5 * (M(1, 0) - M(0, 1)));
+  const double v2 = v.squaredNorm();
+  if (v2 < 1e-8 && M.trace() > 1.0) return v * (1.0 + v2 / 6.0);
+  const Eigen::AngleAxisd aa(M);
+  return aa.angle() * aa.axis();
 }
 
 void CartesianPath::taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) const {

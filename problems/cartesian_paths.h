@@ -126,6 +126,10 @@ class CartesianPath final : public Path {
   double smallestSingularValue() const { return sigma_min_; }
   double smallestSingularValueAt() const { return sigma_min_s_; }
 
+  // The rotation vector (angle times unit axis) of a rotation matrix M: AngleAxis's to rounding,
+  // in closed form for angles below 1e-4 rad.
+  static Eigen::Vector3d rotationVector(const Eigen::Matrix3d& M);
+
   // Up to 6 task rows, stored without allocating.
   using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
   using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;

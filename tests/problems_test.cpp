@@ -718,6 +718,23 @@ TEST(CartesianPath, SerialChainPathsMatchTheIndependentChain) {
   }
 }
 
+// CartesianPath::rotationVector against Eigen's AngleAxis over random axes and angles from 1e-15
+// to pi - 1e-3, on both sides of its small-angle switch (1e-4 rad): the same vector to rounding,
+// ~1e-16 absolute (the matrix entries' rounding) plus 1e-15 relative.
+TEST(CartesianPath, RotationVectorIsAngleAxisToRounding) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), E(-15.0, std::log10(M_PI - 1e-3));
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized();
+    const double angle = std::pow(10.0, trial % 4 == 0 ? std::log10(1e-4) + 0.01 * U(rng) : E(rng));
+    const Eigen::Matrix3d M = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    const Eigen::AngleAxisd aa(M);
+    const Eigen::Vector3d ref = aa.angle() * aa.axis(), rv = CartesianPath::rotationVector(M);
+    EXPECT_LT((rv - ref).norm(), 4e-16 + 1e-15 * angle) << "angle " << angle;
+    EXPECT_LT((rv - angle * axis).norm(), 4e-16 + 1e-15 * angle) << "angle " << angle;
+  }
+}
+
 // A reference for CartesianPath::evaluate at one s, by another route: Newton on the full 6-row
 // task (position and the seed's orientation) iterated from a perturbed start to its rounding floor
 // with Eigen's FullPivLU, then q', q'', q''' by the tool-jet drifts (Kinematics::toolJet, not the
