@@ -94,6 +94,10 @@ void CartesianPath::TaskLU::compute(const TaskMatrix& A) {
   n_ = static_cast<int>(A.rows());
   for (int c = 0; c < n_; ++c)
     for (int r = 0; r < n_; ++r) a_[c][r] = A(r, c);
+  factor();
+}
+
+void CartesianPath::TaskLU::factor() {
   switch (n_) {
     case 1: luFactor<1>(a_, t_); break;
     case 2: luFactor<2>(a_, t_); break;
@@ -103,6 +107,13 @@ void CartesianPath::TaskLU::compute(const TaskMatrix& A) {
     case 6: luFactor<6>(a_, t_); break;
     default: throw std::invalid_argument("TaskLU: size " + std::to_string(n_) + " outside 1..6");
   }
+}
+
+void CartesianPath::TaskLU::compute(const Jacobian& J, const std::vector<int>& rows) {
+  n_ = static_cast<int>(rows.size());
+  for (int c = 0; c < n_; ++c)
+    for (int r = 0; r < n_; ++r) a_[c][r] = J(rows[static_cast<size_t>(r)], c);
+  factor();
 }
 
 void CartesianPath::TaskLU::solve(const TaskVector& b, TaskVector& x) const {
@@ -337,8 +348,7 @@ double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iter
   for (int it = 0; it < max_iterations; ++it) {
     kin_.poseAndJacobian(q, w.p, w.R, w.J);
     poseResidual(x, w, w.e);
-    taskRows(w, w.JT);
-    w.lu.compute(w.JT);
+    w.lu.compute(w.J, rows_);
     w.lu.solve(w.e, w.step);
     if (!w.step.allFinite()) return std::numeric_limits<double>::infinity();
     q += w.step;
@@ -351,8 +361,8 @@ double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iter
 void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool third, bool reuse_lu) const {
   curve_->evaluate(s, w.c);
   if (!reuse_lu) {
-    taskJacobian(out.q, w, w.JT);
-    w.lu.compute(w.JT);
+    kin_.jacobian(out.q, w.J);
+    w.lu.compute(w.J, rows_);
   }
   const TaskLU& lu = w.lu;
   const auto m = static_cast<Eigen::Index>(rows_.size());
@@ -387,17 +397,15 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
 }
 
 void CartesianPath::drift2(const Jacobian& J, const VectorXd& dq, Eigen::Vector3d& ddp, Eigen::Vector3d& dw) const {
-  // Suffix sums V_i = sum_{j >= i} J_j^v q'_j first, then one pass base to tip with w = w_{<i}.
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 7> V(3, n_ + 1);  // n_ <= 6 task rows
-  V.col(n_).setZero();
-  for (int i = n_ - 1; i >= 0; --i) V.col(i) = V.col(i + 1) + J.col(i).head<3>() * dq[i];
+  // One pass base to tip with w = w_<i: sum_i q'_i z_i x V_i = sum_j (w_<=j) x v_j q'_j (the sums
+  // swapped), so p'' = sum_i (w_<i + w_<=i) x v_i q'_i and w' = sum_i w_<i x z_i q'_i.
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
   ddp.setZero();
   dw.setZero();
   for (int i = 0; i < n_; ++i) {
     const Eigen::Vector3d v = J.col(i).head<3>() * dq[i], z = J.col(i).tail<3>() * dq[i];
-    ddp += w.cross(v) + z.cross(V.col(i));
     dw += w.cross(z);
+    ddp += (2.0 * w + z).cross(v);
     w += z;
   }
 }

@@ -15,8 +15,9 @@
 // serial chain base to tip (problems/kinematics.h): with J_i = (v_i, z_i) (z_i = 0 for a prismatic
 // joint), w_<i = sum_{j<i} z_j q'_j the rate of the body joint i sits on and V_i = sum_{j>=i} v_j q'_j
 // the tool point's velocity relative to that body, v_i' = w_<i x v_i + z_i x V_i and
-// z_i' = w_<i x z_i, so
-//   drift2 = sum_i q'_i (w_<i x v_i + z_i x V_i,  w_<i x z_i)       (O(n) cross products);
+// z_i' = w_<i x z_i, so (swapping the double sum, w_<=i = w_<i + z_i q'_i)
+//   drift2 = sum_i q'_i (w_<i x v_i + z_i x V_i,  w_<i x z_i)
+//          = sum_i ((w_<i + w_<=i) x v_i q'_i,  w_<i x z_i q'_i)       (one pass, 2n cross products);
 // drift3 needs q'' and comes from a Kinematics::toolJet with q''' = 0.
 //
 // q(s) itself: damped Newton (Levenberg-Marquardt) from the seed onto T(0), then continuation along
@@ -144,10 +145,13 @@ class CartesianPath final : public Path {
   class TaskLU {
    public:
     void compute(const TaskMatrix& A);
+    // The same for A = the rows `rows` of J (square: as many rows as J has columns).
+    void compute(const Jacobian& J, const std::vector<int>& rows);
     // x = A^-1 b (x may be b).
     void solve(const TaskVector& b, TaskVector& x) const;
 
    private:
+    void factor();  // a_ holds A
     int n_ = 0;
     double a_[6][6] = {};  // a_[column][row]: L below the diagonal (unit diagonal), U on and above
     int t_[6] = {};        // row k was swapped with row t_[k] at step k

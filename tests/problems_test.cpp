@@ -2,6 +2,7 @@
 // and the path-coordinate reduction against finite differences, the MVC and zero-inertia points.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -280,6 +281,7 @@ TEST(CartesianPath, TaskLuIsEigensPartialPivLuBitForBit) {
     std::memcpy(&b, &x, sizeof b);
     return b;
   };
+  std::mt19937 row_rng(2025);
   int swaps = 0, compared = 0;
   for (int n = 1; n <= 6; ++n)
     for (int trial = 0; trial < 400; ++trial) {
@@ -293,6 +295,7 @@ TEST(CartesianPath, TaskLuIsEigensPartialPivLuBitForBit) {
       for (int r = 0; r < n; ++r) b[r] = trial % 3 == 0 && r % 2 == 0 ? 0.0 : u(rng);
       const Eigen::PartialPivLU<TaskMatrix> ref(A);
       const TaskVector x_ref = ref.solve(b);
+      const TaskVector b0 = b;
       CartesianPath::TaskLU lu;
       lu.compute(A);
       TaskVector x;
@@ -304,6 +307,16 @@ TEST(CartesianPath, TaskLuIsEigensPartialPivLuBitForBit) {
       }
       lu.solve(b, b);  // in place
       for (int r = 0; r < n; ++r) EXPECT_EQ(bits(b[r]), bits(x_ref[r]));
+      // The same factors from A as rows of a 6 x n Jacobian (in a shuffled order, other rows noise).
+      Jacobian J = Jacobian::Constant(6, n, 7.0);
+      std::vector<int> rows = {0, 1, 2, 3, 4, 5};
+      std::shuffle(rows.begin(), rows.end(), row_rng);
+      rows.resize(static_cast<size_t>(n));
+      for (int r = 0; r < n; ++r) J.row(rows[static_cast<size_t>(r)]) = A.row(r);
+      CartesianPath::TaskLU lu_j;
+      lu_j.compute(J, rows);
+      lu_j.solve(b0, x);
+      for (int r = 0; r < n; ++r) EXPECT_EQ(bits(x[r]), bits(x_ref[r]));
       for (int k = 0; k < n; ++k) swaps += ref.permutationP().indices()[k] != k;
     }
   EXPECT_GT(swaps, 1000);  // pivoting is exercised
