@@ -49,13 +49,17 @@ void ToolArc::evaluate(double s, CurvePoint& out) const {
 
 namespace {
 
-// TaskLU's factorisation and solve for a size N known at compile time (the loops unroll).
+// TaskLU's factorisation and solve for a size N known at compile time. GCC -O3 leaves these
+// nested loops rolled (the solve took ~520 instructions at N = 6); the pragmas unroll them fully
+// (~230), the same operations in the same order.
 template <int N>
 void luFactor(double (&a)[6][6], int (&t)[6]) {
+#pragma GCC unroll 6
   for (int k = 0; k < N; ++k) {
     // The first largest |a| in column k on or below the diagonal (maxCoeff's choice).
     int p = k;
     double big = std::abs(a[k][k]);
+#pragma GCC unroll 6
     for (int r = k + 1; r < N; ++r)
       if (std::abs(a[k][r]) > big) {
         big = std::abs(a[k][r]);
@@ -66,11 +70,14 @@ void luFactor(double (&a)[6][6], int (&t)[6]) {
       if (p != k)
         for (int c = 0; c < N; ++c) std::swap(a[c][k], a[c][p]);
       const double d = a[k][k];
+#pragma GCC unroll 6
       for (int r = k + 1; r < N; ++r) a[k][r] /= d;
     }
     // The rank-one update of the trailing block, a(r, c) -= a(k, c) a(r, k).
+#pragma GCC unroll 6
     for (int c = k + 1; c < N; ++c) {
       const double u = a[c][k];
+#pragma GCC unroll 6
       for (int r = k + 1; r < N; ++r) a[c][r] -= u * a[k][r];
     }
   }
@@ -78,12 +85,16 @@ void luFactor(double (&a)[6][6], int (&t)[6]) {
 template <int N>
 void luSolve(const double (&a)[6][6], const int (&t)[6], double* x) {
   for (int k = 0; k < N; ++k) std::swap(x[k], x[t[k]]);
+#pragma GCC unroll 6
   for (int c = 0; c < N; ++c)  // L (unit diagonal), by columns
     if (x[c] != 0.0)
+#pragma GCC unroll 6
       for (int r = c + 1; r < N; ++r) x[r] -= x[c] * a[c][r];
+#pragma GCC unroll 6
   for (int c = N - 1; c >= 0; --c)  // U, by columns from the last
     if (x[c] != 0.0) {
       x[c] /= a[c][c];
+#pragma GCC unroll 6
       for (int r = 0; r < c; ++r) x[r] -= x[c] * a[c][r];
     }
 }
