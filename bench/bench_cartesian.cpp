@@ -1,6 +1,6 @@
 // Cost of one evaluation of a Cartesian tool path (problems/cartesian_paths.h): the inverse
-// kinematics from the nearest continuation node (third-order predictor, Newton to rounding) and
-// the derivatives by linear solves with the tool jet, on the catalogue's PUMA 560 tool line and
+// kinematics from the two continuation nodes around s (quintic Hermite start, Newton to rounding)
+// and the derivatives by linear solves with the drift terms, on the catalogue's PUMA 560 tool line and
 // arc (6 joints, position and fixed orientation). What pmp and every grid method pay per s on
 // these problems, before the dynamics.
 //   evaluate:            q, q', q'', q''' (PathProblem::evaluate, with the coefficients' s-derivatives)
