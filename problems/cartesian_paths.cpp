@@ -49,13 +49,17 @@ void ToolArc::evaluate(double s, CurvePoint& out) const {
 
 namespace {
 
-// TaskLU's factorisation and solve for a size N known at compile time (the loops unroll).
+// TaskLU's factorisation and solve for a size N known at compile time. GCC -O3 leaves these
+// nested loops rolled (the solve took ~520 instructions at N = 6); the pragmas unroll them fully
+// (~230), the same operations in the same order.
 template <int N>
 void luFactor(double (&a)[6][6], int (&t)[6]) {
+#pragma GCC unroll 6
   for (int k = 0; k < N; ++k) {
     // The first largest |a| in column k on or below the diagonal (maxCoeff's choice).
     int p = k;
     double big = std::abs(a[k][k]);
+#pragma GCC unroll 6
     for (int r = k + 1; r < N; ++r)
       if (std::abs(a[k][r]) > big) {
         big = std::abs(a[k][r]);
@@ -66,11 +70,14 @@ void luFactor(double (&a)[6][6], int (&t)[6]) {
       if (p != k)
         for (int c = 0; c < N; ++c) std::swap(a[c][k], a[c][p]);
       const double d = a[k][k];
+#pragma GCC unroll 6
       for (int r = k + 1; r < N; ++r) a[k][r] /= d;
     }
     // The rank-one update of the trailing block, a(r, c) -= a(k, c) a(r, k).
+#pragma GCC unroll 6
     for (int c = k + 1; c < N; ++c) {
       const double u = a[c][k];
+#pragma GCC unroll 6
       for (int r = k + 1; r < N; ++r) a[c][r] -= u * a[k][r];
     }
   }
@@ -78,12 +85,16 @@ void luFactor(double (&a)[6][6], int (&t)[6]) {
 template <int N>
 void luSolve(const double (&a)[6][6], const int (&t)[6], double* x) {
   for (int k = 0; k < N; ++k) std::swap(x[k], x[t[k]]);
+#pragma GCC unroll 6
   for (int c = 0; c < N; ++c)  // L (unit diagonal), by columns
     if (x[c] != 0.0)
+#pragma GCC unroll 6
       for (int r = c + 1; r < N; ++r) x[r] -= x[c] * a[c][r];
+#pragma GCC unroll 6
   for (int c = N - 1; c >= 0; --c)  // U, by columns from the last
     if (x[c] != 0.0) {
       x[c] /= a[c][c];
+#pragma GCC unroll 6
       for (int r = 0; r < c; ++r) x[r] -= x[c] * a[c][r];
     }
 }
@@ -94,6 +105,10 @@ void CartesianPath::TaskLU::compute(const TaskMatrix& A) {
   n_ = static_cast<int>(A.rows());
   for (int c = 0; c < n_; ++c)
     for (int r = 0; r < n_; ++r) a_[c][r] = A(r, c);
+  factor();
+}
+
+void CartesianPath::TaskLU::factor() {
   switch (n_) {
     case 1: luFactor<1>(a_, t_); break;
     case 2: luFactor<2>(a_, t_); break;
@@ -103,6 +118,13 @@ void CartesianPath::TaskLU::compute(const TaskMatrix& A) {
     case 6: luFactor<6>(a_, t_); break;
     default: throw std::invalid_argument("TaskLU: size " + std::to_string(n_) + " outside 1..6");
   }
+}
+
+void CartesianPath::TaskLU::compute(const Jacobian& J, const std::vector<int>& rows) {
+  n_ = static_cast<int>(rows.size());
+  for (int c = 0; c < n_; ++c)
+    for (int r = 0; r < n_; ++r) a_[c][r] = J(rows[static_cast<size_t>(r)], c);
+  factor();
 }
 
 void CartesianPath::TaskLU::solve(const TaskVector& b, TaskVector& x) const {
@@ -304,11 +326,22 @@ void CartesianPath::poseResidual(const Eigen::Vector3d& x, Scratch& w, TaskVecto
   for (int i = 0; i < position_rows_; ++i) e[i] = x[rows_[static_cast<size_t>(i)]] - w.p[rows_[static_cast<size_t>(i)]];
   if (fixed_orientation_) {
     // The rotation vector of R_target R^T (base frame): to first order J_w dq.
-    const Eigen::AngleAxisd aa(R_target_ * w.R.transpose());
-    const Eigen::Vector3d rv = aa.angle() * aa.axis();
+    const Eigen::Vector3d rv = rotationVector(R_target_ * w.R.transpose());
     for (size_t i = static_cast<size_t>(position_rows_); i < rows_.size(); ++i)
       e[static_cast<Eigen::Index>(i)] = rv[rows_[i] - 3];
   }
+}
+
+Eigen::Vector3d CartesianPath::rotationVector(const Eigen::Matrix3d& M) {
+  // With v = sin(theta) times the axis (the skew part of M), theta / sin(theta) =
+  // 1 + |v|^2 / 6 + 3 |v|^4 / 40 + ...: below |v| = 1e-4 the truncation is under 1e-17 relative,
+  // AngleAxis's value to rounding without its square root and atan2 (Newton's residuals near the
+  // path are ~1e-12 rad).
+  Eigen::Vector3d v(0.5 * (M(2, 1) - M(1, 2)), 0.5 * (M(0, 2) - M(2, 0)), 0.5 * (M(1, 0) - M(0, 1)));
+  const double v2 = v.squaredNorm();
+  if (v2 < 1e-8 && M.trace() > 1.0) return v * (1.0 + v2 / 6.0);
+  const Eigen::AngleAxisd aa(M);
+  return aa.angle() * aa.axis();
 }
 
 void CartesianPath::taskJacobian(const VectorXd& q, Scratch& w, TaskMatrix& JT) const {
@@ -326,8 +359,7 @@ double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iter
   for (int it = 0; it < max_iterations; ++it) {
     kin_.poseAndJacobian(q, w.p, w.R, w.J);
     poseResidual(x, w, w.e);
-    taskRows(w, w.JT);
-    w.lu.compute(w.JT);
+    w.lu.compute(w.J, rows_);
     w.lu.solve(w.e, w.step);
     if (!w.step.allFinite()) return std::numeric_limits<double>::infinity();
     q += w.step;
@@ -340,8 +372,8 @@ double CartesianPath::newton(const Eigen::Vector3d& x, VectorXd& q, int max_iter
 void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool third, bool reuse_lu) const {
   curve_->evaluate(s, w.c);
   if (!reuse_lu) {
-    taskJacobian(out.q, w, w.JT);
-    w.lu.compute(w.JT);
+    kin_.jacobian(out.q, w.J);
+    w.lu.compute(w.J, rows_);
   }
   const TaskLU& lu = w.lu;
   const auto m = static_cast<Eigen::Index>(rows_.size());
@@ -360,14 +392,14 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
   target(w.c.dx, w.rhs);
   lu.solve(w.rhs, w.step);
   out.dq = w.step;
-  out.ddq.setZero();
-  out.dddq.setZero();
-  kin_.toolJetSecondOrder(out, w.jet);  // with q'' = 0: the drift of the second derivative
+  Eigen::Vector3d ddp, dw;
+  drift2(w.J, out.dq, ddp, dw);
   target(w.c.ddx, w.rhs);
-  minusDrift(w.jet.ddp, w.jet.dw, w.rhs);
+  minusDrift(ddp, dw, w.rhs);
   lu.solve(w.rhs, w.step);
   out.ddq = w.step;
   if (!third) return;
+  out.dddq.setZero();
   kin_.toolJet(out, w.jet);  // with q''' = 0: the drift of the third derivative
   target(w.c.dddx, w.rhs);
   minusDrift(w.jet.dddp, w.jet.ddw, w.rhs);
@@ -375,8 +407,34 @@ void CartesianPath::derivatives(double s, PathDerivatives& out, Scratch& w, bool
   out.dddq = w.step;
 }
 
+void CartesianPath::drift2(const Jacobian& J, const VectorXd& dq, Eigen::Vector3d& ddp, Eigen::Vector3d& dw) const {
+  // One pass base to tip with w = w_<i: sum_i q'_i z_i x V_i = sum_j (w_<=j) x v_j q'_j (the sums
+  // swapped), so p'' = sum_i (w_<i + w_<=i) x v_i q'_i and w' = sum_i w_<i x z_i q'_i.
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  ddp.setZero();
+  dw.setZero();
+  for (int i = 0; i < n_; ++i) {
+    const Eigen::Vector3d v = J.col(i).head<3>() * dq[i], z = J.col(i).tail<3>() * dq[i];
+    dw += w.cross(z);
+    ddp += (2.0 * w + z).cross(v);
+    w += z;
+  }
+}
+
 void CartesianPath::predict(const PathDerivatives& d, double ds, VectorXd& q) {
   q = d.q + ds * (d.dq + (ds / 2.0) * (d.ddq + (ds / 3.0) * d.dddq));
+}
+
+void CartesianPath::interpolate(double s, VectorXd& q) const {
+  const auto last = static_cast<long>(nodes_.size()) - 2;
+  const auto k = static_cast<size_t>(std::clamp(static_cast<long>(std::floor(s / h_)), 0L, last));
+  const PathDerivatives &a = nodes_[k], &b = nodes_[k + 1];
+  const double t = (s - static_cast<double>(k) * h_) / h_, t2 = t * t, t3 = t2 * t;
+  // Quintic Hermite basis on [0, 1]: values, h-scaled first and h^2-scaled second derivatives.
+  const double v1 = t3 * (10.0 + t * (-15.0 + 6.0 * t));
+  const double d0 = t + t3 * (-6.0 + t * (8.0 - 3.0 * t)), d1 = t3 * (-4.0 + t * (7.0 - 3.0 * t));
+  const double c0 = 0.5 * t2 * (1.0 + t * (-3.0 + t * (3.0 - t))), c1 = 0.5 * t3 * (1.0 + t * (-2.0 + t));
+  q = a.q + v1 * (b.q - a.q) + h_ * (d0 * a.dq + d1 * b.dq) + (h_ * h_) * (c0 * a.ddq + c1 * b.ddq);
 }
 
 void CartesianPath::evaluate(double s, PathDerivatives& out) const { evaluateAt(s, out, true); }
@@ -386,9 +444,7 @@ void CartesianPath::evaluateSecondOrder(double s, PathDerivatives& out) const { 
 void CartesianPath::evaluateAt(double s, PathDerivatives& out, bool third) const {
   thread_local Scratch w;
   w.size(n_);
-  const auto last = static_cast<long>(nodes_.size()) - 1;
-  const auto k = static_cast<size_t>(std::clamp(std::lround(s / h_), 0L, last));
-  predict(nodes_[k], s - static_cast<double>(k) * h_, out.q);
+  interpolate(s, out.q);
   curve_->evaluate(s, w.c);
   const double step = newton(w.c.x, out.q, 10, w);
   // Newton's last LU is of J_T at the q before its last step: reused when that step was at the
