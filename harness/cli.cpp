@@ -16,6 +16,7 @@
 #include "harness/solve_command.h"
 #include "harness/sweep.h"
 #include "harness/track_command.h"
+#include "harness/work_precision.h"
 #include "problems/input_error.h"
 
 namespace tebench {
@@ -85,6 +86,13 @@ int tebenchMain(int argc, char** argv) {
   auto* report = app.add_subcommand("report", "re-make figures/ and report.md of a run folder");
   std::string report_dir;
   report->add_option("RUN_DIR", report_dir, "run folder, e.g. results/default")->required();
+  std::string report_baseline;
+  bool report_no_baseline = false;
+  auto* baseline_opt = report->add_option(
+      "--baseline", report_baseline,
+      "earlier run folder: its time-to-accuracy table is kept in RUN_DIR/baseline.json and the report shows this "
+      "run's times against it");
+  report->add_flag("--no-baseline", report_no_baseline, "remove RUN_DIR/baseline.json")->excludes(baseline_opt);
 
   auto* reference = app.add_subcommand(
       "reference", "compute the stored references (T, J with error bars) of a problem, docs/references.md");
@@ -204,6 +212,9 @@ int tebenchMain(int argc, char** argv) {
       return tebench::runMerge(merge_runs, merge_opt, std::cout);
     }
     if (app.got_subcommand("report")) {
+      if (!report_baseline.empty()) tebench::writeBaseline(report_dir, report_baseline);
+      if (report_no_baseline && tebench::removeBaseline(report_dir))
+        std::cout << "tebench: removed " << report_dir << "/baseline.json\n";
       const std::string note = tebench::writeFiguresAndReport(report_dir, std::cout);
       if (!note.empty()) std::cout << note << "\n";
       return 0;

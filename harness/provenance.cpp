@@ -122,4 +122,11 @@ nlohmann::json collectProvenance() {
   return p;
 }
 
+nlohmann::json loadAverage() {
+  std::ifstream f("/proc/loadavg");
+  double one_minute = 0.0;
+  if (f >> one_minute) return one_minute;
+  return nullptr;
+}
+
 }  // namespace tebench

@@ -315,7 +315,11 @@ void writeProvenance(std::ostream& md, const Run& run) {
        << pv.value("cores", json(0)).dump() << " cores, " << pv.value("os", "") << "; "
        << pv.value("workers", json(0)).dump() << " worker process(es); " << pv.value("cases_run_this_time", json(0)).dump()
        << " case(s) run in " << fmt(pv.value("elapsed_s", NAN), 3) << " s, " << pv.value("cases_reused", json(0)).dump()
-       << " reused from an earlier run\n";
+       << " reused from an earlier run";
+    if (field(pv, "load_average_start").is_number() && field(pv, "load_average_end").is_number())
+      md << "; load average " << fmt(field(pv, "load_average_start").get<double>(), 2) << " at the start, "
+         << fmt(field(pv, "load_average_end").get<double>(), 2) << " at the end";
+    md << "\n";
     md << "- " << pv.value("date", "?") << ": `" << pv.value("command_line", "") << "`; sweep file `"
        << pv.value("sweep_file", "") << "` (its content is in provenance.json)\n";
     if (pv.contains("merged_from") && field(pv, "merged_from").is_array()) {

@@ -217,6 +217,7 @@ class Runner {
     out_.flush();
     total_ = pending;
     start_ = now();
+    load_start_ = loadAverage();
     std::vector<Worker>& running = running_;
     while ((!queue.empty() || !running.empty()) && g_stop_signal == 0) {
       while (static_cast<int>(running.size()) < jobs_ && !queue.empty() && g_stop_signal == 0) {
@@ -803,6 +804,8 @@ class Runner {
     p["feasibility_tolerance"] = sw_.feasibility_tolerance;
     p["complete"] = complete;
     p["elapsed_s"] = complete ? now() - start_ : 0.0;  // wall clock of this invocation's cases
+    p["load_average_start"] = load_start_;
+    p["load_average_end"] = loadAverage();
     p["cases_planned"] = plan_.size();
     p["cases_run_this_time"] = done_;
     p["cases_reused"] = complete ? plan_.size() - done_ : 0;
@@ -842,6 +845,7 @@ class Runner {
   std::vector<Worker> running_;
   size_t total_ = 0, done_ = 0, failures_ = 0;
   double start_ = 0.0;
+  json load_start_;  // loadAverage() when the cases started
   double last_write_ = 0.0;       // when writeAll last ended (now())
   double last_write_cost_ = 0.0;  // how long it took
   size_t done_at_write_ = 0;      // done_ when writeAll last ran

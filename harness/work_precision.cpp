@@ -118,46 +118,179 @@ void writeReferences(std::ostream& md, const Run& run) {
   }
 }
 
+namespace {
+
+// The bars of the run's eps2 of problem p that have a reference (the reference file may list more).
+std::map<double, double> runBars(const Run& run, const std::map<double, double>& problem_bars, const std::string& p) {
+  std::map<double, double> bar;
+  for (double e : run.eps2.at(p))
+    if (problem_bars.count(e)) bar[e] = problem_bars.at(e);
+  return bar;
+}
+
+bool familyOnProblem(const Run& run, const std::string& p, const std::string& f) {
+  for (const auto& r : run.recs)
+    if (r.value("problem", "") == p && familyOf(r) == f) return true;
+  return false;
+}
+
+const json kNull;
+
+// One cell of a time-to-accuracy row (`timeToAccuracyTable`): its median time, NaN when never reached.
+double cellTime(const json& cell) {
+  const json& t = field(cell, "median_time");
+  return t.is_number() ? t.get<double>() : NAN;
+}
+
+int cellCount(const json& cell, const char* key) {
+  const json& n = field(cell, key);
+  return n.is_number_integer() ? n.get<int>() : 0;
+}
+
+std::string provText(const json& b, const std::string& key) {
+  const json& v = field(b, key);
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) return fmt(v.get<double>(), 3);
+  return "?";
+}
+
+// The comparison with the baseline run of one problem: this run's time / the baseline's per target.
+void writeBaselineTable(std::ostream& md, const std::vector<std::string>& order, const json& mine, const json& theirs) {
+  md << "Against the baseline (this run's time / the baseline's at the same accuracy; below 1: faster):\n\n| method |";
+  for (double t : kAccuracyTargets) md << " ≤ " << fmt(t, 1) << " |";
+  md << "\n|---|";
+  for (size_t k = 0; k < kAccuracyTargets.size(); ++k) md << "---|";
+  md << "\n";
+  for (const auto& f : order) {
+    const json& row = field(mine, f);
+    if (!row.is_array()) continue;
+    md << "| " << f << " |";
+    const json& old_row = field(theirs, f);
+    for (size_t k = 0; k < kAccuracyTargets.size(); ++k) {
+      const json& now = k < row.size() ? row[k] : kNull;
+      const json& then = old_row.is_array() && k < old_row.size() ? old_row[k] : kNull;
+      const double a = cellTime(now), b = cellTime(then);
+      const int na = cellCount(now, "reached"), nb = cellCount(then, "reached");
+      const std::string counts =
+          na != nb ? ", " + std::to_string(na) + " against " + std::to_string(nb) + " ε²" : std::string();
+      if (!old_row.is_array())
+        md << (std::isfinite(a) ? " – (not in the baseline) |" : " – |");
+      else if (std::isfinite(a) && std::isfinite(b))
+        md << " " << fmt(a / b, 2) << "× (" << fmt(a, 3) << " / " << fmt(b, 3) << " s" << counts << ") |";
+      else if (std::isfinite(a))
+        md << " reached (the baseline never did) |";
+      else if (std::isfinite(b))
+        md << " **not reached** (the baseline: " << fmt(b, 3) << " s) |";
+      else
+        md << " – |";
+    }
+    md << "\n";
+  }
+  md << "\n";
+}
+
+}  // namespace
+
+json timeToAccuracyTable(const Run& run) {
+  const auto bars = referenceBars(run);
+  json out = json::object();
+  for (const auto& p : run.problems) {
+    const auto it = bars.find(p);
+    if (it == bars.end()) continue;
+    const std::map<double, double> bar = runBars(run, it->second, p);
+    json fams = json::object();
+    for (const auto& f : families(run.recs)) {
+      if (!familyOnProblem(run, p, f)) continue;
+      json row = json::array();
+      for (double t : kAccuracyTargets) {
+        const TimeToAccuracy a = timeToAccuracy(run.recs, p, f, bar, t);
+        row.push_back({{"target", t},
+                       {"median_time", a.reached > 0 ? json(a.median_time) : json(nullptr)},
+                       {"reached", a.reached},
+                       {"eps2_count", a.eps2_count}});
+      }
+      fams[f] = row;
+    }
+    out[p] = fams;
+  }
+  return out;
+}
+
+void writeBaseline(const std::string& run_dir, const std::string& baseline_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) throw InputError(run_dir + ": not a run folder");
+  const Run base = loadRun(baseline_dir);  // InputError when its results.json is missing or bad
+  if (!hasResolutions(base.recs))
+    throw InputError("--baseline " + baseline_dir +
+                     ": no method of that run has several resolutions, so it has no time-to-accuracy table");
+  json b = json::object();
+  b["path"] = baseline_dir;
+  for (const char* key : {"git_commit", "git_dirty", "date", "elapsed_s", "command_line", "cpu", "cores", "workers",
+                          "sweep_name", "load_average_start", "load_average_end"})
+    if (base.prov.is_object() && base.prov.contains(key)) b[key] = base.prov[key];
+  b["time_to_accuracy"] = timeToAccuracyTable(base);
+  writeFileAtomic((fs::path(run_dir) / "baseline.json").string(), b.dump(2) + "\n");
+}
+
+bool removeBaseline(const std::string& run_dir) {
+  std::error_code ec;
+  return fs::remove(fs::path(run_dir) / "baseline.json", ec);
+}
+
 void writeWorkPrecision(std::ostream& md, const Run& run, const FigureSet& figs, const fs::path& figdir) {
   if (!hasResolutions(run.recs)) return;
-  const auto bars = referenceBars(run);
+  const json table = timeToAccuracyTable(run);
+  const json base = readJson(run.dir / "baseline.json");
+  const json& base_table = field(base, "time_to_accuracy");
   md << "## Work-precision\n\n"
         "Error against the stored reference (|ref_error|) versus solve time, one line per method over its "
         "resolutions, feasible cases only (violations at most 1e-6 of each limit). The table gives, per "
         "method, the median over the problem's ε² of the least solve time that reaches each relative "
         "accuracy, certified against the reference (|ref_error| + the reference's error bar ≤ the target), "
         "with the number of ε² at which it is reached; – where it never is.\n\n";
+  if (base_table.is_object()) {
+    std::string commit = provText(base, "git_commit");
+    if (commit.size() > 12) commit.resize(12);
+    md << "**Baseline.** The second table of each problem divides this run's times by those of the earlier run `"
+       << provText(base, "path") << "` (commit `" << commit << "`, " << provText(base, "date") << ", the whole sweep in "
+       << provText(base, "elapsed_s") << " s on " << provText(base, "workers")
+       << " worker(s); its table is kept in baseline.json). Each figure is a median of one run; the two runs ran at "
+          "different times, so a ratio holds only as far as the machine's state was the same in both (the "
+          "provenance of each run gives its date and elapsed time).\n\n";
+  }
   for (const auto& p : run.problems) {
     md << "### " << p << "\n\n";
-    const auto it = bars.find(p);
-    if (it == bars.end()) {
+    const json& rows = field(table, p);
+    if (!rows.is_object()) {
       md << "No stored reference for this problem: no errors to draw.\n\n";
       continue;
     }
-    // The eps2 of this run that have a reference (the reference file may list more).
-    std::map<double, double> bar;
-    for (double e : run.eps2.at(p))
-      if (it->second.count(e)) bar[e] = it->second.at(e);
     md << "| method |";
     for (double t : kAccuracyTargets) md << " ≤ " << fmt(t, 1) << " |";
     md << "\n|---|";
     for (size_t k = 0; k < kAccuracyTargets.size(); ++k) md << "---|";
     md << "\n";
+    // In the order of the records (the json object is sorted by name).
     for (const auto& f : families(run.recs)) {
-      bool any = false;
-      for (const auto& r : run.recs) any = any || (r.value("problem", "") == p && familyOf(r) == f);
-      if (!any) continue;
+      const json& row = field(rows, f);
+      if (!row.is_array()) continue;
       md << "| " << f << " |";
-      for (double t : kAccuracyTargets) {
-        const TimeToAccuracy a = timeToAccuracy(run.recs, p, f, bar, t);
-        if (a.reached == 0)
+      for (const auto& cell : row) {
+        const double t = cellTime(cell);
+        if (!std::isfinite(t))
           md << " – |";
         else
-          md << " " << fmt(a.median_time, 3) << " s (" << a.reached << "/" << a.eps2_count << ") |";
+          md << " " << fmt(t, 3) << " s (" << cellCount(cell, "reached") << "/" << cellCount(cell, "eps2_count") << ") |";
       }
       md << "\n";
     }
     md << "\n";
+    if (base_table.is_object()) {
+      if (field(base_table, p).is_object())
+        writeBaselineTable(md, families(run.recs), rows, field(base_table, p));
+      else
+        md << "The baseline run has no time-to-accuracy table for this problem.\n\n";
+    }
     const auto fit = figs.work_precision.find(p);
     if (fit == figs.work_precision.end()) continue;
     for (const auto& fig : fit->second)

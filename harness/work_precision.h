@@ -56,8 +56,21 @@ std::vector<double> workPrecisionEps2(const std::vector<double>& eps2);
 // The stored references a run used (references.json of the run folder): problem -> eps2 -> bar.
 std::map<std::string, std::map<double, double>> referenceBars(const Run& run);
 
+// The time-to-accuracy table of a run, as the report prints it: {problem: {family: [one entry per
+// kAccuracyTargets: {"target", "median_time" (null when never reached), "reached", "eps2_count"}]}}.
+nlohmann::json timeToAccuracyTable(const Run& run);
+
+// `tebench report RUN --baseline OLD`: writes RUN/baseline.json, the time-to-accuracy table of the
+// earlier run OLD with OLD's provenance (commit, date, elapsed time, command), so that the report
+// can show this run's times against it while staying self-contained (OLD's folder is not read
+// again). InputError when OLD has no readable results.json.
+void writeBaseline(const std::string& run_dir, const std::string& baseline_dir);
+// Removes RUN/baseline.json (`--no-baseline`); true when there was one.
+bool removeBaseline(const std::string& run_dir);
+
 // Report sections: the stored references used (with their notes), and, for a run with
-// resolutions, the work-precision figures and time-to-accuracy tables.
+// resolutions, the work-precision figures and time-to-accuracy tables (with the ratios against
+// the baseline run when the folder has a baseline.json).
 void writeReferences(std::ostream& md, const Run& run);
 void writeWorkPrecision(std::ostream& md, const Run& run, const FigureSet& figs, const std::filesystem::path& figdir);
 

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "harness/reference.h"
+#include "harness/report_figures.h"
+#include "harness/report_run.h"
 #include "harness/results.h"
 #include "harness/sweep.h"
 #include "harness/work_precision.h"
@@ -179,6 +181,84 @@ std::string parseError(const json& j) {
   }
   ADD_FAILURE() << "no InputError for " << j.dump();
   return "";
+}
+
+// A run folder with the given records (problem "p", sampleSet()'s reference at eps2 = 1e-3).
+fs::path writeRunFolder(const std::string& name, const std::vector<json>& recs, const json& provenance) {
+  const fs::path dir = fs::temp_directory_path() / ("tebench_baseline_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  tebench::writeFileAtomic((dir / "results.json").string(), json(recs).dump());
+  tebench::writeFileAtomic((dir / "references.json").string(), json::array({tebench::toJson(sampleSet())}).dump());
+  tebench::writeFileAtomic((dir / "provenance.json").string(), provenance.dump());
+  return dir;
+}
+
+TEST(WorkPrecision, BaselineRatiosAreThisRunsTimeOverTheBaselines) {
+  const double e = 1e-3;  // sampleSet()'s eps2, bar 2e-9
+  // Baseline: ipopt reaches 1e-3 at 0.4 s and 1e-6 at 0.8 s; dp and nlopt 1e-3 only (0.2 s, 0.1 s);
+  // ipopt-time is in the baseline only.
+  const fs::path old_dir = writeRunFolder(
+      "old",
+      {rec("ipopt", "ipopt N=100", e, 5e-4, 0.4), rec("ipopt", "ipopt N=400", e, 5e-7, 0.8),
+       rec("dp", "dp stages=10", e, 5e-4, 0.2), rec("nlopt", "nlopt c=10", e, 5e-4, 0.1),
+       rec("ipopt-time", "ipopt-time N=10", e, 5e-4, 0.1)},
+      {{"git_commit", "0123456789abcdef0123"}, {"date", "2026-12-16T18:43:38Z"}, {"elapsed_s", 110.5}, {"workers", 2}});
+  // This run: ipopt twice as fast; dp's cheap variant is infeasible, its finer one reaches 1e-6 (new)
+  // and 1e-3 at 1.5x the time; nlopt no longer reaches 1e-3; toppra is new.
+  const fs::path new_dir = writeRunFolder(
+      "new",
+      {rec("ipopt", "ipopt N=100", e, 5e-4, 0.2), rec("ipopt", "ipopt N=400", e, 5e-7, 0.4),
+       rec("dp", "dp stages=10", e, 5e-4, 0.05, 1e-3), rec("dp", "dp stages=20", e, 5e-7, 0.3),
+       rec("nlopt", "nlopt c=10", e, 2e-2, 0.1), rec("toppra", "toppra N=10", e, 5e-4, 0.01)},
+      {{"git_commit", "fedcba9876543210fedc"}});
+  tebench::writeBaseline(new_dir.string(), old_dir.string());
+  const json base = tebench::readJson(new_dir / "baseline.json");
+  ASSERT_TRUE(base.is_object());
+  EXPECT_EQ(base["git_commit"], "0123456789abcdef0123");
+  EXPECT_EQ(base["elapsed_s"], 110.5);
+  EXPECT_EQ(base["time_to_accuracy"]["p"]["ipopt"][1]["median_time"], 0.8);
+  EXPECT_TRUE(base["time_to_accuracy"]["p"]["ipopt"][2]["median_time"].is_null());
+  // The baseline's folder is not needed any more: the report reads baseline.json only.
+  fs::remove_all(old_dir);
+  const tebench::Run run = tebench::loadRun(new_dir.string());
+  std::ostringstream md;
+  tebench::writeWorkPrecision(md, run, tebench::FigureSet{}, new_dir / "figures");
+  const std::string text = md.str();
+  EXPECT_NE(text.find("commit `0123456789ab`"), std::string::npos) << text;
+  EXPECT_NE(text.find("| ipopt | 0.5× (0.2 / 0.4 s) | 0.5× (0.4 / 0.8 s) | – |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| dp | 1.5× (0.3 / 0.2 s) | reached (the baseline never did) | – |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| nlopt | **not reached** (the baseline: 0.1 s) | – | – |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| toppra | – (not in the baseline) | – | – |"), std::string::npos) << text;
+  EXPECT_EQ(text.find("| ipopt-time |"), std::string::npos) << "a family of the baseline only is not a row of this run";
+  // --no-baseline removes it, and the report has no comparison then.
+  EXPECT_TRUE(tebench::removeBaseline(new_dir.string()));
+  EXPECT_FALSE(tebench::removeBaseline(new_dir.string()));
+  std::ostringstream plain;
+  tebench::writeWorkPrecision(plain, tebench::loadRun(new_dir.string()), tebench::FigureSet{}, new_dir / "figures");
+  EXPECT_EQ(plain.str().find("baseline"), std::string::npos) << plain.str();
+  fs::remove_all(new_dir);
+}
+
+TEST(WorkPrecision, BaselineWithoutResultsOrResolutionsIsAnInputErrorNamingIt) {
+  const fs::path dir = writeRunFolder("target", {rec("ipopt", "ipopt N=100", 1e-3, 5e-4, 0.2)}, json::object());
+  const fs::path missing = dir / "no-such-run";
+  try {
+    tebench::writeBaseline(dir.string(), missing.string());
+    ADD_FAILURE() << "no InputError for a missing baseline";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-run"), std::string::npos) << e.what();
+  }
+  const fs::path single = writeRunFolder("single", {rec("ipopt", "ipopt", 1e-3, 5e-4, 0.2)}, json::object());
+  try {
+    tebench::writeBaseline(dir.string(), single.string());
+    ADD_FAILURE() << "no InputError for a baseline without resolutions";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("several resolutions"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "baseline.json"));
+  fs::remove_all(dir);
+  fs::remove_all(single);
 }
 
 TEST(ReferenceFormat, RoundTripsAndRejectsBadFilesNamingTheField) {
