@@ -79,8 +79,9 @@ const std::map<std::string, MethodSetup>& setups() {
       // issue 12): 1.15e-2, 1.39e-2, 2.68e-2 (uniform grid: 1.26e-2, 2.15e-2, 4.49e-2, for which
       // 0.1 was allowed): 5e-2, about twice the worst seen.
       {"ipopt", {{{"N", "100"}, {"time_limit_s", "5"}}, 5e-2}},
-      // 30 Hermite-Simpson segments, refined where a segment straddles a switch of s'' (at most 3
-      // halvings, docs/method-ipopt.md, "Mesh refinement"), the rows tightened for what is left:
+      // 30 Hermite-Simpson segments, refined where a segment straddles a switch of s'' (at most 6
+      // halvings, docs/method-ipopt.md, "Mesh refinement"; with 3, seed 1378 ended 1.4e-2 above
+      // ipopt's N = 100 answer and 2.6e-2 above the optimum), the rows tightened for what is left:
       // the residual is first order in the refined segments' length. Measured on seeds 0-99 (107
       // feasible answers of 118 applicable): none above 1e-2 of the best other method (before the
       // smooth-arc profile and the refinement: 32 answers 1-3.3 % above it); against ipopt at

@@ -511,9 +511,13 @@ std::string restInside(const Solution& sol) {
 // it, at most kMaxRefinements times. What the refinement leaves is removed by the row tightening.
 // The large excesses sit on the segments that straddle a switch of s'' (the collocation's
 // polynomial cannot follow the jump; up to ~50 % at N = 30); the smooth arcs' O(h^4) excess stays
-// below 1e-3 and is cheaper to tighten than to refine.
+// below 1e-3 and is cheaper to tighten than to refine. Each round halves the straddling segments,
+// so a switch's excess falls by about half a round; 6 rounds (3 before): random regression seed
+// 1378 (planar3r-spline, N = 30) still had excesses above 1e-3 on 70 segments after 3 rounds, and
+// the tightening that removed them (6 more solves) cost 2.6 % above the optimum; after 6 rounds
+// (91 segments) 3 tightening rounds leave 0.05 %, in a quarter of the solve time.
 constexpr double kRefineExcess = 1e-3;
-constexpr int kMaxRefinements = 3;
+constexpr int kMaxRefinements = 6;
 
 // The segments to split: those under a profile interval (points from[q] .. from[q + 1]) whose
 // excess exceeds kRefineExcess. Empty when none.
