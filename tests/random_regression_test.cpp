@@ -25,6 +25,8 @@
 #include <mutex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "harness/evaluator.h"
 #include "harness/registry.h"
 #include "tests/testing/random_problems.h"
@@ -46,6 +48,11 @@ using testing::CaseKind;
 constexpr double kFeasibilityTol = 1e-6;
 
 constexpr int kBlocks = 10;
+
+// The spatial family: six- and seven-joint arms cost ~SPATIALCOST CPU-s a case in Release (every
+// method, two eps2), so a few cases in two blocks; one in the sanitizer build.
+constexpr long kSpatialDefaultCases = tebench::testing::bySize(8L, 1L);
+constexpr int kSpatialBlocks = 2;
 
 long envInt(const char* name, long fallback) {
   const char* v = std::getenv(name);
@@ -108,11 +115,33 @@ const std::map<std::string, MethodSetup>& setups() {
   return s;
 }
 
+// How sharp the joint path is: L max_s |q''|_inf / max_s |q'|_inf, L the path length, i.e. the
+// path length over the narrowest feature's width |q'| / |q''|; q'' from differences of q' at 2001
+// points (an estimate: it classifies cases, it does not check anything). Smooth joint splines are
+// at 1-10; a tool path that passes near the singular set (a wrist flip) reaches hundreds or
+// thousands, where uniform s-grids of 100-1000 points resolve the feature with a few points.
+double pathSharpness(const PathProblem& p) {
+  constexpr int kSamples = 2000;
+  const double h = p.length() / kSamples;
+  double d1 = 0.0, d2 = 0.0;
+  Eigen::VectorXd prev = p.evaluate(0.0).dq;
+  for (int k = 1; k <= kSamples; ++k) {
+    const Eigen::VectorXd dq = p.evaluate(k == kSamples ? p.length() : k * h).dq;
+    d1 = std::max(d1, dq.lpNorm<Eigen::Infinity>());
+    d2 = std::max(d2, (dq - prev).lpNorm<Eigen::Infinity>() / h);
+    prev = dq;
+  }
+  return d1 > 0.0 ? p.length() * d2 / d1 : 0.0;
+}
+// Above this a case counts as sharp (the "sharp" tag).
+constexpr double kSharpPath = 50.0;
+
 // What is known about a case when classifying a failure.
 struct CaseTags {
   CaseKind kind;
   bool gravity, velocity_limits, zero_inertia;
   double eps2;
+  double sharpness;  // pathSharpness() of the case
 };
 
 // Failure kinds.
@@ -130,13 +159,15 @@ struct KnownIssue {
   std::string failure;  // one of the failure kinds above
   std::string when;     // human-readable condition
   std::function<bool(const CaseTags&)> applies;
-  int issue;
-  // For kViolation: the largest violation (relative to the limit) this known issue covers, from
-  // the measured envelope; anything larger is a new failure. Infinity: not yet bounded.
-  double max_violation = INFINITY;
+  int issue;  // 0: no issue filed; the reason is in `when` and docs/testing.md
+  // The largest excess this known issue covers, from the measured envelope; anything larger is a
+  // new failure. For kViolation the violation relative to the limit, for kInaccurate the cost's
+  // (cost - best) / best. Infinity: not yet bounded.
+  double cap = INFINITY;
 };
 
 const std::vector<KnownIssue>& knownIssues() {
+  const auto sharp = [](const CaseTags& t) { return t.sharpness > kSharpPath; };
   static const std::vector<KnownIssue> k = {
       // None at present (issue 12). Every method checks its profile as the evaluator reads it and
       // flags what exceeds the tolerance (methods/common/limit_check.h): no kViolation entries
@@ -147,15 +178,28 @@ const std::vector<KnownIssue>& knownIssues() {
       // (ipopt-time: a profile at rest inside the path is flagged numerical_failure by the method,
       // and its answers within 1e-2 since the mesh refinement: no kInaccurate or kUnmeasurable
       // entries.)
+      //
+      // Sharp paths (the spatial family's tool paths that pass near the singular set: pathSharpness
+      // above kSharpPath, ~10 % of the tool paths): the grid methods at the test's cheap grids put
+      // a few points across a feature of width ~L / sharpness, and their cost converges with the
+      // grid (toppra on spatial seed 21: 2.4e-2, 6.9e-3, 1.9e-3, 4.8e-4 above bangbang at
+      // N = 1000, 4000, 16000, 64000, second order) but far above the smooth-path accuracy of
+      // setups(). Not a wrong answer: each is feasible and converges; a grid graded by the path's
+      // sharpness would fix it (not filed). Caps: about twice the largest seen on spatial seeds
+      // 0-299 (docs/testing.md).
+      {"dp", kInaccurate, "sharp path (near-singular tool path), coarse uniform grid", sharp, 0, 0.4},
+      {"ipopt", kInaccurate, "sharp path (near-singular tool path), coarse grid", sharp, 0, 0.12},
+      {"toppra", kInaccurate, "sharp path (near-singular tool path), uniform grid", sharp, 0, 0.1},
   };
   return k;
 }
 
+// `excess`: the violation (kViolation) or the relative cost error (kInaccurate) of the answer.
 const KnownIssue* findKnown(const std::string& method, const std::string& failure, const CaseTags& t,
-                            double violation) {
+                            double excess) {
   for (const auto& k : knownIssues())
     if (k.method == method && k.failure == failure && k.applies(t) &&
-        !(failure == kViolation && violation > k.max_violation))
+        !((failure == kViolation || failure == kInaccurate) && !(excess <= k.cap)))
       return &k;
   return nullptr;
 }
@@ -183,7 +227,7 @@ struct Stats {
   std::map<std::string, long> case_tags;  // how many cases of each kind and property
   std::map<std::string, MethodStats> methods;
   std::map<const KnownIssue*, long> known_hits;
-  std::map<const KnownIssue*, double> known_max_violation;  // largest violation each one covered
+  std::map<const KnownIssue*, double> known_max_excess;  // largest violation or cost error each one covered
 
   void print(std::ostream& os, const std::string& title) {
     std::lock_guard<std::mutex> lock(mu);
@@ -216,11 +260,12 @@ struct Stats {
     if (!known_hits.empty()) {
       os << "known failures (kKnownIssues):\n";
       for (const auto& [k, count] : known_hits) {
-        os << "  " << count << "x " << k->method << ": " << k->failure << " - " << k->when << " (issue " << k->issue
-           << ")";
-        if (known_max_violation.count(k))
-          os << std::scientific << std::setprecision(2) << ", largest violation " << known_max_violation[k] << " (cap "
-             << k->max_violation << ")" << std::fixed;
+        os << "  " << count << "x " << k->method << ": " << k->failure << " - " << k->when;
+        if (k->issue > 0) os << " (issue " << k->issue << ")";
+        if (known_max_excess.count(k))
+          os << std::scientific << std::setprecision(2)
+             << (k->failure == kViolation ? ", largest violation " : ", largest relative cost error ")
+             << known_max_excess[k] << " (cap " << k->cap << ")" << std::fixed;
         os << "\n";
       }
     }
@@ -242,20 +287,28 @@ struct Answer {
   std::string detail;
 };
 
-std::string replayText(const RandomCase& c, const std::string& method, double eps2) {
+// Which generator a case comes from, for the replay hint.
+enum class Family { kPlanar, kSpatial };
+
+std::string replayText(const RandomCase& c, Family family, const std::string& method, double eps2) {
   std::ostringstream os;
   os << "  " << c.description << "\n  replay: save the JSON below as case.json, then\n"
-     << "    tebench solve --problem case.json --method " << method << " --eps2 " << eps2 << "\n"
-     << "  (regression test: TEBENCH_RANDOM_SEED=" << c.seed << " build/tests/random_regression_test)\n"
-     << c.json << "\n";
+     << "    tebench solve --problem case.json --method " << method << " --eps2 " << eps2 << "\n";
+  if (family == Family::kPlanar)
+    os << "  (regression test: TEBENCH_RANDOM_SEED=" << c.seed << " build/tests/random_regression_test)\n";
+  else
+    os << "  (regression test: TEBENCH_SPATIAL_SEED=" << c.seed
+       << " build/tests/random_regression_test --gtest_filter='*Spatial*')\n";
+  os << c.json << "\n";
   return os.str();
 }
 
 // Runs every method on one case, checks the answers, and adds them to `stats`.
-void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
-  const RandomCase c = testing::randomCase(seed);
+void runCase(const RandomCase& c, Family family, Stats& stats, int& printed_known) {
+  const std::uint64_t seed = c.seed;
   const PathProblem problem = c.problem();
   const bool zero_inertia = !problem.zeroInertiaPoints(400).empty();
+  const double sharpness = pathSharpness(problem);
 
   std::map<std::string, std::vector<Solution>> sols;
   std::map<std::string, double> wall_s;
@@ -333,7 +386,7 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
         best = a.metrics.cost;
         best_method = a.method;
       }
-    const CaseTags tags{c.kind, c.gravity, c.velocity_limits, zero_inertia, eps2};
+    const CaseTags tags{c.kind, c.gravity, c.velocity_limits, zero_inertia, eps2, sharpness};
     std::lock_guard<std::mutex> lock(stats.mu);
     for (auto& a : answers) {
       MethodStats& ms = stats.methods[a.method];
@@ -348,8 +401,9 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       for (const auto& b : answers)
         if (b.feasible && b.method != a.method && b.metrics.cost < other) other = b.metrics.cost;
       if (a.metrics.valid && std::isfinite(other)) ms.rel_error.push_back(std::abs(a.metrics.cost - other) / other);
+      double rel = NAN;
       if (a.feasible) {
-        const double rel = (a.metrics.cost - best) / best;
+        rel = (a.metrics.cost - best) / best;
         if (rel > setups().at(a.method).cost_rtol) {
           a.failure = kInaccurate;
           std::ostringstream os;
@@ -372,18 +426,21 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
       std::ostringstream what;
       what << a.method << " at eps2 = " << eps2 << ": " << a.failure << ": " << a.detail << " [status "
            << toString(a.sol.status) << ": " << a.sol.message << "]";
-      if (const KnownIssue* known = findKnown(a.method, a.failure, tags, a.violation)) {
+      const double excess = a.failure == kInaccurate ? rel : a.violation;
+      if (const KnownIssue* known = findKnown(a.method, a.failure, tags, excess)) {
         ++ms.known;
         ++stats.known_hits[known];
-        if (std::isfinite(a.violation) && a.failure == kViolation)
-          stats.known_max_violation[known] = std::max(stats.known_max_violation[known], a.violation);
+        if (std::isfinite(excess) && (a.failure == kViolation || a.failure == kInaccurate))
+          stats.known_max_excess[known] = std::max(stats.known_max_excess[known], excess);
         if (printed_known < 5) {
           ++printed_known;
-          std::cout << "known failure (issue " << known->issue << "), seed " << seed << ": " << what.str() << "\n";
+          std::cout << "known failure (" << (known->issue > 0 ? "issue " + std::to_string(known->issue) : "no issue")
+                    << "), " << (family == Family::kPlanar ? "seed " : "spatial seed ") << seed << ": " << what.str()
+                    << "\n";
         }
       } else {
         ++ms.unknown;
-        ADD_FAILURE() << what.str() << "\n" << replayText(c, a.method, eps2);
+        ADD_FAILURE() << what.str() << "\n" << replayText(c, family, a.method, eps2);
       }
     }
   }
@@ -394,32 +451,22 @@ void runCase(std::uint64_t seed, Stats& stats, int& printed_known) {
   if (c.gravity) ++stats.case_tags["gravity"];
   if (c.velocity_limits) ++stats.case_tags["velocity_limits"];
   if (zero_inertia) ++stats.case_tags["zero_inertia"];
+  if (sharpness > kSharpPath) ++stats.case_tags["sharp"];
 }
 
-class RandomRegression : public ::testing::TestWithParam<int> {};
-
-TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
-  const int block = GetParam();
-  const long total = envInt("TEBENCH_RANDOM_CASES", kDefaultCases);
-  const long first = envInt("TEBENCH_RANDOM_FIRST_SEED", 0);
-  const long only = envInt("TEBENCH_RANDOM_SEED", -1);
-  std::vector<std::uint64_t> seeds;
-  if (std::getenv("TEBENCH_RANDOM_SEED")) {
-    if (block == 0) seeds.push_back(static_cast<std::uint64_t>(only));
-  } else {
-    const long per = (total + kBlocks - 1) / kBlocks;
-    for (long i = block * per; i < std::min(total, (block + 1) * per); ++i)
-      seeds.push_back(static_cast<std::uint64_t>(first + i));
-  }
+// Runs the cases of `seeds` from one family, prints their statistics and adds them to the
+// whole-run statistics (printed when the program ends).
+void runSeeds(const std::vector<std::uint64_t>& seeds, Family family, const std::string& title) {
   Stats local;
   int printed_known = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto seed : seeds) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    runCase(seed, local, printed_known);
+    SCOPED_TRACE((family == Family::kPlanar ? "seed " : "spatial seed ") + std::to_string(seed));
+    runCase(family == Family::kPlanar ? testing::randomCase(seed) : testing::spatialCase(seed), family, local,
+            printed_known);
   }
   local.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  local.print(std::cout, "block " + std::to_string(block));
+  local.print(std::cout, title);
   // Merge into the whole-run statistics, printed when the program ends.
   Stats& g = globalStats();
   std::lock_guard<std::mutex> lock(g.mu);
@@ -443,10 +490,50 @@ TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
     t.solve_time.insert(t.solve_time.end(), m.solve_time.begin(), m.solve_time.end());
   }
   for (const auto& [k, n] : local.known_hits) g.known_hits[k] += n;
-  for (const auto& [k, v] : local.known_max_violation) g.known_max_violation[k] = std::max(g.known_max_violation[k], v);
+  for (const auto& [k, v] : local.known_max_excess) g.known_max_excess[k] = std::max(g.known_max_excess[k], v);
+}
+
+// The seeds of block `block` of `blocks`: the value of the variable `only_var` alone (in block 0)
+// when it is set, else first .. first + total - 1 split evenly.
+std::vector<std::uint64_t> blockSeeds(int block, int blocks, long total, long first, const char* only_var) {
+  std::vector<std::uint64_t> seeds;
+  if (std::getenv(only_var)) {
+    if (block == 0) seeds.push_back(static_cast<std::uint64_t>(envInt(only_var, 0)));
+  } else {
+    const long per = (total + blocks - 1) / blocks;
+    for (long i = block * per; i < std::min(total, (block + 1) * per); ++i)
+      seeds.push_back(static_cast<std::uint64_t>(first + i));
+  }
+  return seeds;
+}
+
+class RandomRegression : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomRegression, EveryMethodFeasibleAndAccurateOrHonest) {
+  const int block = GetParam();
+  const std::vector<std::uint64_t> seeds =
+      blockSeeds(block, kBlocks, envInt("TEBENCH_RANDOM_CASES", kDefaultCases), envInt("TEBENCH_RANDOM_FIRST_SEED", 0),
+                 "TEBENCH_RANDOM_SEED");
+  runSeeds(seeds, Family::kPlanar, "block " + std::to_string(block));
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedBlocks, RandomRegression, ::testing::Range(0, kBlocks));
+
+// The spatial family (testing::spatialCase: PUMA 560 from its DH table and its URDF, the Panda's
+// URDF; tool lines, tool arcs and joint splines; motors, gravity, velocity limits) under the same
+// contract. Its size: TEBENCH_SPATIAL_CASES (default kSpatialDefaultCases) cases from
+// TEBENCH_SPATIAL_FIRST_SEED (default 0), or TEBENCH_SPATIAL_SEED=N alone.
+class RandomSpatial : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomSpatial, EveryMethodFeasibleAndAccurateOrHonest) {
+  const int block = GetParam();
+  const std::vector<std::uint64_t> seeds =
+      blockSeeds(block, kSpatialBlocks, envInt("TEBENCH_SPATIAL_CASES", kSpatialDefaultCases),
+                 envInt("TEBENCH_SPATIAL_FIRST_SEED", 0), "TEBENCH_SPATIAL_SEED");
+  runSeeds(seeds, Family::kSpatial, "spatial block " + std::to_string(block));
+}
+
+INSTANTIATE_TEST_SUITE_P(SeedBlocks, RandomSpatial, ::testing::Range(0, kSpatialBlocks));
 
 // Cases on which a method used to return `solved` with a profile over the limits (measured by this
 // test before the final check, methods/common/limit_check.h, with the setups above): seed, the
@@ -512,6 +599,42 @@ TEST(RandomProblems, FormerlyInfeasibleClaimsAreFeasibleOrFlagged) {
   std::printf("formerly infeasible claims: %d answers now feasible, %d flagged\n", feasible, flagged);
 }
 
+// Joint speeds between the grid points: dp and toppra capped b = s'^2 by the velocity limits at
+// their grid points only, and their final check flagged the joint speeds that |q'| peaking between
+// them pushed over the limit: numerical_failure on spatial seeds 2 and 3 at the setups() grids (on
+// the command line's default grids: dp 1.1e-3 and 2.9e-4 over, toppra 2.9e-6 on seed 2), and on
+// 19 of the 80 dp answers and 6 of the 40 toppra answers of planar seeds 0-39 (now 2 and 0). Their tightening rounds now lower the cap at both ends of such an interval:
+// each answer is solved, feasible as the evaluator measures it, and within the method's accuracy
+// of bangbang's.
+TEST(RandomProblems, JointSpeedsBetweenGridPointsAreTightened) {
+  for (const std::uint64_t seed : {2u, 3u}) {
+    const RandomCase c = testing::spatialCase(seed);
+    ASSERT_TRUE(c.velocity_limits) << c.description;
+    const PathProblem problem = c.problem();
+    std::map<std::string, double> cost;
+    for (const char* method : {"bangbang", "dp", "toppra"}) {
+      const MethodInfo* info = nullptr;
+      for (const auto& m : methodRegistry())
+        if (m.name == method) info = &m;
+      ASSERT_NE(info, nullptr) << method;
+      const Solution sol = info->make(setups().at(method).options)->solve(problem, 0.0);
+      SCOPED_TRACE(std::string(method) + ", " + c.description + ": " + sol.message);
+      ASSERT_EQ(sol.status, Status::kSolved);
+      EvalOptions eval;
+      eval.estimate_error = false;
+      const Metrics m = evaluate(problem, sol, 0.0, eval);
+      ASSERT_TRUE(m.valid) << m.error;
+      EXPECT_LE(std::max(m.max_torque_violation, m.max_velocity_violation), kFeasibilityTol);
+      if (std::string(method) != "bangbang") {
+        EXPECT_GE(sol.details.numbers.at("tightening_rounds"), 1.0);
+      }
+      cost[method] = m.cost;
+    }
+    for (const char* method : {"dp", "toppra"})
+      EXPECT_LE((cost[method] - cost["bangbang"]) / cost["bangbang"], setups().at(method).cost_rtol) << method;
+  }
+}
+
 // The generator itself: deterministic, and every case loads and is what it says.
 TEST(RandomProblems, SameSeedSameCaseAndEveryCaseLoads) {
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
@@ -527,6 +650,44 @@ TEST(RandomProblems, SameSeedSameCaseAndEveryCaseLoads) {
     EXPECT_GT(a.eps2[1], 0.0);
   }
   EXPECT_NE(testing::randomCase(1).json, testing::randomCase(6).json);
+}
+
+// The spatial generator: deterministic, every case loads, has the arm's joint count, stays inside
+// its joint limits, and the family's variety is there (both PUMA models, motors, each kind).
+TEST(RandomProblems, SpatialCasesLoadAndStayInsideTheJointLimits) {
+  std::map<std::string, int> seen;
+  for (std::uint64_t seed = 0; seed < testing::bySize<std::uint64_t>(24, 4); ++seed) {
+    const RandomCase a = testing::spatialCase(seed);
+    EXPECT_EQ(a.json, testing::spatialCase(seed).json) << seed;
+    const PathProblem p = a.problem();
+    const bool panda = a.kind == CaseKind::kPandaSpline;
+    EXPECT_EQ(p.dof(), panda ? 7 : 6) << a.description;
+    EXPECT_EQ(p.limits().velocity_max.size() != 0, a.velocity_limits) << a.description;
+    EXPECT_NO_THROW(p.checkHoldable());
+    EXPECT_NO_THROW(p.checkRestToRest());
+    ASSERT_EQ(a.eps2.size(), 2u);
+    EXPECT_GT(a.eps2[1], 0.0);
+    const nlohmann::json doc = nlohmann::json::parse(a.json);
+    if (!panda) {
+      // The PUMA's joint limits (Wang & Chen 1991, as in the catalogue's tool paths).
+      const std::vector<double> lo = {-2.792527, -0.785398, -3.926991, -1.919862, -1.745329, -4.642576};
+      const std::vector<double> hi = {2.792527, 3.926991, 0.785398, 2.96706, 1.745329, 4.642576};
+      for (int k = 0; k <= 100; ++k) {
+        const Eigen::VectorXd q = p.evaluate(p.length() * k / 100).q;
+        for (int i = 0; i < 6; ++i) {
+          EXPECT_GE(q[i], lo[static_cast<size_t>(i)]) << a.description;
+          EXPECT_LE(q[i], hi[static_cast<size_t>(i)]) << a.description;
+        }
+      }
+    }
+    ++seen[testing::toString(a.kind)];
+    ++seen[doc["robot"]["type"].get<std::string>()];
+    if (a.description.find(", motors") != std::string::npos) ++seen["motors"];
+    if (a.gravity) ++seen["gravity"];
+  }
+  for (const char* tag : {"puma560-tool-line", "puma560-tool-arc", "puma560-spline", "panda-spline", "serial_dh", "urdf",
+                          "motors", "gravity"})
+    EXPECT_GT(seen[tag], 0) << tag;
 }
 
 // Reversing splines do reverse: some q_i' changes sign inside the path.

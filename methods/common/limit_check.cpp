@@ -10,9 +10,10 @@ namespace tebench {
 
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi, std::vector<double>* over_lo,
-                       std::vector<IntervalPeak>* peaks, PathValueCache* cache) {
+                       std::vector<IntervalPeak>* peaks, PathValueCache* cache, std::vector<double>* over_v) {
   LimitCheck out;
   if (peaks) peaks->clear();
+  if (over_v) over_v->assign(reading.size(), 0.0);
   const int n = problem.dof();
   const size_t cells = reading.size() * static_cast<size_t>(n);
   if (over_hi) over_hi->assign(cells, 0.0);
@@ -179,6 +180,7 @@ LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInte
         const double sv = ss[j_ve];
         const double ev = std::max(0.0, top(ve, i, j_ve)) / lim.velocity_max[ii];
         if (ev > out.velocity) out.velocity = ev, out.velocity_s = sv, out.velocity_joint = ii;
+        if (over_v) (*over_v)[k] = std::max((*over_v)[k], ev);
         if (ev > peak.excess) peak.s = sv, peak.excess = ev;
       }
     }

@@ -90,11 +90,12 @@ class PathValueCache {
 // over tau_max_i, resp. under tau_min_i, in torque units (<= 0 where the bound holds). With
 // peaks: one entry per interval that exceeds a limit, in increasing s. With cache: the path values
 // at the samples are read from it where present, and those evaluated are added while it records (the result is the
-// same as without).
+// same as without). With over_v: per interval k, the largest relative joint-speed excess
+// (|q'_i| s' - v_max,i) / v_max,i over the joints, 0 where the speed limits hold (or there are none).
 LimitCheck checkLimits(const PathProblem& problem, const std::vector<ProfileInterval>& reading,
                        const CheckDensity& density, std::vector<double>* over_hi = nullptr,
                        std::vector<double>* over_lo = nullptr, std::vector<IntervalPeak>* peaks = nullptr,
-                       PathValueCache* cache = nullptr);
+                       PathValueCache* cache = nullptr, std::vector<double>* over_v = nullptr);
 
 // The final check of a solution with a profile (hasProfile(status)); others are left alone.
 // Records checked_torque_violation and checked_velocity_violation (and where: checked_torque_s,

@@ -398,6 +398,9 @@ std::string noPathMessage(const Grid& g, int k) {
 // k and joint l at k n + l; empty: not at all).
 struct Tightening {
   std::vector<double> hi, lo;
+  // Per stage: a cap on b = s'^2 below the maximum-velocity curve where a joint speed exceeded its
+  // limit between the stages (empty: none).
+  std::vector<double> b_cap;
 };
 
 // Fills the stage data; returns "" or why the problem cannot be gridded.
@@ -488,6 +491,8 @@ std::string buildGrid(const PathProblem& problem, const DpOptions& opt, const Ti
   DP_PROF(prof::all().eval_wall += prof::wallNow() - ew0;)
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
+  if (!tight.b_cap.empty())
+    for (size_t k = 0; k < nodes; ++k) g.mvc[k] = std::min(g.mvc[k], tight.b_cap[k]);
   for (int k = 0; k < Ns; ++k)
     for (int l = 0; l < n; ++l) {
       const size_t o = static_cast<size_t>(k) * un + l, o1 = (static_cast<size_t>(k) + 1) * un + l;
@@ -781,13 +786,14 @@ int solveThreads(const DpOptions& opt) {
 // interval is measured independently (the reuse of an evaluation at a shared end is only a cache),
 // and the parts are merged in order, the first largest excess winning as in one pass.
 LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<ProfileInterval>& reading, Team& team,
-                               std::vector<double>* over_hi, std::vector<double>* over_lo) {
+                               std::vector<double>* over_hi, std::vector<double>* over_lo,
+                               std::vector<double>* over_v) {
   const int T = team.size();
   const int P = std::clamp(static_cast<int>(reading.size() / kMinTasksPerThread), 1, kCheckPartsPerThread * T);
-  if (T == 1 || P == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo);
+  if (T == 1 || P == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo, nullptr, nullptr, over_v);
   struct Part {
     std::vector<ProfileInterval> reading;
-    std::vector<double> hi, lo;
+    std::vector<double> hi, lo, v;
     LimitCheck check;
     std::exception_ptr error;
   };
@@ -804,7 +810,7 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
         const size_t b = reading.size() * (static_cast<size_t>(t) + 1) / static_cast<size_t>(P);
         q.reading.assign(reading.begin() + static_cast<std::ptrdiff_t>(a),
                          reading.begin() + static_cast<std::ptrdiff_t>(b));
-        q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo);
+        q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo, nullptr, nullptr, over_v ? &q.v : nullptr);
       } catch (...) {
         q.error = std::current_exception();
       }
@@ -815,6 +821,7 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
   LimitCheck out;
   if (over_hi) over_hi->clear();
   if (over_lo) over_lo->clear();
+  if (over_v) over_v->clear();
   for (const Part& q : parts) {
     if (q.error) std::rethrow_exception(q.error);
     if (q.check.torque > out.torque) {
@@ -829,6 +836,7 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
     }
     if (over_hi) over_hi->insert(over_hi->end(), q.hi.begin(), q.hi.end());
     if (over_lo) over_lo->insert(over_lo->end(), q.lo.begin(), q.lo.end());
+    if (over_v) over_v->insert(over_v->end(), q.v.begin(), q.v.end());
   }
   return out;
 }
@@ -1438,7 +1446,11 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     // stage the torque can still exceed them (O(h^3)). The final check reads the profile as the
     // evaluator does; while it exceeds half the tolerance, the violated intervals' limits move
     // inward by kTightenFactor times the measured excess and the DP runs again (kMaxTightenings
-    // rounds at most); what remains above the tolerance is flagged.
+    // rounds at most); what remains above the tolerance is flagged. A joint speed can exceed its
+    // limit between the stages too (the maximum-velocity curve caps b at the stages only): the b
+    // of both ends of such an interval is capped at the profile's b there over
+    // (1 + kTightenFactor e)^2, e the relative excess, which lowers the interval's linear b by
+    // that factor.
     const Stopwatch clock;
     Tightening tight;
     DP_PROF(prof::set() = solveThreads(options) - 1;
@@ -1453,16 +1465,17 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
     bool checked = false;
     for (; options.final_check && hasProfile(sol.status); ++rounds) {
       const double t0 = clock.seconds();
-      std::vector<double> over_hi, over_lo;
+      std::vector<double> over_hi, over_lo, over_v;
       DP_PROF(const double ck0 = prof::cpuNow();)
       const std::vector<ProfileInterval> reading = readProfile(sol);
       DP_PROF(prof::all().read_cpu += prof::cpuNow() - ck0;)
-      last = checkLimitsParallel(problem, reading, team, &over_hi, &over_lo);
+      last = checkLimitsParallel(problem, reading, team, &over_hi, &over_lo,
+                                 problem.limits().velocity_max.size() != 0 ? &over_v : nullptr);
       DP_PROF(prof::all().check_main_cpu += prof::cpuNow() - ck0;)
       checked = true;
       check_time += clock.seconds() - t0;
       DP_PROF(prof::all().check_wall += clock.seconds() - t0;)
-      if (last.torque <= kCheckTarget || rounds == kMaxTightenings) break;
+      if (last.worst() <= kCheckTarget || rounds == kMaxTightenings) break;
       if (tight.hi.empty()) {
         tight.hi.assign(over_hi.size(), 0.0);
         tight.lo.assign(over_lo.size(), 0.0);
@@ -1470,6 +1483,12 @@ Solution solveDp(const PathProblem& problem, double eps2, const DpOptions& optio
       for (size_t k = 0; k < over_hi.size(); ++k) {
         tight.hi[k] += kTightenFactor * std::max(over_hi[k], 0.0);
         tight.lo[k] += kTightenFactor * std::max(over_lo[k], 0.0);
+      }
+      for (size_t k = 0; k < over_v.size(); ++k) {
+        if (!(over_v[k] > 0.0)) continue;
+        if (tight.b_cap.empty()) tight.b_cap.assign(sol.sdot.size(), INFINITY);
+        const double f = 1.0 + kTightenFactor * over_v[k];
+        for (size_t i : {k, k + 1}) tight.b_cap[i] = std::min(tight.b_cap[i], sol.sdot[i] * sol.sdot[i] / (f * f));
       }
       Solution next = solveImpl(problem, eps2, options, tight, team);
       if (!hasProfile(next.status)) break;  // the tightened grid holds no path: flag the last one

@@ -402,17 +402,22 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
   // The final check reads the profile as the evaluator does (b linear between the grid points).
   // Inside an interval the torque can exceed the limits that hold at both its ends (by O(1/N^2),
   // more across a kink of the path); while it does, the violated interval's limits are moved
-  // inward by kTightenFactor times the measured excess and both passes run again.
+  // inward by kTightenFactor times the measured excess and both passes run again. So can a joint
+  // speed, where |q'_j| peaks between the grid points (the cap (v_j / q'_j)^2 holds at them only):
+  // the caps at both ends of such an interval drop to the profile's x there divided by
+  // (1 + kTightenFactor e)^2, e the relative excess, which lowers the linear b of the whole
+  // interval by that factor (s' by 1 + kTightenFactor e).
   Solution sol = pass();
   double check_time = 0.0;
   int rounds = 0;
   LimitCheck last;  // the check of the profile in sol
   for (; hasProfile(sol.status); ++rounds) {
     const double t0 = clock.seconds();
-    std::vector<double> over_hi, over_lo;
-    last = checkLimits(problem, readProfile(sol), CheckDensity{}, &over_hi, &over_lo, nullptr, &grid_values);
+    std::vector<double> over_hi, over_lo, over_v;
+    last = checkLimits(problem, readProfile(sol), CheckDensity{}, &over_hi, &over_lo, nullptr, &grid_values,
+                       vlim ? &over_v : nullptr);
     check_time += clock.seconds() - t0;
-    if (last.torque <= kCheckTarget || rounds == kMaxTightenings || !opt.final_check) break;
+    if (last.worst() <= kCheckTarget || rounds == kMaxTightenings || !opt.final_check) break;
     if (G.tighten_hi.empty()) {
       G.tighten_hi.assign(over_hi.size(), 0.0);
       G.tighten_lo.assign(over_lo.size(), 0.0);
@@ -420,6 +425,11 @@ Solution solveImpl(const PathProblem& problem, const ToppraOptions& opt) {
     for (size_t k = 0; k < over_hi.size(); ++k) {
       G.tighten_hi[k] += kTightenFactor * std::max(over_hi[k], 0.0);
       G.tighten_lo[k] += kTightenFactor * std::max(over_lo[k], 0.0);
+    }
+    for (size_t k = 0; k < over_v.size(); ++k) {
+      if (!(over_v[k] > 0.0)) continue;
+      const double f = 1.0 + kTightenFactor * over_v[k];
+      for (size_t i : {k, k + 1}) G.xv[i] = std::min(G.xv[i], sol.sdot[i] * sol.sdot[i] / (f * f));
     }
     Solution next = pass();
     if (!hasProfile(next.status)) break;  // the tightened limits hold no motion: flag the last one

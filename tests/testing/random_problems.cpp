@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
+#include "problems/kinematics.h"
 #include "problems/problem_file.h"
 
 namespace tebench::testing {
@@ -178,6 +181,20 @@ bool drawVelocityLimits(Draw& d, const PathProblem& p, json& limits) {
   return true;
 }
 
+// eps2 scaled so that eps2 * (torque range)^2 spans 1e-2 to 1: the energy term is from a small
+// correction to dominant. Rounded to three digits to keep the file readable.
+double drawEps2(Draw& d, const json& limits) {
+  double range2 = 0.0;
+  for (size_t i = 0; i < limits["torque_max"].size(); ++i) {
+    const double h = 0.5 * (limits["torque_max"][i].get<double>() - limits["torque_min"][i].get<double>());
+    range2 += h * h;
+  }
+  std::ostringstream e;
+  e.precision(3);
+  e << d.logUniform(1e-2, 1.0) / range2;
+  return std::stod(e.str());
+}
+
 }  // namespace
 
 const char* toString(CaseKind k) {
@@ -187,6 +204,10 @@ const char* toString(CaseKind k) {
     case CaseKind::kReversingSpline: return "planar2r-reversing-spline";
     case CaseKind::kPlanar3RSpline: return "planar3r-spline";
     case CaseKind::kSpatial3RSpline: return "spatial3r-spline";
+    case CaseKind::kPuma560ToolLine: return "puma560-tool-line";
+    case CaseKind::kPuma560ToolArc: return "puma560-tool-arc";
+    case CaseKind::kPuma560Spline: return "puma560-spline";
+    case CaseKind::kPandaSpline: return "panda-spline";
   }
   return "?";
 }
@@ -230,6 +251,8 @@ RandomCase randomCase(std::uint64_t seed) {
                 {"waypoints", d.coin(0.3) ? reversingWaypoints(d, 3) : randomWalkWaypoints(d, 3, 2 + d.index(3))}};
         break;
       }
+      default:  // the spatial kinds: spatialCase
+        throw std::logic_error("randomCase: not a planar kind");
     }
     json doc = {{"name", name}, {"robot", robot}, {"path", path}};
     try {
@@ -245,17 +268,7 @@ RandomCase randomCase(std::uint64_t seed) {
         if (!drawVelocityLimits(d, torque_only, limits)) continue;
         doc["limits"] = limits;
       }
-      // eps2 scaled so that eps2 * (torque range)^2 spans 1e-2 to 1: the energy term is from a
-      // small correction to dominant. Rounded to three digits to keep the file readable.
-      double range2 = 0.0;
-      for (size_t i = 0; i < limits["torque_max"].size(); ++i) {
-        const double h = 0.5 * (limits["torque_max"][i].get<double>() - limits["torque_min"][i].get<double>());
-        range2 += h * h;
-      }
-      std::ostringstream e;
-      e.precision(3);
-      e << d.logUniform(1e-2, 1.0) / range2;
-      c.eps2 = {0.0, std::stod(e.str())};
+      c.eps2 = {0.0, drawEps2(d, limits)};
       doc["eps2"] = c.eps2;
       c.json = doc.dump(1);
       c.problem();  // the loader's checks: holdable, can start and stop
@@ -269,6 +282,276 @@ RandomCase randomCase(std::uint64_t seed) {
     return c;
   }
   throw std::runtime_error("randomCase: no valid problem after 1000 draws for seed " + std::to_string(seed));
+}
+
+namespace {
+
+// ---- The spatial family (spatialCase) ----
+
+json readCatalogueJson(const std::string& stem) {
+  const std::string file = catalogueDir() + "/" + stem + ".json";
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("spatialCase: cannot read " + file);
+  return json::parse(in);
+}
+
+std::string robotFile(const std::string& name) {
+  return (std::filesystem::path(catalogueDir()) / ".." / "robots" / name).lexically_normal().string();
+}
+
+// One arm of the family: its robot field and joint limits.
+struct SpatialArm {
+  std::string model;  // "dh", "urdf" (PUMA 560) or "panda"
+  bool motors = false;
+  json robot;
+  std::vector<double> qmin, qmax, tau;  // joint limits [rad], published torque limits [N m]
+  int dof() const { return static_cast<int>(qmin.size()); }
+};
+
+SpatialArm spatialArm(Draw& d, bool panda, bool gravity) {
+  SpatialArm a;
+  a.motors = d.coin();
+  const json g = json::array({0.0, 0.0, gravity ? -9.81 : 0.0});
+  if (panda) {
+    const json cat = readCatalogueJson("panda-urdf-joint-spline");
+    a.model = "panda";
+    a.robot = cat["robot"];
+    a.robot["file"] = robotFile("panda.urdf");
+    // problems/robots/panda.urdf's joint limits.
+    a.qmin = {-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973};
+    a.qmax = {2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973};
+    a.tau = cat["limits"]["torque_max"].get<std::vector<double>>();
+    if (a.motors) {
+      // The URDF has no motor data: G^2 J_m of the order of the PUMA's (0.2-0.8 kg m^2 on the
+      // big joints), drawn per joint.
+      std::vector<double> r(7);
+      for (int i = 0; i < 7; ++i) r[static_cast<size_t>(i)] = d.uniform(0.05, i < 4 ? 0.8 : 0.2);
+      a.robot["reflected_motor_inertia"] = r;
+    }
+  } else {
+    // The DH table of puma560-tool-line-motors.json, with its motors, or the same arm from
+    // problems/robots/puma560.urdf with the reflected motor inertia of puma560-urdf-joint-spline.
+    const json dh = readCatalogueJson("puma560-tool-line-motors");
+    a.qmin = dh["path"]["joint_min"].get<std::vector<double>>();
+    a.qmax = dh["path"]["joint_max"].get<std::vector<double>>();
+    a.tau = dh["limits"]["torque_max"].get<std::vector<double>>();
+    if (d.coin()) {
+      a.model = "dh";
+      a.robot = dh["robot"];
+      if (!a.motors)
+        for (auto& link : a.robot["links"]) {
+          link.erase("gear_ratio");
+          link.erase("rotor_inertia");
+        }
+    } else {
+      a.model = "urdf";
+      a.robot = readCatalogueJson("puma560-urdf-joint-spline")["robot"];
+      a.robot["file"] = robotFile("puma560.urdf");
+      if (!a.motors) a.robot.erase("reflected_motor_inertia");
+    }
+  }
+  a.robot["gravity"] = g;
+  return a;
+}
+
+// A random configuration inside the joint limits, `margin` of each range away from them.
+std::vector<double> configInside(Draw& d, const SpatialArm& a, double margin) {
+  std::vector<double> q(static_cast<size_t>(a.dof()));
+  for (size_t i = 0; i < q.size(); ++i) {
+    const double w = a.qmax[i] - a.qmin[i];
+    q[i] = d.uniform(a.qmin[i] + margin * w, a.qmax[i] - margin * w);
+  }
+  return q;
+}
+
+double clampInside(const SpatialArm& a, size_t i, double x, double margin) {
+  const double w = a.qmax[i] - a.qmin[i];
+  return std::clamp(x, a.qmin[i] + margin * w, a.qmax[i] - margin * w);
+}
+
+// Joint-spline waypoints: a random walk of 2-4 points, a reversing triple (one joint out and
+// back: q_r' = 0 inside), or 8-14 samples of a smooth curve (a planner's CSV).
+json spatialWaypoints(Draw& d, const SpatialArm& a, std::string& variant) {
+  constexpr double kMargin = 0.1;
+  const auto n = static_cast<size_t>(a.dof());
+  json w = json::array();
+  const double pick = d.unit();
+  if (pick < 0.3) {
+    variant = "reversing";
+    const size_t r = static_cast<size_t>(d.index(a.dof()));
+    std::vector<double> q0 = configInside(d, a, 0.25), q1 = q0, q2 = q0;
+    const double D = (d.coin() ? 1.0 : -1.0) * d.uniform(0.4, 1.2);
+    for (size_t i = 0; i < n; ++i) {
+      if (i == r) {
+        q1[i] = clampInside(a, i, q0[i] + D, kMargin);
+        q2[i] = clampInside(a, i, q1[i] - (q1[i] - q0[i]) * d.uniform(0.3, 1.2), kMargin);
+      } else {
+        q1[i] = clampInside(a, i, q0[i] + d.uniform(-0.6, 0.6), kMargin);
+        q2[i] = clampInside(a, i, q1[i] + d.uniform(-0.6, 0.6), kMargin);
+      }
+    }
+    w = json::array({q0, q1, q2});
+  } else if (pick < 0.5) {
+    variant = "sampled";
+    const int count = 8 + d.index(7);
+    std::vector<double> c(n), amp(n), om(n), ph(n);
+    for (size_t i = 0; i < n; ++i) {
+      const double width = a.qmax[i] - a.qmin[i];
+      c[i] = 0.5 * (a.qmin[i] + a.qmax[i]) + d.uniform(-0.2, 0.2) * width;
+      amp[i] = d.uniform(0.05, 0.3) * width;
+      om[i] = d.uniform(1.0, 5.0);
+      ph[i] = d.uniform(-kPi, kPi);
+    }
+    for (int k = 0; k < count; ++k) {
+      const double t = static_cast<double>(k) / (count - 1);
+      std::vector<double> q(n);
+      for (size_t i = 0; i < n; ++i) q[i] = clampInside(a, i, c[i] + amp[i] * std::sin(om[i] * t + ph[i]), kMargin);
+      w.push_back(q);
+    }
+  } else {
+    variant = "walk";
+    std::vector<double> q = configInside(d, a, kMargin);
+    w.push_back(q);
+    const int count = 2 + d.index(3);
+    for (int k = 1; k < count; ++k) {
+      for (size_t i = 0; i < n; ++i) q[i] = clampInside(a, i, q[i] + d.uniform(-1.0, 1.0), kMargin);
+      w.push_back(q);
+    }
+  }
+  return w;
+}
+
+json randomUnitVector(Draw& d) {
+  for (;;) {
+    const double x = d.uniform(-1, 1), y = d.uniform(-1, 1), z = d.uniform(-1, 1);
+    const double r = std::sqrt(x * x + y * y + z * z);
+    if (r > 0.1 && r <= 1.0) return json::array({x / r, y / r, z / r});
+  }
+}
+
+// A tool line or arc starting at the tool point of a random configuration q0 (the IK seed), with
+// the orientation held at q0's; the loader's continuation decides whether it is followable.
+json spatialToolPath(Draw& d, const SpatialArm& a, bool arc, std::string& variant) {
+  const std::vector<double> q0 = configInside(d, a, 0.15);
+  // The robot alone, to read the tool point at q0: any valid path and limits will do.
+  std::vector<double> q1 = q0;
+  q1[0] += 0.1;
+  json probe = {{"name", "probe"},
+                {"robot", a.robot},
+                {"path", {{"type", "joint_line"}, {"start", q0}, {"end", q1}}},
+                {"limits", {{"torque_max", std::vector<double>(static_cast<size_t>(a.dof()), 1e9)}}}};
+  const PathProblem p = parseProblem(probe.dump(), "spatialCase probe");
+  Eigen::Vector3d x0;
+  Eigen::Matrix3d R;
+  Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(q0.data(), a.dof());
+  p.robot().kinematics()->toolPose(q, x0, R);
+  const std::vector<double> start = {x0.x(), x0.y(), x0.z()};
+  json path = {{"seed", q0}, {"start", start}, {"joint_min", a.qmin}, {"joint_max", a.qmax}};
+  if (arc) {
+    path["type"] = "tool_arc";
+    const json nj = randomUnitVector(d);
+    const Eigen::Vector3d nrm(nj[0].get<double>(), nj[1].get<double>(), nj[2].get<double>());
+    const json uj = randomUnitVector(d);
+    Eigen::Vector3d u(uj[0].get<double>(), uj[1].get<double>(), uj[2].get<double>());
+    u -= u.dot(nrm) * nrm;
+    if (u.norm() < 0.1) u = nrm.unitOrthogonal();
+    u.normalize();
+    const double r = d.uniform(0.05, 0.2);
+    const Eigen::Vector3d centre = x0 - r * u;
+    path["centre"] = {centre.x(), centre.y(), centre.z()};
+    path["normal"] = nj;
+    path["angle"] = (d.coin() ? 1.0 : -1.0) * d.uniform(0.5, 3.0);
+    variant = "arc";
+  } else {
+    path["type"] = "tool_line";
+    const json uj = randomUnitVector(d);
+    const double L = d.uniform(0.05, 0.4);
+    path["end"] = {start[0] + L * uj[0].get<double>(), start[1] + L * uj[1].get<double>(),
+                   start[2] + L * uj[2].get<double>()};
+    variant = "line";
+  }
+  // A quarter of the paths may pass closer to the singular set than the loader's default allows.
+  if (d.coin(0.25)) {
+    path["min_singular_value"] = 1e-4;
+    variant += ", min_singular_value 1e-4";
+  }
+  return path;
+}
+
+// Joint paths stay inside the joint limits (a spline may overshoot its waypoints).
+bool insideJointLimits(const PathProblem& p, const SpatialArm& a) {
+  for (int k = 0; k <= 200; ++k) {
+    const Eigen::VectorXd q = p.evaluate(p.length() * k / 200).q;
+    for (int i = 0; i < a.dof(); ++i)
+      if (q[i] < a.qmin[static_cast<size_t>(i)] || q[i] > a.qmax[static_cast<size_t>(i)]) return false;
+  }
+  return true;
+}
+
+// The published torque limits scaled per joint and per sign by 0.5-2 (asymmetric).
+void scaledPublishedLimits(Draw& d, const SpatialArm& a, json& limits) {
+  std::vector<double> tmin(a.tau.size()), tmax(a.tau.size());
+  for (size_t i = 0; i < a.tau.size(); ++i) {
+    tmax[i] = a.tau[i] * d.uniform(0.5, 2.0);
+    tmin[i] = -a.tau[i] * d.uniform(0.5, 2.0);
+  }
+  limits = {{"torque_min", tmin}, {"torque_max", tmax}};
+}
+
+}  // namespace
+
+RandomCase spatialCase(std::uint64_t seed) {
+  // A stream of its own (the golden-ratio constant keeps it apart from randomCase's seeds).
+  Draw d(seed ^ 0x9E3779B97F4A7C15ULL);
+  RandomCase c;
+  c.seed = seed;
+  static const CaseKind kKinds[] = {CaseKind::kPuma560ToolLine, CaseKind::kPuma560ToolArc, CaseKind::kPuma560Spline,
+                                    CaseKind::kPandaSpline};
+  c.kind = kKinds[seed % 4];
+  c.gravity = d.coin(0.85);
+  c.velocity_limits = d.coin(0.4);
+  const std::string name = "spatial-" + std::to_string(seed);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const SpatialArm arm = spatialArm(d, c.kind == CaseKind::kPandaSpline, c.gravity);
+    std::string variant;
+    bool published = false;
+    json doc = {{"name", name}, {"robot", arm.robot}};
+    try {
+      if (c.kind == CaseKind::kPuma560ToolLine || c.kind == CaseKind::kPuma560ToolArc)
+        doc["path"] = spatialToolPath(d, arm, c.kind == CaseKind::kPuma560ToolArc, variant);
+      else
+        doc["path"] = {{"type", "joint_spline"}, {"waypoints", spatialWaypoints(d, arm, variant)}};
+      doc["limits"] = {{"torque_max", std::vector<double>(static_cast<size_t>(arm.dof()), 1e9)}};
+      const PathProblem loose = parseProblem(doc.dump(), name);
+      if (loose.length() < 0.05 || !insideJointLimits(loose, arm)) continue;
+      json limits;
+      published = d.coin();
+      if (published)
+        scaledPublishedLimits(d, arm, limits);
+      else
+        drawTorqueLimits(d, loose, limits);
+      doc["limits"] = limits;
+      if (c.velocity_limits) {
+        const PathProblem torque_only = parseProblem(doc.dump(), name);
+        if (!drawVelocityLimits(d, torque_only, limits)) continue;
+        doc["limits"] = limits;
+      }
+      c.eps2 = {0.0, drawEps2(d, limits)};
+      doc["eps2"] = c.eps2;
+      c.json = doc.dump(1);
+      c.problem();  // the loader's checks: holdable, can start and stop
+    } catch (const InputError&) {
+      continue;  // not followable inside the limits, or limits the loader refuses: draw again
+    }
+    std::ostringstream os;
+    os << "spatial seed " << seed << ": " << toString(c.kind) << " (" << arm.model
+       << (arm.motors ? ", motors" : ", no motors") << ", " << variant << ", "
+       << (published ? "published torque limits scaled" : "torque limits around gravity") << ")"
+       << (c.gravity ? ", gravity" : ", no gravity") << (c.velocity_limits ? ", velocity limits" : ", no velocity limits");
+    c.description = os.str();
+    return c;
+  }
+  throw std::runtime_error("spatialCase: no valid problem after 200 draws for seed " + std::to_string(seed));
 }
 
 }  // namespace tebench::testing

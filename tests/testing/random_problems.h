@@ -24,6 +24,11 @@ enum class CaseKind {
   kReversingSpline,  // planar2r, a spline through 3 waypoints where one joint goes out and back
   kPlanar3RSpline,   // serial_dh planar three-joint arm (alpha = 0), joint spline
   kSpatial3RSpline,  // serial_dh random spatial three-joint arm, joint spline
+  // The six- and seven-joint family (spatialCase below), built from the catalogue's robot files:
+  kPuma560ToolLine,  // PUMA 560 (DH or URDF), a tool line with the orientation held
+  kPuma560ToolArc,   // PUMA 560 (DH or URDF), a tool arc with the orientation held
+  kPuma560Spline,    // PUMA 560 (DH or URDF), a joint spline inside the joint limits
+  kPandaSpline,      // Franka Panda (URDF, 7 joints), a joint spline inside the joint limits
 };
 const char* toString(CaseKind k);
 
@@ -33,7 +38,7 @@ struct RandomCase {
   bool gravity = false;
   bool velocity_limits = false;
   std::vector<double> eps2;  // 0 and one or two positive values scaled to the torque limits
-  std::string description;   // one line: seed, kind, gravity, velocity limits
+  std::string description;   // one line: seed, kind, gravity, velocity limits (spatial: model, motors)
   std::string json;          // the problem file; "eps2" holds the values above
   // Parses `json` (the loader's checks run: holdable, can start and stop).
   PathProblem problem() const;
@@ -42,5 +47,20 @@ struct RandomCase {
 // The case of one seed. Deterministic; draws are retried (within the seed's own random stream)
 // until the path is valid and the limits pass the loader's checks.
 RandomCase randomCase(std::uint64_t seed);
+
+// The spatial family: six- and seven-joint arms from the catalogue's robot files (PUMA 560 as a
+// DH table, puma560-tool-line-motors.json, or its URDF; the Panda's URDF), one kind per seed
+// (seed % 4): tool lines and arcs drawn from a random configuration inside the joint limits
+// (kept only if the loader's inverse kinematics follows them inside the limits and away from
+// the singular set; sometimes with min_singular_value 1e-4, so near-singular stretches occur),
+// joint splines through 2-4 waypoints, a reversing one (a joint at rest inside the path) or
+// 8-14 waypoints sampled from a smooth curve as a planner's CSV would give them, all inside the
+// joint limits. Gravity on 85 % of the cases, reflected motor inertia on half (the catalogue's for
+// the PUMA, random for the Panda), torque limits either the published ones scaled per joint
+// (asymmetric) or drawn around the gravity torques as randomCase does, and velocity limits on
+// 40 %. Its own random stream: spatialCase(n) has nothing in common with randomCase(n). The URDF
+// file names in `json` are absolute (catalogueDir()/../robots), so the text is the same on one
+// machine, not across checkouts.
+RandomCase spatialCase(std::uint64_t seed);
 
 }  // namespace tebench::testing
