@@ -49,9 +49,10 @@ constexpr double kFeasibilityTol = 1e-6;
 
 constexpr int kBlocks = 10;
 
-// The spatial family: six- and seven-joint arms cost ~SPATIALCOST CPU-s a case in Release (every
-// method, two eps2), so a few cases in two blocks; one in the sanitizer build.
-constexpr long kSpatialDefaultCases = tebench::testing::bySize(8L, 1L);
+// The spatial family: a six- or seven-joint case costs ~2 CPU-s in Release (every method, two
+// eps2; seeds 0-7 took 15.3 s of user time), so 8 cases (two of each kind) in two blocks; 2 in the
+// sanitizer build (~12x slower: a tool line and a tool arc).
+constexpr long kSpatialDefaultCases = tebench::testing::bySize(8L, 2L);
 constexpr int kSpatialBlocks = 2;
 
 long envInt(const char* name, long fallback) {
