@@ -181,10 +181,11 @@ const std::vector<KnownIssue>& knownIssues() {
       // entries.)
       //
       // Sharp paths (the spatial family's tool paths that pass near the singular set: pathSharpness
-      // above kSharpPath, ~10 % of the tool paths): the grid methods at the test's cheap grids put
-      // a few points across a feature of width ~L / sharpness, and their cost converges with the
-      // grid (toppra on spatial seed 21: 2.4e-2, 6.9e-3, 1.9e-3, 4.8e-4 above bangbang at
-      // N = 1000, 4000, 16000, 64000, second order) but far above the smooth-path accuracy of
+      // above kSharpPath, 8 of the 150 tool paths of seeds 0-299): the grid methods at the cheap
+      // grids put a few points across a feature of width ~L / sharpness, and their cost converges
+      // with the grid (toppra on spatial seed 21 without its velocity limits: 2.5e-2, 7.0e-3,
+      // 1.9e-3, 4.9e-4 above bangbang at N = 1000, 4000, 16000, 64000, second order; with them
+      // 2.4e-2, 6.9e-3, 1.8e-3 up to N = 16000) but far above the smooth-path accuracy of
       // setups(). Not a wrong answer: each is feasible and converges; a grid graded by the path's
       // sharpness would fix it (not filed). Caps: about twice the largest seen on spatial seeds
       // 0-299 (docs/testing.md).
@@ -604,9 +605,10 @@ TEST(RandomProblems, FormerlyInfeasibleClaimsAreFeasibleOrFlagged) {
 // their grid points only, and their final check flagged the joint speeds that |q'| peaking between
 // them pushed over the limit: numerical_failure on spatial seeds 2 and 3 at the setups() grids (on
 // the command line's default grids: dp 1.1e-3 and 2.9e-4 over, toppra 2.9e-6 on seed 2), and on
-// 19 of the 80 dp answers and 6 of the 40 toppra answers of planar seeds 0-39 (now 2 and 0). Their tightening rounds now lower the cap at both ends of such an interval:
-// each answer is solved, feasible as the evaluator measures it, and within the method's accuracy
-// of bangbang's.
+// 19 of the 80 dp answers and 6 of the 40 toppra answers of planar seeds 0-39 (now 2 and 0), 160
+// of 600 and 56 of 300 on spatial seeds 0-299 (now 16 and 1). Their tightening rounds now lower
+// the cap at both ends of such an interval: each answer is solved, feasible as the evaluator
+// measures it, and within the method's accuracy of bangbang's.
 TEST(RandomProblems, JointSpeedsBetweenGridPointsAreTightened) {
   for (const std::uint64_t seed : {2u, 3u}) {
     const RandomCase c = testing::spatialCase(seed);
@@ -686,8 +688,8 @@ TEST(RandomProblems, SpatialCasesLoadAndStayInsideTheJointLimits) {
     if (a.description.find(", motors") != std::string::npos) ++seen["motors"];
     if (a.gravity) ++seen["gravity"];
   }
-  for (const char* tag : {"puma560-tool-line", "puma560-tool-arc", "puma560-spline", "panda-spline", "serial_dh", "urdf",
-                          "motors", "gravity"})
+  for (const char* tag : {"puma560-tool-line", "puma560-tool-arc", "puma560-spline", "panda-spline", "serial_dh",
+                          "urdf", "motors", "gravity"})
     EXPECT_GT(seen[tag], 0) << tag;
 }
 

@@ -286,7 +286,8 @@ bool finalCheck(const std::string& method, const PathProblem& problem, Solution&
   }
   if (ok) return true;
   if (!context.empty()) os << " " << context;
-  os << "; tolerance " << kFeasibilityTol << " (" << sol.message << ")";
+  os << "; tolerance " << kFeasibilityTol;
+  if (!sol.message.empty()) os << " (" << sol.message << ")";
   if (keep_profile && shape.empty()) {
     sol.status = Status::kAcceptable;
     sol.message = os.str();

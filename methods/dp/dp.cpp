@@ -790,7 +790,8 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
                                std::vector<double>* over_v) {
   const int T = team.size();
   const int P = std::clamp(static_cast<int>(reading.size() / kMinTasksPerThread), 1, kCheckPartsPerThread * T);
-  if (T == 1 || P == 1) return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo, nullptr, nullptr, over_v);
+  if (T == 1 || P == 1)
+    return checkLimits(problem, reading, CheckDensity{}, over_hi, over_lo, nullptr, nullptr, over_v);
   struct Part {
     std::vector<ProfileInterval> reading;
     std::vector<double> hi, lo, v;
@@ -810,7 +811,8 @@ LimitCheck checkLimitsParallel(const PathProblem& problem, const std::vector<Pro
         const size_t b = reading.size() * (static_cast<size_t>(t) + 1) / static_cast<size_t>(P);
         q.reading.assign(reading.begin() + static_cast<std::ptrdiff_t>(a),
                          reading.begin() + static_cast<std::ptrdiff_t>(b));
-        q.check = checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo, nullptr, nullptr, over_v ? &q.v : nullptr);
+        q.check =
+            checkLimits(problem, q.reading, CheckDensity{}, &q.hi, &q.lo, nullptr, nullptr, over_v ? &q.v : nullptr);
       } catch (...) {
         q.error = std::current_exception();
       }

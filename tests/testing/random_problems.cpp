@@ -547,7 +547,8 @@ RandomCase spatialCase(std::uint64_t seed) {
     os << "spatial seed " << seed << ": " << toString(c.kind) << " (" << arm.model
        << (arm.motors ? ", motors" : ", no motors") << ", " << variant << ", "
        << (published ? "published torque limits scaled" : "torque limits around gravity") << ")"
-       << (c.gravity ? ", gravity" : ", no gravity") << (c.velocity_limits ? ", velocity limits" : ", no velocity limits");
+       << (c.gravity ? ", gravity" : ", no gravity")
+       << (c.velocity_limits ? ", velocity limits" : ", no velocity limits");
     c.description = os.str();
     return c;
   }
