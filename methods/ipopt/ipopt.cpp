@@ -150,10 +150,13 @@ void flagViolation(const std::string& method, const PathProblem& problem, Soluti
   const ipopt_detail::LimitCheck c =
       ipopt_detail::checkLimits(problem, sol, ipopt_detail::kCheckSubdivisions);
   std::ostringstream os;
-  os << method << ": the optimum of the transcription exceeds the limits by " << c.worst()
-     << " (relative; torque " << c.torque << " on joint " << c.torque_joint + 1 << " at s = " << c.torque_s
-     << ", velocity " << c.velocity << ") " << why << "; tolerance " << ipopt_detail::kFeasibilityTol
-     << " (" << sol.message << ")";
+  // The joint and s of each excess only where there is one (as finalCheck names them).
+  os << method << ": the optimum of the transcription exceeds the limits by " << c.worst() << " (relative; torque "
+     << c.torque;
+  if (c.torque_joint >= 0) os << " on joint " << c.torque_joint + 1 << " at s = " << c.torque_s;
+  os << ", velocity " << c.velocity;
+  if (c.velocity_joint >= 0) os << " on joint " << c.velocity_joint + 1 << " at s = " << c.velocity_s;
+  os << ") " << why << "; tolerance " << ipopt_detail::kFeasibilityTol << " (" << sol.message << ")";
   sol.status = Status::kNumericalFailure;
   sol.message = os.str();
   sol.s.clear();
