@@ -195,6 +195,23 @@ double drawEps2(Draw& d, const json& limits) {
   return std::stod(e.str());
 }
 
+// The rest of a case once its torque limits are drawn: the velocity limits (when the case has
+// them, drawn on the torque-limited problem) and eps2, then the case's text, checked by the loader
+// (holdable, can start and stop; InputError otherwise). false: no velocity limits fit, draw again.
+bool finishCase(Draw& d, const std::string& name, json& doc, json& limits, RandomCase& c) {
+  doc["limits"] = limits;
+  if (c.velocity_limits) {
+    const PathProblem torque_only = parseProblem(doc.dump(), name);
+    if (!drawVelocityLimits(d, torque_only, limits)) return false;
+    doc["limits"] = limits;
+  }
+  c.eps2 = {0.0, drawEps2(d, limits)};
+  doc["eps2"] = c.eps2;
+  c.json = doc.dump(1);
+  c.problem();
+  return true;
+}
+
 }  // namespace
 
 const char* toString(CaseKind k) {
@@ -262,16 +279,7 @@ RandomCase randomCase(std::uint64_t seed) {
       if (!pathAcceptable(loose, c.kind)) continue;
       json limits;
       drawTorqueLimits(d, loose, limits);
-      doc["limits"] = limits;
-      if (c.velocity_limits) {
-        const PathProblem torque_only = parseProblem(doc.dump(), name);
-        if (!drawVelocityLimits(d, torque_only, limits)) continue;
-        doc["limits"] = limits;
-      }
-      c.eps2 = {0.0, drawEps2(d, limits)};
-      doc["eps2"] = c.eps2;
-      c.json = doc.dump(1);
-      c.problem();  // the loader's checks: holdable, can start and stop
+      if (!finishCase(d, name, doc, limits, c)) continue;
     } catch (const InputError&) {
       continue;  // path outside the workspace, or limits the loader refuses: draw again
     }
@@ -530,16 +538,7 @@ RandomCase spatialCase(std::uint64_t seed) {
         scaledPublishedLimits(d, arm, limits);
       else
         drawTorqueLimits(d, loose, limits);
-      doc["limits"] = limits;
-      if (c.velocity_limits) {
-        const PathProblem torque_only = parseProblem(doc.dump(), name);
-        if (!drawVelocityLimits(d, torque_only, limits)) continue;
-        doc["limits"] = limits;
-      }
-      c.eps2 = {0.0, drawEps2(d, limits)};
-      doc["eps2"] = c.eps2;
-      c.json = doc.dump(1);
-      c.problem();  // the loader's checks: holdable, can start and stop
+      if (!finishCase(d, name, doc, limits, c)) continue;
     } catch (const InputError&) {
       continue;  // not followable inside the limits, or limits the loader refuses: draw again
     }
