@@ -5,7 +5,7 @@ set grid lc rgb '#dddddd'
 set key box opaque
 set title 'performance profile of solve time (Dolan–Moré), 54 cases, accuracy 0.001'
 set logscale x 2
-set xrange [1:236.307]
+set xrange [1:387.84]
 set yrange [0:1.05]
 set xlabel 'τ: solve time / fastest solve time of the case'
 set ylabel 'fraction of cases solved within τ'

@@ -6,7 +6,7 @@ set key box opaque
 set title 'point-mass: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:3.5577]
+set yrange [0:3.55988]
 set key top right
 plot 'data/phase_point-mass_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \
   'data/phase_point-mass_1e-06.dat' w l lw 1.5 lc rgb '#1f77b4' t 'ε²=1e-06', \

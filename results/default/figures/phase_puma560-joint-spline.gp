@@ -6,7 +6,7 @@ set key box opaque
 set title 'puma560-joint-spline: phase plane, method ipopt-time' noenhanced
 set xlabel 's [rad]'
 set ylabel 'ds/dt [rad/s]'
-set yrange [0:20.4727]
+set yrange [0:20.4729]
 set key top right
 plot 'data/phase_puma560-joint-spline_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_puma560-joint-spline_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -6,7 +6,7 @@ set key box opaque
 set title 'puma560-tool-arc: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:3.2078]
+set yrange [0:3.20781]
 set key top right
 plot 'data/phase_puma560-tool-arc_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_puma560-tool-arc_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \

@@ -6,7 +6,7 @@ set key box opaque
 set title 'two-link-zero-inertia: phase plane, method ipopt-time' noenhanced
 set xlabel 's [m]'
 set ylabel 'ds/dt [m/s]'
-set yrange [0:9.33007]
+set yrange [0:9.33008]
 set key top right
 plot 'data/phase_two-link-zero-inertia_mvc.dat' w l lw 2 dt 2 lc rgb '#cc0000' t 'MVC', \
   'data/phase_two-link-zero-inertia_0.dat' w l lw 3 lc rgb 'black' t 'time-optimal (ε²=0)', \
