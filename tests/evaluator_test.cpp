@@ -298,6 +298,23 @@ LimitCheck plainCheck(const PathProblem& problem, const std::vector<ProfileInter
   return out;
 }
 
+// The final check of a reading asserted equal, bit for bit, to plainCheck's; returns the plain
+// check and its per-interval excesses for further comparisons.
+struct PlainCheck {
+  LimitCheck check;
+  std::vector<double> hi, lo;
+};
+PlainCheck expectPlainCheckNumbers(const PathProblem& p, const std::vector<ProfileInterval>& reading) {
+  PlainCheck plain;
+  std::vector<double> hi, lo;
+  const LimitCheck c = checkLimits(p, reading, CheckDensity{}, &hi, &lo);
+  plain.check = plainCheck(p, reading, CheckDensity{}, plain.hi, plain.lo);
+  testing::expectSameCheck(c, plain.check);
+  EXPECT_EQ(hi, plain.hi);
+  EXPECT_EQ(lo, plain.lo);
+  return plain;
+}
+
 // The final check gives bit for bit what the plain check gives, on profiles that exceed the limits
 // and on ones that keep within them, linear and smooth-arc readings, paths with knots (splines)
 // and without, with and without velocity limits.
@@ -323,15 +340,9 @@ TEST(Evaluator, FinalCheckGivesThePlainChecksNumbers) {
           sol.sddot.push_back(0.5 * B * std::cos(x) * std::numbers::pi / sf);  // b' / 2
         }
         if (smooth) sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
-        const auto reading = readProfile(sol);
-        std::vector<double> hi, lo, plain_hi, plain_lo;
-        const LimitCheck c = checkLimits(p, reading, CheckDensity{}, &hi, &lo);
-        const LimitCheck r = plainCheck(p, reading, CheckDensity{}, plain_hi, plain_lo);
-        testing::expectSameCheck(c, r);
-        EXPECT_EQ(hi, plain_hi);
-        EXPECT_EQ(lo, plain_lo);
+        const PlainCheck plain = expectPlainCheckNumbers(p, readProfile(sol));
         if (scale > 1.0) {
-          EXPECT_GT(c.worst(), 1e-3);  // the test covers a violation found
+          EXPECT_GT(plain.check.worst(), 1e-3);  // the test covers a violation found
         }
       }
     }
@@ -378,24 +389,19 @@ TEST(Evaluator, FinalCheckGivesThePlainChecksNumbersOnRandomProfiles) {
       if (trial % 2) sol.profile_kind = Solution::ProfileKind::kSmoothArcs;
       SCOPED_TRACE(std::string(name) + " trial " + std::to_string(trial));
       const auto reading = readProfile(sol);
-      std::vector<double> hi, lo, plain_hi, plain_lo;
-      const LimitCheck c = checkLimits(p, reading, CheckDensity{}, &hi, &lo);
-      const LimitCheck r = plainCheck(p, reading, CheckDensity{}, plain_hi, plain_lo);
-      testing::expectSameCheck(c, r);
-      EXPECT_EQ(hi, plain_hi);
-      EXPECT_EQ(lo, plain_lo);
-      if (c.worst() > 1e-3) ++exceeded;
+      const PlainCheck plain = expectPlainCheckNumbers(p, reading);
+      if (plain.check.worst() > 1e-3) ++exceeded;
       if (two_link) {
         PathValueCache cache(p.dof());
         std::vector<double> rec_hi, rec_lo, known_hi, known_lo;
         const LimitCheck recorded = checkLimits(p, reading, CheckDensity{}, &rec_hi, &rec_lo, nullptr, &cache);
         cache.setRecording(false);
         const LimitCheck known = checkLimits(p, reading, CheckDensity{}, &known_hi, &known_lo, nullptr, &cache);
-        testing::expectSameCheck(recorded, r, "recording cache");
-        testing::expectSameCheck(known, r, "filled cache");
-        EXPECT_EQ(rec_hi, plain_hi);
-        EXPECT_EQ(known_hi, plain_hi);
-        EXPECT_EQ(known_lo, plain_lo);
+        testing::expectSameCheck(recorded, plain.check, "recording cache");
+        testing::expectSameCheck(known, plain.check, "filled cache");
+        EXPECT_EQ(rec_hi, plain.hi);
+        EXPECT_EQ(known_hi, plain.hi);
+        EXPECT_EQ(known_lo, plain.lo);
       }
     }
     EXPECT_GT(exceeded, 0) << name;  // the family covers violations found
